@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.18)
+project(sdeu LANGUAGES C CXX)
+
+# sdeu: small-disturbance Euler in the frequency domain, solved directly.
+#
+# One PETSc-free core (grids, metrics, kernels, residual, Jacobian blocks) is
+# built once; the PETSc layer (solvers, matrix assembly, preconditioners, the
+# sub-commands) is built twice, against the real and the complex PETSc 3.18.
+# The two PETSc flavours share symbol names, so every executable links one:
+#   sdeu-real    : grid, steady, unsteady   (no complex arithmetic)
+#   sdeu-complex : lfd                      (complex amplitudes)
+#   sdeu         : the command users call; it runs the right one of the two.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(MPI REQUIRED COMPONENTS C CXX)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+find_package(GTest REQUIRED)
+
+set(PETSC_ARCH_DIR /usr/lib/petscdir/petsc3.18 CACHE PATH "PETSc 3.18 installation holding both flavours")
+
+# --- PETSc-free core --------------------------------------------------------
+file(GLOB SDEU_CORE_SOURCES CONFIGURE_DEPENDS
+  src/mesh/*.cpp src/physics/*.cpp src/io/*.cpp jacobian/*_blocks.cpp)
+add_library(sdeu_core STATIC ${SDEU_CORE_SOURCES})
+target_include_directories(sdeu_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sdeu_core PUBLIC Eigen3::Eigen)
+target_compile_definitions(sdeu_core PUBLIC SDEU_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+# --- PETSc layer, once per flavour -------------------------------------------
+file(GLOB SDEU_PETSC_SOURCES CONFIGURE_DEPENDS
+  src/solvers/*.cpp src/cli/app_*.cpp jacobian/*_assembly.cpp precond/*.cpp)
+
+function(sdeu_petsc_flavour flavour)
+  set(pcdir ${PETSC_ARCH_DIR}/x86_64-linux-gnu-${flavour}/lib/pkgconfig)
+  set(ENV{PKG_CONFIG_PATH} ${pcdir})
+  pkg_check_modules(PETSC_${flavour} REQUIRED IMPORTED_TARGET GLOBAL petsc)
+  add_library(sdeu_petsc_${flavour} STATIC ${SDEU_PETSC_SOURCES})
+  target_link_libraries(sdeu_petsc_${flavour} PUBLIC sdeu_core PkgConfig::PETSC_${flavour} MPI::MPI_CXX MPI::MPI_C)
+  add_executable(sdeu-${flavour} src/cli/main_petsc.cpp)
+  target_link_libraries(sdeu-${flavour} PRIVATE sdeu_petsc_${flavour})
+endfunction()
+sdeu_petsc_flavour(real)
+sdeu_petsc_flavour(complex)
+
+add_executable(sdeu src/cli/main.cpp)
+target_compile_definitions(sdeu PRIVATE SDEU_VERSION="0.1")
+
+enable_testing()
+add_subdirectory(tests)
+add_subdirectory(bench)

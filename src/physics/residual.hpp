@@ -1,0 +1,116 @@
+// The spatial residual R(q; x, ẋ) of the cell-centred finite-volume scheme:
+//
+//   d(V q)/dt + R = 0,   R_c = Σ_{faces f of c} ± F_f                    (Eq. 12, nonlinear)
+//
+// F_f is the Roe flux (roe_flux.hpp) between MUSCL face states
+// (muscl.hpp) on interior faces, and between the interior cell state and the
+// boundary state (boundary_state.hpp) on boundary faces. The face loop is the
+// only place that knows the stencil; it never looks at topology, which the
+// connectivity has already turned into (LL, L, R, RR) cell ids.
+//
+// Templated on the scalar: double for the residual, AD types for the grid
+// sensitivities (x and ẋ enter only through Geometry<T>).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "mesh/connectivity.hpp"
+#include "mesh/geometry.hpp"
+#include "physics/boundary_state.hpp"
+#include "physics/muscl.hpp"
+#include "physics/roe_flux.hpp"
+
+namespace sdeu {
+
+template <int D> struct Scheme {
+  Gas gas;
+  RoeOptions roe;
+  MusclOptions muscl;
+  State<double, D> q_inf;
+  std::vector<State<double, D>> limiter_eps; // ε of the van Albada limiter per face (muscl.hpp)
+};
+
+// ε_f = max((K h)³ q_ref², floor) with h = V^(1/dim) of the face's L cell and
+// q_ref = (ρ∞, a∞ρ∞ per momentum component, e∞): one fixed number per face
+// and variable, from the reference grid.
+template <int D> void set_limiter_scale(Scheme<D> &s, const Connectivity &conn, const std::vector<double> &volume) {
+  s.limiter_eps.resize(conn.faces.size());
+  State<double, D> qref;
+  qref[kDensity] = 1.0;
+  for (int d = 0; d < D; ++d) qref[kMomentum + d] = 1.0;
+  qref[energy_index<D>()] = s.q_inf[energy_index<D>()];
+  for (std::size_t f = 0; f < conn.faces.size(); ++f) {
+    const double h = std::pow(std::abs(volume[conn.faces[f].cell[1]]), 1.0 / conn.dim);
+    const double kh3 = std::pow(s.muscl.limiter_k * h, 3);
+    for (int m = 0; m < D + 2; ++m) s.limiter_eps[f][m] = std::max(kh3 * qref[m] * qref[m], s.muscl.epsilon_floor);
+  }
+}
+
+template <int D, class T> State<T, D> load_state(const T *q, int cell) {
+  State<T, D> s;
+  for (int m = 0; m < D + 2; ++m) s[m] = q[(D + 2) * cell + m];
+  return s;
+}
+
+// Flux through one face (already multiplied by its area), from L to R.
+// qLL / qRR may be null where the grid line ends; qR is null on a boundary.
+template <int D, class T>
+State<T, D> face_flux(const Scheme<D> &s, int boundary, const State<T, D> *qLL, const State<T, D> &qL,
+                      const State<T, D> *qR, const State<T, D> *qRR, const Point<T> &S, const T &grid_flux,
+                      const State<double, D> &eps) {
+  using std::sqrt;
+  T a2 = S[0] * S[0];
+  for (int d = 1; d < D; ++d) a2 += S[d] * S[d];
+  const T area = sqrt(a2);
+  Vector<T, D> n;
+  for (int d = 0; d < D; ++d) n[d] = S[d] / area;
+  const T v_n = grid_flux / area;
+
+  State<T, D> q_left, q_right;
+  if (qR) {
+    q_left = qLL ? muscl_face_state<D>(*qLL, qL, *qR, s.muscl, eps) : muscl_face_state_one_sided<D>(qL, *qR, s.muscl);
+    q_right = qRR ? muscl_face_state<D>(*qRR, *qR, qL, s.muscl, eps) : muscl_face_state_one_sided<D>(*qR, qL, s.muscl);
+  } else {
+    q_left = qL;
+    q_right = boundary == int(BoundaryKind::Wall) ? slip_wall_state<D>(qL, n, v_n, s.gas)
+                                                  : far_field_state<D>(qL, s.q_inf, n, v_n, s.gas);
+  }
+  State<T, D> F = roe_flux<D>(q_left, q_right, n, v_n, s.gas, s.roe);
+  for (int m = 0; m < D + 2; ++m) F[m] *= area;
+  return F;
+}
+
+template <int D, class T> State<T, D> face_flux(const Scheme<D> &s, const Face &f, const Geometry<T> &g, std::size_t fi, const T *q) {
+  const State<T, D> qL = load_state<D>(q, f.cell[1]);
+  State<T, D> qLL, qR, qRR;
+  if (f.cell[0] != kNoCell) qLL = load_state<D>(q, f.cell[0]);
+  if (f.cell[2] != kNoCell) qR = load_state<D>(q, f.cell[2]);
+  if (f.cell[3] != kNoCell) qRR = load_state<D>(q, f.cell[3]);
+  return face_flux<D>(s, f.boundary, f.cell[0] != kNoCell ? &qLL : nullptr, qL, f.cell[2] != kNoCell ? &qR : nullptr,
+                      f.cell[3] != kNoCell ? &qRR : nullptr, g.area[fi], g.grid_flux[fi], s.limiter_eps[fi]);
+}
+
+// R = Σ face fluxes, for all cells. q and R hold NV = D+2 values per cell.
+template <int D, class T>
+void residual(const Connectivity &conn, const Scheme<D> &s, const Geometry<T> &g, const T *q, T *R) {
+  constexpr int NV = D + 2;
+  for (std::size_t i = 0; i < conn.cells * NV; ++i) R[i] = T(0.0);
+  for (std::size_t fi = 0; fi < conn.faces.size(); ++fi) {
+    const Face &f = conn.faces[fi];
+    const State<T, D> F = face_flux<D>(s, f, g, fi, q);
+    for (int m = 0; m < NV; ++m) R[NV * f.cell[1] + m] += F[m];
+    if (f.cell[2] != kNoCell)
+      for (int m = 0; m < NV; ++m) R[NV * f.cell[2] + m] -= F[m];
+  }
+}
+
+template <int D> std::vector<double> uniform_state(const Connectivity &conn, const State<double, D> &q0) {
+  std::vector<double> q(conn.cells * (D + 2));
+  for (std::size_t c = 0; c < conn.cells; ++c)
+    for (int m = 0; m < D + 2; ++m) q[(D + 2) * c + m] = q0[m];
+  return q;
+}
+
+} // namespace sdeu

@@ -1,0 +1,29 @@
+# Each tests/test_*.cpp is one GoogleTest program against the PETSc-free core;
+# tests/petsc_real_*.cpp and tests/petsc_complex_*.cpp link one PETSc flavour.
+# Tests that take longer than a minute carry the label "long" and stay out of
+# the default run (ctest -LE long); see README.
+file(GLOB CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${CORE_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE sdeu_core GTest::gtest GTest::gtest_main)
+  add_test(NAME ${name} COMMAND ${name})
+endforeach()
+
+foreach(flavour real complex)
+  file(GLOB PT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/petsc_${flavour}_*.cpp)
+  foreach(src ${PT})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE sdeu_petsc_${flavour} GTest::gtest)
+    add_test(NAME ${name} COMMAND ${name})
+  endforeach()
+endforeach()
+
+# Command-line tests: scripts run against the installed programs.
+file(GLOB CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+foreach(src ${CLI_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_test(NAME cli_${name} COMMAND bash ${src} $<TARGET_FILE:sdeu> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(cli_${name} PROPERTIES ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+endforeach()
