@@ -28,7 +28,7 @@ set(PETSC_ARCH_DIR /usr/lib/petscdir/petsc3.18 CACHE PATH "PETSc 3.18 installati
 
 # --- PETSc-free core --------------------------------------------------------
 file(GLOB SDEU_CORE_SOURCES CONFIGURE_DEPENDS
-  src/mesh/*.cpp src/physics/*.cpp src/io/*.cpp jacobian/*_blocks.cpp)
+  src/mesh/*.cpp src/physics/*.cpp src/io/*.cpp src/cli/option_table.cpp)
 add_library(sdeu_core STATIC ${SDEU_CORE_SOURCES})
 target_include_directories(sdeu_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sdeu_core PUBLIC Eigen3::Eigen)
@@ -36,7 +36,7 @@ target_compile_definitions(sdeu_core PUBLIC SDEU_DATA_DIR="${CMAKE_CURRENT_SOURC
 
 # --- PETSc layer, once per flavour -------------------------------------------
 file(GLOB SDEU_PETSC_SOURCES CONFIGURE_DEPENDS
-  src/solvers/*.cpp src/cli/app_*.cpp jacobian/*_assembly.cpp precond/*.cpp)
+  src/solvers/*.cpp src/cli/app_*.cpp src/cli/options.cpp src/cli/check_options.cpp jacobian/*.cpp precond/*.cpp)
 
 function(sdeu_petsc_flavour flavour)
   set(pcdir ${PETSC_ARCH_DIR}/x86_64-linux-gnu-${flavour}/lib/pkgconfig)
@@ -52,6 +52,7 @@ sdeu_petsc_flavour(complex)
 
 add_executable(sdeu src/cli/main.cpp)
 target_compile_definitions(sdeu PRIVATE SDEU_VERSION="0.1")
+target_link_libraries(sdeu PRIVATE sdeu_core)
 
 enable_testing()
 add_subdirectory(tests)

@@ -64,8 +64,8 @@ inline Grid extrude(const Grid &g2, double depth = 1.0) {
           b.z[b.node(i, j, k)] = k * depth;
         }
     g.blocks.push_back(b);
-    g.patches.push_back({int(bi), BlockSide::KMin, {0, 0}, {b2.ni, b2.nj}, BoundaryKind::Wall});
-    g.patches.push_back({int(bi), BlockSide::KMax, {0, 0}, {b2.ni, b2.nj}, BoundaryKind::Wall});
+    g.patches.push_back({int(bi), BlockSide::KMin, {0, 0}, {b2.ni, b2.nj}, BoundaryKind::Symmetry});
+    g.patches.push_back({int(bi), BlockSide::KMax, {0, 0}, {b2.ni, b2.nj}, BoundaryKind::Symmetry});
   }
   for (const auto &p : g2.patches) {
     BoundaryPatch q = p;

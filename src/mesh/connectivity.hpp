@@ -31,10 +31,6 @@ struct Face {
   int boundary = kInteriorFace;                                // BoundaryKind for R == −1
 };
 
-struct CellIndex {
-  int block, i, j, k;
-};
-
 struct Connectivity {
   int dim = 2;
   std::size_t cells = 0, nodes = 0;

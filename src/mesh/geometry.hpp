@@ -23,7 +23,7 @@
 
 namespace sdeu {
 
-template <class T> using Point = Vec<T, 3>;
+template <class T> using Point = StaticVector<T, 3>;
 
 template <class T> Point<T> node_point(const T *X, int n) { return Point<T>{{X[3 * n], X[3 * n + 1], X[3 * n + 2]}}; }
 

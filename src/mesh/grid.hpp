@@ -18,10 +18,19 @@ namespace sdeu {
 
 enum class BlockSide { IMin = 0, IMax = 1, JMin = 2, JMax = 3, KMin = 4, KMax = 5 };
 
-enum class BoundaryKind { Wall = 0, FarField = 1 };
+// Symmetry: a slip plane that is not part of the body (the side walls of a
+// one-layer 3D extrusion, a symmetry plane of a half wing): same boundary
+// state as a wall, but no loads or surface pressure are taken there.
+enum class BoundaryKind { Wall = 0, FarField = 1, Symmetry = 2 };
 
 const char *boundary_kind_name(BoundaryKind k);
 const char *block_side_name(BlockSide s);
+
+// A cell of a grid, for messages and output: block and (i, j, k), k = 0 in 2D.
+struct CellIndex {
+  int block = -1;
+  int i = -1, j = -1, k = -1;
+};
 
 struct Block {
   std::string name;

@@ -16,8 +16,8 @@ template <int D> constexpr int energy_index() { return D + 1; }
 constexpr int kDensity = 0;
 constexpr int kMomentum = 1; // first momentum component
 
-template <class T, int D> using State = Vec<T, D + 2>;
-template <class T, int D> using Vector = Vec<T, D>;
+template <class T, int D> using State = StaticVector<T, D + 2>;
+template <class T, int D> using Vector = StaticVector<T, D>;
 
 struct Gas {
   double gamma = 1.4;

@@ -74,7 +74,7 @@ State<T, D> face_flux(const Scheme<D> &s, int boundary, const State<T, D> *qLL, 
     q_right = qRR ? muscl_face_state<D>(*qRR, *qR, qL, s.muscl, eps) : muscl_face_state_one_sided<D>(*qR, qL, s.muscl);
   } else {
     q_left = qL;
-    q_right = boundary == int(BoundaryKind::Wall) ? slip_wall_state<D>(qL, n, v_n, s.gas)
+    q_right = boundary != int(BoundaryKind::FarField) ? slip_wall_state<D>(qL, n, v_n, s.gas)
                                                   : far_field_state<D>(qL, s.q_inf, n, v_n, s.gas);
   }
   State<T, D> F = roe_flux<D>(q_left, q_right, n, v_n, s.gas, s.roe);

@@ -25,7 +25,7 @@ template <class T> T square(const T &x) { return x * x; }
 
 // Scalar type of a state vector: Eigen-free fixed-size array so that kernels
 // work for any T with the arithmetic operators.
-template <class T, int N> struct Vec {
+template <class T, int N> struct StaticVector {
   T v[N];
   T &operator[](int i) { return v[i]; }
   const T &operator[](int i) const { return v[i]; }

@@ -1,0 +1,83 @@
+#include "jacobian/jacobian_assembly.hpp"
+
+#include <algorithm>
+#include <set>
+
+namespace sdeu {
+
+PetscErrorCode create_flow_matrix(MPI_Comm comm, const Connectivity &conn, int nv, const char *prefix,
+                                  MatType mat_type, Mat *A) {
+  PetscFunctionBeginUser;
+  // Block-row couplings: every cell of every face stencil touching the row.
+  std::vector<std::set<int>> cols(conn.cells);
+  for (const Face &f : conn.faces)
+    for (int r : {f.cell[1], f.cell[2]}) {
+      if (r == kNoCell) continue;
+      for (int c : f.cell)
+        if (c != kNoCell) cols[r].insert(c);
+    }
+  std::vector<PetscInt> nnz(conn.cells);
+  for (std::size_t c = 0; c < conn.cells; ++c) {
+    cols[c].insert(int(c));
+    nnz[c] = PetscInt(cols[c].size());
+  }
+  const PetscInt n = PetscInt(conn.cells) * nv;
+  PetscCall(MatCreate(comm, A));
+  PetscCall(MatSetSizes(*A, n, n, PETSC_DETERMINE, PETSC_DETERMINE));
+  PetscCall(MatSetBlockSize(*A, nv));
+  PetscCall(MatSetOptionsPrefix(*A, prefix));
+  PetscCall(MatSetType(*A, mat_type));
+  PetscCall(MatSetFromOptions(*A));
+  PetscCall(MatXAIJSetPreallocation(*A, nv, nnz.data(), nullptr, nullptr, nullptr));
+  PetscCall(MatSetOption(*A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
+  PetscFunctionReturn(0);
+}
+
+template <int D>
+PetscErrorCode assemble_flow_jacobian(const Connectivity &conn, const Scheme<D> &s, const Geometry<double> &g,
+                                      const double *q, const PetscScalar *diag, Mat A) {
+  constexpr int NV = D + 2;
+  PetscErrorCode err = 0;
+  PetscFunctionBeginUser;
+  PetscCall(MatZeroEntries(A));
+  // rows {L, R} × stencil columns, row-oriented 2·NV × 4·NV
+  PetscScalar v[2 * NV * 4 * NV];
+  for_each_face_jacobian<D>(conn, s, g, q, [&](std::size_t, const FaceJacobian<D> &J) {
+    if (err) return;
+    PetscInt rows[2], cols[4];
+    int nr = 0, nc = 0;
+    rows[nr++] = J.cell[1];
+    if (J.cell[2] != kNoCell) rows[nr++] = J.cell[2];
+    int which[4];
+    for (int k = 0; k < 4; ++k)
+      if (J.cell[k] != kNoCell) which[nc] = k, cols[nc++] = J.cell[k];
+    const int ld = nc * NV;
+    for (int r = 0; r < nr; ++r) {
+      const double sign = r == 0 ? 1.0 : -1.0;
+      for (int c = 0; c < nc; ++c)
+        for (int m = 0; m < NV; ++m)
+          for (int n = 0; n < NV; ++n) v[(r * NV + m) * ld + c * NV + n] = sign * J.dF[which[c]](m, n);
+    }
+    err = MatSetValuesBlocked(A, nr, rows, nc, cols, v, ADD_VALUES);
+  });
+  PetscCall(err);
+  if (diag) {
+    PetscScalar d[NV * NV];
+    for (std::size_t c = 0; c < conn.cells; ++c) {
+      std::fill(d, d + NV * NV, PetscScalar(0.0));
+      for (int m = 0; m < NV; ++m) d[m * NV + m] = diag[c];
+      const PetscInt row = PetscInt(c);
+      PetscCall(MatSetValuesBlocked(A, 1, &row, 1, &row, d, ADD_VALUES));
+    }
+  }
+  PetscCall(MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY));
+  PetscCall(MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY));
+  PetscFunctionReturn(0);
+}
+
+template PetscErrorCode assemble_flow_jacobian<2>(const Connectivity &, const Scheme<2> &, const Geometry<double> &,
+                                                  const double *, const PetscScalar *, Mat);
+template PetscErrorCode assemble_flow_jacobian<3>(const Connectivity &, const Scheme<3> &, const Geometry<double> &,
+                                                  const double *, const PetscScalar *, Mat);
+
+} // namespace sdeu

@@ -1,0 +1,26 @@
+// Assembly of ∂R/∂q (plus a per-cell diagonal term d_c·I, which is V/Δt for
+// pseudo-transient continuation and i·k·V for the frequency domain, Eq. 12–13)
+// into a PETSc matrix with NV×NV blocks: BAIJ by default, AIJ when a direct
+// solver needs it or -<prefix>mat_type says so. Preallocated exactly from the
+// MUSCL stencils; PETSc objects live on the communicator given.
+#pragma once
+
+#include <petscmat.h>
+
+#include <vector>
+
+#include "jacobian/flux_jacobian.hpp"
+
+namespace sdeu {
+
+// Creates the (unassembled, preallocated) matrix; `mat_type` is MATBAIJ or
+// MATAIJ, and -<prefix>mat_type overrides it.
+PetscErrorCode create_flow_matrix(MPI_Comm comm, const Connectivity &conn, int nv, const char *prefix,
+                                  MatType mat_type, Mat *A);
+
+// A = ∂R/∂q(q) + diag(d_c)·I. `diag` may be null (no diagonal term).
+template <int D>
+PetscErrorCode assemble_flow_jacobian(const Connectivity &conn, const Scheme<D> &s, const Geometry<double> &g,
+                                      const double *q, const PetscScalar *diag, Mat A);
+
+} // namespace sdeu

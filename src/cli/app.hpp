@@ -1,0 +1,36 @@
+// The sub-commands as PETSc programs. An AppContext carries what every
+// command needs (communicator, case name, output directory); each command
+// reads its own options (prefixes -grid_, -steady_, -lfd_, -unsteady_) into
+// small structs and passes them down by const reference.
+#pragma once
+
+#include <petscsys.h>
+
+#include <string>
+
+#include "cli/option_table.hpp"
+
+namespace sdeu {
+
+struct AppContext {
+  MPI_Comm comm = PETSC_COMM_WORLD;
+  std::string command;     // grid | steady | lfd | unsteady | summary
+  std::string case_file;   // positional options file ("" if none)
+  std::string case_name;   // basename of the case file, or "default"
+  std::string output_dir;  // -output_dir, default out/<case_name>
+  bool quiet = false;
+};
+
+PetscErrorCode app_grid(AppContext &ctx);
+PetscErrorCode app_steady(AppContext &ctx);
+PetscErrorCode app_lfd(AppContext &ctx);
+PetscErrorCode app_unsteady(AppContext &ctx);
+PetscErrorCode app_summary(AppContext &ctx);
+
+// Every option given (case file or command line) must be one sdeu knows or a
+// solver option of a known prefix that the solver has read; anything else is
+// an error naming it, with the closest valid name. Call after all options of
+// the command have been read and its solvers set from options.
+PetscErrorCode check_options_used(const AppContext &ctx, unsigned command_mask, const char *solver_prefix);
+
+} // namespace sdeu

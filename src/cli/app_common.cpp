@@ -1,0 +1,102 @@
+#include "cli/app_common.hpp"
+
+#include "cli/options.hpp"
+#include "mesh/connectivity.hpp"
+#include "mesh/grid_quality.hpp"
+
+namespace sdeu {
+
+PetscErrorCode read_grid_spec(GridSpec *s) {
+  PetscFunctionBeginUser;
+  PetscCall(opt::get_string("-grid_airfoil", &s->airfoil));
+  PetscCall(opt::get_string("-grid_file", &s->file));
+  PetscCall(opt::get_int("-grid_ni", &s->ni, 4, 100000));
+  PetscCall(opt::get_int("-grid_nj", &s->nj, 2, 100000));
+  PetscCall(opt::get_int("-grid_ni_wake", &s->ni_wake, 1, 100000));
+  PetscCall(opt::get_int("-grid_ni_airfoil", &s->ni_airfoil, 2, 100000));
+  PetscCall(opt::get_real("-grid_farfield", &s->farfield, 1.0, 1e6));
+  PetscCall(opt::get_real("-grid_wall_spacing", &s->wall_spacing, 0.0, 1.0, true));
+  PetscCall(opt::get_real("-grid_le_spacing", &s->le_spacing, 0.0, 1.0, true));
+  PetscCall(opt::get_real("-grid_te_spacing", &s->te_spacing, 0.0, 1.0, true));
+  std::vector<double> band;
+  PetscCall(opt::get_real_list("-grid_band", &band, 0.0, 1.0));
+  if (!band.empty()) {
+    PetscCheck(band.size() == 2 && band[0] < band[1], PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
+               "option -grid_band takes X0,X1 with 0 <= X0 < X1 <= 1");
+    s->band_x0 = band[0];
+    s->band_x1 = band[1];
+  }
+  PetscCall(opt::get_real("-grid_band_spacing", &s->band_spacing, 0.0, 1.0, true));
+  PetscCall(opt::get_bool("-grid_blunt_te", &s->blunt_te));
+  PetscCall(opt::get_int("-grid_smoothing_iterations", &s->smoothing_iterations, 0, 1000000));
+  PetscCall(opt::get_real("-grid_extrude", &s->extrude, 0.0, 1e6));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode read_flow_spec(FlowSpec *s) {
+  PetscFunctionBeginUser;
+  PetscCall(opt::get_real("-mach", &s->mach, 0.0, 50.0, true));
+  PetscCall(opt::get_real("-alpha", &s->alpha_deg, -30.0, 30.0));
+  PetscCall(opt::get_real("-gamma", &s->gamma, 1.0, 5.0 / 3.0 + 1e-12, true));
+  PetscCall(opt::get_real("-moment_axis", &s->moment_axis, -10.0, 10.0));
+  PetscCall(opt::get_real("-flux_entropy_fix", &s->entropy_fix, 0.0, 0.5));
+  PetscCall(opt::get_int("-muscl_order", &s->muscl_order, 1, 2));
+  PetscCall(opt::get_real("-muscl_limiter_k", &s->limiter_k, 0.0, 1e3));
+  PetscCall(opt::get_bool("-farfield_vortex", &s->farfield_vortex));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode make_case_grid(const AppContext &ctx, Grid *grid) {
+  GridSpec spec;
+  PetscFunctionBeginUser;
+  PetscCall(read_grid_spec(&spec));
+  PetscCall(guarded(ctx.comm, [&] { *grid = make_grid(spec); }));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode prepare_output(const AppContext &ctx) {
+  PetscFunctionBeginUser;
+  PetscCall(guarded(ctx.comm, [&] { make_output_directory(ctx.output_dir); }));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode write_json(const AppContext &ctx, const std::string &file, const Json &j) {
+  PetscMPIInt rank;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(ctx.comm, &rank));
+  if (rank == 0) PetscCall(guarded(ctx.comm, [&] { write_file_atomically(ctx.output_dir + "/" + file, j.dump()); }));
+  PetscFunctionReturn(0);
+}
+
+Json grid_summary(const Grid &grid) {
+  const GridQuality q = assess_grid(grid);
+  const Connectivity conn = build_connectivity(grid);
+  std::size_t wall = 0, far = 0, sym = 0;
+  for (std::size_t f = conn.interior_faces; f < conn.faces.size(); ++f)
+    (conn.faces[f].boundary == int(BoundaryKind::Wall) ? wall : conn.faces[f].boundary == int(BoundaryKind::FarField) ? far : sym)++;
+  Json j = Json::object();
+  j["dim"] = grid.dim;
+  j["cells"] = (unsigned long)grid.cell_count();
+  j["nodes"] = (unsigned long)grid.node_count();
+  Json blocks = Json::array();
+  for (const auto &b : grid.blocks) {
+    Json jb = Json::object();
+    jb["name"] = b.name;
+    jb["ni"] = b.ni;
+    jb["nj"] = b.nj;
+    jb["nk"] = b.nk;
+    blocks.push(jb);
+  }
+  j["blocks"] = blocks;
+  j["min_volume"] = q.min_volume;
+  j["max_volume"] = q.max_volume;
+  j["max_skewness"] = q.max_skewness;
+  j["max_aspect_ratio"] = q.max_aspect_ratio;
+  j["interior_faces"] = (unsigned long)conn.interior_faces;
+  j["wall_faces"] = (unsigned long)wall;
+  j["farfield_faces"] = (unsigned long)far;
+  j["symmetry_faces"] = (unsigned long)sym;
+  return j;
+}
+
+} // namespace sdeu

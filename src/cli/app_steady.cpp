@@ -1,0 +1,180 @@
+// `sdeu steady`: the mean flow. Writes steady.json (loads, convergence,
+// timing), steady_cp.csv (surface pressure), steady.state (read by lfd and
+// unsteady, and by -steady_restart), steady_history.csv and VTK for ParaView.
+// An unconverged solve still writes its files, marked "converged": false,
+// and exits non-zero.
+#include <cmath>
+
+#include "cli/app_common.hpp"
+#include "cli/options.hpp"
+#include "io/csv.hpp"
+#include "io/state_file.hpp"
+#include "io/vtk.hpp"
+#include "physics/surface.hpp"
+#include "solvers/steady_solver.hpp"
+
+namespace sdeu {
+
+namespace {
+
+PetscErrorCode read_steady_options(SteadyOptions *o, bool quiet) {
+  std::string jac = "exact";
+  PetscFunctionBeginUser;
+  PetscCall(opt::get_int("-steady_max_it", &o->max_it, 0, 100000));
+  PetscCall(opt::get_real("-steady_rtol", &o->rtol, 0.0, 1.0));
+  PetscCall(opt::get_real("-steady_atol", &o->atol, 0.0, 1e10));
+  PetscCall(opt::get_real("-steady_cfl_initial", &o->cfl_initial, 0.0, 1e20, true));
+  PetscCall(opt::get_real("-steady_cfl_max", &o->cfl_max, 0.0, 1e300, true));
+  PetscCall(opt::get_real("-steady_cfl_exponent", &o->cfl_exponent, 0.0, 10.0));
+  PetscCall(opt::get_choice("-steady_jacobian", {"exact", "first_order"}, &jac));
+  o->first_order_pc = jac == "first_order";
+  o->quiet = quiet;
+  PetscFunctionReturn(0);
+}
+
+template <int D>
+PetscErrorCode initial_state(const AppContext &ctx, const FlowProblem<D> &p, std::vector<double> *q) {
+  std::string restart;
+  PetscFunctionBeginUser;
+  PetscCall(opt::get_string("-steady_restart", &restart));
+  if (restart.empty()) {
+    *q = uniform_state<D>(p.conn, p.scheme.q_inf);
+    PetscFunctionReturn(0);
+  }
+  StateHeader h;
+  PetscCall(guarded(ctx.comm, [&] { *q = read_state(restart, &h); }));
+  PetscCheck(h.grid_signature == grid_signature(p.grid) && h.dim == D, ctx.comm, PETSC_ERR_USER_INPUT,
+             "restart file %s belongs to another grid", restart.c_str());
+  PetscFunctionReturn(0);
+}
+
+template <int D> Json history_json(const SteadyResult &r) {
+  Json h = Json::array();
+  for (const auto &it : r.history) {
+    Json j = Json::object();
+    j["iteration"] = it.iteration;
+    j["residual"] = it.residual;
+    j["cfl"] = it.cfl;
+    j["linear_iterations"] = it.linear_iterations;
+    j["relaxation"] = it.relaxation;
+    j["seconds"] = it.seconds;
+    h.push(j);
+  }
+  return h;
+}
+
+// Mean-flow fields for VTK: density, velocity, pressure, Mach, c_p.
+template <int D> std::vector<CellField> flow_fields(const FlowProblem<D> &p, const std::vector<double> &q) {
+  CellField rho{"density", 1, {}}, vel{"velocity", 3, {}}, pr{"pressure", 1, {}}, mach{"mach", 1, {}}, cp{"cp", 1, {}};
+  const double p_inf = pressure<D>(p.scheme.q_inf, p.scheme.gas);
+  for (std::size_t c = 0; c < p.conn.cells; ++c) {
+    const auto w = to_primitive<D>(load_state<D>(q.data(), int(c)), p.scheme.gas);
+    rho.values.push_back(w.rho);
+    double u2 = 0.0;
+    for (int d = 0; d < 3; ++d) {
+      const double u = d < D ? w.u[d] : 0.0;
+      vel.values.push_back(u);
+      u2 += u * u;
+    }
+    pr.values.push_back(w.p);
+    mach.values.push_back(std::sqrt(u2) / sound_speed<D>(w, p.scheme.gas));
+    cp.values.push_back((w.p - p_inf) / p.axes.q_inf);
+  }
+  return {rho, vel, pr, mach, cp};
+}
+
+template <int D>
+PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const SteadyOptions &so, bool vtk_output) {
+  FlowProblem<D> p;
+  std::vector<double> q;
+  SteadyResult res;
+  PetscFunctionBeginUser;
+  PetscCall(guarded(ctx.comm, [&] { p = make_flow_problem<D>(std::move(grid), flow); }));
+  PetscCall(initial_state<D>(ctx, p, &q));
+  if (!ctx.quiet)
+    PetscCall(PetscPrintf(ctx.comm, "sdeu steady: %s, %zu cells, Mach %g, alpha %g deg\n", ctx.case_name.c_str(),
+                          p.conn.cells, flow.mach, flow.alpha_deg));
+  PetscCall(solve_steady<D>(ctx.comm, p, so, q, &res, [&] { return check_options_used(ctx, kCmdSteady, "-steady_"); }));
+
+  const Loads<double> L = integrate_loads<D, double>(p.conn, p.scheme, p.geom, p.X.data(), q.data(), p.axes);
+  Json j = Json::object();
+  j["case"] = ctx.case_name;
+  j["converged"] = res.converged;
+  j["reason"] = res.reason;
+  j["mach"] = flow.mach;
+  j["alpha_deg"] = flow.alpha_deg;
+  j["moment_axis"] = flow.moment_axis;
+  j["CL"] = L.CL;
+  j["CD"] = L.CD;
+  j["CM"] = L.CM;
+  j["nonlinear_iterations"] = res.iterations;
+  j["linear_iterations"] = res.linear_iterations;
+  j["residual_initial"] = res.r0;
+  j["residual_final"] = res.r;
+  j["residual_ratio"] = res.r / res.r0;
+  j["cells"] = (unsigned long)p.conn.cells;
+  j["unknowns"] = (unsigned long)p.unknowns();
+  j["wall_seconds"] = res.wall_seconds;
+  Json t = Json::object();
+  t["residual"] = res.t_residual;
+  t["jacobian_assembly"] = res.t_assembly;
+  t["pc_setup"] = res.t_pc_setup;
+  t["ksp_solve"] = res.t_ksp;
+  j["seconds"] = t;
+  j["linear_solver"] = res.ksp_type + " + " + res.pc_type + " (" + res.mat_type + ")";
+  j["state_file"] = "steady.state";
+  j["history"] = history_json<D>(res);
+
+  std::vector<std::vector<double>> cp_rows;
+  for (const auto &pt : surface_pressure<D, double>(p.conn, p.scheme, p.geom, p.X.data(), q.data(), p.axes.q_inf))
+    cp_rows.push_back({pt.x, D == 2 ? pt.y : pt.z, pt.cp});
+  std::vector<std::vector<double>> hist_rows;
+  for (const auto &it : res.history)
+    hist_rows.push_back({double(it.iteration), it.residual, it.residual / res.r0, it.cfl, double(it.linear_iterations), it.seconds});
+
+  PetscCall(prepare_output(ctx));
+  PetscCall(guarded(ctx.comm, [&] {
+    const std::string dir = ctx.output_dir;
+    const std::string note = res.converged ? "" : "NOT CONVERGED: " + res.reason;
+    write_csv(dir + "/steady_cp.csv", {"x", D == 2 ? "y" : "z", "cp"}, cp_rows, note);
+    write_csv(dir + "/steady_history.csv", {"iteration", "residual", "ratio", "cfl", "linear_iterations", "seconds"},
+              hist_rows, note);
+    if (res.converged) {
+      StateHeader h{D, p.conn.cells, D + 2, flow.mach, flow.alpha_deg, flow.gamma, grid_signature(p.grid)};
+      write_state(dir + "/steady.state", h, q);
+    }
+    if (vtk_output) write_vtk(p.grid, flow_fields<D>(p, q), dir, "steady");
+  }));
+  PetscCall(write_json(ctx, res.converged ? "steady.json" : "steady.unconverged.json", j));
+  if (!ctx.quiet)
+    PetscCall(PetscPrintf(ctx.comm, "  CL %.6f  CD %.6f  CM %.6f  (%s after %d iterations, %.2f s)\n", L.CL, L.CD, L.CM,
+                          res.converged ? "converged" : "NOT converged", res.iterations, res.wall_seconds));
+  PetscCheck(res.converged, ctx.comm, PETSC_ERR_NOT_CONVERGED,
+             "steady solve did not converge (%s): |R|/|R0| = %.3e after %d iterations; partial results in "
+             "%s/steady.unconverged.json, earlier results left as they were",
+             res.reason.c_str(), res.r / res.r0, res.iterations, ctx.output_dir.c_str());
+  PetscFunctionReturn(0);
+}
+
+} // namespace
+
+PetscErrorCode app_steady(AppContext &ctx) {
+  PetscLogStage stage;
+  Grid grid;
+  FlowSpec flow;
+  SteadyOptions so;
+  bool vtk_output = true;
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogStageRegister("Steady", &stage));
+  PetscCall(PetscLogStagePush(stage));
+  PetscCall(make_case_grid(ctx, &grid));
+  PetscCall(read_flow_spec(&flow));
+  PetscCall(read_steady_options(&so, ctx.quiet));
+  PetscCall(opt::get_bool("-steady_write_vtk", &vtk_output));
+  if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, so, vtk_output));
+  else PetscCall(run<3>(ctx, std::move(grid), flow, so, vtk_output));
+  PetscCall(PetscLogStagePop());
+  PetscFunctionReturn(0);
+}
+
+} // namespace sdeu

@@ -1,0 +1,71 @@
+// The unknown-option check (see app.hpp). PETSc reports options nobody read;
+// those are judged against sdeu's own table and the solver prefixes.
+#include <petscsys.h>
+
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "cli/app.hpp"
+#include "cli/option_table.hpp"
+
+namespace sdeu {
+
+namespace {
+
+// PETSc-wide options that are read at start-up or at exit, not by a solver.
+const char *const kPetscGlobalPrefixes[] = {"-log", "-info", "-malloc", "-options_", "-help", "-version", "-on_error",
+                                            "-mpi", "-viewer", "-no_signal_handler", "-fp_trap", "-objects_dump",
+                                            "-memory_view", "-check_pointer_intensity", "-history", "-skip_petscrc",
+                                            "-sdeu_traceback", "-use_gpu_aware_mpi", "-display", "-nox", "-stack_view"};
+const char *const kSolverPrefixes[] = {"-steady_", "-lfd_", "-unsteady_"};
+// suffixes for suggestions on misspelled solver options
+const char *const kSolverSuffixes[] = {"ksp_type", "ksp_rtol", "ksp_atol", "ksp_max_it", "ksp_monitor",
+                                       "ksp_gmres_restart", "ksp_converged_reason", "ksp_view", "pc_type",
+                                       "pc_factor_levels", "pc_factor_mat_solver_type", "pc_factor_mat_ordering_type",
+                                       "pc_factor_fill", "ksp_monitor_true_residual", "ksp_pc_side", "mat_type"};
+
+bool starts_with(const std::string &s, const char *p) { return s.compare(0, std::strlen(p), p) == 0; }
+
+} // namespace
+
+PetscErrorCode check_options_used(const AppContext &ctx, unsigned command_mask, const char *solver_prefix) {
+  PetscInt n = 0;
+  char **names = nullptr, **values = nullptr;
+  PetscFunctionBeginUser;
+  PetscCall(PetscOptionsLeftGet(nullptr, &n, &names, &values));
+  std::string problem;
+  for (PetscInt i = 0; i < n && problem.empty(); ++i) {
+    const std::string name = std::string("-") + names[i];
+    bool global = false;
+    for (const char *p : kPetscGlobalPrefixes) global = global || starts_with(name, p);
+    if (global) continue;
+    if (const OptionInfo *o = find_option(name)) {
+      (void)o; // one of ours, for this command or another (case files are shared)
+      continue;
+    }
+    const char *prefix = nullptr;
+    for (const char *p : kSolverPrefixes)
+      if (starts_with(name, p)) prefix = p;
+    if (prefix && (!solver_prefix || std::strcmp(prefix, solver_prefix) != 0)) continue; // another command's solver
+    std::vector<std::string> extra;
+    if (solver_prefix)
+      for (const char *s : kSolverSuffixes) extra.push_back(std::string(solver_prefix) + s);
+    const std::string guess = closest_option(name, extra);
+    if (prefix)
+      problem = "option " + name + " was not used by the " + std::string(prefix + 1, std::strlen(prefix) - 2) +
+                " solver (misspelled?)";
+    else if (starts_with(name, "-ksp_") || starts_with(name, "-pc_") || starts_with(name, "-snes_"))
+      problem = "option " + name + " has no solver prefix: use -steady_" + name.substr(1) + ", -lfd_" + name.substr(1) +
+                " or -unsteady_" + name.substr(1);
+    else
+      problem = "unknown option " + name;
+    if (!guess.empty() && problem.find(" has no solver prefix") == std::string::npos) problem += "; did you mean " + guess + "?";
+  }
+  PetscCall(PetscOptionsLeftRestore(nullptr, &n, &names, &values));
+  (void)command_mask;
+  PetscCheck(problem.empty(), ctx.comm, PETSC_ERR_USER_INPUT, "%s", problem.c_str());
+  PetscFunctionReturn(0);
+}
+
+} // namespace sdeu

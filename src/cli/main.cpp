@@ -1,0 +1,95 @@
+// `sdeu`: the command users call. It links no PETSc: each sub-command runs in
+// the program built against the PETSc flavour it needs (the two flavours
+// share symbol names and cannot live in one executable):
+//   grid, steady, unsteady -> sdeu-real     (real arithmetic only)
+//   lfd                    -> sdeu-complex  (complex amplitudes)
+//   run                    -> steady, then lfd, then the figures and summary
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <vector>
+
+#include "cli/option_table.hpp"
+
+namespace {
+
+std::string self_dir() {
+  char buf[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return ".";
+  buf[n] = 0;
+  std::string p(buf);
+  return p.substr(0, p.find_last_of('/'));
+}
+
+void usage(std::FILE *out) {
+  std::fprintf(out,
+               "sdeu %s - unsteady airfoil loads from the small-disturbance Euler equations\n\n"
+               "usage: sdeu COMMAND [CASE.opts] [-option value ...] [PETSc options]\n\n"
+               "commands:\n"
+               "  grid      make (or read) and check the grid; writes grid.xyz, grid.json\n"
+               "  steady    mean flow by Newton-Krylov; writes steady.json, cp, state, VTK\n"
+               "  lfd       linear frequency-domain loads (complex); writes lfd.json, cp, VTK\n"
+               "  unsteady  nonlinear time-domain reference (dual time stepping)\n"
+               "  run       steady + lfd + figures and summary of a case\n\n"
+               "A positional CASE.opts is read as a PETSc options file; options on the\n"
+               "command line override it. Solver options take the prefixes -steady_,\n"
+               "-lfd_ and -unsteady_ (e.g. -steady_pc_type lu, -lfd_ksp_monitor).\n\n"
+               "options:\n%s",
+               SDEU_VERSION, sdeu::options_help(sdeu::kCmdAll).c_str());
+}
+
+int run_program(const std::string &program, const std::vector<std::string> &args) {
+  std::vector<char *> argv;
+  argv.push_back(const_cast<char *>(program.c_str()));
+  for (const auto &a : args) argv.push_back(const_cast<char *>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) { std::perror("sdeu: fork"); return 1; }
+  if (pid == 0) {
+    ::execv(program.c_str(), argv.data());
+    std::fprintf(stderr, "sdeu: cannot run %s: %s\n", program.c_str(), std::strerror(errno));
+    std::_Exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  std::fprintf(stderr, "sdeu: %s stopped by signal %d\n", program.c_str(), WTERMSIG(status));
+  return 128 + WTERMSIG(status);
+}
+
+} // namespace
+
+int main(int argc, char **argv) {
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "help")) {
+    usage(stdout);
+    return argc < 2 ? 1 : 0;
+  }
+  if (!std::strcmp(argv[1], "--version")) {
+    std::printf("sdeu %s\n", SDEU_VERSION);
+    return 0;
+  }
+  const std::string cmd = argv[1];
+  std::vector<std::string> args(argv + 1, argv + argc);
+  const std::string dir = self_dir();
+  if (cmd == "grid" || cmd == "steady" || cmd == "unsteady") return run_program(dir + "/sdeu-real", args);
+  if (cmd == "lfd") return run_program(dir + "/sdeu-complex", args);
+  if (cmd == "run") {
+    // run = steady (real) -> lfd (complex) -> figures; each stage its own process
+    std::vector<std::string> stage(args);
+    stage[0] = "steady";
+    int rc = run_program(dir + "/sdeu-real", stage);
+    if (rc) return rc;
+    stage[0] = "lfd";
+    rc = run_program(dir + "/sdeu-complex", stage);
+    if (rc) return rc;
+    stage[0] = "summary";
+    return run_program(dir + "/sdeu-real", stage);
+  }
+  std::fprintf(stderr, "sdeu: unknown command '%s' (commands: grid, steady, lfd, unsteady, run; see sdeu --help)\n",
+               cmd.c_str());
+  return 2;
+}

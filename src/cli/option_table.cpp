@@ -1,0 +1,114 @@
+#include "cli/option_table.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+namespace sdeu {
+
+const std::vector<OptionInfo> &option_table() {
+  static const std::vector<OptionInfo> table = {
+      // case and output
+      {"-output_dir", "DIR", "out/<case>", "directory for the results of this case", kCmdAll},
+      {"-quiet", "", "false", "no progress lines", kCmdAll},
+      {"-mach", "M", "0.5", "free-stream Mach number (> 0)", kCmdFlow},
+      {"-alpha", "DEG", "0", "mean angle of attack, degrees", kCmdFlow},
+      {"-gamma", "G", "1.4", "ratio of specific heats", kCmdFlow},
+      {"-moment_axis", "X/C", "0.25", "moment reference point on the chord line", kCmdFlow},
+      // grid
+      {"-grid_airfoil", "SPEC", "naca0012", "naca0012 | nacaMPTT | naca64a010 | parabolic:TAU | Selig file", kCmdAll},
+      {"-grid_file", "FILE", "", "read a Plot3D grid instead of generating one", kCmdAll},
+      {"-grid_ni", "N", "180 (C) / 120 (H)", "cells along the C (wake + airfoil + wake), or per H block", kCmdAll},
+      {"-grid_nj", "N", "30", "cells from the wall to the far field", kCmdAll},
+      {"-grid_ni_wake", "N", "20", "C-grid: cells on each wake branch", kCmdAll},
+      {"-grid_ni_airfoil", "N", "60", "H-grid: cells on each side of the airfoil", kCmdAll},
+      {"-grid_farfield", "CHORDS", "20", "C-grid: distance of the far field", kCmdAll},
+      {"-grid_wall_spacing", "H", "0.004", "first cell height at the wall, chords", kCmdAll},
+      {"-grid_le_spacing", "H", "0.004", "surface cell size at the leading edge, chords", kCmdAll},
+      {"-grid_te_spacing", "H", "0.01", "surface cell size at the trailing edge, chords", kCmdAll},
+      {"-grid_band", "X0,X1", "", "surface clustering band (e.g. the shock region), x/c", kCmdAll},
+      {"-grid_band_spacing", "H", "0.01", "surface cell size in the band, chords", kCmdAll},
+      {"-grid_blunt_te", "", "false", "NACA 4-digit: keep the blunt original trailing edge", kCmdAll},
+      {"-grid_smoothing_iterations", "N", "400", "elliptic smoothing sweeps (0: algebraic grid)", kCmdAll},
+      {"-grid_extrude", "DEPTH", "0", "extrude the 2D grid into one 3D cell layer of this depth", kCmdAll},
+      // discretization
+      {"-flux_entropy_fix", "DELTA1", "0.05", "Harten-Yee entropy correction delta_1 (Eq. 16)", kCmdFlow},
+      {"-muscl_order", "1|2", "2", "1: first order; 2: MUSCL with van Albada", kCmdFlow},
+      {"-muscl_limiter_k", "K", "1", "van Albada epsilon = (K h)^3 (0: the paper's limiter exactly)", kCmdFlow},
+      {"-farfield_vortex", "", "false", "point-vortex correction of the far-field state", kCmdFlow},
+      // steady
+      {"-steady_max_it", "N", "60", "Newton iterations at most", kCmdSteady | kCmdRun},
+      {"-steady_rtol", "R", "1e-12", "stop at residual norm ratio R", kCmdSteady | kCmdRun},
+      {"-steady_atol", "A", "1e-13", "stop at residual norm A", kCmdSteady | kCmdRun},
+      {"-steady_cfl_initial", "C", "10", "initial pseudo-time CFL", kCmdSteady | kCmdRun},
+      {"-steady_cfl_max", "C", "1e12", "largest CFL of the continuation", kCmdSteady | kCmdRun},
+      {"-steady_cfl_exponent", "E", "1.5", "CFL grows as (r0/r)^E (switched evolution relaxation)", kCmdSteady | kCmdRun},
+      {"-steady_jacobian", "exact|first_order", "exact", "matrix for the preconditioner", kCmdSteady | kCmdRun},
+      {"-steady_restart", "FILE", "", "start from a saved steady state", kCmdSteady | kCmdRun},
+      {"-steady_write_vtk", "", "true", "write the mean flow as VTK", kCmdSteady | kCmdRun},
+      // frequency domain
+      {"-lfd_k_red", "K1,K2,...", "0.1", "reduced frequencies omega c / U", kCmdLfd | kCmdRun},
+      {"-lfd_modes", "M1,M2,...", "pitch", "pitch, plunge, flap, or mode files (file:PATH)", kCmdLfd | kCmdRun},
+      {"-pitch_axis", "X/C", "0.25", "pitch axis on the chord line", kCmdLfd | kCmdUnsteady | kCmdRun},
+      {"-flap_hinge", "X/C", "0.75", "trailing-edge flap hinge", kCmdLfd | kCmdUnsteady | kCmdRun},
+      {"-lfd_deformation", "blend|rigid", "blend", "grid perturbation: smooth blending or rigid motion", kCmdLfd | kCmdUnsteady | kCmdRun},
+      {"-lfd_limiter", "linearized|frozen", "linearized", "limiter perturbation: exact or frozen (paper)", kCmdLfd | kCmdRun},
+      {"-lfd_reuse", "none|frequency|sweep", "sweep", "preconditioner reuse across frequencies", kCmdLfd | kCmdRun},
+      {"-lfd_reuse_max_its", "N", "60", "rebuild the reused preconditioner past N iterations", kCmdLfd | kCmdRun},
+      {"-lfd_rtol", "R", "1e-10", "linear solve tolerance (true residual)", kCmdLfd | kCmdRun},
+      // time domain
+      {"-unsteady_mode", "M", "pitch", "motion mode", kCmdUnsteady},
+      {"-unsteady_k_red", "K", "0.1", "reduced frequency", kCmdUnsteady},
+      {"-unsteady_amplitude", "A", "1", "amplitude (degrees for pitch, chords for plunge)", kCmdUnsteady},
+      {"-unsteady_periods", "N", "3", "periods to march", kCmdUnsteady},
+      {"-unsteady_steps_per_period", "N", "64", "physical time steps per period", kCmdUnsteady},
+      {"-unsteady_inner_rtol", "R", "1e-8", "inner Newton tolerance per step", kCmdUnsteady},
+      {"-unsteady_inner_max_it", "N", "20", "inner Newton iterations at most", kCmdUnsteady},
+      {"-unsteady_harmonics", "N", "1", "harmonics reported", kCmdUnsteady},
+  };
+  return table;
+}
+
+const OptionInfo *find_option(const std::string &name) {
+  for (const auto &o : option_table())
+    if (name == o.name) return &o;
+  return nullptr;
+}
+
+namespace {
+std::size_t edit_distance(const std::string &a, const std::string &b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+} // namespace
+
+std::string closest_option(const std::string &name, const std::vector<std::string> &extra) {
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(3, name.size() / 3) + 1;
+  auto consider = [&](const std::string &cand) {
+    const std::size_t d = edit_distance(name, cand);
+    if (d < best_d) best_d = d, best = cand;
+  };
+  for (const auto &o : option_table()) consider(o.name);
+  for (const auto &e : extra) consider(e);
+  return best;
+}
+
+std::string options_help(unsigned commands) {
+  std::ostringstream os;
+  for (const auto &o : option_table()) {
+    if (!(o.commands & commands)) continue;
+    std::string head = std::string("  ") + o.name + (o.argument[0] ? std::string(" ") + o.argument : "");
+    if (head.size() < 34) head.resize(34, ' ');
+    os << head << " " << o.help << " [" << o.fallback << "]\n";
+  }
+  return os.str();
+}
+
+} // namespace sdeu

@@ -1,0 +1,201 @@
+// State file writer/reader and grid signature; the format is documented in
+// state_file.hpp. Numbers: std::to_chars(17 digits) / std::from_chars, exact
+// and independent of the C locale.
+#include "io/state_file.hpp"
+
+#include "io/json.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <cstdio>
+#include <stdexcept>
+
+namespace sdeu {
+
+namespace {
+
+const char *const kFormat = "sdeu-state 1";
+
+void append_number(std::string &out, double v) {
+  char buf[40];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
+  out.append(buf, r.ptr);
+}
+
+struct Fnv1a {
+  std::uint64_t h = 14695981039346656037ull;
+  void byte(unsigned char b) { h = (h ^ b) * 1099511628211ull; }
+  void u64(std::uint64_t v) { for (int s = 0; s < 64; s += 8) byte((unsigned char)(v >> s)); }
+  void real(double d) { std::uint64_t v; std::memcpy(&v, &d, sizeof v); u64(v); }
+};
+
+std::string trim(const std::string &s) {
+  const auto a = s.find_first_not_of(" \t\r");
+  if (a == std::string::npos) return "";
+  return s.substr(a, s.find_last_not_of(" \t\r") - a + 1);
+}
+
+[[noreturn]] void fail(const std::string &path, const std::string &what) {
+  throw std::runtime_error("state file '" + path + "': " + what);
+}
+
+// Parses a whole token as a double (no trailing characters); false if not.
+bool parse_double(const char *first, const char *last, double &v) {
+  const auto r = std::from_chars(first, last, v);
+  return r.ec == std::errc() && r.ptr == last;
+}
+
+} // namespace
+
+std::string grid_signature(const Grid &grid) {
+  Fnv1a h;
+  h.u64(std::uint64_t(grid.dim));
+  h.u64(grid.blocks.size());
+  std::string sig = std::to_string(grid.dim) + "d ";
+  for (std::size_t n = 0; n < grid.blocks.size(); ++n) {
+    const Block &b = grid.blocks[n];
+    if (n) sig += '+';
+    sig += std::to_string(b.ni) + "x" + std::to_string(b.nj) + "x" + std::to_string(b.nk);
+    h.u64(std::uint64_t(b.ni)); h.u64(std::uint64_t(b.nj)); h.u64(std::uint64_t(b.nk));
+    for (double v : b.x) h.real(v);
+    for (double v : b.y) h.real(v);
+    if (grid.dim == 3)
+      for (double v : b.z) h.real(v);
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", (unsigned long long)h.h);
+  return sig + " fnv1a64=" + hex;
+}
+
+void write_state(const std::string &path, const StateHeader &hd, const std::vector<double> &q) {
+  const auto bad = [&](const std::string &what) { fail(path, "cannot write: " + what); };
+  if (hd.dim != 2 && hd.dim != 3) bad("dim " + std::to_string(hd.dim) + " is not 2 or 3");
+  if (hd.nvar < 1) bad("nvar " + std::to_string(hd.nvar) + " < 1");
+  if (hd.cells == 0) bad("zero cells");
+  if (q.size() != hd.cells * std::size_t(hd.nvar))
+    bad(std::to_string(q.size()) + " values for " + std::to_string(hd.cells) + " cells x " +
+        std::to_string(hd.nvar) + " variables");
+  if (!std::isfinite(hd.mach) || !std::isfinite(hd.alpha_deg) || !std::isfinite(hd.gamma))
+    bad("non-finite mach, alpha_deg or gamma");
+  if (hd.grid_signature.find_first_of("\r\n") != std::string::npos) bad("grid signature holds a line break");
+  for (std::size_t m = 0; m < q.size(); ++m)
+    if (!std::isfinite(q[m]))
+      bad(std::string(std::isnan(q[m]) ? "NaN" : "infinite") + " value at cell " + std::to_string(m / hd.nvar) +
+          ", variable " + std::to_string(m % hd.nvar));
+  std::string out = "# sdeu steady state (format documented in src/io/state_file.hpp)\n";
+  out += std::string("format = ") + kFormat + "\n";
+  out += "dim = " + std::to_string(hd.dim) + "\n";
+  out += "cells = " + std::to_string(hd.cells) + "\n";
+  out += "nvar = " + std::to_string(hd.nvar) + "\n";
+  out += "mach = "; append_number(out, hd.mach); out += '\n';
+  out += "alpha_deg = "; append_number(out, hd.alpha_deg); out += '\n';
+  out += "gamma = "; append_number(out, hd.gamma); out += '\n';
+  out += "grid_signature = " + hd.grid_signature + "\n";
+  out += "data\n";
+  out.reserve(out.size() + q.size() * 25 + 8);
+  for (std::size_t c = 0; c < hd.cells; ++c) {
+    for (int v = 0; v < hd.nvar; ++v) {
+      if (v) out += ' ';
+      append_number(out, q[c * hd.nvar + v]);
+    }
+    out += '\n';
+  }
+  out += "end\n";
+  write_file_atomically(path, out);
+}
+
+std::vector<double> read_state(const std::string &path, StateHeader *header) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, "cannot open (missing or unreadable)");
+  std::string line;
+  std::size_t lineno = 0;
+  std::map<std::string, std::string> kv;
+  bool data = false;
+  while (std::getline(in, line)) {
+    ++lineno;
+    const std::string t = trim(line);
+    if (t.empty() || t[0] == '#') continue;
+    if (t == "data") { data = true; break; }
+    const auto eq = t.find('=');
+    if (eq == std::string::npos) fail(path, "bad header line " + std::to_string(lineno) + ": '" + t + "'");
+    const std::string key = trim(t.substr(0, eq)), value = trim(t.substr(eq + 1));
+    if (!kv.emplace(key, value).second) fail(path, "bad header: key '" + key + "' repeated");
+  }
+  if (!data) fail(path, "bad header: no 'data' line (truncated or not a state file)");
+
+  static const char *const keys[] = {"format", "dim", "cells", "nvar", "mach", "alpha_deg", "gamma", "grid_signature"};
+  for (const auto &p : kv) {
+    bool known = false;
+    for (const char *k : keys) known = known || p.first == k;
+    if (!known) fail(path, "bad header: unknown key '" + p.first + "'");
+  }
+  for (const char *k : keys)
+    if (!kv.count(k)) fail(path, std::string("bad header: missing key '") + k + "'");
+  if (kv["format"] != kFormat) fail(path, "bad header: format '" + kv["format"] + "', expected '" + kFormat + "'");
+  const auto integer = [&](const char *k, long long lo) {
+    const std::string &s = kv[k];
+    long long v = 0;
+    const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (r.ec != std::errc() || r.ptr != s.data() + s.size() || v < lo)
+      fail(path, std::string("bad header: ") + k + " = '" + s + "'");
+    return v;
+  };
+  const auto real = [&](const char *k) {
+    const std::string &s = kv[k];
+    double v = 0;
+    if (!parse_double(s.data(), s.data() + s.size(), v) || !std::isfinite(v))
+      fail(path, std::string("bad header: ") + k + " = '" + s + "'");
+    return v;
+  };
+  StateHeader hd;
+  hd.dim = int(integer("dim", 2));
+  if (hd.dim != 2 && hd.dim != 3) fail(path, "bad header: dim = " + std::to_string(hd.dim));
+  hd.cells = std::size_t(integer("cells", 1));
+  const long long nvar = integer("nvar", 1);
+  if (nvar > 1000) fail(path, "bad header: nvar = " + std::to_string(nvar));
+  hd.nvar = int(nvar);
+  hd.mach = real("mach");
+  hd.alpha_deg = real("alpha_deg");
+  hd.gamma = real("gamma");
+  hd.grid_signature = kv["grid_signature"];
+
+  std::vector<double> q;
+  q.reserve(hd.cells * hd.nvar);
+  for (std::size_t c = 0; c < hd.cells; ++c) {
+    if (!std::getline(in, line))
+      fail(path, "truncated data: " + std::to_string(c) + " of " + std::to_string(hd.cells) + " cells");
+    ++lineno;
+    const char *p = line.data(), *end = p + line.size();
+    if (end > p && end[-1] == '\r') --end;
+    if (trim(line) == "end")
+      fail(path, "'end' after " + std::to_string(c) + " of " + std::to_string(hd.cells) + " cells (wrong cell count)");
+    int count = 0;
+    while (p < end) {
+      while (p < end && (*p == ' ' || *p == '\t')) ++p;
+      if (p == end) break;
+      const char *tok = p;
+      while (p < end && *p != ' ' && *p != '\t') ++p;
+      double v = 0;
+      if (!parse_double(tok, p, v))
+        fail(path, "line " + std::to_string(lineno) + ": bad number '" + std::string(tok, p) + "'");
+      if (!std::isfinite(v))
+        fail(path, "line " + std::to_string(lineno) + ": " + (std::isnan(v) ? "NaN" : "infinite") + " value");
+      if (++count <= hd.nvar) q.push_back(v);
+    }
+    if (count != hd.nvar)
+      fail(path, "line " + std::to_string(lineno) + ": " + std::to_string(count) + " values, expected nvar = " +
+                     std::to_string(hd.nvar) + (in.eof() ? " (truncated)" : ""));
+  }
+  if (!std::getline(in, line) || trim(line) != "end")
+    fail(path, "no 'end' line after " + std::to_string(hd.cells) + " cells (truncated or wrong cell count)");
+  while (std::getline(in, line))
+    if (!trim(line).empty()) fail(path, "data after the 'end' line (wrong cell count?)");
+  if (header) *header = hd;
+  return q;
+}
+
+} // namespace sdeu

@@ -1,0 +1,38 @@
+// The grid a case asks for: generated (C-grid around an airfoil, H-grid
+// around a parabolic arc) or read from a Plot3D file, then checked. The
+// specification is a plain struct filled from the -grid_ options.
+#pragma once
+
+#include <string>
+
+#include "mesh/grid.hpp"
+
+namespace sdeu {
+
+struct GridSpec {
+  std::string airfoil = "naca0012"; // naca00tt | nacaMPtt | naca64a010 | parabolic:TAU | Selig file
+  std::string file;                 // Plot3D grid to read instead
+  int ni = -1;                      // −1: the generator's default
+  int nj = 30;
+  int ni_wake = 20;
+  int ni_airfoil = 60;
+  double farfield = 20.0;
+  double wall_spacing = -1.0, le_spacing = -1.0, te_spacing = -1.0; // < 0: default
+  double band_x0 = -1.0, band_x1 = -1.0, band_spacing = -1.0;
+  bool blunt_te = false;
+  int smoothing_iterations = -1;
+  double extrude = 0.0; // > 0: one 3D layer of this depth (the 2D case on the 3D path)
+  std::string data_dir = SDEU_DATA_DIR;
+};
+
+// Builds and checks the grid; throws std::runtime_error naming the problem.
+Grid make_grid(const GridSpec &spec);
+
+// One cell layer along the span (3D axes: x chord, y span, z up; the 2D y
+// becomes z) with slip walls on both k faces: the 2D problem solved by the
+// 3D code.
+Grid extrude_grid(const Grid &g2, double depth);
+
+bool is_parabolic_arc(const std::string &airfoil, double *thickness = nullptr);
+
+} // namespace sdeu

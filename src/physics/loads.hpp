@@ -1,0 +1,73 @@
+// Aerodynamic loads from the wall faces of the discretization itself: the
+// momentum part of each wall-face flux (the Roe flux of the mirror pair, i.e.
+// the wall pressure times the face area vector, boundary_state.hpp) is the
+// force of the fluid on the body through that face. Loads are therefore the
+// same function of (q, x, ẋ) as the residual, and the frequency domain gets
+// their first harmonics by differentiating this code.
+//
+// Coefficients per unit span, chord c = 1, q∞ = ½ρ∞U∞² = ½M² (ρ∞ = a∞ = 1):
+//   C_L = F·e_lift / q∞,  C_D = F·e_drag / q∞  (e_drag along the free stream)
+//   C_M = moment about (x_m, 0), positive nose-up (clockwise in the x–y
+//         plane with x downstream and y up), / (q∞ c²)
+// In 3D the lift axis is z and the span y; the same formulas hold in the x–z
+// plane, per reference area span × chord.
+#pragma once
+
+#include <vector>
+
+#include "physics/residual.hpp"
+
+namespace sdeu {
+
+template <class T> struct Loads {
+  T CL, CD, CM;
+};
+
+struct LoadAxes {
+  double alpha = 0.0;       // radians: lift ⟂ and drag ∥ to the free stream
+  double moment_axis = 0.25;
+  double q_inf = 0.5;       // dynamic pressure, ½M²
+  double span = 1.0;        // reference span (3D: area = span × chord)
+};
+
+// Wall pressure of face f from its flux: p_w = F_mom·S/|S|². Returns the
+// force vector F_mom.
+template <int D, class T>
+Vector<T, D> wall_force(const Scheme<D> &s, const Face &f, const Geometry<T> &g, std::size_t fi, const T *q) {
+  const State<T, D> F = face_flux<D, T>(s, f, g, fi, q);
+  Vector<T, D> force;
+  for (int d = 0; d < D; ++d) force[d] = F[kMomentum + d];
+  return force;
+}
+
+template <int D, class T>
+Loads<T> integrate_loads(const Connectivity &conn, const Scheme<D> &s, const Geometry<T> &g, const T *X, const T *q,
+                         const LoadAxes &axes) {
+  const int up = up_axis<D>();
+  T Fx = T(0.0), Fy = T(0.0), Mz = T(0.0);
+  for (std::size_t fi = conn.interior_faces; fi < conn.faces.size(); ++fi) {
+    const Face &f = conn.faces[fi];
+    if (f.boundary != int(BoundaryKind::Wall) || std::abs(value(g.area[fi][up])) + std::abs(value(g.area[fi][0])) == 0.0)
+      continue;
+    const Vector<T, D> F = wall_force<D, T>(s, f, g, fi, q);
+    // face centre
+    T xc = T(0.0), yc = T(0.0);
+    const int nn = conn.face_nodes();
+    for (int a = 0; a < nn; ++a) {
+      xc += X[3 * f.node[a]] / T(double(nn));
+      yc += X[3 * f.node[a] + up] / T(double(nn));
+    }
+    Fx += F[0];
+    Fy += F[up];
+    Mz += (xc - T(axes.moment_axis)) * F[up] - yc * F[0];
+  }
+  const double ca = std::cos(axes.alpha), sa = std::sin(axes.alpha);
+  Loads<T> L;
+  const T qS = T(axes.q_inf * (D == 3 ? axes.span : 1.0));
+  L.CL = (Fy * T(ca) - Fx * T(sa)) / qS;
+  L.CD = (Fx * T(ca) + Fy * T(sa)) / qS;
+  L.CM = -Mz / qS;
+  return L;
+}
+
+} // namespace sdeu

@@ -1,0 +1,71 @@
+// Everything fixed about a flow problem once the grid and the conditions are
+// known: connectivity, coordinates, mean-grid metrics, the scheme. Built once,
+// passed by const reference to the solvers (grid → metrics → residual →
+// solver → loads → output).
+#pragma once
+
+#include <vector>
+
+#include "mesh/connectivity.hpp"
+#include "mesh/geometry.hpp"
+#include "physics/flow_conditions.hpp"
+#include "physics/loads.hpp"
+
+namespace sdeu {
+
+template <int D> struct FlowProblem {
+  static constexpr int NV = D + 2;
+  Grid grid;
+  Connectivity conn;
+  std::vector<double> X;   // node coordinates (mean grid)
+  Geometry<double> geom;   // metrics of the mean grid at rest
+  Scheme<D> scheme;
+  FlowSpec flow;
+  LoadAxes axes;
+
+  std::size_t unknowns() const { return conn.cells * NV; }
+};
+
+template <int D> FlowProblem<D> make_flow_problem(Grid grid, const FlowSpec &flow) {
+  FlowProblem<D> p;
+  p.grid = std::move(grid);
+  p.conn = build_connectivity(p.grid);
+  p.X = gather_coordinates(p.grid);
+  p.geom = compute_geometry(p.conn, p.X.data());
+  p.scheme = make_scheme<D>(flow, p.conn, p.geom.volume);
+  p.flow = flow;
+  p.axes.alpha = degrees_to_radians(flow.alpha_deg);
+  p.axes.moment_axis = flow.moment_axis;
+  p.axes.q_inf = 0.5 * flow.mach * flow.mach;
+  if (D == 3) {
+    // reference span of a one-layer extrusion: its depth
+    double ymin = 1e300, ymax = -1e300;
+    for (std::size_t n = 0; n < p.conn.nodes; ++n) ymin = std::min(ymin, p.X[3 * n + 1]), ymax = std::max(ymax, p.X[3 * n + 1]);
+    p.axes.span = ymax - ymin;
+  }
+  return p;
+}
+
+// Spectral radius Σ_f (|U| + c)|S| of each cell: V/Δt = radius/CFL for the
+// local pseudo time step.
+template <int D> std::vector<double> spectral_radius(const FlowProblem<D> &p, const double *q) {
+  std::vector<double> rad(p.conn.cells, 0.0);
+  for (std::size_t fi = 0; fi < p.conn.faces.size(); ++fi) {
+    const Face &f = p.conn.faces[fi];
+    const auto &S = p.geom.area[fi];
+    double a2 = 0.0;
+    for (int d = 0; d < D; ++d) a2 += S[d] * S[d];
+    const double area = std::sqrt(a2);
+    for (int side : {1, 2}) {
+      const int c = f.cell[side];
+      if (c == kNoCell) continue;
+      const auto w = to_primitive<D>(load_state<D>(q, c), p.scheme.gas);
+      double un = 0.0;
+      for (int d = 0; d < D; ++d) un += w.u[d] * S[d] / area;
+      rad[c] += (std::abs(un - p.geom.grid_flux[fi] / area) + sound_speed<D>(w, p.scheme.gas)) * area;
+    }
+  }
+  return rad;
+}
+
+} // namespace sdeu

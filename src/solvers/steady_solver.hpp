@@ -1,0 +1,65 @@
+// Steady Euler by Newton–Krylov with pseudo-transient continuation.
+//
+//   (V/Δt_n + ∂R/∂q) Δq = −R(q_n),   q_{n+1} = q_n + ω Δq
+//
+// V/Δt per cell is the spectral radius over the CFL number; the CFL grows
+// as the residual falls (switched evolution relaxation, Mulder & van Leer
+// 1985: CFL_n = CFL_0 (‖R_0‖/‖R_n‖)^p, capped), so the start is robust
+// and the end is Newton's method on the exact Jacobian, converging
+// quadratically. ω keeps density and pressure positive (at most a 20 %
+// relative change per step, halved further while a trial state is not
+// physical or its residual is not finite: a domain error cuts the step back).
+//
+// The linear solver is a PETSc KSP with prefix -steady_: GMRES + ILU(k) on
+// the BAIJ matrix by default; any -steady_ksp_* / -steady_pc_* option
+// applies, e.g. -steady_pc_type lu -steady_pc_factor_mat_solver_type umfpack.
+#pragma once
+
+#include <petscksp.h>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "jacobian/jacobian_assembly.hpp"
+#include "solvers/flow_problem.hpp"
+
+namespace sdeu {
+
+struct SteadyOptions {
+  int max_it = 60;
+  double rtol = 1e-12;  // on ‖R‖/‖R_0‖
+  double atol = 1e-13;  // on ‖R‖
+  double cfl_initial = 10.0;
+  double cfl_max = 1e12;
+  double cfl_exponent = 1.5;
+  bool first_order_pc = false; // precondition with the first-order Jacobian
+  bool quiet = false;
+};
+
+struct SteadyIteration {
+  int iteration;
+  double residual, cfl, relaxation, seconds;
+  int linear_iterations;
+};
+
+struct SteadyResult {
+  bool converged = false;
+  std::string reason;
+  int iterations = 0, linear_iterations = 0;
+  double r0 = 0.0, r = 0.0;
+  std::vector<SteadyIteration> history;
+  double wall_seconds = 0.0, t_residual = 0.0, t_assembly = 0.0, t_pc_setup = 0.0, t_ksp = 0.0;
+  std::string ksp_type, pc_type, mat_type;
+};
+
+// `after_setup`, if given, runs once the solver has read its options (the
+// command line checks then that no option went unused).
+template <int D>
+PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const SteadyOptions &o, std::vector<double> &q,
+                            SteadyResult *res, const std::function<PetscErrorCode()> &after_setup = {});
+
+// ‖R(q)‖₂ and, on a non-finite residual, the first offending cell.
+template <int D> double residual_norm(const FlowProblem<D> &p, const double *q, std::vector<double> &R, long *bad_cell);
+
+} // namespace sdeu

@@ -1,0 +1,121 @@
+// The exact Jacobian ∂R/∂q (AD of the face kernel) against complex step and
+// central finite differences of the residual, on rough transonic and
+// supersonic states where the van Albada limiter is active, for every
+// boundary kind (slip wall, subsonic and supersonic far field), on a moving
+// grid and on the 3D path.
+#include <gtest/gtest.h>
+
+#include <complex>
+#include <random>
+
+#include "grids_for_tests.hpp"
+#include "jacobian/flux_jacobian.hpp"
+
+using namespace sdeu;
+using cplx = std::complex<double>;
+
+namespace {
+
+template <int D> struct Case {
+  Grid grid;
+  Connectivity conn;
+  std::vector<double> X, Xdot, q;
+  Scheme<D> s;
+};
+
+// Free stream at Mach M plus a rough perturbation (a jump and noise) so that
+// limiter, entropy fix and every boundary branch see non-trivial states.
+template <int D> Case<D> make_case(const Grid &grid, double mach, bool moving, unsigned seed) {
+  Case<D> c;
+  c.grid = grid;
+  c.conn = build_connectivity(grid);
+  c.X = gather_coordinates(grid);
+  c.Xdot.assign(c.X.size(), 0.0);
+  if (moving)
+    for (std::size_t n = 0; n < c.conn.nodes; ++n) {
+      c.Xdot[3 * n] = 0.05 * std::sin(c.X[3 * n + 1]);
+      c.Xdot[3 * n + 1] = -0.1 + 0.03 * c.X[3 * n];
+    }
+  c.s.q_inf = D == 2 ? free_stream_state<D>(mach, 0.05, 0.0, c.s.gas) : free_stream_state<D>(mach, 0.0, 0.05, c.s.gas);
+  set_limiter_scale<D>(c.s, c.conn, compute_geometry(c.conn, c.X.data()).volume);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> noise(-1.0, 1.0);
+  c.q.resize(c.conn.cells * (D + 2));
+  for (std::size_t i = 0; i < c.conn.cells; ++i) {
+    const auto p = cell_centroid(c.conn, i, c.X.data());
+    Primitive<double, D> w = to_primitive<D>(c.s.q_inf, c.s.gas);
+    const double jump = p[0] > 0.3 ? 1.3 : 1.0;
+    w.rho *= jump * (1 + 0.05 * noise(rng));
+    w.p *= jump * jump * (1 + 0.05 * noise(rng));
+    for (int d = 0; d < D; ++d) w.u[d] += 0.08 * noise(rng);
+    const auto qc = to_conserved<D>(w, c.s.gas);
+    for (int m = 0; m < D + 2; ++m) c.q[(D + 2) * i + m] = qc[m];
+  }
+  return c;
+}
+
+template <int D> std::vector<cplx> complex_residual(const Case<D> &c, const std::vector<cplx> &q) {
+  std::vector<cplx> Xc(c.X.begin(), c.X.end()), Xdc(c.Xdot.begin(), c.Xdot.end());
+  const auto g = compute_geometry<cplx>(c.conn, Xc.data(), Xdc.data());
+  std::vector<cplx> R(q.size());
+  residual<D, cplx>(c.conn, c.s, g, q.data(), R.data());
+  return R;
+}
+
+template <int D> void check_jacobian(const Case<D> &c, double tol_cs, double tol_fd) {
+  const auto g = compute_geometry(c.conn, c.X.data(), c.Xdot.data());
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> v(c.q.size());
+  for (auto &x : v) x = u(rng);
+  const std::vector<double> Jv = jacobian_times<D>(c.conn, c.s, g, c.q.data(), v.data());
+
+  // complex step: Im R(q + i h v)/h, exact to round-off for h = 1e-30
+  const double h = 1e-30;
+  std::vector<cplx> qc(c.q.size());
+  for (std::size_t i = 0; i < qc.size(); ++i) qc[i] = cplx(c.q[i], h * v[i]);
+  const auto Rc = complex_residual<D>(c, qc);
+  // central finite difference
+  const double e = 1e-6;
+  std::vector<double> qp(c.q), qm(c.q), Rp(c.q.size()), Rm(c.q.size());
+  for (std::size_t i = 0; i < qp.size(); ++i) qp[i] += e * v[i], qm[i] -= e * v[i];
+  residual<D>(c.conn, c.s, g, qp.data(), Rp.data());
+  residual<D>(c.conn, c.s, g, qm.data(), Rm.data());
+
+  double n_cs = 0, n_fd = 0, n_ref = 0;
+  for (std::size_t i = 0; i < Jv.size(); ++i) {
+    const double cs = Rc[i].imag() / h, fd = (Rp[i] - Rm[i]) / (2 * e);
+    n_cs += std::pow(Jv[i] - cs, 2);
+    n_fd += std::pow(Jv[i] - fd, 2);
+    n_ref += cs * cs;
+  }
+  const double err_cs = std::sqrt(n_cs / n_ref), err_fd = std::sqrt(n_fd / n_ref);
+  std::printf("  |Jv - CS|/|CS| = %.2e, |Jv - FD|/|CS| = %.2e\n", err_cs, err_fd);
+  EXPECT_LT(err_cs, tol_cs);
+  EXPECT_LT(err_fd, tol_fd);
+}
+
+Grid box_with_wall(int n) {
+  Grid g = test_grids::curved_box(n, 2.0, 0.15);
+  g.patches[0].kind = BoundaryKind::Wall; // j-min a slip wall, the rest far field
+  return g;
+}
+
+} // namespace
+
+// Tolerances: complex step has no subtractive cancellation, so AD and CS
+// agree to round-off (1e-12 leaves room for the sum over cells); central
+// differences carry O(e²) truncation and O(ε/e) round-off, 1e-7 relative.
+TEST(Jacobian, TransonicWithWallAndSubsonicFarField) {
+  check_jacobian<2>(make_case<2>(box_with_wall(12), 0.8, false, 1), 1e-12, 1e-7);
+}
+TEST(Jacobian, SupersonicFarField) { check_jacobian<2>(make_case<2>(box_with_wall(12), 1.4, false, 2), 1e-12, 1e-7); }
+TEST(Jacobian, MovingGrid) { check_jacobian<2>(make_case<2>(box_with_wall(12), 0.7, true, 3), 1e-12, 1e-7); }
+TEST(Jacobian, FirstOrder) {
+  auto c = make_case<2>(box_with_wall(10), 0.8, false, 4);
+  c.s.muscl.order = Reconstruction::FirstOrder;
+  check_jacobian<2>(c, 1e-12, 1e-7);
+}
+TEST(Jacobian, ThreeD) {
+  check_jacobian<3>(make_case<3>(test_grids::extrude(box_with_wall(8), 0.5), 0.8, false, 5), 1e-12, 1e-7);
+}
