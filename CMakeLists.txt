@@ -35,14 +35,22 @@ target_link_libraries(sdeu_core PUBLIC Eigen3::Eigen)
 target_compile_definitions(sdeu_core PUBLIC SDEU_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # --- PETSc layer, once per flavour -------------------------------------------
+# shared by both flavours; then what only real (steady, time domain) and only
+# complex (frequency domain) work needs
 file(GLOB SDEU_PETSC_SOURCES CONFIGURE_DEPENDS
-  src/solvers/*.cpp src/cli/app_*.cpp src/cli/options.cpp src/cli/check_options.cpp jacobian/*.cpp precond/*.cpp)
+  src/cli/app_grid.cpp src/cli/app_common.cpp src/cli/options.cpp src/cli/check_options.cpp jacobian/*.cpp)
+file(GLOB SDEU_PETSC_REAL_SOURCES CONFIGURE_DEPENDS
+  src/solvers/steady_*.cpp src/solvers/unsteady_*.cpp src/solvers/pseudo_time_*.cpp src/cli/app_steady.cpp
+  src/cli/app_unsteady.cpp src/cli/app_summary.cpp)
+file(GLOB SDEU_PETSC_COMPLEX_SOURCES CONFIGURE_DEPENDS
+  src/solvers/lfd_*.cpp precond/*.cpp src/cli/app_lfd.cpp)
 
 function(sdeu_petsc_flavour flavour)
   set(pcdir ${PETSC_ARCH_DIR}/x86_64-linux-gnu-${flavour}/lib/pkgconfig)
   set(ENV{PKG_CONFIG_PATH} ${pcdir})
   pkg_check_modules(PETSC_${flavour} REQUIRED IMPORTED_TARGET GLOBAL petsc)
-  add_library(sdeu_petsc_${flavour} STATIC ${SDEU_PETSC_SOURCES})
+  string(TOUPPER ${flavour} FLAVOUR)
+  add_library(sdeu_petsc_${flavour} STATIC ${SDEU_PETSC_SOURCES} ${SDEU_PETSC_${FLAVOUR}_SOURCES})
   target_link_libraries(sdeu_petsc_${flavour} PUBLIC sdeu_core PkgConfig::PETSC_${flavour} MPI::MPI_CXX MPI::MPI_C)
   add_executable(sdeu-${flavour} src/cli/main_petsc.cpp)
   target_link_libraries(sdeu-${flavour} PRIVATE sdeu_petsc_${flavour})

@@ -19,6 +19,8 @@ struct AppContext {
   std::string case_name;   // basename of the case file, or "default"
   std::string output_dir;  // -output_dir, default out/<case_name>
   bool quiet = false;
+  int argc = 0;            // the command's own arguments (after the case file),
+  char **argv = nullptr;   // for re-running another stage with the same options
 };
 
 PetscErrorCode app_grid(AppContext &ctx);

@@ -58,8 +58,8 @@ int main(int argc, char **argv) {
   }
   for (int i = first; i < argc; ++i) args.push_back(argv[i]);
   int nargs = int(args.size());
+  args.push_back(nullptr); // argv[argc] == NULL, before taking the pointer
   char **pargv = args.data();
-  args.push_back(nullptr);
 
   bool traceback = false;
   for (int i = 1; i < nargs; ++i) traceback = traceback || !std::strcmp(pargv[i], "-sdeu_traceback");
@@ -70,6 +70,8 @@ int main(int argc, char **argv) {
   if (!traceback) PetscPushErrorHandler(one_line_error_handler, nullptr);
 
   ctx.comm = PETSC_COMM_WORLD;
+  ctx.argc = int(args.size()) - 1; // args still holds the original command-line options
+  ctx.argv = args.data();
   ctx.case_name = ctx.case_file.empty() ? "default" : base_name(ctx.case_file);
   ctx.output_dir = "out/" + ctx.case_name;
   ierr = sdeu::opt::get_string("-output_dir", &ctx.output_dir);

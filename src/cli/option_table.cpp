@@ -55,6 +55,9 @@ const std::vector<OptionInfo> &option_table() {
       {"-lfd_reuse", "none|frequency|sweep", "sweep", "preconditioner reuse across frequencies", kCmdLfd | kCmdRun},
       {"-lfd_reuse_max_its", "N", "60", "rebuild the reused preconditioner past N iterations", kCmdLfd | kCmdRun},
       {"-lfd_rtol", "R", "1e-10", "linear solve tolerance (true residual)", kCmdLfd | kCmdRun},
+      {"-lfd_decay_radius", "R", "10", "blend deformation: wall distance where the grid stops moving", kCmdLfd | kCmdUnsteady | kCmdRun},
+      {"-lfd_write_vtk", "", "true", "write the perturbation fields as VTK", kCmdLfd | kCmdRun},
+      {"-lfd_steady_command", "", "true", "run the steady solve first when its state is missing", kCmdLfd | kCmdRun},
       // time domain
       {"-unsteady_mode", "M", "pitch", "motion mode", kCmdUnsteady},
       {"-unsteady_k_red", "K", "0.1", "reduced frequency", kCmdUnsteady},

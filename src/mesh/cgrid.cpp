@@ -195,7 +195,7 @@ Grid make_c_grid(const AirfoilGeometry &g, const CGridOptions &o) {
     xi[itl - k] = xi[itu + k] = x;
     yi[itl - k] = yi[itu + k] = te_y;
     S[itl - k] = S[itu + k] = o.wall_spacing * (1.0 + o.wake_spacing_growth * wd[k]);
-    xo[itl - k] = xo[itu + k] = x;
+    xo[itl - k] = xo[itu + k] = te_x + R * (o.outer_blend * wd[k] / R + (1 - o.outer_blend) * double(k) / o.ni_wake);
     yo[itl - k] = te_y - R;
     yo[itu + k] = te_y + R;
   }
@@ -213,41 +213,52 @@ Grid make_c_grid(const AirfoilGeometry &g, const CGridOptions &o) {
   yo[itl] = te_y - R;
   yo[itu] = te_y + R;
 
-  // Algebraic initial grid: lines leaving j = 0 along the normal n and
-  // blending into the straight line to the outer node,
-  // r = r_in + η(r_out − r_in) + h(η)(L n − (r_out − r_in)), h = η e^{−ηL/δ},
-  // η the geometric distribution with first cell S_i.
-  Block b;
-  b.name = "c-grid " + g.name;
-  b.resize(ni, nj, 0);
+  // Wanted j-line directions at j = 0: the normal (r_ξ turned +90°); on the
+  // wake cut (0, ∓1). Sharp TE: each half of the field has a slightly concave
+  // corner there, where surface normals converge onto the wake lines; the
+  // directions turn from the surface normal to the wake normal over
+  // te_normal_blend of surface length.
   std::vector<double> wnx(ni + 1), wny(ni + 1);
+  // Blend length per side: at least te_normal_blend, and long enough that the
+  // initial lines (straight along n for ~normal_blend) do not converge too
+  // fast: 0.75·θ·normal_blend, θ the angle between surface and wake normal.
+  auto side_blend = [&](int i0, int i1, double wy) {
+    const double tx = xi[i1] - xi[i0], ty = yi[i1] - yi[i0], tl = std::hypot(tx, ty);
+    const double th = std::acos(std::clamp((-ty / tl) * 0.0 + (tx / tl) * wy, -1.0, 1.0));
+    return std::max(o.te_normal_blend, 0.75 * th * o.normal_blend);
+  };
+  const double blend_lo = side_blend(itl, itl + 1, -1.0), blend_up = side_blend(itu - 1, itu, 1.0);
   for (int i = 0; i <= ni; ++i) {
     const int ip = std::min(i + 1, ni), im = std::max(i - 1, 0);
     const double tx = xi[ip] - xi[im], ty = yi[ip] - yi[im], tl = std::hypot(tx, ty);
     double nx = -ty / tl, ny = tx / tl;
-    // Sharp TE: each half of the field has a (slightly) concave corner there,
-    // where surface normals converge onto the wake lines. Wanted directions
-    // turn from the surface normal to the wake normal (0, ∓1) over
-    // te_normal_blend of surface length, so the j lines near the TE cannot cross.
     if (i < itl || i > itu) { nx = 0.0; ny = i < itl ? -1.0 : 1.0; }
     else if (g.sharp_te) {
       const double d = std::min(sp[i - itl], 1.0 - sp[i - itl]) * g.length;
-      const double w = o.te_normal_blend > 0 ? std::min(1.0, d / o.te_normal_blend) : 1.0;
-      const double sw = w * w * (3 - 2 * w), wy = sp[i - itl] < g.s_le ? -1.0 : 1.0;
+      const bool lower = sp[i - itl] < g.s_le;
+      const double L = lower ? blend_lo : blend_up, wy = lower ? -1.0 : 1.0;
+      const double w = L > 0 ? std::min(1.0, d / L) : 1.0, sw = w * w * (3 - 2 * w);
       nx *= sw;
       ny = sw * ny + (1 - sw) * wy;
-      const double l = std::hypot(nx, ny);
-      nx /= l;
-      ny /= l;
     }
-    wnx[i] = nx;
-    wny[i] = ny;
+    const double l = std::hypot(nx, ny);
+    wnx[i] = nx / l;
+    wny[i] = ny / l;
+  }
+  // Algebraic initial grid: lines leaving j = 0 along the wanted directions n
+  // and blending into the straight line to the outer node,
+  // r = r_in + η(r_out − r_in) + h(η)(L n − (r_out − r_in)), h = η e^{−t/δ},
+  // t = ηL the geometric distribution with first cell S_i, δ the blend length.
+  Block b;
+  b.name = "c-grid " + g.name;
+  b.resize(ni, nj, 0);
+  for (int i = 0; i <= ni; ++i) {
     const double dx = xo[i] - xi[i], dy = yo[i] - yi[i], len = std::hypot(dx, dy);
     const std::vector<double> t = geometric_distribution(nj, S[i], len);
     for (int j = 0; j <= nj; ++j) {
       const double f = t[j] / len, h = f * std::exp(-t[j] / o.normal_blend);
-      b.x[b.node(i, j)] = j == 0 ? xi[i] : j == nj ? xo[i] : xi[i] + f * dx + h * (len * nx - dx);
-      b.y[b.node(i, j)] = j == 0 ? yi[i] : j == nj ? yo[i] : yi[i] + f * dy + h * (len * ny - dy);
+      b.x[b.node(i, j)] = j == 0 ? xi[i] : j == nj ? xo[i] : xi[i] + f * dx + h * (len * wnx[i] - dx);
+      b.y[b.node(i, j)] = j == 0 ? yi[i] : j == nj ? yo[i] : yi[i] + f * dy + h * (len * wny[i] - dy);
     }
   }
 
@@ -257,6 +268,11 @@ Grid make_c_grid(const AirfoilGeometry &g, const CGridOptions &o) {
     eo.tolerance = o.smoothing_tolerance;
     eo.wall_spacing = o.wall_spacing;
     eo.wall_spacing_per_node = S;
+    eo.wall_control_weight.assign(ni + 1, 1.0);
+    for (int k = 1; k <= o.ni_wake; ++k) { // wall control on the wake cut: 1 up to L, off beyond 2L
+      const double q = o.wake_control_length > 0 ? std::clamp(wd[k] / o.wake_control_length - 1, 0.0, 1.0) : 1.0;
+      eo.wall_control_weight[itl - k] = eo.wall_control_weight[itu + k] = 0.5 * (1 + std::cos(M_PI * q));
+    }
     eo.wall_normal_x = wnx;
     eo.wall_normal_y = wny;
     b = elliptic_smooth(b, eo).block;

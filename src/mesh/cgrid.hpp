@@ -65,6 +65,8 @@ struct CGridOptions {
   double normal_blend = 0.5;         // initial grid lines leave the wall normally for ~this distance
   double te_normal_blend = 0.05;     // sharp TE: wanted j-line directions turn from the wake
                                      // normal to the surface normal over this surface length
+  double wake_control_length = 1.0;  // wall (orthogonality) control on the wake cut: full up to
+                                     // this distance from the TE, cosine taper to 0 at twice it
   int smoothing_iterations = 300;    // elliptic iteration cap; 0: algebraic grid only
   double smoothing_tolerance = 1e-5; // elliptic convergence (max move / local spacing)
   EllipticOptions elliptic;          // further smoothing settings (decay factors, relaxation,

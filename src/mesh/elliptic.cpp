@@ -46,6 +46,7 @@ struct Solver {
   std::vector<double> phi_bg, psi_bg; // background controls from the initial grid, per node
   std::vector<double> ea, eb;       // e^{−a j}, e^{−b j}
   std::vector<double> S, tx, ty;    // wanted first-cell height; wall derivative target T
+  std::vector<double> weight;       // wall-control weight per j = 0 node (empty: 1)
   std::vector<double> nx, ny;       // unit wall normals
   std::vector<double> a, b, c, rx, ry; // line workspace
 
@@ -70,12 +71,17 @@ struct Solver {
       // Feedback of the actual first cell a = r(i,1) − r(i,0) onto the target
       // derivative: at a fixed point a = S n (height and direction).
       const double ax = X[id(i, 1)] - X[id(i, 0)], ay = Y[id(i, 1)] - Y[id(i, 0)];
-      const double al = std::hypot(ax, ay), gain = o.wall_feedback * std::hypot(tx[i], ty[i]) / al;
+      const double wt = weight.empty() ? 1.0 : weight[i];
+      const double al = std::hypot(ax, ay), gain = (wt > 0 ? o.wall_feedback : 0.0) * std::hypot(tx[i], ty[i]) / al;
       double cx = gain * (S[i] * nx[i] - ax), cy = gain * (S[i] * ny[i] - ay);
       const double cl = std::hypot(cx, cy), cmax = 0.25 * std::hypot(tx[i], ty[i]);
       if (cl > cmax) { cx *= cmax / cl; cy *= cmax / cl; }
-      tx[i] += cx;
-      ty[i] += cy;
+      // Anti-windup: keep T within a factor 2 of S and 45° of the normal.
+      double txn = tx[i] + cx, tyn = ty[i] + cy;
+      const double tn = txn * nx[i] + tyn * ny[i], tt = -txn * ny[i] + tyn * nx[i];
+      const double tnc = std::clamp(tn, 0.5 * S[i], 2.0 * S[i]), ttc = std::clamp(tt, -tnc, tnc);
+      tx[i] = tnc * nx[i] - ttc * ny[i];
+      ty[i] = tnc * ny[i] + ttc * nx[i];
     }
     for (int i = 1; i < ni; ++i) {
       const double xe = tx[i], ye = ty[i];
@@ -91,10 +97,12 @@ struct Solver {
       // Wanted total controls at the wall, less the background there.
       double phi = (Rx * ye - Ry * xe) / (al * J) - phi_bg[id(i, 1)];
       double psi = (xx * Ry - yx * Rx) / (ga * J) - psi_bg[id(i, 1)];
-      phi = phi_w[i] + o.control_relaxation * (phi - phi_w[i]);
-      psi = psi_w[i] + o.control_relaxation * (psi - psi_w[i]);
-      phi_w[i] = std::clamp(phi, -2 * o.control_limit, 2 * o.control_limit);
-      psi_w[i] = std::clamp(psi, -2 * o.control_limit, 2 * o.control_limit);
+      const double wt = weight.empty() ? 1.0 : weight[i], lim = 2 * o.control_limit;
+      if (!std::isfinite(phi) || !std::isfinite(psi)) phi = psi = 0.0;
+      phi = wt * std::clamp(phi, -lim, lim);
+      psi = wt * std::clamp(psi, -lim, lim);
+      phi_w[i] += o.control_relaxation * (phi - phi_w[i]);
+      psi_w[i] += o.control_relaxation * (psi - psi_w[i]);
     }
   }
 
@@ -118,7 +126,8 @@ struct Solver {
     const double d = std::min(std::hypot(X[p + w] - X[p], Y[p + w] - Y[p]), std::hypot(X[p] - X[p - w], Y[p] - Y[p - w]));
     X[p] += dx;
     Y[p] += dy;
-    return std::hypot(dx, dy) / d;
+    const double c = std::hypot(dx, dy) / d;
+    return std::isfinite(c) ? c : HUGE_VAL;
   }
 
   double sweep_j_lines() {
@@ -201,15 +210,46 @@ EllipticResult elliptic_smooth(const Block &initial, const EllipticOptions &o) {
   s.psi_w.assign(ni + 1, 0.0);
   s.phi_bg.assign(B.node_count(), 0.0);
   s.psi_bg.assign(B.node_count(), 0.0);
-  if (o.background_control)
+  if (o.background_control) {
+    // Inverse of the TTM equations on the initial grid: the φ, ψ for which it
+    // is an exact discrete solution (2x2 system per node, as at the wall).
     for (int j = 1; j < nj; ++j)
-      for (int i = 1; i < ni; ++i) { // 1D inverse: x_ξξ + φ x_ξ = 0 along i, likewise ψ along j
+      for (int i = 1; i < ni; ++i) {
         const std::size_t p = s.id(i, j), w = std::size_t(ni + 1);
-        auto dist = [&](std::size_t q) { return std::hypot(B.x[q] - B.x[p], B.y[q] - B.y[p]); };
-        const double dip = dist(p + 1), dim = dist(p - 1), djp = dist(p + w), djm = dist(p - w);
-        s.phi_bg[p] = -2 * (dip - dim) / (dip + dim);
-        s.psi_bg[p] = -2 * (djp - djm) / (djp + djm);
+        const double *X = B.x.data(), *Y = B.y.data();
+        const double xx = 0.5 * (X[p + 1] - X[p - 1]), yx = 0.5 * (Y[p + 1] - Y[p - 1]);
+        const double xe = 0.5 * (X[p + w] - X[p - w]), ye = 0.5 * (Y[p + w] - Y[p - w]);
+        const double xxx = X[p + 1] - 2 * X[p] + X[p - 1], yxx = Y[p + 1] - 2 * Y[p] + Y[p - 1];
+        const double xee = X[p + w] - 2 * X[p] + X[p - w], yee = Y[p + w] - 2 * Y[p] + Y[p - w];
+        const double xxe = 0.25 * (X[p + w + 1] - X[p - w + 1] - X[p + w - 1] + X[p - w - 1]);
+        const double yxe = 0.25 * (Y[p + w + 1] - Y[p - w + 1] - Y[p + w - 1] + Y[p - w - 1]);
+        const double al = xe * xe + ye * ye, be = xx * xe + yx * ye, ga = xx * xx + yx * yx, J = xx * ye - xe * yx;
+        if (!(J > 0))
+          throw std::runtime_error("elliptic_smooth: block '" + B.name + "' initial grid has Jacobian " + num(J) +
+                                   " at node (" + std::to_string(i) + "," + std::to_string(j) + ")");
+        const double Rx = -(al * xxx - 2 * be * xxe + ga * xee), Ry = -(al * yxx - 2 * be * yxe + ga * yee);
+        s.phi_bg[p] = (Rx * ye - Ry * xe) / (al * J);
+        s.psi_bg[p] = (xx * Ry - yx * Rx) / (ga * J);
       }
+    for (int pass = 0; pass < o.background_smoothing; ++pass) { // (1,2,1)/4 filter in i and j
+      for (auto *f : {&s.phi_bg, &s.psi_bg}) {
+        std::vector<double> g = *f;
+        for (int j = 1; j < nj; ++j)
+          for (int i = 1; i < ni; ++i) {
+            const std::size_t p = s.id(i, j), w = std::size_t(ni + 1);
+            const double gi = (i > 1 && i < ni - 1) ? 0.25 * ((*f)[p - 1] + 2 * (*f)[p] + (*f)[p + 1]) : (*f)[p];
+            g[p] = gi;
+            (void)w;
+          }
+        *f = g;
+        for (int j = 1; j < nj; ++j)
+          for (int i = 1; i < ni; ++i) {
+            const std::size_t p = s.id(i, j), w = std::size_t(ni + 1);
+            (*f)[p] = (j > 1 && j < nj - 1) ? 0.25 * (g[p - w] + 2 * g[p] + g[p + w]) : g[p];
+          }
+      }
+    }
+  }
   s.ea.resize(nj + 1);
   s.eb.resize(nj + 1);
   for (int j = 0; j <= nj; ++j) {
@@ -225,6 +265,16 @@ EllipticResult elliptic_smooth(const Block &initial, const EllipticOptions &o) {
                                std::to_string(ni + 1) + " nodes along i");
     s.S = o.wall_spacing_per_node.empty() ? std::vector<double>(ni + 1, o.wall_spacing) : o.wall_spacing_per_node;
     s.wall_normals();
+    if (!o.wall_control_weight.empty()) {
+      if (int(o.wall_control_weight.size()) != ni + 1)
+        throw std::runtime_error("elliptic_smooth: wall_control_weight has " + std::to_string(o.wall_control_weight.size()) +
+                                 " values, block has " + std::to_string(ni + 1) + " nodes along i");
+      for (int i = 0; i <= ni; ++i)
+        if (!(o.wall_control_weight[i] >= 0 && o.wall_control_weight[i] <= 1))
+          throw std::runtime_error("elliptic_smooth: wall_control_weight " + num(o.wall_control_weight[i]) + " at i = " +
+                                   std::to_string(i) + " not in [0,1]");
+      s.weight = o.wall_control_weight;
+    }
     if (!o.wall_normal_x.empty() || !o.wall_normal_y.empty()) {
       if (int(o.wall_normal_x.size()) != ni + 1 || int(o.wall_normal_y.size()) != ni + 1)
         throw std::runtime_error("elliptic_smooth: wall_normal_x/y have " + std::to_string(o.wall_normal_x.size()) +

@@ -48,11 +48,14 @@ struct EllipticOptions {
   std::vector<double> wall_spacing_per_node; // optional, ni+1 values: S per j = 0 node
   std::vector<double> wall_normal_x, wall_normal_y; // optional, ni+1 values: wanted unit
                                  // directions of the j lines at j = 0 (default: r_ξ turned +90°)
+  std::vector<double> wall_control_weight; // optional, ni+1 values in [0,1]: scales the wall
+                                 // control per j = 0 node (0: background control only)
   bool orthogonality_control = true; // Steger–Sorenson wall control on/off
-  bool background_control = true;    // Thomas–Middlecoff-type φ, ψ from the initial grid
+  bool background_control = true;    // φ, ψ that make the initial grid an exact solution
+  int background_smoothing = 20;     // (1,2,1) filter passes on them: what smooths the grid
   double decay_a = 0.5, decay_b = 0.5; // P ∝ e^{−a j}, Q ∝ e^{−b j}
   double relaxation = 1.0;       // SLOR factor ω
-  double control_relaxation = 0.2; // under-relaxation of the wall P, Q updates
+  double control_relaxation = 0.05; // under-relaxation of the wall P, Q updates
   double control_limit = 2.0;    // |φ|, |ψ| bound (diagonal dominance)
   double wall_feedback = 0.3;    // gain of the first-cell correction of the target r_η, 0: off
 };

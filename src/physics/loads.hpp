@@ -13,11 +13,25 @@
 // plane, per reference area span × chord.
 #pragma once
 
+#include <type_traits>
 #include <vector>
 
 #include "physics/residual.hpp"
 
 namespace sdeu {
+
+// x with tangent dx for the one-derivative AD type, x otherwise.
+template <class T> T make_tangent(double x, double dx) {
+  if constexpr (std::is_same_v<T, double>) {
+    (void)dx;
+    return x;
+  } else {
+    T t(x);
+    t.derivatives().resize(1);
+    t.derivatives()[0] = dx;
+    return t;
+  }
+}
 
 template <class T> struct Loads {
   T CL, CD, CM;
@@ -40,11 +54,18 @@ Vector<T, D> wall_force(const Scheme<D> &s, const Face &f, const Geometry<T> &g,
   return force;
 }
 
+// `dref`, if given, is the tangent of the moment reference point (D
+// values): the reference point moves with the body (body-fixed moment axis).
 template <int D, class T>
 Loads<T> integrate_loads(const Connectivity &conn, const Scheme<D> &s, const Geometry<T> &g, const T *X, const T *q,
-                         const LoadAxes &axes) {
+                         const LoadAxes &axes, const double *dref = nullptr) {
   const int up = up_axis<D>();
   T Fx = T(0.0), Fy = T(0.0), Mz = T(0.0);
+  T xref = T(axes.moment_axis), yref = T(0.0);
+  if (dref) {
+    xref = make_tangent<T>(axes.moment_axis, dref[0]);
+    yref = make_tangent<T>(0.0, dref[up]);
+  }
   for (std::size_t fi = conn.interior_faces; fi < conn.faces.size(); ++fi) {
     const Face &f = conn.faces[fi];
     if (f.boundary != int(BoundaryKind::Wall) || std::abs(value(g.area[fi][up])) + std::abs(value(g.area[fi][0])) == 0.0)
@@ -59,7 +80,7 @@ Loads<T> integrate_loads(const Connectivity &conn, const Scheme<D> &s, const Geo
     }
     Fx += F[0];
     Fy += F[up];
-    Mz += (xc - T(axes.moment_axis)) * F[up] - yc * F[0];
+    Mz += (xc - xref) * F[up] - (yc - yref) * F[0];
   }
   const double ca = std::cos(axes.alpha), sa = std::sin(axes.alpha);
   Loads<T> L;

@@ -27,6 +27,11 @@ enum class Reconstruction { FirstOrder = 0, Muscl = 1 };
 
 struct MusclOptions {
   Reconstruction order = Reconstruction::Muscl;
+  // Frozen limiter (the paper's linearisation, Eq. 20 without Ψ̃): the van
+  // Albada slope is a weighted mean w_a a + w_b b; frozen, the weights are
+  // constants at the current state, so derivatives see them fixed while the
+  // value is unchanged. Off: the limiter is linearised exactly.
+  bool frozen_limiter = false;
   double limiter_k = 1.0;     // K of ε = (K h)³ q_ref²
   double epsilon_floor = 1e-12; // ε never below this (keeps 0/0 away)
 };
@@ -45,7 +50,12 @@ State<T, D> muscl_face_state(const State<T, D> &qm, const State<T, D> &q0, const
   State<T, D> f;
   for (int m = 0; m < D + 2; ++m) {
     const T a = qp[m] - q0[m], b = q0[m] - qm[m];
-    f[m] = q0[m] + T(0.5) * van_albada_slope(a, b, eps[m]);
+    if (opt.frozen_limiter) {
+      const double av = value(a), bv = value(b), den = av * av + bv * bv + 2.0 * eps[m];
+      f[m] = q0[m] + T(0.5) * (T((bv * bv + eps[m]) / den) * a + T((av * av + eps[m]) / den) * b);
+    } else {
+      f[m] = q0[m] + T(0.5) * van_albada_slope(a, b, eps[m]);
+    }
   }
   return f;
 }

@@ -1,0 +1,136 @@
+#include "precond/frequency_sweep_solver.hpp"
+
+#include <stdexcept>
+
+namespace sdeu {
+
+ReusePolicy parse_reuse_policy(const std::string &s) {
+  if (s == "none") return ReusePolicy::None;
+  if (s == "frequency") return ReusePolicy::Frequency;
+  if (s == "sweep") return ReusePolicy::Sweep;
+  throw std::runtime_error("unknown reuse policy '" + s + "' (none, frequency, sweep)");
+}
+
+const char *reuse_policy_name(ReusePolicy p) {
+  switch (p) {
+  case ReusePolicy::None: return "none";
+  case ReusePolicy::Frequency: return "frequency";
+  case ReusePolicy::Sweep: return "sweep";
+  }
+  return "?";
+}
+
+FrequencySweepSolver::~FrequencySweepSolver() {
+  KSPDestroy(&ksp_);
+  MatDestroy(&A_);
+  MatDestroy(&J_);
+  VecDestroy(&iV_);
+  VecDestroy(&r_);
+}
+
+PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, Mat J, const std::vector<double> &volume, int nv,
+                                           const SweepSolverOptions &o) {
+  PC pc;
+  PetscClassId id;
+  PetscFunctionBeginUser;
+  comm_ = comm;
+  opt_ = o;
+  PetscCall(PetscClassIdRegister("sdeu lfd", &id));
+  PetscCall(PetscLogEventRegister("LfdPCSetUp", id, &ev_pc_));
+  PetscCall(PetscLogEventRegister("LfdKSPSolve", id, &ev_solve_));
+  PetscCall(MatDuplicate(J, MAT_COPY_VALUES, &J_));
+  PetscCall(MatDuplicate(J, MAT_COPY_VALUES, &A_));
+  PetscCall(MatCreateVecs(J, &iV_, &r_));
+  PetscScalar *d;
+  PetscCall(VecGetArray(iV_, &d));
+  for (std::size_t c = 0; c < volume.size(); ++c)
+    for (int m = 0; m < nv; ++m) d[nv * c + m] = PetscScalar(0.0, volume[c]);
+  PetscCall(VecRestoreArray(iV_, &d));
+
+  PetscCall(KSPCreate(comm, &ksp_));
+  PetscCall(KSPSetOptionsPrefix(ksp_, "lfd_"));
+  PetscCall(KSPSetType(ksp_, KSPGMRES));
+  PetscCall(KSPGMRESSetRestart(ksp_, 100));
+  PetscCall(KSPSetPCSide(ksp_, PC_RIGHT)); // the Krylov residual is then the true residual
+  PetscCall(KSPGetPC(ksp_, &pc));
+  PetscCall(PCSetType(pc, PCILU));
+  PetscCall(PCFactorSetLevels(pc, 1));
+  PetscCall(KSPSetTolerances(ksp_, o.rtol, 1e-300, PETSC_DEFAULT, 2000));
+  PetscCall(KSPSetOperators(ksp_, A_, A_));
+  PetscCall(KSPSetFromOptions(ksp_));
+  KSPType kt;
+  PCType pt;
+  PetscCall(KSPGetType(ksp_, &kt));
+  PetscCall(PCGetType(pc, &pt));
+  description_ = std::string(kt) + " + " + (pt ? pt : "none") + ", reuse " + reuse_policy_name(o.policy);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FrequencySweepSolver::create_vectors(Vec *x, Vec *b) const {
+  PetscFunctionBeginUser;
+  PetscCall(MatCreateVecs(J_, x, b));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FrequencySweepSolver::set_frequency(double omega) {
+  PetscFunctionBeginUser;
+  PetscCall(MatCopy(J_, A_, SAME_NONZERO_PATTERN));
+  PetscCall(VecCopy(iV_, r_));
+  PetscCall(VecScale(r_, PetscScalar(omega)));
+  PetscCall(MatDiagonalSet(A_, r_, ADD_VALUES));
+  new_frequency_ = true;
+  if (opt_.policy != ReusePolicy::Sweep) stale_ = true;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FrequencySweepSolver::solve(Vec b, Vec x, SolveStats *s) {
+  PC pc;
+  PetscFunctionBeginUser;
+  *s = SolveStats{};
+  if (opt_.policy == ReusePolicy::None) stale_ = true;
+  PetscCall(KSPGetPC(ksp_, &pc));
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    // operators changed in place (new frequency): tell KSP, keep or rebuild the PC
+    PetscCall(KSPSetReusePreconditioner(ksp_, stale_ ? PETSC_FALSE : PETSC_TRUE));
+    if (new_frequency_ || stale_) PetscCall(KSPSetOperators(ksp_, A_, A_));
+    new_frequency_ = false;
+    if (stale_) {
+      double t0 = MPI_Wtime();
+      PetscCall(PetscLogEventBegin(ev_pc_, 0, 0, 0, 0));
+      PetscCall(KSPSetUp(ksp_));
+      PetscCall(PCSetUp(pc));
+      PetscCall(PetscLogEventEnd(ev_pc_, 0, 0, 0, 0));
+      s->seconds_pc += MPI_Wtime() - t0;
+      s->preconditioner_built = true;
+      stale_ = false;
+    }
+    double t0 = MPI_Wtime();
+    PetscCall(PetscLogEventBegin(ev_solve_, 0, 0, 0, 0));
+    PetscCall(KSPSolve(ksp_, b, x));
+    PetscCall(PetscLogEventEnd(ev_solve_, 0, 0, 0, 0));
+    s->seconds_ksp += MPI_Wtime() - t0;
+    PetscInt its;
+    KSPConvergedReason reason;
+    PetscCall(KSPGetIterationNumber(ksp_, &its));
+    PetscCall(KSPGetConvergedReason(ksp_, &reason));
+    s->iterations += int(its);
+    // true residual
+    PetscReal nb, nr;
+    PetscCall(MatMult(A_, x, r_));
+    PetscCall(VecAYPX(r_, -1.0, b));
+    PetscCall(VecNorm(r_, NORM_2, &nr));
+    PetscCall(VecNorm(b, NORM_2, &nb));
+    s->true_residual = nb > 0 ? nr / nb : nr;
+    const bool ok = reason > 0 && s->true_residual <= 10.0 * opt_.rtol;
+    if (opt_.policy == ReusePolicy::Sweep && its > opt_.rebuild_iterations) stale_ = true;
+    if (ok) break;
+    // a reused preconditioner that failed: rebuild it here and solve once more
+    PetscCheck(!s->preconditioner_built, comm_, PETSC_ERR_NOT_CONVERGED,
+               "frequency-domain linear solve did not converge (%s after %d iterations, true residual %.3e)",
+               KSPConvergedReasons[reason], int(its), s->true_residual);
+    stale_ = true;
+  }
+  PetscFunctionReturn(0);
+}
+
+} // namespace sdeu

@@ -1,0 +1,70 @@
+// The complex linear systems of a frequency sweep,
+//
+//   A(ω) q̃ = b,   A(ω) = ∂R/∂q + iω V,
+//
+// solved by a PETSc KSP (prefix -lfd_; GMRES + ILU(k) by default, any KSP/PC
+// from options, direct LU via -lfd_pc_type lu -lfd_pc_factor_mat_solver_type
+// umfpack|mumps). ∂R/∂q is assembled once; each frequency adds iωV to a copy.
+//
+// Reuse of the preconditioner (-lfd_reuse):
+//   none      : rebuilt for every solve (every mode, every frequency)
+//   frequency : built once per frequency, shared by all modes there
+//   sweep     : built at the first frequency and kept across frequencies as
+//               long as a solve needs at most -lfd_reuse_max_its iterations;
+//               past that it is rebuilt at the current frequency (a factor
+//               from a nearby ω is a good preconditioner for A(ω'))
+//
+// Every solution is checked by its true residual ‖b − A q̃‖/‖b‖, not the
+// Krylov estimate.
+#pragma once
+
+#include <petscksp.h>
+
+#include <string>
+#include <vector>
+
+namespace sdeu {
+
+enum class ReusePolicy { None, Frequency, Sweep };
+ReusePolicy parse_reuse_policy(const std::string &s);
+const char *reuse_policy_name(ReusePolicy p);
+
+struct SweepSolverOptions {
+  ReusePolicy policy = ReusePolicy::Sweep;
+  int rebuild_iterations = 60;
+  double rtol = 1e-10;
+};
+
+struct SolveStats {
+  int iterations = 0;
+  double true_residual = 0.0;
+  bool preconditioner_built = false;
+  double seconds_pc = 0.0, seconds_ksp = 0.0;
+};
+
+class FrequencySweepSolver {
+public:
+  FrequencySweepSolver() = default;
+  FrequencySweepSolver(const FrequencySweepSolver &) = delete;
+  FrequencySweepSolver &operator=(const FrequencySweepSolver &) = delete;
+  ~FrequencySweepSolver();
+
+  // J: the assembled ∂R/∂q (not kept: copied); volume: V per cell; nv: block size.
+  PetscErrorCode setup(MPI_Comm comm, Mat J, const std::vector<double> &volume, int nv, const SweepSolverOptions &o);
+  PetscErrorCode set_frequency(double omega);
+  PetscErrorCode solve(Vec b, Vec x, SolveStats *stats);
+  PetscErrorCode create_vectors(Vec *x, Vec *b) const;
+  std::string description() const { return description_; }
+
+private:
+  MPI_Comm comm_ = MPI_COMM_NULL;
+  Mat J_ = nullptr, A_ = nullptr;
+  Vec iV_ = nullptr, r_ = nullptr; // i·V on the diagonal; residual work vector
+  KSP ksp_ = nullptr;
+  SweepSolverOptions opt_;
+  bool stale_ = true, new_frequency_ = true;
+  PetscLogEvent ev_pc_ = 0, ev_solve_ = 0;
+  std::string description_;
+};
+
+} // namespace sdeu

@@ -1,0 +1,228 @@
+// `sdeu lfd`: first-harmonic loads of the small-disturbance Euler equations
+// in the frequency domain. Reads the steady state from <output_dir>/steady.state
+// (running `sdeu-real steady` with the same arguments first when it is
+// missing), writes lfd.json, lfd_cp_<mode>_k<k>.csv, lfd_gaf.txt and VTK of the
+// perturbation fields.
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <sstream>
+
+#include "cli/app_common.hpp"
+#include "cli/options.hpp"
+#include "io/csv.hpp"
+#include "io/state_file.hpp"
+#include "io/vtk.hpp"
+#include "solvers/lfd_solver.hpp"
+
+namespace sdeu {
+
+namespace {
+
+PetscErrorCode read_lfd_options(LfdOptions *o, bool quiet) {
+  std::string deformation = "blend", limiter = "linearized", reuse = "sweep";
+  PetscFunctionBeginUser;
+  PetscCall(opt::get_real_list("-lfd_k_red", &o->k_red, 0.0, 50.0));
+  PetscCall(opt::get_string_list("-lfd_modes", &o->modes));
+  PetscCall(opt::get_real("-pitch_axis", &o->pitch_axis, -2.0, 3.0));
+  PetscCall(opt::get_real("-flap_hinge", &o->flap_hinge, 0.0, 1.0));
+  PetscCall(opt::get_choice("-lfd_deformation", {"blend", "rigid"}, &deformation));
+  PetscCall(opt::get_real("-lfd_decay_radius", &o->deformation.decay_radius, 0.0, 1e6, true));
+  PetscCall(opt::get_choice("-lfd_limiter", {"linearized", "frozen"}, &limiter));
+  PetscCall(opt::get_choice("-lfd_reuse", {"none", "frequency", "sweep"}, &reuse));
+  PetscCall(opt::get_int("-lfd_reuse_max_its", &o->solver.rebuild_iterations, 1, 100000));
+  PetscCall(opt::get_real("-lfd_rtol", &o->solver.rtol, 1e-15, 1e-1));
+  o->deformation.kind = deformation == "rigid" ? Deformation::Rigid : Deformation::Blend;
+  o->frozen_limiter = limiter == "frozen";
+  o->solver.policy = parse_reuse_policy(reuse);
+  o->quiet = quiet;
+  PetscFunctionReturn(0);
+}
+
+std::string self_dir() {
+  char buf[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return ".";
+  buf[n] = 0;
+  std::string s(buf);
+  return s.substr(0, s.find_last_of('/'));
+}
+
+// The steady state, computed by the real-arithmetic program when missing.
+PetscErrorCode ensure_steady_state(const AppContext &ctx, int argc, char **argv, const std::string &path) {
+  struct stat st;
+  bool run_steady = true;
+  PetscFunctionBeginUser;
+  if (::stat(path.c_str(), &st) == 0) PetscFunctionReturn(0);
+  PetscCall(opt::get_bool("-lfd_steady_command", &run_steady));
+  PetscCheck(run_steady, ctx.comm, PETSC_ERR_FILE_OPEN, "steady state %s is missing (run sdeu steady first)",
+             path.c_str());
+  PetscCall(PetscPrintf(ctx.comm, "sdeu lfd: %s is missing; running the steady solve first\n", path.c_str()));
+  const std::string prog = self_dir() + "/sdeu-real";
+  std::vector<std::string> args = {prog, "steady"};
+  if (!ctx.case_file.empty()) args.push_back(ctx.case_file);
+  for (int i = 1; i < argc; ++i) args.push_back(argv[i]);
+  std::vector<char *> cargs;
+  for (auto &a : args) cargs.push_back(const_cast<char *>(a.c_str()));
+  cargs.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execv(prog.c_str(), cargs.data());
+    std::_Exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  PetscCheck(pid > 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0, ctx.comm, PETSC_ERR_NOT_CONVERGED,
+             "the steady solve needed by lfd failed (see its messages above)");
+  PetscFunctionReturn(0);
+}
+
+Json complex_json(cplx z) { return Json::pair(z.real(), z.imag()); }
+
+std::string k_tag(double k) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", k);
+  return buf;
+}
+
+template <int D>
+PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOptions &o, bool vtk_output) {
+  FlowProblem<D> p;
+  StateHeader h;
+  std::vector<double> qbar;
+  std::vector<LfdEntry> results;
+  LfdSummary summary;
+  PetscFunctionBeginUser;
+  const std::string state_path = ctx.output_dir + "/steady.state";
+  PetscCall(guarded(ctx.comm, [&] {
+    p = make_flow_problem<D>(std::move(grid), flow);
+    qbar = read_state(state_path, &h);
+  }));
+  PetscCheck(h.grid_signature == grid_signature(p.grid) && h.dim == D, ctx.comm, PETSC_ERR_USER_INPUT,
+             "steady state %s belongs to another grid: rerun sdeu steady", state_path.c_str());
+  PetscCheck(std::abs(h.mach - flow.mach) < 1e-12 && std::abs(h.alpha_deg - flow.alpha_deg) < 1e-12, ctx.comm,
+             PETSC_ERR_USER_INPUT, "steady state %s is for Mach %g, alpha %g, not Mach %g, alpha %g: rerun sdeu steady",
+             state_path.c_str(), h.mach, h.alpha_deg, flow.mach, flow.alpha_deg);
+  if (!ctx.quiet)
+    PetscCall(PetscPrintf(ctx.comm, "sdeu lfd: %s, %zu cells, Mach %g, alpha %g deg, %zu modes x %zu frequencies\n",
+                          ctx.case_name.c_str(), p.conn.cells, flow.mach, flow.alpha_deg, o.modes.size(),
+                          o.k_red.size()));
+  PetscCall(solve_lfd<D>(ctx.comm, p, qbar, o, vtk_output, &results, &summary,
+                         [&] { return check_options_used(ctx, kCmdLfd, "-lfd_"); }));
+
+  Json j = Json::object();
+  j["case"] = ctx.case_name;
+  j["mach"] = flow.mach;
+  j["alpha_deg"] = flow.alpha_deg;
+  j["pitch_axis"] = o.pitch_axis;
+  j["moment_axis"] = flow.moment_axis;
+  j["k_red_definition"] = "omega c / U_inf, c = chord";
+  j["conventions"] = "first harmonics per unit mode amplitude (pitch per radian nose-up, plunge per chord up); "
+                     "Re in phase with the motion, Im with its rate; CM nose-up about moment_axis";
+  j["deformation"] = o.deformation.kind == Deformation::Rigid ? "rigid" : "blend";
+  j["limiter"] = o.frozen_limiter ? "frozen" : "linearized";
+  j["solver"] = summary.solver;
+  j["cells"] = (unsigned long)p.conn.cells;
+  Json modes = Json::array();
+  for (const auto &m : o.modes) modes.push(m);
+  j["modes"] = modes;
+  Json list = Json::array();
+  for (const auto &e : results) {
+    Json r = Json::object();
+    r["mode"] = e.mode;
+    r["k_red"] = e.k_red;
+    r["CL"] = complex_json(e.CL);
+    r["CM"] = complex_json(e.CM);
+    r["CD"] = complex_json(e.CD);
+    Json q = Json::array();
+    for (const auto &z : e.generalized_force) q.push(complex_json(z));
+    r["generalized_force"] = q;
+    r["linear_iterations"] = e.linear_iterations;
+    r["true_residual"] = e.true_residual;
+    r["preconditioner_built"] = e.preconditioner_built;
+    r["wall_seconds"] = e.wall_seconds;
+    list.push(r);
+  }
+  j["results"] = list;
+  j["seconds_jacobian_assembly"] = summary.seconds_assembly;
+  j["seconds_motion_source"] = summary.seconds_source;
+  j["wall_seconds"] = summary.seconds_total;
+
+  PetscCall(prepare_output(ctx));
+  PetscCall(guarded(ctx.comm, [&] {
+    // GAF matrix Q_ij(k): generalized force in mode i due to unit motion in mode j, per q∞ c (2D)
+    std::ostringstream gaf;
+    gaf << "# sdeu generalized aerodynamic forces Q_ij(k) = sum_f F~_f(j) . h_i(x_f) / q_inf\n"
+        << "# columns: k_red i j Re(Q_ij) Im(Q_ij); modes:";
+    for (std::size_t m = 0; m < o.modes.size(); ++m) gaf << " " << m << "=" << o.modes[m];
+    gaf << "\n";
+    for (const auto &e : results) {
+      const std::size_t jm = std::find(o.modes.begin(), o.modes.end(), e.mode) - o.modes.begin();
+      for (std::size_t i = 0; i < e.generalized_force.size(); ++i) {
+        char line[160];
+        std::snprintf(line, sizeof line, "%.6g %zu %zu %.12e %.12e\n", e.k_red, i, jm, e.generalized_force[i].real(),
+                      e.generalized_force[i].imag());
+        gaf << line;
+      }
+    }
+    write_file_atomically(ctx.output_dir + "/lfd_gaf.txt", gaf.str());
+    for (const auto &e : results) {
+      std::vector<std::vector<double>> rows;
+      for (std::size_t f = 0; f < e.cp.size(); ++f)
+        rows.push_back({summary.cp_x[f], summary.cp_y[f], summary.cp_mean[f], e.cp[f].real(), e.cp[f].imag()});
+      const std::string stem = "lfd_cp_" + e.mode.substr(0, e.mode.find(':')) + "_k" + k_tag(e.k_red);
+      write_csv(ctx.output_dir + "/" + stem + ".csv", {"x", D == 2 ? "y" : "z", "cp_mean", "cp_re", "cp_im"}, rows,
+                "first-harmonic surface pressure per unit mode amplitude, mode " + e.mode + ", k_red " + k_tag(e.k_red));
+      if (vtk_output && !e.field.empty()) {
+        CellField fr{"q_re", 1, {}}, fi{"q_im", 1, {}};
+        std::vector<CellField> fields;
+        const char *names[5] = {"density", "momentum_x", "momentum_y", "momentum_z", "energy"};
+        for (int m = 0; m < D + 2; ++m) {
+          const std::string nm = names[D == 2 && m == 3 ? 4 : m];
+          CellField a{nm + "_re", 1, {}}, b{nm + "_im", 1, {}};
+          for (std::size_t c = 0; c < p.conn.cells; ++c) {
+            a.values.push_back(e.field[(D + 2) * c + m].real());
+            b.values.push_back(e.field[(D + 2) * c + m].imag());
+          }
+          fields.push_back(a);
+          fields.push_back(b);
+        }
+        write_vtk(p.grid, fields, ctx.output_dir, "lfd_" + e.mode.substr(0, e.mode.find(':')) + "_k" + k_tag(e.k_red));
+      }
+    }
+  }));
+  PetscCall(write_json(ctx, "lfd.json", j));
+  if (!ctx.quiet)
+    PetscCall(PetscPrintf(ctx.comm, "  %zu solves in %.2f s (Jacobian %.2f s, motion sources %.2f s); %s\n",
+                          results.size(), summary.seconds_total, summary.seconds_assembly, summary.seconds_source,
+                          summary.solver.c_str()));
+  PetscFunctionReturn(0);
+}
+
+} // namespace
+
+PetscErrorCode app_lfd(AppContext &ctx) {
+  PetscLogStage stage;
+  Grid grid;
+  FlowSpec flow;
+  LfdOptions o;
+  bool vtk_output = true;
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogStageRegister("FrequencyDomain", &stage));
+  PetscCall(PetscLogStagePush(stage));
+  PetscCall(make_case_grid(ctx, &grid));
+  PetscCall(read_flow_spec(&flow));
+  PetscCall(read_lfd_options(&o, ctx.quiet));
+  PetscCall(opt::get_bool("-lfd_write_vtk", &vtk_output));
+  PetscCall(ensure_steady_state(ctx, ctx.argc, ctx.argv, ctx.output_dir + "/steady.state"));
+  if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, o, vtk_output));
+  else PetscCall(run<3>(ctx, std::move(grid), flow, o, vtk_output));
+  PetscCall(PetscLogStagePop());
+  PetscFunctionReturn(0);
+}
+
+} // namespace sdeu

@@ -1,0 +1,135 @@
+#include "solvers/lfd_solver.hpp"
+
+#include "jacobian/jacobian_assembly.hpp"
+#include "jacobian/motion_sensitivity.hpp"
+#include "physics/surface.hpp"
+
+namespace sdeu {
+
+template <int D>
+PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vector<double> &qbar, const LfdOptions &o,
+                         bool keep_fields, std::vector<LfdEntry> *out, LfdSummary *summary,
+                         const std::function<PetscErrorCode()> &after_setup) {
+  constexpr int NV = D + 2;
+  const double t_start = MPI_Wtime();
+  PetscFunctionBeginUser;
+
+  // modes, grid perturbations, motion sources
+  std::vector<MotionMode> modes;
+  std::vector<std::vector<double>> dX;
+  std::vector<MotionSource> source;
+  std::vector<std::array<double, 3>> dref;
+  double t0 = MPI_Wtime();
+  try {
+    for (const auto &name : o.modes) {
+      modes.push_back(parse_mode(name, o.pitch_axis, o.flap_hinge));
+      dX.push_back(grid_perturbation(p.conn, p.X, modes.back(), o.deformation));
+      source.push_back(motion_source<D>(p.conn, p.scheme, p.X, qbar, dX.back()));
+      const double ref[3] = {p.axes.moment_axis, 0.0, 0.0};
+      std::array<double, 3> d;
+      mode_displacement(modes.back(), D, ref, d.data());
+      dref.push_back(d);
+    }
+  } catch (const std::exception &e) {
+    SETERRQ(comm, PETSC_ERR_USER_INPUT, "%s", e.what());
+  }
+  summary->seconds_source = MPI_Wtime() - t0;
+
+  // mode shapes at the wall faces, for the generalized forces
+  const auto sp = surface_pressure<D, double>(p.conn, p.scheme, p.geom, p.X.data(), qbar.data(), p.axes.q_inf);
+  std::vector<std::vector<double>> weights(modes.size());
+  for (std::size_t i = 0; i < modes.size(); ++i)
+    for (const auto &pt : sp) {
+      const double c[3] = {pt.x, pt.y, pt.z};
+      double d[3];
+      mode_displacement(modes[i], D, c, d);
+      for (int k = 0; k < D; ++k) weights[i].push_back(d[k]);
+    }
+  summary->cp_x.clear();
+  summary->cp_y.clear();
+  summary->cp_mean.clear();
+  for (const auto &pt : sp) {
+    summary->cp_x.push_back(pt.x);
+    summary->cp_y.push_back(D == 2 ? pt.y : pt.z);
+    summary->cp_mean.push_back(pt.cp);
+  }
+
+  // ∂R/∂q once (exact, or with the limiter frozen as in the paper)
+  Scheme<D> scheme = p.scheme;
+  scheme.muscl.frozen_limiter = o.frozen_limiter;
+  Mat J;
+  t0 = MPI_Wtime();
+  PetscCall(create_flow_matrix(comm, p.conn, NV, "lfd_", MATBAIJ, &J));
+  PetscCall(assemble_flow_jacobian<D>(p.conn, scheme, p.geom, qbar.data(), nullptr, J));
+  summary->seconds_assembly = MPI_Wtime() - t0;
+
+  FrequencySweepSolver solver;
+  PetscCall(solver.setup(comm, J, p.geom.volume, NV, o.solver));
+  PetscCall(MatDestroy(&J));
+  summary->solver = solver.description();
+  if (after_setup) PetscCall(after_setup());
+  Vec x, b;
+  PetscCall(solver.create_vectors(&x, &b));
+
+  if (!o.quiet)
+    PetscCall(PetscPrintf(comm, "  %8s %-10s %10s %24s %24s %6s %9s %8s\n", "k_red", "mode", "", "CL (re, im)",
+                          "CM (re, im)", "its", "residual", "sec"));
+  std::vector<double> re(qbar.size()), im(qbar.size()), wx(p.X.size());
+  for (double k : o.k_red) {
+    const double omega = k * p.flow.mach; // ω c/a∞ with U∞ = M∞ a∞, c = 1
+    PetscCall(solver.set_frequency(omega));
+    for (std::size_t j = 0; j < modes.size(); ++j) {
+      const double tj = MPI_Wtime();
+      const MotionSource &S = source[j];
+      PetscScalar *bb;
+      PetscCall(VecGetArray(b, &bb));
+      for (std::size_t i = 0; i < qbar.size(); ++i)
+        bb[i] = -PetscScalar(S.dR_dx[i], omega * (S.dR_dxdot[i] + S.dV_q[i]));
+      PetscCall(VecRestoreArray(b, &bb));
+      SolveStats st;
+      PetscCall(solver.solve(b, x, &st));
+      const PetscScalar *xx;
+      PetscCall(VecGetArrayRead(x, &xx));
+      for (std::size_t i = 0; i < qbar.size(); ++i) re[i] = PetscRealPart(xx[i]), im[i] = PetscImaginaryPart(xx[i]);
+      LfdEntry e;
+      if (keep_fields) e.field.assign(xx, xx + qbar.size());
+      PetscCall(VecRestoreArrayRead(x, &xx));
+
+      // L̃ = [∂L/∂q Re q̃ + ∂L/∂x x̃] + i[∂L/∂q Im q̃ + ω ∂L/∂ẋ x̃]
+      for (std::size_t i = 0; i < wx.size(); ++i) wx[i] = omega * dX[j][i];
+      const auto t_re = load_tangent<D>(p.conn, p.scheme, p.axes, p.X, qbar, &re, &dX[j], nullptr, weights, dref[j].data());
+      const auto t_im = load_tangent<D>(p.conn, p.scheme, p.axes, p.X, qbar, &im, nullptr, &wx, weights);
+      e.mode = modes[j].name;
+      e.k_red = k;
+      e.CL = cplx(t_re.CL, t_im.CL);
+      e.CD = cplx(t_re.CD, t_im.CD);
+      e.CM = cplx(t_re.CM, t_im.CM);
+      for (std::size_t f = 0; f < t_re.cp.size(); ++f) e.cp.push_back(cplx(t_re.cp[f], t_im.cp[f]));
+      for (std::size_t i = 0; i < modes.size(); ++i)
+        e.generalized_force.push_back(cplx(t_re.generalized_force[i], t_im.generalized_force[i]));
+      e.linear_iterations = st.iterations;
+      e.true_residual = st.true_residual;
+      e.preconditioner_built = st.preconditioner_built;
+      e.wall_seconds = MPI_Wtime() - tj;
+      if (!o.quiet)
+        PetscCall(PetscPrintf(comm, "  %8.4f %-10s %10s (%10.5f, %10.5f) (%10.5f, %10.5f) %6d %9.2e %8.3f%s\n", k,
+                              e.mode.c_str(), "", e.CL.real(), e.CL.imag(), e.CM.real(), e.CM.imag(),
+                              e.linear_iterations, e.true_residual, e.wall_seconds,
+                              e.preconditioner_built ? " (new PC)" : ""));
+      out->push_back(std::move(e));
+    }
+  }
+  PetscCall(VecDestroy(&x));
+  PetscCall(VecDestroy(&b));
+  summary->seconds_total = MPI_Wtime() - t_start;
+  PetscFunctionReturn(0);
+}
+
+template PetscErrorCode solve_lfd<2>(MPI_Comm, const FlowProblem<2> &, const std::vector<double> &, const LfdOptions &,
+                                     bool, std::vector<LfdEntry> *, LfdSummary *,
+                                     const std::function<PetscErrorCode()> &);
+template PetscErrorCode solve_lfd<3>(MPI_Comm, const FlowProblem<3> &, const std::vector<double> &, const LfdOptions &,
+                                     bool, std::vector<LfdEntry> *, LfdSummary *,
+                                     const std::function<PetscErrorCode()> &);
+
+} // namespace sdeu

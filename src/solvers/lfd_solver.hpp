@@ -1,0 +1,55 @@
+// The linear frequency-domain (small-disturbance Euler) solve, Eqs. 6–13 and
+// 20–22 of Kreiselmaier & Laschka (2000) in discrete form: for each reduced
+// frequency k and mode, one complex sparse system
+//   (∂R/∂q + iωV) q̃ = −[∂R/∂x·x̃ + iω(∂R/∂ẋ·x̃ + (∂V/∂x·x̃) q̄)],  ω = k_red U∞/c,
+// then the first-harmonic loads, surface pressure and generalized forces.
+// Complex PETSc only.
+#pragma once
+
+#include <complex>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "mesh/motion_modes.hpp"
+#include "precond/frequency_sweep_solver.hpp"
+#include "solvers/flow_problem.hpp"
+
+namespace sdeu {
+
+using cplx = std::complex<double>;
+
+struct LfdOptions {
+  std::vector<double> k_red{0.1};
+  std::vector<std::string> modes{"pitch"};
+  double pitch_axis = 0.25, flap_hinge = 0.75;
+  DeformationOptions deformation;
+  bool frozen_limiter = false;
+  SweepSolverOptions solver;
+  bool quiet = false;
+};
+
+struct LfdEntry {
+  std::string mode;
+  double k_red = 0.0;
+  cplx CL, CD, CM;
+  std::vector<cplx> cp;                 // per wall face (order of surface_pressure)
+  std::vector<cplx> generalized_force;  // Q_ij for i over all modes, this mode j
+  std::vector<cplx> field;              // q̃ per cell (kept only if asked)
+  int linear_iterations = 0;
+  double true_residual = 0.0, wall_seconds = 0.0;
+  bool preconditioner_built = false;
+};
+
+struct LfdSummary {
+  double seconds_assembly = 0.0, seconds_source = 0.0, seconds_total = 0.0;
+  std::string solver;
+  std::vector<double> cp_x, cp_y, cp_mean; // surface points and steady c_p
+};
+
+template <int D>
+PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vector<double> &qbar, const LfdOptions &o,
+                         bool keep_fields, std::vector<LfdEntry> *out, LfdSummary *summary,
+                         const std::function<PetscErrorCode()> &after_setup = {});
+
+} // namespace sdeu
