@@ -32,7 +32,8 @@ file(GLOB SDEU_CORE_SOURCES CONFIGURE_DEPENDS
 add_library(sdeu_core STATIC ${SDEU_CORE_SOURCES})
 target_include_directories(sdeu_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sdeu_core PUBLIC Eigen3::Eigen)
-target_compile_definitions(sdeu_core PUBLIC SDEU_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_compile_definitions(sdeu_core PUBLIC SDEU_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  SDEU_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts")
 
 # --- PETSc layer, once per flavour -------------------------------------------
 # shared by both flavours; then what only real (steady, time domain) and only

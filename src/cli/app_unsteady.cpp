@@ -1,5 +1,133 @@
-#include "cli/app.hpp"
+// `sdeu unsteady`: the nonlinear time-domain reference at finite amplitude.
+// Writes unsteady.json and unsteady_<mode>_k<k>.json (same content), and
+// unsteady_<mode>_k<k>_history.csv with the load history.
+#include <cmath>
+#include <cstdio>
+
+#include "cli/app_common.hpp"
+#include "cli/options.hpp"
+#include "io/csv.hpp"
+#include "io/state_file.hpp"
+#include "solvers/unsteady_solver.hpp"
+
 namespace sdeu {
-PetscErrorCode app_unsteady(AppContext &ctx) { SETERRQ(ctx.comm, PETSC_ERR_SUP, "sdeu unsteady: not built yet"); }
-PetscErrorCode app_summary(AppContext &ctx) { SETERRQ(ctx.comm, PETSC_ERR_SUP, "sdeu run: summary not built yet"); }
+
+namespace {
+
+PetscErrorCode read_unsteady_options(UnsteadyOptions *o, double *amplitude_input, bool quiet) {
+  std::string deformation = "blend";
+  PetscFunctionBeginUser;
+  PetscCall(opt::get_string("-unsteady_mode", &o->mode));
+  PetscCall(opt::get_real("-unsteady_k_red", &o->k_red, 0.0, 50.0, true));
+  PetscCall(opt::get_real("-unsteady_amplitude", amplitude_input, 0.0, 10.0, true));
+  PetscCall(opt::get_int("-unsteady_periods", &o->periods, 1, 10000));
+  PetscCall(opt::get_int("-unsteady_steps_per_period", &o->steps_per_period, 4, 1000000));
+  PetscCall(opt::get_real("-unsteady_inner_rtol", &o->inner_rtol, 0.0, 1.0));
+  PetscCall(opt::get_int("-unsteady_inner_max_it", &o->inner_max_it, 1, 1000));
+  PetscCall(opt::get_int("-unsteady_harmonics", &o->harmonics, 1, 10));
+  PetscCall(opt::get_real("-pitch_axis", &o->pitch_axis, -2.0, 3.0));
+  PetscCall(opt::get_real("-flap_hinge", &o->flap_hinge, 0.0, 1.0));
+  PetscCall(opt::get_choice("-lfd_deformation", {"blend", "rigid"}, &deformation));
+  PetscCall(opt::get_real("-lfd_decay_radius", &o->deformation.decay_radius, 0.0, 1e6, true));
+  o->deformation.kind = deformation == "rigid" ? Deformation::Rigid : Deformation::Blend;
+  // degrees for the angular modes (pitch, flap), chords for plunge
+  o->amplitude = o->mode == "plunge" || o->mode.rfind("file:", 0) == 0 ? *amplitude_input
+                                                                         : degrees_to_radians(*amplitude_input);
+  o->quiet = quiet;
+  PetscFunctionReturn(0);
 }
+
+template <int D>
+PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const UnsteadyOptions &o, double amp_in) {
+  FlowProblem<D> p;
+  StateHeader h;
+  std::vector<double> qbar;
+  UnsteadyResult res;
+  PetscFunctionBeginUser;
+  const std::string state_path = ctx.output_dir + "/steady.state";
+  PetscCall(guarded(ctx.comm, [&] {
+    p = make_flow_problem<D>(std::move(grid), flow);
+    qbar = read_state(state_path, &h);
+  }));
+  PetscCheck(h.grid_signature == grid_signature(p.grid) && h.dim == D && std::abs(h.mach - flow.mach) < 1e-12 &&
+                 std::abs(h.alpha_deg - flow.alpha_deg) < 1e-12,
+             ctx.comm, PETSC_ERR_USER_INPUT, "steady state %s is for another grid or flow: rerun sdeu steady",
+             state_path.c_str());
+  if (!ctx.quiet)
+    PetscCall(PetscPrintf(ctx.comm, "sdeu unsteady: %s, %zu cells, %s k_red %g amplitude %g, %d periods x %d steps\n",
+                          ctx.case_name.c_str(), p.conn.cells, o.mode.c_str(), o.k_red, amp_in, o.periods,
+                          o.steps_per_period));
+  PetscCall(solve_unsteady<D>(ctx.comm, p, qbar, o, &res,
+                              [&] { return check_options_used(ctx, kCmdUnsteady, "-unsteady_"); }));
+  Json j = Json::object();
+  j["case"] = ctx.case_name;
+  j["mode"] = o.mode;
+  j["k_red"] = o.k_red;
+  j["amplitude"] = amp_in;
+  j["amplitude_units"] = o.mode == "plunge" ? "chord" : "deg";
+  j["mach"] = flow.mach;
+  j["alpha_deg"] = flow.alpha_deg;
+  j["CL"] = Json::pair(res.CL1.real(), res.CL1.imag());
+  j["CM"] = Json::pair(res.CM1.real(), res.CM1.imag());
+  j["CL_mean"] = res.CL_mean;
+  j["CM_mean"] = res.CM_mean;
+  Json hl = Json::array(), hm = Json::array();
+  for (std::size_t n = 0; n < res.CL_harmonics.size(); ++n) {
+    hl.push(Json::pair(res.CL_harmonics[n].real(), res.CL_harmonics[n].imag()));
+    hm.push(Json::pair(res.CM_harmonics[n].real(), res.CM_harmonics[n].imag()));
+  }
+  j["CL_harmonics"] = hl;
+  j["CM_harmonics"] = hm;
+  j["periods"] = o.periods;
+  j["steps_per_period"] = o.steps_per_period;
+  j["periodicity_error"] = res.periodicity_error;
+  j["newton_iterations"] = res.newton_iterations;
+  j["linear_iterations"] = res.linear_iterations;
+  j["unconverged_steps"] = res.unconverged_steps;
+  j["inner_rtol"] = o.inner_rtol;
+  j["worst_inner_ratio"] = res.worst_inner_ratio;
+  j["wall_seconds"] = res.wall_seconds;
+  j["conventions"] = "first harmonics per unit amplitude (per radian for pitch), as lfd.json";
+  char tag[64];
+  std::snprintf(tag, sizeof tag, "unsteady_%s_k%.4g", o.mode.c_str(), o.k_red);
+  std::vector<std::vector<double>> rows;
+  for (std::size_t k = 0; k < res.t.size(); ++k) rows.push_back({res.t[k], res.a[k], res.CL[k], res.CD[k], res.CM[k]});
+  PetscCall(prepare_output(ctx));
+  PetscCall(guarded(ctx.comm, [&] {
+    write_csv(ctx.output_dir + "/" + tag + "_history.csv", {"t", "a", "CL", "CD", "CM"}, rows,
+              "time in chord / a_inf; a: mode amplitude (radians for pitch)");
+  }));
+  PetscCall(write_json(ctx, std::string(tag) + ".json", j));
+  PetscCall(write_json(ctx, "unsteady.json", j));
+  if (!ctx.quiet)
+    PetscCall(PetscPrintf(ctx.comm,
+                          "  CL1 (%.5f, %.5f)  CM1 (%.5f, %.5f)  per unit amplitude; periodicity error %.2e; %.1f s\n",
+                          res.CL1.real(), res.CL1.imag(), res.CM1.real(), res.CM1.imag(), res.periodicity_error,
+                          res.wall_seconds));
+  PetscCheck(res.unconverged_steps == 0, ctx.comm, PETSC_ERR_NOT_CONVERGED,
+             "%d time steps did not reach the inner tolerance %g (worst %.2e); results written but not trustworthy",
+             res.unconverged_steps, o.inner_rtol, res.worst_inner_ratio);
+  PetscFunctionReturn(0);
+}
+
+} // namespace
+
+PetscErrorCode app_unsteady(AppContext &ctx) {
+  PetscLogStage stage;
+  Grid grid;
+  FlowSpec flow;
+  UnsteadyOptions o;
+  double amp = 1.0;
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogStageRegister("TimeDomain", &stage));
+  PetscCall(PetscLogStagePush(stage));
+  PetscCall(make_case_grid(ctx, &grid));
+  PetscCall(read_flow_spec(&flow));
+  PetscCall(read_unsteady_options(&o, &amp, ctx.quiet));
+  if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, o, amp));
+  else PetscCall(run<3>(ctx, std::move(grid), flow, o, amp));
+  PetscCall(PetscLogStagePop());
+  PetscFunctionReturn(0);
+}
+
+} // namespace sdeu

@@ -71,9 +71,14 @@ std::vector<double> surface_distribution(const AirfoilGeometry &g, int n, const 
     }
     return cum.back();
   };
-  double glo = 0.0, ghi = 1e3;
-  if (integrate(glo) <= n) ghi = glo; // fewer cells than the spacings allow at g = 0: uniform-ish
-  else if (integrate(ghi) >= n) glo = ghi;
+  const double gmax = 0.5; // growth ≈ ratio of neighbouring cells − 1
+  double glo = 0.0, ghi = gmax;
+  if (integrate(glo) <= n) ghi = glo; // more cells than needed at g = 0: uniform, finer than asked
+  else if (integrate(ghi) > n)
+    throw std::runtime_error("make_c_grid: the surface spacings (le_spacing " + num(o.le_spacing) + ", te_spacing " +
+                             num(o.te_spacing) + (band ? ", band_spacing " + num(o.band_spacing) : std::string()) +
+                             ") need " + std::to_string(int(std::ceil(integrate(ghi)))) +
+                             " surface cells at a growth ratio of 1.5; ni - 2*ni_wake = " + std::to_string(n));
   else
     for (int it = 0; it < 200 && ghi - glo > 1e-12 * ghi; ++it) {
       const double gm = 0.5 * (glo + ghi);
@@ -216,31 +221,44 @@ Grid make_c_grid(const AirfoilGeometry &g, const CGridOptions &o) {
   // Wanted j-line directions at j = 0: the normal (r_ξ turned +90°); on the
   // wake cut (0, ∓1). Sharp TE: each half of the field has a slightly concave
   // corner there, where surface normals converge onto the wake lines; the
-  // directions turn from the surface normal to the wake normal over
-  // te_normal_blend of surface length.
+  // directions turn from the surface normal to the wake normal over a blend
+  // length along the surface. Blunt TE: the base midpoint is a 90° concave
+  // corner; its direction is the bisector (1, ∓1)/√2, kept along the base,
+  // and the directions turn from it to the wake normal along the wake and to
+  // the surface normal along the surface. Blend lengths: at least
+  // te_normal_blend and 0.75·θ·normal_blend where the directions converge (θ
+  // the turn), so that the initial lines, which follow them for about
+  // normal_blend, cannot cross.
   std::vector<double> wnx(ni + 1), wny(ni + 1);
-  // Blend length per side: at least te_normal_blend, and long enough that the
-  // initial lines (straight along n for ~normal_blend) do not converge too
-  // fast: 0.75·θ·normal_blend, θ the angle between surface and wake normal.
-  auto side_blend = [&](int i0, int i1, double wy) {
-    const double tx = xi[i1] - xi[i0], ty = yi[i1] - yi[i0], tl = std::hypot(tx, ty);
-    const double th = std::acos(std::clamp((-ty / tl) * 0.0 + (tx / tl) * wy, -1.0, 1.0));
-    return std::max(o.te_normal_blend, 0.75 * th * o.normal_blend);
+  auto smooth = [](double d, double L) { const double w = L > 0 ? std::min(1.0, d / L) : 1.0; return w * w * (3 - 2 * w); };
+  auto side_theta = [&](int i0, int i1, double wy) { // angle between surface normal and (0, wy)
+    const double tx = xi[i1] - xi[i0], ty = yi[i1] - yi[i0];
+    return std::acos(std::clamp(tx / std::hypot(tx, ty) * wy, -1.0, 1.0));
   };
-  const double blend_lo = side_blend(itl, itl + 1, -1.0), blend_up = side_blend(itu - 1, itu, 1.0);
+  const double conv = 0.75 * o.normal_blend;
+  const double blend_lo = g.sharp_te ? std::max(o.te_normal_blend, conv * side_theta(itl, itl + 1, -1.0)) : o.te_normal_blend;
+  const double blend_up = g.sharp_te ? std::max(o.te_normal_blend, conv * side_theta(itu - 1, itu, 1.0)) : o.te_normal_blend;
+  const double blend_wake = g.sharp_te ? 0.0 : std::max(o.te_normal_blend, conv * M_PI / 4);
+  const double s_base_lo = g.sharp_te ? 0.0 : g.s[g.breaks[1]], s_base_up = g.sharp_te ? 1.0 : g.s[g.breaks[2]];
   for (int i = 0; i <= ni; ++i) {
     const int ip = std::min(i + 1, ni), im = std::max(i - 1, 0);
     const double tx = xi[ip] - xi[im], ty = yi[ip] - yi[im], tl = std::hypot(tx, ty);
-    double nx = -ty / tl, ny = tx / tl;
-    if (i < itl || i > itu) { nx = 0.0; ny = i < itl ? -1.0 : 1.0; }
-    else if (g.sharp_te) {
-      const double d = std::min(sp[i - itl], 1.0 - sp[i - itl]) * g.length;
-      const bool lower = sp[i - itl] < g.s_le;
-      const double L = lower ? blend_lo : blend_up, wy = lower ? -1.0 : 1.0;
-      const double w = L > 0 ? std::min(1.0, d / L) : 1.0, sw = w * w * (3 - 2 * w);
-      nx *= sw;
-      ny = sw * ny + (1 - sw) * wy;
+    const bool lower = i <= itl || (i < itu && sp[i - itl] < g.s_le);
+    const double wy = lower ? -1.0 : 1.0;
+    // direction at the TE: the wake normal (sharp) or the base bisector (blunt)
+    const double ex = g.sharp_te ? 0.0 : M_SQRT1_2, ey = g.sharp_te ? wy : wy * M_SQRT1_2;
+    double nx = -ty / tl, ny = tx / tl, sw = 1.0;
+    if (i < itl || i > itu) {
+      nx = 0.0;
+      ny = wy;
+      sw = smooth(wd[i < itl ? itl - i : i - itu], blend_wake);
+    } else {
+      const double sv = sp[i - itl];
+      const double d = (lower ? sv - s_base_lo : s_base_up - sv) * g.length;
+      sw = d <= 0 ? 0.0 : smooth(d, lower ? blend_lo : blend_up);
     }
+    nx = sw * nx + (1 - sw) * ex;
+    ny = sw * ny + (1 - sw) * ey;
     const double l = std::hypot(nx, ny);
     wnx[i] = nx / l;
     wny[i] = ny / l;

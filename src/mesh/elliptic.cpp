@@ -7,8 +7,6 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <cstdio>
-#include <cstdlib>
 
 namespace sdeu {
 
@@ -228,8 +226,12 @@ EllipticResult elliptic_smooth(const Block &initial, const EllipticOptions &o) {
           throw std::runtime_error("elliptic_smooth: block '" + B.name + "' initial grid has Jacobian " + num(J) +
                                    " at node (" + std::to_string(i) + "," + std::to_string(j) + ")");
         const double Rx = -(al * xxx - 2 * be * xxe + ga * xee), Ry = -(al * yxx - 2 * be * yxe + ga * yee);
-        s.phi_bg[p] = (Rx * ye - Ry * xe) / (al * J);
-        s.psi_bg[p] = (xx * Ry - yx * Rx) / (ga * J);
+        auto dist = [&](std::size_t q) { return std::hypot(X[q] - X[p], Y[q] - Y[p]); };
+        const double dip = dist(p + 1), dim = dist(p - 1), djp = dist(p + w), djm = dist(p - w);
+        const double phi1 = -2 * (dip - dim) / (dip + dim), psi1 = -2 * (djp - djm) / (djp + djm);
+        const double m = o.background_limit;
+        s.phi_bg[p] = std::clamp((Rx * ye - Ry * xe) / (al * J), phi1 - m, phi1 + m);
+        s.psi_bg[p] = std::clamp((xx * Ry - yx * Rx) / (ga * J), psi1 - m, psi1 + m);
       }
     for (int pass = 0; pass < o.background_smoothing; ++pass) { // (1,2,1)/4 filter in i and j
       for (auto *f : {&s.phi_bg, &s.psi_bg}) {
@@ -308,11 +310,6 @@ EllipticResult elliptic_smooth(const Block &initial, const EllipticOptions &o) {
     if (o.orthogonality_control) s.update_wall_controls();
     change = std::max(s.sweep_j_lines(), s.sweep_i_lines());
     ++it;
-    if (getenv("EDBG") && (it % 20 == 0 || it < 10)) {
-      double pm = 0, qm = 0; int ip = 0, iq = 0;
-      for (int i = 1; i < ni; ++i) { if (std::abs(s.phi_w[i]) > pm) { pm = std::abs(s.phi_w[i]); ip = i; } if (std::abs(s.psi_w[i]) > qm) { qm = std::abs(s.psi_w[i]); iq = i; } }
-      fprintf(stderr, "it %d change %.3e |dphi| %.3f @%d |dpsi| %.3f @%d\n", it, change, pm, ip, qm, iq);
-    }
     if (!std::isfinite(change))
       throw std::runtime_error("elliptic_smooth: block '" + B.name + "' diverged at iteration " + std::to_string(it));
     if (change < o.tolerance) break;

@@ -51,7 +51,8 @@ struct EllipticOptions {
   std::vector<double> wall_control_weight; // optional, ni+1 values in [0,1]: scales the wall
                                  // control per j = 0 node (0: background control only)
   bool orthogonality_control = true; // Steger–Sorenson wall control on/off
-  bool background_control = true;    // φ, ψ that make the initial grid an exact solution
+  bool background_control = true;    // φ, ψ from the initial grid (see above)
+  double background_limit = 1.0;     // max deviation of those from their 1D (spacing-ratio) values
   int background_smoothing = 20;     // (1,2,1) filter passes on them: what smooths the grid
   double decay_a = 0.5, decay_b = 0.5; // P ∝ e^{−a j}, Q ∝ e^{−b j}
   double relaxation = 1.0;       // SLOR factor ω

@@ -42,6 +42,7 @@ struct LoadAxes {
   double moment_axis = 0.25;
   double q_inf = 0.5;       // dynamic pressure, ½M²
   double span = 1.0;        // reference span (3D: area = span × chord)
+  double reference_up = 0.0; // "up" coordinate of the moment reference point
 };
 
 // Wall pressure of face f from its flux: p_w = F_mom·S/|S|². Returns the
@@ -61,10 +62,10 @@ Loads<T> integrate_loads(const Connectivity &conn, const Scheme<D> &s, const Geo
                          const LoadAxes &axes, const double *dref = nullptr) {
   const int up = up_axis<D>();
   T Fx = T(0.0), Fy = T(0.0), Mz = T(0.0);
-  T xref = T(axes.moment_axis), yref = T(0.0);
+  T xref = T(axes.moment_axis), yref = T(axes.reference_up);
   if (dref) {
     xref = make_tangent<T>(axes.moment_axis, dref[0]);
-    yref = make_tangent<T>(0.0, dref[up]);
+    yref = make_tangent<T>(axes.reference_up, dref[up]);
   }
   for (std::size_t fi = conn.interior_faces; fi < conn.faces.size(); ++fi) {
     const Face &f = conn.faces[fi];

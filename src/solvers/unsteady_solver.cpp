@@ -1,0 +1,213 @@
+#include "solvers/unsteady_solver.hpp"
+
+#include <cmath>
+
+#include "jacobian/jacobian_assembly.hpp"
+
+namespace sdeu {
+
+std::complex<double> fourier_coefficient(const std::vector<double> &t, const std::vector<double> &f, std::size_t first,
+                                         std::size_t last, double omega, int n) {
+  std::complex<double> c = 0.0;
+  for (std::size_t k = first; k < last; ++k) c += f[k] * std::exp(std::complex<double>(0.0, -n * omega * t[k]));
+  return c * (n == 0 ? 1.0 : 2.0) / double(last - first);
+}
+
+namespace {
+
+// Volume swept by each face as its nodes move linearly from X0 to X1.
+std::vector<double> swept_volumes(const Connectivity &conn, const std::vector<double> &X0, const std::vector<double> &X1) {
+  std::vector<double> dV(conn.faces.size());
+  std::vector<double> Xm(X0.size());
+  for (std::size_t i = 0; i < X0.size(); ++i) Xm[i] = 0.5 * (X0[i] + X1[i]);
+  const int nn = conn.face_nodes();
+  for (std::size_t fi = 0; fi < conn.faces.size(); ++fi) {
+    const Face &f = conn.faces[fi];
+    const Point<double> S0 = face_area_vector(conn, f, X0.data()), S1 = face_area_vector(conn, f, X1.data());
+    const Point<double> Sm = face_area_vector(conn, f, Xm.data());
+    double v[3] = {0, 0, 0};
+    for (int a = 0; a < nn; ++a)
+      for (int d = 0; d < 3; ++d) v[d] += (X1[3 * f.node[a] + d] - X0[3 * f.node[a] + d]) / nn;
+    // S(t) is linear in t in 2D (then Simpson = trapezoid, exact) and
+    // quadratic in 3D: Simpson's rule integrates it exactly.
+    double s = 0.0;
+    for (int d = 0; d < 3; ++d) s += v[d] * (S0[d] + 4.0 * Sm[d] + S1[d]) / 6.0;
+    dV[fi] = s;
+  }
+  return dV;
+}
+
+} // namespace
+
+template <int D>
+PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std::vector<double> &qbar,
+                              const UnsteadyOptions &o, UnsteadyResult *res,
+                              const std::function<PetscErrorCode()> &after_setup) {
+  constexpr int NV = D + 2;
+  KSP ksp;
+  PC pc;
+  Mat A;
+  Vec b, x;
+  PetscFunctionBeginUser;
+  const double t_start = MPI_Wtime();
+  MotionMode mode;
+  std::vector<double> dX;
+  try {
+    mode = parse_mode(o.mode, o.pitch_axis, o.flap_hinge);
+    dX = grid_perturbation(p.conn, p.X, mode, o.deformation);
+  } catch (const std::exception &e) {
+    SETERRQ(comm, PETSC_ERR_USER_INPUT, "%s", e.what());
+  }
+  const double omega = o.k_red * p.flow.mach;
+  PetscCheck(omega > 0.0, comm, PETSC_ERR_USER_INPUT, "-unsteady_k_red must be positive, got %g", o.k_red);
+  const double period = 2.0 * M_PI / omega, dt = period / o.steps_per_period;
+  auto grid_at = [&](int n) {
+    std::vector<double> X(p.X);
+    const double a = o.amplitude * std::sin(omega * n * dt);
+    for (std::size_t i = 0; i < X.size(); ++i) X[i] += a * dX[i];
+    return X;
+  };
+  double ref[3] = {p.axes.moment_axis, 0.0, 0.0}, dref[3];
+  mode_displacement(mode, D, ref, dref);
+
+  PetscCall(KSPCreate(comm, &ksp));
+  PetscCall(KSPSetOptionsPrefix(ksp, "unsteady_"));
+  PetscCall(KSPSetType(ksp, KSPGMRES));
+  PetscCall(KSPGMRESSetRestart(ksp, 60));
+  PetscCall(KSPGetPC(ksp, &pc));
+  PetscCall(PCSetType(pc, PCILU));
+  PetscCall(PCFactorSetLevels(pc, 1));
+  PetscCall(KSPSetTolerances(ksp, 1e-3, 1e-300, PETSC_DEFAULT, 500));
+  PetscCall(KSPSetFromOptions(ksp));
+  PetscCall(create_flow_matrix(comm, p.conn, NV, "unsteady_", MATBAIJ, &A));
+  PetscCall(MatCreateVecs(A, &x, &b));
+  if (after_setup) PetscCall(after_setup());
+
+  const int nsteps = o.periods * o.steps_per_period;
+  std::vector<double> q(qbar), q_old(qbar), q_new(qbar.size()), R(qbar.size()), dq(qbar.size());
+  std::vector<double> X_old = p.X, X = p.X, V_old = p.geom.volume, V = p.geom.volume;
+  std::vector<double> dV_prev(p.conn.faces.size(), 0.0);
+  std::vector<PetscScalar> diag(p.conn.cells);
+  auto record = [&](double t, const std::vector<double> &Xn, const std::vector<double> &qn, const Geometry<double> &g) {
+    // body-fixed moment reference: the reference point moves with the body
+    const double a = o.amplitude * std::sin(omega * t);
+    LoadAxes axes = p.axes;
+    axes.moment_axis += a * dref[0];
+    axes.reference_up += a * dref[up_axis<D>()];
+    const Loads<double> L = integrate_loads<D, double>(p.conn, p.scheme, g, Xn.data(), qn.data(), axes);
+    res->t.push_back(t);
+    res->a.push_back(a);
+    res->CL.push_back(L.CL);
+    res->CD.push_back(L.CD);
+    res->CM.push_back(L.CM);
+  };
+  record(0.0, X, q, p.geom);
+  if (!o.quiet)
+    PetscCall(PetscPrintf(comm, "  %6s %9s %10s %10s %10s %5s %5s %10s %8s\n", "step", "t", "a(t)", "CL", "CM", "newt",
+                          "lin", "|R*|/|R*0|", "sec"));
+  for (int n = 0; n < nsteps; ++n) {
+    const bool bdf2 = n > 0;
+    const std::vector<double> X_new = grid_at(n + 1);
+    Geometry<double> g = compute_geometry(p.conn, X_new.data());
+    const std::vector<double> dV = swept_volumes(p.conn, X, X_new);
+    for (std::size_t f = 0; f < g.grid_flux.size(); ++f)
+      g.grid_flux[f] = bdf2 ? (3.0 * dV[f] - dV_prev[f]) / (2.0 * dt) : dV[f] / dt;
+    const std::vector<double> &V_new = g.volume;
+    // R*(q) = c_new V_new q + src + R(q), src = −(c_n V q^n) + c_o V_old q^{n−1}
+    const double c_new = bdf2 ? 1.5 / dt : 1.0 / dt, c_n = bdf2 ? 2.0 / dt : 1.0 / dt, c_o = bdf2 ? 0.5 / dt : 0.0;
+    std::vector<double> src(q.size());
+    for (std::size_t c = 0; c < p.conn.cells; ++c)
+      for (int m = 0; m < NV; ++m)
+        src[NV * c + m] = -c_n * V[c] * q[NV * c + m] + c_o * V_old[c] * q_old[NV * c + m];
+    for (std::size_t c = 0; c < p.conn.cells; ++c) diag[c] = c_new * V_new[c];
+    // predictor: linear extrapolation in time
+    for (std::size_t i = 0; i < q.size(); ++i) q_new[i] = bdf2 ? 2.0 * q[i] - q_old[i] : q[i];
+    auto dual_residual = [&](const std::vector<double> &qq) {
+      residual<D>(p.conn, p.scheme, g, qq.data(), R.data());
+      double s = 0.0;
+      for (std::size_t c = 0; c < p.conn.cells; ++c)
+        for (int m = 0; m < NV; ++m) {
+          const std::size_t i = NV * c + m;
+          R[i] += c_new * V_new[c] * qq[i] + src[i];
+          s += R[i] * R[i];
+        }
+      return std::sqrt(s);
+    };
+    double r0 = dual_residual(q_new), r = r0;
+    int newton = 0, lin = 0;
+    PetscCheck(std::isfinite(r0), comm, PETSC_ERR_FP, "non-finite residual at time step %d", n + 1);
+    while (r > o.inner_rtol * r0 && r > o.inner_atol && newton < o.inner_max_it) {
+      PetscCall(assemble_flow_jacobian<D>(p.conn, p.scheme, g, q_new.data(), diag.data(), A));
+      PetscCall(KSPSetOperators(ksp, A, A));
+      PetscScalar *bb;
+      PetscCall(VecGetArray(b, &bb));
+      for (std::size_t i = 0; i < R.size(); ++i) bb[i] = -R[i];
+      PetscCall(VecRestoreArray(b, &bb));
+      PetscCall(KSPSolve(ksp, b, x));
+      PetscInt its;
+      PetscCall(KSPGetIterationNumber(ksp, &its));
+      lin += int(its);
+      const PetscScalar *xx;
+      PetscCall(VecGetArrayRead(x, &xx));
+      for (std::size_t i = 0; i < q.size(); ++i) q_new[i] += PetscRealPart(xx[i]);
+      PetscCall(VecRestoreArrayRead(x, &xx));
+      r = dual_residual(q_new);
+      ++newton;
+      PetscCheck(std::isfinite(r), comm, PETSC_ERR_FP, "non-finite residual at time step %d, Newton iteration %d",
+                 n + 1, newton);
+    }
+    if (r > o.inner_rtol * r0 && r > o.inner_atol) res->unconverged_steps++;
+    res->worst_inner_ratio = std::max(res->worst_inner_ratio, r0 > 0 ? r / r0 : 0.0);
+    res->newton_iterations += newton;
+    res->linear_iterations += lin;
+    q_old.swap(q);
+    q.swap(q_new);
+    X_old.swap(X);
+    X = X_new;
+    V_old.swap(V);
+    V = V_new;
+    dV_prev = dV;
+    record((n + 1) * dt, X, q, g);
+    if (!o.quiet && ((n + 1) % std::max(1, o.steps_per_period / 8) == 0 || n + 1 == nsteps))
+      PetscCall(PetscPrintf(comm, "  %6d %9.4f %10.3e %10.6f %10.6f %5d %5d %10.2e %8.2f\n", n + 1, (n + 1) * dt,
+                            res->a.back(), res->CL.back(), res->CM.back(), newton, lin, r0 > 0 ? r / r0 : 0.0,
+                            MPI_Wtime() - t_start));
+  }
+  res->steps = nsteps;
+
+  // Fourier analysis of the last period (samples t_k, k = N−P+1..N) and the one before.
+  const std::size_t N = res->t.size(), P = std::size_t(o.steps_per_period);
+  const std::complex<double> motion(0.0, -o.amplitude); // a(t) = A sin ωt = Re(−iA e^{iωt})
+  auto transfer = [&](const std::vector<double> &f, std::size_t first, int n) {
+    return fourier_coefficient(res->t, f, first, first + P, omega, n) / std::pow(motion, n);
+  };
+  res->CL1 = transfer(res->CL, N - P, 1);
+  res->CM1 = transfer(res->CM, N - P, 1);
+  res->CL_mean = fourier_coefficient(res->t, res->CL, N - P, N, omega, 0).real();
+  res->CM_mean = fourier_coefficient(res->t, res->CM, N - P, N, omega, 0).real();
+  for (int h = 1; h <= o.harmonics; ++h) {
+    res->CL_harmonics.push_back(transfer(res->CL, N - P, h));
+    res->CM_harmonics.push_back(transfer(res->CM, N - P, h));
+  }
+  if (N >= 2 * P + 1) {
+    const std::complex<double> before = transfer(res->CL, N - 2 * P, 1);
+    res->periodicity_error = std::abs(res->CL1 - before) / std::max(1e-300, std::abs(res->CL1));
+  } else {
+    res->periodicity_error = NAN;
+  }
+  res->wall_seconds = MPI_Wtime() - t_start;
+  PetscCall(VecDestroy(&x));
+  PetscCall(VecDestroy(&b));
+  PetscCall(MatDestroy(&A));
+  PetscCall(KSPDestroy(&ksp));
+  PetscFunctionReturn(0);
+}
+
+template PetscErrorCode solve_unsteady<2>(MPI_Comm, const FlowProblem<2> &, const std::vector<double> &,
+                                          const UnsteadyOptions &, UnsteadyResult *,
+                                          const std::function<PetscErrorCode()> &);
+template PetscErrorCode solve_unsteady<3>(MPI_Comm, const FlowProblem<3> &, const std::vector<double> &,
+                                          const UnsteadyOptions &, UnsteadyResult *,
+                                          const std::function<PetscErrorCode()> &);
+
+} // namespace sdeu

@@ -1,0 +1,175 @@
+// Grid-motion sensitivities (the motion source of the frequency domain and
+// the load linearisation) against central finite differences of the
+// residual, the volumes and the loads on displaced and moving grids; and the
+// linearised geometric conservation law: a free stream is not disturbed by
+// any grid perturbation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "grids_for_tests.hpp"
+#include "jacobian/motion_sensitivity.hpp"
+#include "mesh/motion_modes.hpp"
+
+using namespace sdeu;
+
+namespace {
+
+struct MotionCase {
+  Grid grid;
+  Connectivity conn;
+  std::vector<double> X, q;
+  Scheme<2> s;
+  LoadAxes axes;
+};
+
+MotionCase make_setup(unsigned seed) {
+  MotionCase c;
+  c.grid = test_grids::curved_box(14, 2.0, 0.15);
+  c.grid.patches[0].kind = BoundaryKind::Wall;
+  c.conn = build_connectivity(c.grid);
+  c.X = gather_coordinates(c.grid);
+  c.s.q_inf = free_stream_state<2>(0.7, 0.03, 0.0, c.s.gas);
+  set_limiter_scale<2>(c.s, c.conn, compute_geometry(c.conn, c.X.data()).volume);
+  c.axes.q_inf = 0.5 * 0.49;
+  c.axes.alpha = 0.03;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  c.q.resize(c.conn.cells * 4);
+  for (std::size_t i = 0; i < c.conn.cells; ++i) {
+    Primitive<double, 2> w = to_primitive<2>(c.s.q_inf, c.s.gas);
+    w.rho *= 1 + 0.05 * u(rng);
+    w.p *= 1 + 0.05 * u(rng);
+    w.u[0] += 0.05 * u(rng);
+    w.u[1] += 0.05 * u(rng);
+    const auto qc = to_conserved<2>(w, c.s.gas);
+    for (int m = 0; m < 4; ++m) c.q[4 * i + m] = qc[m];
+  }
+  return c;
+}
+
+std::vector<double> residual_at(const MotionCase &c, const std::vector<double> &X, const std::vector<double> *Xdot) {
+  const auto g = compute_geometry(c.conn, X.data(), Xdot ? Xdot->data() : nullptr);
+  std::vector<double> R(c.q.size());
+  residual<2>(c.conn, c.s, g, c.q.data(), R.data());
+  return R;
+}
+
+double rel_error(const std::vector<double> &a, const std::vector<double> &b) {
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) num += std::pow(a[i] - b[i], 2), den += b[i] * b[i];
+  return std::sqrt(num / den);
+}
+
+std::vector<double> axpy(const std::vector<double> &x, double a, const std::vector<double> &y) {
+  std::vector<double> z(x);
+  for (std::size_t i = 0; i < z.size(); ++i) z[i] += a * y[i];
+  return z;
+}
+
+} // namespace
+
+TEST(MotionSource, MatchesFiniteDifferences) {
+  const MotionCase c = make_setup(1);
+  for (const char *name : {"pitch", "plunge", "flap"}) {
+    const MotionMode m = parse_mode(name, 0.3, 0.5);
+    const std::vector<double> dX = grid_perturbation(c.conn, c.X, m, DeformationOptions{});
+    const MotionSource S = motion_source<2>(c.conn, c.s, c.X, c.q, dX);
+    const double e = 1e-6;
+    // ∂R/∂x·x̃
+    std::vector<double> fd(c.q.size());
+    const auto Rp = residual_at(c, axpy(c.X, e, dX), nullptr), Rm = residual_at(c, axpy(c.X, -e, dX), nullptr);
+    for (std::size_t i = 0; i < fd.size(); ++i) fd[i] = (Rp[i] - Rm[i]) / (2 * e);
+    EXPECT_LT(rel_error(S.dR_dx, fd), 1e-7) << name;
+    // ∂R/∂ẋ·x̃
+    const std::vector<double> zero(c.X.size(), 0.0), vp = axpy(zero, e, dX), vm = axpy(zero, -e, dX);
+    const auto Sp = residual_at(c, c.X, &vp), Sm = residual_at(c, c.X, &vm);
+    for (std::size_t i = 0; i < fd.size(); ++i) fd[i] = (Sp[i] - Sm[i]) / (2 * e);
+    EXPECT_LT(rel_error(S.dR_dxdot, fd), 1e-7) << name;
+    // (∂V/∂x·x̃) q̄
+    const auto Xp = axpy(c.X, e, dX), Xm = axpy(c.X, -e, dX);
+    for (std::size_t cell = 0; cell < c.conn.cells; ++cell) {
+      const double dV = (cell_volume(c.conn, cell, Xp.data()) - cell_volume(c.conn, cell, Xm.data())) / (2 * e);
+      for (int k = 0; k < 4; ++k) fd[4 * cell + k] = dV * c.q[4 * cell + k];
+    }
+    EXPECT_LT(rel_error(S.dV_q, fd), 1e-7) << name;
+  }
+}
+
+TEST(MotionSource, FreeStreamIsNotDisturbedByGridMotion) {
+  MotionCase c = make_setup(2);
+  c.grid.patches[0].kind = BoundaryKind::FarField; // no wall: a free stream everywhere
+  c.conn = build_connectivity(c.grid);
+  const auto q = uniform_state<2>(c.conn, c.s.q_inf);
+  for (const char *name : {"pitch", "plunge"}) {
+    DeformationOptions rigid;
+    rigid.kind = Deformation::Rigid;
+    const std::vector<double> dX = grid_perturbation(c.conn, c.X, parse_mode(name, 0.25, 0.75), rigid);
+    const MotionSource S = motion_source<2>(c.conn, c.s, c.X, q, dX);
+    double scale = 0.0, dx = 0.0, dt = 0.0;
+    for (std::size_t i = 0; i < S.dR_dx.size(); ++i) {
+      scale = std::max(scale, std::abs(S.dR_dxdot[i]));
+      dx = std::max(dx, std::abs(S.dR_dx[i]));
+      dt = std::max(dt, std::abs(S.dR_dxdot[i] + S.dV_q[i]));
+    }
+    EXPECT_LT(dx, 1e-13) << name;                 // perturbed metrics still close: Σ S̃_f = 0
+    EXPECT_LT(dt, 1e-13 * (1 + scale)) << name;   // linearised GCL: Σ x̃_f·S̄_f = Ṽ
+  }
+}
+
+TEST(LoadTangent, MatchesFiniteDifferences) {
+  const MotionCase c = make_setup(3);
+  const MotionMode m = parse_mode("pitch", 0.25, 0.75);
+  const std::vector<double> dX = grid_perturbation(c.conn, c.X, m, DeformationOptions{});
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> dq(c.q.size());
+  for (auto &x : dq) x = 0.01 * u(rng);
+  const double e = 1e-6;
+  auto loads = [&](const std::vector<double> &q, const std::vector<double> &X, const std::vector<double> *Xdot) {
+    const auto g = compute_geometry(c.conn, X.data(), Xdot ? Xdot->data() : nullptr);
+    return integrate_loads<2, double>(c.conn, c.s, g, X.data(), q.data(), c.axes);
+  };
+  const std::vector<std::vector<double>> none;
+  // along q
+  {
+    const auto t = load_tangent<2>(c.conn, c.s, c.axes, c.X, c.q, &dq, nullptr, nullptr, none);
+    const auto Lp = loads(axpy(c.q, e, dq), c.X, nullptr), Lm = loads(axpy(c.q, -e, dq), c.X, nullptr);
+    EXPECT_NEAR(t.CL, (Lp.CL - Lm.CL) / (2 * e), 1e-7 * (1 + std::abs(t.CL)));
+    EXPECT_NEAR(t.CM, (Lp.CM - Lm.CM) / (2 * e), 1e-7 * (1 + std::abs(t.CM)));
+  }
+  // along x and ẋ
+  {
+    const auto t = load_tangent<2>(c.conn, c.s, c.axes, c.X, c.q, nullptr, &dX, nullptr, none);
+    const auto Lp = loads(c.q, axpy(c.X, e, dX), nullptr), Lm = loads(c.q, axpy(c.X, -e, dX), nullptr);
+    EXPECT_NEAR(t.CL, (Lp.CL - Lm.CL) / (2 * e), 1e-7 * (1 + std::abs(t.CL)));
+    EXPECT_NEAR(t.CD, (Lp.CD - Lm.CD) / (2 * e), 1e-7 * (1 + std::abs(t.CD)));
+    const std::vector<double> zero(c.X.size(), 0.0), vp = axpy(zero, e, dX), vm = axpy(zero, -e, dX);
+    const auto s = load_tangent<2>(c.conn, c.s, c.axes, c.X, c.q, nullptr, nullptr, &dX, none);
+    const auto Vp = loads(c.q, c.X, &vp), Vm = loads(c.q, c.X, &vm);
+    EXPECT_NEAR(s.CL, (Vp.CL - Vm.CL) / (2 * e), 1e-7 * (1 + std::abs(s.CL)));
+    EXPECT_NEAR(s.CM, (Vp.CM - Vm.CM) / (2 * e), 1e-7 * (1 + std::abs(s.CM)));
+  }
+}
+
+TEST(Deformation, WallFollowsTheModeAndFarFieldStays) {
+  const MotionCase c = make_setup(4);
+  const MotionMode m = parse_mode("pitch", 0.25, 0.75);
+  DeformationOptions o;
+  o.decay_radius = 1.5;
+  const std::vector<double> dX = grid_perturbation(c.conn, c.X, m, o);
+  for (int n : wall_nodes(c.conn)) {
+    double d[3];
+    mode_displacement(m, 2, &c.X[3 * n], d);
+    EXPECT_DOUBLE_EQ(dX[3 * n], d[0]);
+    EXPECT_DOUBLE_EQ(dX[3 * n + 1], d[1]);
+  }
+  // nodes farther than the decay radius from the wall do not move
+  const auto wn = wall_nodes(c.conn);
+  for (std::size_t n = 0; n < c.conn.nodes; ++n) {
+    double dmin = 1e300;
+    for (int w : wn) dmin = std::min(dmin, std::hypot(c.X[3 * n] - c.X[3 * w], c.X[3 * n + 1] - c.X[3 * w + 1]));
+    if (dmin > 1.5) EXPECT_EQ(dX[3 * n] * dX[3 * n] + dX[3 * n + 1] * dX[3 * n + 1], 0.0);
+  }
+}
