@@ -31,7 +31,6 @@ success, 2 on usage errors or when OUTPUT_DIR has neither steady.json nor lfd.js
 import argparse
 import csv
 import glob
-import io
 import json
 import math
 import os
@@ -203,26 +202,26 @@ def read_csv_table(path):
     """A solver CSV: '#' comment lines, a header, numeric rows -> (columns, rows, comments)."""
     comments, lines = [], []
     with open(path, "r", encoding="utf-8", errors="replace") as f:
-        for line in f:
+        for lineno, line in enumerate(f, start=1):
             s = line.strip()
             if not s:
                 continue
             if s.startswith("#"):
                 comments.append(s.lstrip("#").strip())
             else:
-                lines.append(s)
+                lines.append((lineno, s))
     if not lines:
         raise InputError("%s: no header line" % path)
-    reader = csv.reader(io.StringIO("\n".join(lines)))
-    header = [h.strip() for h in next(reader)]
+    header = [h.strip() for h in next(csv.reader([lines[0][1]]))]
     rows = []
-    for n, row in enumerate(reader, start=2):
+    for lineno, text in lines[1:]:
+        row = next(csv.reader([text]))
         if len(row) != len(header):
-            raise InputError("%s: data line %d has %d fields, the header has %d" % (path, n, len(row), len(header)))
+            raise InputError("%s: line %d has %d fields, the header has %d" % (path, lineno, len(row), len(header)))
         try:
             rows.append([float(v) for v in row])
         except ValueError:
-            raise InputError("%s: data line %d is not numeric: %s" % (path, n, ",".join(row)))
+            raise InputError("%s: line %d is not numeric: %s" % (path, lineno, text))
     return header, rows, comments
 
 
@@ -302,9 +301,14 @@ class Plotter:
         self.skipped.append((name, why))
         print("skipped %s: %s" % (name, why))
 
-    def suptitle(self, fig, what):
-        t = what if not self.title else "%s\n%s" % (self.title, what)
-        fig.suptitle(t, fontsize=11)
+    def suptitle(self, fig, *lines):
+        """Title lines (the --title first, empty ones dropped); returns the figure
+        fraction left below them for the axes."""
+        lines = [l for l in (self.title,) + lines if l]
+        if lines:
+            fig.suptitle("\n".join(lines), fontsize=11)
+        h = fig.get_size_inches()[1]
+        return 1.0 - (0.06 + 0.19 * len(lines)) / h
 
 
 def unit_of(mode):
@@ -329,6 +333,17 @@ def conditions(*dicts):
     return ""
 
 
+REF_STYLES = [("0.3", "--"), ("C4", (0, (6, 2))), ("C5", (0, (3, 1, 1, 1))), ("C8", (0, (8, 3, 2, 3)))]
+
+
+def k_axis(ax, ks):
+    """k_red axis from 0 (a single frequency otherwise gets a meaningless range)."""
+    ks = [k for k in ks if math.isfinite(k)]
+    if ks and min(ks) >= 0:
+        kmax = max(ks)
+        ax.set_xlim((-0.03 * kmax, 1.06 * kmax) if kmax > 0 else (-0.03, 1.0))
+
+
 def plot_loads(P, mode, lfd_hdr, lfd, pseudo, unsteady, refs, cond):
     plt = P.plt
     unit = unit_of(mode)
@@ -350,9 +365,12 @@ def plot_loads(P, mode, lfd_hdr, lfd, pseudo, unsteady, refs, cond):
     for key, part, ax, lab in panels:
         get = (lambda z: z.real) if part == "real" else (lambda z: z.imag)
         sym = "c_{L,1}" if key == "CL" else "c_{M,1}"
-        for r in R:
+        for n, r in enumerate(R):
             if key in r:
-                ax.plot(r["k_red"], [get(z) for z in r[key]], "--", color="0.35", lw=1.3, label=r["label"])
+                few = len(r["k_red"]) <= 15
+                ax.plot(r["k_red"], [get(z) for z in r[key]], linestyle=REF_STYLES[n % len(REF_STYLES)][1],
+                        color=REF_STYLES[n % len(REF_STYLES)][0], lw=1.3, marker="." if few else None,
+                        label=r["label"])
         if L:
             ax.plot([e["k_red"] for e in L], [get(e[key]) for e in L], "-o", color="C0", ms=ms, lw=1.5,
                     label="SDEu (linearized, frequency domain)")
@@ -366,6 +384,7 @@ def plot_loads(P, mode, lfd_hdr, lfd, pseudo, unsteady, refs, cond):
         if key == "CM" and m_axis is not None:
             ylabel = "%s $%s$  [%s, about x/c = %.4g]" % (lab, sym, unit, float(m_axis))
         ax.set_ylabel(ylabel, fontsize=9)
+        k_axis(ax, [e["k_red"] for e in L + S + T] + [k for r in R for k in r["k_red"]])
         ax.grid(True, alpha=0.3)
         ax.axhline(0.0, color="k", lw=0.6)
     for ax in axes[1]:
@@ -382,10 +401,8 @@ def plot_loads(P, mode, lfd_hdr, lfd, pseudo, unsteady, refs, cond):
     what = "first harmonic of lift and moment, %s mode" % mode
     if hdr.get("pitch_axis") is not None and stem == "pitch":
         what += " about x/c = %.4g" % float(hdr["pitch_axis"])
-    if cond:
-        what = cond + " — " + what
-    P.suptitle(fig, what)
-    fig.tight_layout(rect=(0, 0.06, 1, 0.95))
+    top = P.suptitle(fig, cond, what)
+    fig.tight_layout(rect=(0, 0.05, 1, top))
     P.save(fig, "loads_%s.png" % stem)
 
 
@@ -427,10 +444,8 @@ def plot_cp_steady(P, d, cond, steady_hdr):
     notes = [c for c in comments if "NOT CONVERGED" in c.upper()]
     if notes:
         what += "   [%s]" % notes[0]
-    if cond:
-        what = cond + " — " + what
-    P.suptitle(fig, what)
-    fig.tight_layout()
+    top = P.suptitle(fig, cond, what)
+    fig.tight_layout(rect=(0, 0, 1, top))
     P.save(fig, "cp_steady.png")
 
 
@@ -467,12 +482,9 @@ def plot_cp_harmonic(P, d, stem, ktxt, known, cond, unit):
     a2.set_xlabel("x/c")
     a1.legend(fontsize=9, loc="best")
     what = "first-harmonic surface pressure, %s mode, k$_{red}$ = %s" % (stem, ktxt)
-    if not known:
-        what += "  (not in lfd.json: from an earlier run?)"
-    if cond:
-        what = cond + " — " + what
-    P.suptitle(fig, what)
-    fig.subplots_adjust(left=0.14, right=0.97, top=0.91, bottom=0.07)
+    stale = "" if known else "(k not in lfd.json: this file is left from an earlier run)"
+    top = P.suptitle(fig, cond, what, stale)
+    fig.subplots_adjust(left=0.14, right=0.97, top=top, bottom=0.07)
     P.save(fig, "cp_%s_k%s.png" % (stem, ktxt))
 
 
@@ -505,17 +517,15 @@ def plot_cp_overview(P, stem, items, cond, unit):
         ax.set_xlabel("x/c")
     sm = P.mpl.cm.ScalarMappable(norm=norm, cmap=cmap)
     sm.set_array([])
-    fig.tight_layout(rect=(0, 0, 0.9, 0.93))
-    cax = fig.add_axes([0.915, 0.12, 0.018, 0.74])
+    what = "first-harmonic surface pressure, %s mode, %d frequencies" % (stem, len(items))
+    top = P.suptitle(fig, cond, what)
+    fig.tight_layout(rect=(0, 0, 0.9, top))
+    cax = fig.add_axes([0.915, 0.1, 0.018, top - 0.16])
     cb = fig.colorbar(sm, cax=cax)
     cb.set_label("k$_{red}$")
     if len(ks) <= 12:
         cb.set_ticks(ks)
         cb.set_ticklabels([k_tag(k) for k in ks])
-    what = "first-harmonic surface pressure, %s mode, %d frequencies" % (stem, len(items))
-    if cond:
-        what = cond + " — " + what
-    P.suptitle(fig, what)
     P.save(fig, "cp_%s_all.png" % stem)
 
 
@@ -591,14 +601,14 @@ def plot_convergence(P, hist, src, steady_hdr, lfd, pseudo, cond):
                 ax.plot([e["k_red"] for e in S], [e["linear_iterations"] for e in S], "x--", color="C%d" % n,
                         ms=7, label="pseudo time, %s" % m)
         ax.set_xlabel("k$_{red}$")
+        k_axis(ax, [e["k_red"] for e in lin + plin])
         ax.set_ylabel("linear (Krylov) iterations per solve")
         ax.set_ylim(bottom=0)
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=9)
         ax.set_title("frequency-domain solves", fontsize=10)
-    if cond:
-        P.suptitle(fig, cond + " — convergence")
-    fig.tight_layout(rect=(0, 0, 1, 0.93 if (cond or P.title) else 1))
+    top = P.suptitle(fig, cond + " — convergence" if cond else "convergence")
+    fig.tight_layout(rect=(0, 0, 1, top))
     P.save(fig, "convergence.png")
 
 
@@ -642,7 +652,14 @@ def main(argv):
         p_pseudo = os.path.join(outdir, "pseudo_time.json")
         if os.path.exists(p_pseudo):
             _, pseudo = read_results(p_pseudo)
-        unsteady = [read_unsteady(p) for p in sorted(glob.glob(os.path.join(outdir, "unsteady*.json")))]
+        unsteady = []
+        for p in sorted(glob.glob(os.path.join(outdir, "unsteady*.json"))):
+            e = read_unsteady(p)
+            # the solver writes unsteady.json (latest run) and unsteady_<mode>_k<k>.json: keep one of equal points
+            if not any(u["mode"] == e["mode"] and u["k_red"] == e["k_red"] and u["CL"] == e["CL"]
+                       and (u["CM"] == e["CM"] or (math.isnan(u["CM"].real) and math.isnan(e["CM"].real)))
+                       for u in unsteady):
+                unsteady.append(e)
         refs = []
         for r in args.reference:
             if not os.path.exists(r):

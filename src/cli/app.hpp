@@ -31,8 +31,11 @@ PetscErrorCode app_summary(AppContext &ctx);
 
 // Every option given (case file or command line) must be one sdeu knows or a
 // solver option of a known prefix that the solver has read; anything else is
-// an error naming it, with the closest valid name. Call after all options of
-// the command have been read and its solvers set from options.
-PetscErrorCode check_options_used(const AppContext &ctx, unsigned command_mask, const char *solver_prefix);
+// an error naming it, with the closest valid name. Called once after the
+// command's options are read and its solver is set up (solver-prefixed
+// options are skipped then: PETSc reads viewers and monitors only while
+// solving), and once more at the end with `final` to check those.
+PetscErrorCode check_options_used(const AppContext &ctx, unsigned command_mask, const char *solver_prefix,
+                                  bool final = false);
 
 } // namespace sdeu

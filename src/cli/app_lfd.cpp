@@ -222,6 +222,7 @@ PetscErrorCode app_lfd(AppContext &ctx) {
   if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, o, vtk_output));
   else PetscCall(run<3>(ctx, std::move(grid), flow, o, vtk_output));
   PetscCall(PetscLogStagePop());
+  PetscCall(check_options_used(ctx, kCmdLfd, "-lfd_", true));
   PetscFunctionReturn(0);
 }
 

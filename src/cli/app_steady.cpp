@@ -174,6 +174,7 @@ PetscErrorCode app_steady(AppContext &ctx) {
   if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, so, vtk_output));
   else PetscCall(run<3>(ctx, std::move(grid), flow, so, vtk_output));
   PetscCall(PetscLogStagePop());
+  PetscCall(check_options_used(ctx, kCmdSteady, "-steady_", true));
   PetscFunctionReturn(0);
 }
 

@@ -127,6 +127,7 @@ PetscErrorCode app_unsteady(AppContext &ctx) {
   if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, o, amp));
   else PetscCall(run<3>(ctx, std::move(grid), flow, o, amp));
   PetscCall(PetscLogStagePop());
+  PetscCall(check_options_used(ctx, kCmdUnsteady, "-unsteady_", true));
   PetscFunctionReturn(0);
 }
 

@@ -29,7 +29,7 @@ bool starts_with(const std::string &s, const char *p) { return s.compare(0, std:
 
 } // namespace
 
-PetscErrorCode check_options_used(const AppContext &ctx, unsigned command_mask, const char *solver_prefix) {
+PetscErrorCode check_options_used(const AppContext &ctx, unsigned command_mask, const char *solver_prefix, bool final) {
   PetscInt n = 0;
   char **names = nullptr, **values = nullptr;
   PetscFunctionBeginUser;
@@ -48,6 +48,7 @@ PetscErrorCode check_options_used(const AppContext &ctx, unsigned command_mask, 
     for (const char *p : kSolverPrefixes)
       if (starts_with(name, p)) prefix = p;
     if (prefix && (!solver_prefix || std::strcmp(prefix, solver_prefix) != 0)) continue; // another command's solver
+    if (prefix && !final) continue; // PETSc reads some solver options only when solving (viewers, monitors)
     std::vector<std::string> extra;
     if (solver_prefix)
       for (const char *s : kSolverSuffixes) extra.push_back(std::string(solver_prefix) + s);

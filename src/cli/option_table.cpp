@@ -38,7 +38,7 @@ const std::vector<OptionInfo> &option_table() {
       // steady
       {"-steady_max_it", "N", "60", "Newton iterations at most", kCmdSteady | kCmdRun},
       {"-steady_rtol", "R", "1e-12", "stop at residual norm ratio R", kCmdSteady | kCmdRun},
-      {"-steady_atol", "A", "1e-13", "stop at residual norm A", kCmdSteady | kCmdRun},
+      {"-steady_atol", "A", "1e-15", "stop at residual norm A", kCmdSteady | kCmdRun},
       {"-steady_cfl_initial", "C", "10", "initial pseudo-time CFL", kCmdSteady | kCmdRun},
       {"-steady_cfl_max", "C", "1e12", "largest CFL of the continuation", kCmdSteady | kCmdRun},
       {"-steady_cfl_exponent", "E", "1.5", "CFL grows as (r0/r)^E (switched evolution relaxation)", kCmdSteady | kCmdRun},

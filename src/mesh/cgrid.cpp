@@ -1,5 +1,6 @@
 // C-grid generator: size-field surface distribution, algebraic (two-boundary
-// transfinite) initial grid, TTM elliptic smoothing. See cgrid.hpp.
+// transfinite with a wall-normal term) initial grid, TTM elliptic smoothing.
+// Method, index layout and choices: see cgrid.hpp.
 #include "mesh/cgrid.hpp"
 
 #include <algorithm>
@@ -169,7 +170,11 @@ Grid make_c_grid(const AirfoilGeometry &g, const CGridOptions &o) {
   require(o.te_spacing > 0, "te_spacing " + num(o.te_spacing));
   require(o.wake_spacing_growth >= 0, "wake_spacing_growth " + num(o.wake_spacing_growth));
   require(o.outer_blend >= 0 && o.outer_blend <= 1, "outer_blend " + num(o.outer_blend) + " not in [0,1]");
+  require(o.normal_blend > 0, "normal_blend " + num(o.normal_blend) + " <= 0");
+  require(o.te_normal_blend >= 0, "te_normal_blend " + num(o.te_normal_blend) + " < 0");
+  require(o.wake_control_length >= 0, "wake_control_length " + num(o.wake_control_length) + " < 0");
   require(o.smoothing_iterations >= 0, "smoothing_iterations " + std::to_string(o.smoothing_iterations));
+  require(o.smoothing_tolerance >= 0, "smoothing_tolerance " + num(o.smoothing_tolerance));
   if (o.band_x0 >= 0) {
     require(o.band_x1 > o.band_x0, "band_x1 " + num(o.band_x1) + " <= band_x0 " + num(o.band_x0));
     require(o.band_spacing > 0, "band_spacing " + num(o.band_spacing));
@@ -239,7 +244,8 @@ Grid make_c_grid(const AirfoilGeometry &g, const CGridOptions &o) {
   const double blend_lo = g.sharp_te ? std::max(o.te_normal_blend, conv * side_theta(itl, itl + 1, -1.0)) : o.te_normal_blend;
   const double blend_up = g.sharp_te ? std::max(o.te_normal_blend, conv * side_theta(itu - 1, itu, 1.0)) : o.te_normal_blend;
   const double blend_wake = g.sharp_te ? 0.0 : std::max(o.te_normal_blend, conv * M_PI / 4);
-  const double s_base_lo = g.sharp_te ? 0.0 : g.s[g.breaks[1]], s_base_up = g.sharp_te ? 1.0 : g.s[g.breaks[2]];
+  const double s_base_lo = g.sharp_te ? 0.0 : g.s[g.breaks[1]];
+  const double s_base_up = g.sharp_te ? 1.0 : g.s[g.breaks[g.breaks.size() - 2]];
   for (int i = 0; i <= ni; ++i) {
     const int ip = std::min(i + 1, ni), im = std::max(i - 1, 0);
     const double tx = xi[ip] - xi[im], ty = yi[ip] - yi[im], tl = std::hypot(tx, ty);

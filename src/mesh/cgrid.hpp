@@ -17,31 +17,47 @@
 //  * surface nodes: equidistribution of a size field h(s) = min(le_spacing +
 //    g·d_LE, te_spacing + g·d_TE, band_spacing + g·d_band) over the arc
 //    length (d = distance along the surface from the LE, the TE and the
-//    optional x/c band), the growth rate g found by bisection so that the
-//    field holds exactly the ni − 2·ni_wake surface cells; the LE point and the
-//    base corners of a blunt TE are nodes. Cell sizes are le/te/band_spacing
-//    where asked and grow by about g per cell between them.
+//    optional band x ∈ [band_x0, band_x1], x in chords), the growth g found
+//    by bisection so that the field holds exactly the ni − 2·ni_wake surface
+//    cells (neighbouring cells then differ by a ratio ≈ 1 + g; a request
+//    needing g > 0.5 throws). The LE point and the corners of a blunt base
+//    are nodes.
 //  * wake: ni_wake cells along the horizontal line y = y_TE from the TE to
-//    x = x_TE + farfield, geometric from the last surface cell size.
+//    x = x_TE + farfield, geometric from the mean of the two TE surface cells.
 //  * outer boundary: semicircle of radius farfield about the mid-chord point
 //    ((x_LE + x_TE)/2, y_TE) ahead, straight lines y = y_TE ± farfield aft to
-//    x = x_TE + farfield, closed by the vertical outflow lines i = 0, ni.
-//    Wake nodes face outer nodes at the same x; surface nodes face outer
-//    nodes at the blend outer_blend·(surface arc fraction) + (1 − outer_blend)·
-//    (index fraction) of the C's length, which keeps some LE/TE clustering
-//    out to the far field without starving the rest of it.
-//  * initial grid: transfinite (linear, two-boundary) interpolation along
-//    straight lines from each j = 0 node to its outer node with a geometric
-//    distribution whose first cell is wall_spacing (on the wake:
-//    wall_spacing·(1 + wake_spacing_growth·(x − x_TE)), so the cut is resolved
-//    near the TE and the far wake cells do not get extreme aspect ratios).
-//  * elliptic smoothing (elliptic.hpp): TTM with Steger–Sorenson control at
-//    j = 0 for orthogonality and the same first-cell heights; all boundary
-//    nodes fixed. Orthogonality at the wake cut on both branches makes the
-//    grid lines cross the cut smoothly.
+//    x = x_TE + farfield, closed by the vertical outflow lines i = 0, ni
+//    (so every outer node is >= farfield from mid-chord; the far-field
+//    boundary condition error depends on the distance from the airfoil's
+//    centre, not its nose). Each j = 0 node is paired with an outer node at
+//    the fraction outer_blend·(its own arc/wake-length fraction) +
+//    (1 − outer_blend)·(index fraction) of that boundary: some LE/TE
+//    clustering reaches the far field without starving the rest of it.
+//  * wanted j-line directions at j = 0: the surface normal; (0, ∓1) on the
+//    wake cut. A sharp TE is a slightly concave corner of each half of the
+//    field, where surface normals converge onto the wake lines: there the
+//    directions turn to the wake normal over max(te_normal_blend, 0.75·θ·
+//    normal_blend) of surface length, θ the surface-to-wake normal angle (so
+//    lines do not cross). A blunt base is a 90° concave corner: its direction
+//    is the bisector (1, ∓1)/√2, reached from the wake normal over
+//    max(te_normal_blend, 0.75·(π/4)·normal_blend) of wake length.
+//  * initial grid: two-boundary transfinite interpolation with a normal
+//    (Hermite-like) term, r = r₀ + f(r₁ − r₀) + f e^{−t/δ}(L n − (r₁ − r₀)),
+//    f = t/L from a geometric distribution of first cell S along each line of
+//    length L, δ = normal_blend: lines leave j = 0 along n with first cells S
+//    and bend into the straight line to their outer node. S = wall_spacing
+//    on the airfoil, wall_spacing·(1 + wake_spacing_growth·(x − x_TE)) on the
+//    wake (fine at the TE, no extreme aspect ratios far downstream).
+//  * elliptic smoothing (elliptic.hpp, smoothing_iterations > 0): TTM with
+//    background controls from the initial grid and Steger–Sorenson wall
+//    control towards the same directions and first-cell heights; all
+//    boundary nodes fixed. The wall control also acts on the wake cut near
+//    the TE (orthogonal on both branches: lines cross the cut without a
+//    kink), fading out beyond wake_control_length.
+
 #pragma once
 
-#include <string>
+#include <vector>
 
 #include "mesh/airfoil.hpp"
 #include "mesh/elliptic.hpp"
@@ -63,8 +79,8 @@ struct CGridOptions {
   double wake_spacing_growth = 1.0;  // wake-cut normal spacing growth per chord downstream
   double outer_blend = 0.5;          // outer node placement, see above, in [0,1]
   double normal_blend = 0.5;         // initial grid lines leave the wall normally for ~this distance
-  double te_normal_blend = 0.05;     // sharp TE: wanted j-line directions turn from the wake
-                                     // normal to the surface normal over this surface length
+  double te_normal_blend = 0.05;     // min. length over which the wanted j-line directions turn
+                                     // from the TE direction to the surface/wake normal
   double wake_control_length = 1.0;  // wall (orthogonality) control on the wake cut: full up to
                                      // this distance from the TE, cosine taper to 0 at twice it
   int smoothing_iterations = 300;    // elliptic iteration cap; 0: algebraic grid only

@@ -29,7 +29,7 @@ namespace sdeu {
 struct SteadyOptions {
   int max_it = 60;
   double rtol = 1e-12;  // on ‖R‖/‖R_0‖
-  double atol = 1e-13;  // on ‖R‖
+  double atol = 1e-15;  // on ‖R‖ (round-off floor)
   double cfl_initial = 10.0;
   double cfl_max = 1e12;
   double cfl_exponent = 1.5;
