@@ -1,13 +1,29 @@
 #include "jacobian/jacobian_assembly.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <set>
 
 namespace sdeu {
 
-PetscErrorCode create_flow_matrix(MPI_Comm comm, const Connectivity &conn, int nv, const char *prefix,
-                                  MatType mat_type, Mat *A) {
+namespace {
+PetscErrorCode default_matrix_type(const char *prefix, MatType *type) {
+  char solver[64] = "";
+  PetscBool set = PETSC_FALSE;
   PetscFunctionBeginUser;
+  *type = MATBAIJ;
+  PetscCall(PetscOptionsGetString(nullptr, prefix, "-pc_factor_mat_solver_type", solver, sizeof solver, &set));
+  if (set)
+    for (const char *aij_only : {MATSOLVERUMFPACK, MATSOLVERKLU, MATSOLVERSUPERLU, MATSOLVERSUPERLU_DIST, MATSOLVERCHOLMOD})
+      if (!std::strcmp(solver, aij_only)) *type = MATAIJ;
+  PetscFunctionReturn(0);
+}
+} // namespace
+
+PetscErrorCode create_flow_matrix(MPI_Comm comm, const Connectivity &conn, int nv, const char *prefix, Mat *A) {
+  MatType mat_type;
+  PetscFunctionBeginUser;
+  PetscCall(default_matrix_type(prefix, &mat_type));
   // Block-row couplings: every cell of every face stencil touching the row.
   std::vector<std::set<int>> cols(conn.cells);
   for (const Face &f : conn.faces)

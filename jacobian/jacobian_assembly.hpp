@@ -13,10 +13,10 @@
 
 namespace sdeu {
 
-// Creates the (unassembled, preallocated) matrix; `mat_type` is MATBAIJ or
-// MATAIJ, and -<prefix>mat_type overrides it.
-PetscErrorCode create_flow_matrix(MPI_Comm comm, const Connectivity &conn, int nv, const char *prefix,
-                                  MatType mat_type, Mat *A);
+// Creates the (unassembled, preallocated) matrix: BAIJ, or AIJ when the
+// options ask for a direct solver package that takes AIJ only (UMFPACK, KLU,
+// SuperLU, CHOLMOD); -<prefix>mat_type overrides either.
+PetscErrorCode create_flow_matrix(MPI_Comm comm, const Connectivity &conn, int nv, const char *prefix, Mat *A);
 
 // A = ∂R/∂q(q) + diag(d_c)·I. `diag` may be null (no diagonal term).
 template <int D>

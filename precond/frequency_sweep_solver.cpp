@@ -54,7 +54,7 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, Mat J, const std::vect
   PetscCall(KSPSetPCSide(ksp_, PC_RIGHT)); // the Krylov residual is then the true residual
   PetscCall(KSPGetPC(ksp_, &pc));
   PetscCall(PCSetType(pc, PCILU));
-  PetscCall(PCFactorSetLevels(pc, 1));
+  PetscCall(PCFactorSetLevels(pc, 2));
   PetscCall(KSPSetTolerances(ksp_, o.rtol, 1e-300, PETSC_DEFAULT, 2000));
   PetscCall(KSPSetOperators(ksp_, A_, A_));
   PetscCall(KSPSetFromOptions(ksp_));
@@ -79,6 +79,7 @@ PetscErrorCode FrequencySweepSolver::set_frequency(double omega) {
   PetscCall(VecScale(r_, PetscScalar(omega)));
   PetscCall(MatDiagonalSet(A_, r_, ADD_VALUES));
   new_frequency_ = true;
+  omega_ = omega;
   if (opt_.policy != ReusePolicy::Sweep) stale_ = true;
   PetscFunctionReturn(0);
 }
@@ -103,6 +104,7 @@ PetscErrorCode FrequencySweepSolver::solve(Vec b, Vec x, SolveStats *s) {
       s->seconds_pc += MPI_Wtime() - t0;
       s->preconditioner_built = true;
       stale_ = false;
+      pc_omega_ = omega_;
     }
     double t0 = MPI_Wtime();
     PetscCall(PetscLogEventBegin(ev_solve_, 0, 0, 0, 0));
@@ -122,10 +124,12 @@ PetscErrorCode FrequencySweepSolver::solve(Vec b, Vec x, SolveStats *s) {
     PetscCall(VecNorm(b, NORM_2, &nb));
     s->true_residual = nb > 0 ? nr / nb : nr;
     const bool ok = reason > 0 && s->true_residual <= 10.0 * opt_.rtol;
-    if (opt_.policy == ReusePolicy::Sweep && its > opt_.rebuild_iterations) stale_ = true;
+    // a PC from another frequency that now costs too many iterations is
+    // rebuilt at the next solve; one built at this frequency is kept
+    if (opt_.policy == ReusePolicy::Sweep && its > opt_.rebuild_iterations && pc_omega_ != omega_) stale_ = true;
     if (ok) break;
     // a reused preconditioner that failed: rebuild it here and solve once more
-    PetscCheck(!s->preconditioner_built, comm_, PETSC_ERR_NOT_CONVERGED,
+    PetscCheck(!s->preconditioner_built && pc_omega_ != omega_, comm_, PETSC_ERR_NOT_CONVERGED,
                "frequency-domain linear solve did not converge (%s after %d iterations, true residual %.3e)",
                KSPConvergedReasons[reason], int(its), s->true_residual);
     stale_ = true;

@@ -63,6 +63,7 @@ private:
   KSP ksp_ = nullptr;
   SweepSolverOptions opt_;
   bool stale_ = true, new_frequency_ = true;
+  double omega_ = 0.0, pc_omega_ = -1.0; // current frequency, and the one the PC was built at
   PetscLogEvent ev_pc_ = 0, ev_solve_ = 0;
   std::string description_;
 };

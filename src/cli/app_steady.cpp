@@ -112,6 +112,7 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Stead
   j["residual_initial"] = res.r0;
   j["residual_final"] = res.r;
   j["residual_ratio"] = res.r / res.r0;
+  j["residual_round_off_floor"] = res.round_off_floor;
   j["cells"] = (unsigned long)p.conn.cells;
   j["unknowns"] = (unsigned long)p.unknowns();
   j["wall_seconds"] = res.wall_seconds;

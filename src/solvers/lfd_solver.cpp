@@ -59,7 +59,7 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
   scheme.muscl.frozen_limiter = o.frozen_limiter;
   Mat J;
   t0 = MPI_Wtime();
-  PetscCall(create_flow_matrix(comm, p.conn, NV, "lfd_", MATBAIJ, &J));
+  PetscCall(create_flow_matrix(comm, p.conn, NV, "lfd_", &J));
   PetscCall(assemble_flow_jacobian<D>(p.conn, scheme, p.geom, qbar.data(), nullptr, J));
   summary->seconds_assembly = MPI_Wtime() - t0;
 

@@ -51,23 +51,24 @@ template <int D> double positivity_relaxation(const FlowProblem<D> &p, const std
   return worst > limit ? limit / worst : 1.0;
 }
 
-MatType matrix_type_for(KSP ksp) {
-  PC pc;
-  KSPGetPC(ksp, &pc);
-  PCType pctype;
-  PCGetType(pc, &pctype);
-  if (pctype && (!std::strcmp(pctype, PCLU) || !std::strcmp(pctype, PCCHOLESKY))) {
-    MatSolverType st = nullptr;
-    PCFactorGetMatSolverType(pc, &st);
-    if (st && (!std::strcmp(st, MATSOLVERUMFPACK) || !std::strcmp(st, MATSOLVERKLU) ||
-               !std::strcmp(st, MATSOLVERSUPERLU) || !std::strcmp(st, MATSOLVERSUPERLU_DIST) ||
-               !std::strcmp(st, MATSOLVERCHOLMOD)))
-      return MATAIJ; // these packages take AIJ only
-  }
-  return MATBAIJ;
-}
-
 } // namespace
+
+// ‖Σ_f |F_f|‖₂: the size of the terms that cancel in R, so ε_mach times it is
+// the round-off level below which ‖R‖ cannot fall.
+template <int D> double flux_magnitude_norm(const FlowProblem<D> &p, const double *q) {
+  constexpr int NV = D + 2;
+  std::vector<double> acc(p.unknowns(), 0.0);
+  for (std::size_t fi = 0; fi < p.conn.faces.size(); ++fi) {
+    const Face &f = p.conn.faces[fi];
+    const State<double, D> F = face_flux<D, double>(p.scheme, f, p.geom, fi, q);
+    for (int side : {1, 2})
+      if (f.cell[side] != kNoCell)
+        for (int m = 0; m < NV; ++m) acc[NV * f.cell[side] + m] += std::abs(F[m]);
+  }
+  double s = 0.0;
+  for (double a : acc) s += a * a;
+  return std::sqrt(s);
+}
 
 template <int D> double residual_norm(const FlowProblem<D> &p, const double *q, std::vector<double> &R, long *bad_cell) {
   R.resize(p.unknowns());
@@ -105,9 +106,8 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
   PetscBool user_rtol = PETSC_FALSE;
   PetscCall(PetscOptionsHasName(nullptr, "steady_", "-ksp_rtol", &user_rtol));
 
-  const MatType mt = matrix_type_for(ksp);
-  PetscCall(create_flow_matrix(comm, p.conn, NV, "steady_", mt, &A));
-  if (o.first_order_pc) PetscCall(create_flow_matrix(comm, p.conn, NV, "steady_", mt, &P));
+  PetscCall(create_flow_matrix(comm, p.conn, NV, "steady_", &A));
+  if (o.first_order_pc) PetscCall(create_flow_matrix(comm, p.conn, NV, "steady_", &P));
   PetscCall(MatCreateVecs(A, &x, &b));
   if (after_setup) PetscCall(after_setup());
   Scheme<D> first_order = p.scheme;
@@ -122,12 +122,16 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
   res->t_residual += MPI_Wtime() - t0;
   PetscCall(PetscLogEventEnd(ev.residual, 0, 0, 0, 0));
   PetscCheck(bad < 0, comm, PETSC_ERR_FP, "the initial state gives a non-finite residual in cell %ld", bad);
+  // round-off floor: 2 ulps of the flux terms that cancel in R
+  res->round_off_floor = 2.0 * 2.2e-16 * flux_magnitude_norm<D>(p, q.data());
   {
     const char *kt, *pt;
     PetscCall(KSPGetType(ksp, &kt));
     PetscCall(PCGetType(pc, &pt));
     res->ksp_type = kt;
     res->pc_type = pt ? pt : "";
+    MatType mt;
+    PetscCall(MatGetType(A, &mt));
     res->mat_type = mt;
   }
   if (!o.quiet)
@@ -137,16 +141,21 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
                           MPI_Wtime() - t_start));
   double r_prev = res->r, cfl_floor = o.cfl_initial;
   for (int it = 1;; ++it) {
-    if (res->r <= o.rtol * res->r0 || res->r <= o.atol) {
+    if (res->r <= o.rtol * res->r0 || res->r <= o.atol || res->r <= res->round_off_floor) {
       res->converged = true;
-      res->reason = res->r <= o.atol ? "absolute tolerance" : "relative tolerance";
+      res->reason = res->r <= o.rtol * res->r0 ? "relative tolerance"
+                    : res->r <= o.atol         ? "absolute tolerance"
+                                               : "round-off floor reached";
       break;
     }
     if (it > o.max_it) {
       res->reason = "maximum number of iterations reached";
       break;
     }
-    const double cfl = std::min(o.cfl_max, std::max(cfl_floor, o.cfl_initial * std::pow(res->r0 / res->r, o.cfl_exponent)));
+    // switched evolution relaxation (Mulder & van Leer 1985): CFL from the
+    // residual drop since the start, never below what earlier steps reached
+    const double cfl =
+        std::min(o.cfl_max, std::max(cfl_floor, o.cfl_initial * std::pow(res->r0 / res->r, o.cfl_exponent)));
     const std::vector<double> rad = spectral_radius<D>(p, q.data());
     for (std::size_t c = 0; c < p.conn.cells; ++c) diag[c] = rad[c] / cfl;
 
@@ -218,8 +227,7 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
       continue;
     }
     // a strongly limited step does not earn a larger CFL
-    cfl_floor = omega < 0.1 ? std::max(o.cfl_initial * 0.1, 0.5 * cfl) : std::max(cfl_floor, cfl);
-    if (omega < 0.1) cfl_floor = std::min(cfl_floor, cfl);
+    cfl_floor = omega < 0.1 ? std::min(cfl, std::max(0.1 * o.cfl_initial, 0.5 * cfl)) : std::max(cfl_floor, cfl);
     q.swap(qtrial);
     R.swap(Rtrial);
     r_prev = res->r;

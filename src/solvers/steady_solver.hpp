@@ -48,6 +48,7 @@ struct SteadyResult {
   std::string reason;
   int iterations = 0, linear_iterations = 0;
   double r0 = 0.0, r = 0.0;
+  double round_off_floor = 0.0; // ‖R‖ cannot fall below this (2 ε ‖Σ|F|‖)
   std::vector<SteadyIteration> history;
   double wall_seconds = 0.0, t_residual = 0.0, t_assembly = 0.0, t_pc_setup = 0.0, t_ksp = 0.0;
   std::string ksp_type, pc_type, mat_type;

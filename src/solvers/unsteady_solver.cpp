@@ -79,7 +79,7 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
   PetscCall(PCFactorSetLevels(pc, 1));
   PetscCall(KSPSetTolerances(ksp, 1e-3, 1e-300, PETSC_DEFAULT, 500));
   PetscCall(KSPSetFromOptions(ksp));
-  PetscCall(create_flow_matrix(comm, p.conn, NV, "unsteady_", MATBAIJ, &A));
+  PetscCall(create_flow_matrix(comm, p.conn, NV, "unsteady_", &A));
   PetscCall(MatCreateVecs(A, &x, &b));
   if (after_setup) PetscCall(after_setup());
 
