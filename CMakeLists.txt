@@ -39,9 +39,10 @@ target_compile_definitions(sdeu_core PUBLIC SDEU_DATA_DIR="${CMAKE_CURRENT_SOURC
 # shared by both flavours; then what only real (steady, time domain) and only
 # complex (frequency domain) work needs
 file(GLOB SDEU_PETSC_SOURCES CONFIGURE_DEPENDS
-  src/cli/app_grid.cpp src/cli/app_common.cpp src/cli/options.cpp src/cli/check_options.cpp jacobian/*.cpp)
+  src/cli/app_grid.cpp src/cli/app_common.cpp src/cli/options.cpp src/cli/check_options.cpp jacobian/*.cpp
+  src/solvers/steady_*.cpp)
 file(GLOB SDEU_PETSC_REAL_SOURCES CONFIGURE_DEPENDS
-  src/solvers/steady_*.cpp src/solvers/unsteady_*.cpp src/solvers/pseudo_time_*.cpp src/cli/app_steady.cpp
+  src/solvers/unsteady_*.cpp src/cli/app_steady.cpp
   src/cli/app_unsteady.cpp src/cli/app_summary.cpp)
 file(GLOB SDEU_PETSC_COMPLEX_SOURCES CONFIGURE_DEPENDS
   src/solvers/lfd_*.cpp precond/*.cpp src/cli/app_lfd.cpp)

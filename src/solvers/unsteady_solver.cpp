@@ -67,8 +67,8 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
     for (std::size_t i = 0; i < X.size(); ++i) X[i] += a * dX[i];
     return X;
   };
-  double ref[3] = {p.axes.moment_axis, 0.0, 0.0}, dref[3];
-  mode_displacement(mode, D, ref, dref);
+  double ref[3] = {p.axes.moment_axis, 0.0, 0.0}, dref[3] = {0.0, 0.0, 0.0};
+  if (mode.kind != ModeKind::File) mode_displacement(mode, D, ref, dref); // as in lfd_solver.cpp
 
   PetscCall(KSPCreate(comm, &ksp));
   PetscCall(KSPSetOptionsPrefix(ksp, "unsteady_"));

@@ -1,0 +1,204 @@
+// The frequency-domain solve, in the complex PETSc build: that it really
+// computes in complex arithmetic; the true residual of its solutions checked
+// independently of PETSc (matrix-free AD Jacobian); linearity in the mode
+// amplitude; independence of the grid-deformation choice; the quasi-steady
+// plunge-rate / pitch equivalence; the rigid transfer of the moment between
+// axes; no first-harmonic drag on a symmetric airfoil at zero mean
+// incidence; and the sweep's preconditioner reuse giving the same answers.
+#include <cmath>
+
+#include "jacobian/flux_jacobian.hpp"
+#include "jacobian/motion_sensitivity.hpp"
+#include "mesh/grid_factory.hpp"
+#include "petsc_test_main.hpp"
+#include "solvers/lfd_solver.hpp"
+#include "solvers/steady_solver.hpp"
+
+using namespace sdeu;
+
+namespace {
+
+// The mean flow comes from a few Newton steps of the same solver code
+// compiled for complex PETSc (the real program does this in production).
+struct Case {
+  FlowProblem<2> p;
+  std::vector<double> q;
+};
+
+Case parabolic_case(double moment_axis = 0.5) {
+  GridSpec g;
+  g.airfoil = "parabolic:0.03";
+  g.ni = 60;
+  g.ni_airfoil = 30;
+  g.nj = 16;
+  FlowSpec f;
+  f.mach = 1.4;
+  f.moment_axis = moment_axis;
+  Case c;
+  c.p = make_flow_problem<2>(make_grid(g), f);
+  c.q = uniform_state<2>(c.p.conn, c.p.scheme.q_inf);
+  SteadyOptions o;
+  o.quiet = true;
+  SteadyResult r;
+  EXPECT_EQ(solve_steady<2>(PETSC_COMM_WORLD, c.p, o, c.q, &r), 0);
+  EXPECT_TRUE(r.converged);
+  return c;
+}
+
+std::vector<LfdEntry> run(const Case &c, LfdOptions o, bool keep = false) {
+  o.quiet = true;
+  std::vector<LfdEntry> out;
+  LfdSummary s;
+  EXPECT_EQ(solve_lfd<2>(PETSC_COMM_WORLD, c.p, c.q, o, keep, &out, &s), 0);
+  return out;
+}
+
+double rel(cplx a, cplx b) { return std::abs(a - b) / std::abs(b); }
+
+} // namespace
+
+TEST(Build, ComplexArithmetic) {
+  static_assert(sizeof(PetscScalar) == 2 * sizeof(double), "lfd links the complex PETSc");
+  const PetscScalar i = PETSC_i;
+  EXPECT_EQ(PetscRealPart(i * i), -1.0);
+  Vec v;
+  PetscScalar dot;
+  ASSERT_EQ(VecCreateSeq(PETSC_COMM_SELF, 3, &v), 0);
+  VecSet(v, PetscScalar(1.0, 1.0));
+  VecDot(v, v, &dot); // Σ v conj(v) = 3·|1+i|² = 6
+  EXPECT_NEAR(PetscRealPart(dot), 6.0, 1e-14);
+  EXPECT_NEAR(PetscImaginaryPart(dot), 0.0, 1e-14);
+  VecDestroy(&v);
+}
+
+TEST(Lfd, SolutionSatisfiesTheSystem) {
+  const Case c = parabolic_case();
+  LfdOptions o;
+  o.k_red = {0.7};
+  o.modes = {"pitch"};
+  o.pitch_axis = 0.5;
+  const auto r = run(c, o, true);
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_LT(r[0].true_residual, 1e-9);
+  // independent check: (∂R/∂q + iωV) q̃ + b by AD, not with the PETSc matrix
+  const double omega = 0.7 * 1.4;
+  const MotionMode m = parse_mode("pitch", 0.5, 0.75);
+  const auto dX = grid_perturbation(c.p.conn, c.p.X, m, DeformationOptions{});
+  const MotionSource S = motion_source<2>(c.p.conn, c.p.scheme, c.p.X, c.q, dX);
+  std::vector<double> re(c.q.size()), im(c.q.size());
+  for (std::size_t i = 0; i < re.size(); ++i) re[i] = r[0].field[i].real(), im[i] = r[0].field[i].imag();
+  const auto Jre = jacobian_times<2>(c.p.conn, c.p.scheme, c.p.geom, c.q.data(), re.data());
+  const auto Jim = jacobian_times<2>(c.p.conn, c.p.scheme, c.p.geom, c.q.data(), im.data());
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < re.size(); ++i) {
+    const double V = c.p.geom.volume[i / 4];
+    const cplx Aq(Jre[i] - omega * V * im[i], Jim[i] + omega * V * re[i]);
+    const cplx b = -cplx(S.dR_dx[i], omega * (S.dR_dxdot[i] + S.dV_q[i]));
+    num += std::norm(Aq - b);
+    den += std::norm(b);
+  }
+  EXPECT_LT(std::sqrt(num / den), 1e-9);
+}
+
+TEST(Lfd, ZeroFrequencyIsRealAndQuasiSteadyPlungeMatchesPitch) {
+  const Case c = parabolic_case();
+  LfdOptions o;
+  o.k_red = {0.0, 1e-3};
+  o.modes = {"pitch", "plunge"};
+  o.pitch_axis = 0.5;
+  o.deformation.kind = Deformation::Rigid; // a plunged grid is the same grid: C̃_L,h(0) = 0 exactly
+  const auto r = run(c, o);
+  EXPECT_LT(std::abs(r[1].CL), 1e-9);
+  ASSERT_EQ(r.size(), 4u);
+  EXPECT_LT(std::abs(r[0].CL.imag()), 1e-9 * std::abs(r[0].CL));
+  // plunge h (up) at rate ḣ is an incidence −ḣ/U: C̃_L,h = −i k C_L,α to O(k²)
+  const cplx expected = cplx(0.0, -1e-3) * r[0].CL;
+  EXPECT_LT(rel(r[3].CL, expected), 2e-3) << r[3].CL << " vs " << expected;
+  // supersonic linear theory: C_L,α = 4/√(M²−1) (thickness 3 %: within 3 %)
+  EXPECT_NEAR(r[0].CL.real() / (4.0 / std::sqrt(1.4 * 1.4 - 1.0)), 1.0, 0.03);
+}
+
+TEST(Lfd, LinearInTheModeAmplitudeAndIndependentOfTheDeformation) {
+  const Case c = parabolic_case();
+  LfdOptions o;
+  o.k_red = {0.5};
+  o.modes = {"pitch"};
+  o.pitch_axis = 0.5;
+  const auto blend = run(c, o);
+  o.deformation.kind = Deformation::Rigid;
+  const auto rigid = run(c, o);
+  o.deformation.kind = Deformation::Blend;
+  o.deformation.decay_radius = 2.0; // a much stiffer blend
+  const auto tight = run(c, o);
+  EXPECT_LT(rel(rigid[0].CL, blend[0].CL), 5e-3);
+  EXPECT_LT(rel(rigid[0].CM, blend[0].CM), 5e-3);
+  EXPECT_LT(rel(tight[0].CL, blend[0].CL), 5e-3);
+  // linearity: a mode file with twice the pitch displacement gives twice the loads
+  const MotionMode m = parse_mode("pitch", 0.5, 0.75);
+  const std::string path = ::testing::TempDir() + "pitch_x2.mode";
+  FILE *f = std::fopen(path.c_str(), "w");
+  for (int n : wall_nodes(c.p.conn)) {
+    double d[3];
+    mode_displacement(m, 2, &c.p.X[3 * n], d);
+    std::fprintf(f, "%.17g %.17g %.17g %.17g\n", c.p.X[3 * n], c.p.X[3 * n + 1], 2 * d[0], 2 * d[1]);
+  }
+  std::fclose(f);
+  o.deformation = DeformationOptions{};
+  o.modes = {"file:" + path};
+  const auto twice = run(c, o);
+  EXPECT_LT(rel(twice[0].CL, 2.0 * blend[0].CL), 1e-9);
+  EXPECT_LT(rel(twice[0].CM, 2.0 * blend[0].CM), 1e-9);
+}
+
+// CM̃_b = CM̃_a + (x_b − x_a)(C̃_L + C̄_D) at α₀ = 0 for a body-fixed moment
+// axis in pitch (the axis moves by ỹ = −(x − x_p) and sees the mean drag).
+TEST(Lfd, MomentTransferBetweenAxes) {
+  const Case a = parabolic_case(0.25), b = parabolic_case(0.6);
+  LfdOptions o;
+  o.k_red = {0.0, 0.8};
+  o.modes = {"pitch"};
+  o.pitch_axis = 0.4;
+  const auto ra = run(a, o), rb = run(b, o);
+  const double CD = integrate_loads<2, double>(a.p.conn, a.p.scheme, a.p.geom, a.p.X.data(), a.q.data(), a.p.axes).CD;
+  for (std::size_t k = 0; k < ra.size(); ++k) {
+    const cplx expected = ra[k].CM + (0.6 - 0.25) * (ra[k].CL + CD);
+    EXPECT_LT(std::abs(rb[k].CM - expected), 1e-9 * std::abs(ra[k].CL)) << "k " << ra[k].k_red;
+    EXPECT_LT(rel(rb[k].CL, ra[k].CL), 1e-12);
+  }
+}
+
+// Drag is even in the incidence: its first harmonic vanishes for a symmetric
+// airfoil oscillating about α₀ = 0 (the mean flow carries no asymmetry).
+TEST(Lfd, SymmetricAirfoilHasNoFirstHarmonicDrag) {
+  const Case c = parabolic_case();
+  LfdOptions o;
+  o.k_red = {0.3};
+  o.modes = {"pitch", "plunge"};
+  const auto r = run(c, o);
+  for (const auto &e : r) EXPECT_LT(std::abs(e.CD), 1e-6 * std::abs(e.CL)) << e.mode;
+}
+
+TEST(Lfd, PreconditionerReusePoliciesAgree) {
+  const Case c = parabolic_case();
+  LfdOptions o;
+  o.k_red = {0.2, 0.4, 0.6};
+  o.modes = {"pitch", "plunge"};
+  std::vector<std::vector<LfdEntry>> all;
+  for (ReusePolicy pol : {ReusePolicy::None, ReusePolicy::Frequency, ReusePolicy::Sweep}) {
+    o.solver.policy = pol;
+    all.push_back(run(c, o));
+  }
+  int built_none = 0, built_freq = 0, built_sweep = 0;
+  for (std::size_t k = 0; k < all[0].size(); ++k) {
+    built_none += all[0][k].preconditioner_built;
+    built_freq += all[1][k].preconditioner_built;
+    built_sweep += all[2][k].preconditioner_built;
+    for (int p = 1; p < 3; ++p) {
+      EXPECT_LT(rel(all[p][k].CL, all[0][k].CL), 1e-8);
+      EXPECT_LT(rel(all[p][k].CM, all[0][k].CM), 1e-8);
+    }
+  }
+  EXPECT_EQ(built_none, 6);
+  EXPECT_EQ(built_freq, 3);
+  EXPECT_LE(built_sweep, built_freq);
+}
