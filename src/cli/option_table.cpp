@@ -29,6 +29,8 @@ const std::vector<OptionInfo> &option_table() {
       {"-grid_band_spacing", "H", "0.01", "surface cell size in the band, chords", kCmdAll},
       {"-grid_blunt_te", "", "false", "NACA 4-digit: keep the blunt original trailing edge", kCmdAll},
       {"-grid_smoothing_iterations", "N", "400", "elliptic smoothing sweeps (0: algebraic grid)", kCmdAll},
+      {"-grid_pitch", "DEG", "0", "rotate the whole grid nose-up (a rigid incidence change)", kCmdAll},
+      {"-grid_pitch_axis", "X/C", "0.25", "axis of -grid_pitch", kCmdAll},
       {"-grid_extrude", "DEPTH", "0", "extrude the 2D grid into one 3D cell layer of this depth", kCmdAll},
       // discretization
       {"-flux_entropy_fix", "DELTA1", "0.05", "Harten-Yee entropy correction delta_1 (Eq. 16)", kCmdFlow},

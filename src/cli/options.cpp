@@ -1,6 +1,7 @@
 #include "cli/options.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 
@@ -22,6 +23,13 @@ static PetscErrorCode get_raw(const char *name, std::string *raw, bool *set) {
   PetscFunctionReturn(0);
 }
 
+// %g as C prints it (PETSc's printf writes 0 as "0.")
+static std::string number_text(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
 static bool parse_double(const std::string &s, double *x) {
   if (s.empty()) return false;
   char *end = nullptr;
@@ -41,9 +49,10 @@ PetscErrorCode get_real(const char *name, double *value, double lo, double hi, b
   PetscCheck(std::isfinite(x), PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "option %s: '%s' is not a finite number", name,
              raw.c_str());
   PetscCheck(strict_lo ? x > lo : x >= lo, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
-             "option %s = %g is out of range (must be %s %g)", name, x, strict_lo ? ">" : ">=", lo);
-  PetscCheck(x <= hi, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "option %s = %g is out of range (must be <= %g)", name,
-             x, hi);
+             "option %s = %s is out of range (must be %s %s)", name, raw.c_str(), strict_lo ? ">" : ">=",
+             number_text(lo).c_str());
+  PetscCheck(x <= hi, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "option %s = %s is out of range (must be <= %s)", name,
+             raw.c_str(), number_text(hi).c_str());
   *value = x;
   PetscFunctionReturn(0);
 }
@@ -102,7 +111,8 @@ PetscErrorCode get_real_list(const char *name, std::vector<double> *values, doub
     PetscCheck(parse_double(item, &x) && std::isfinite(x), PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
                "option %s: '%s' is not a finite number", name, item.c_str());
     PetscCheck(x >= lo && x <= hi, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
-               "option %s: %g is out of range [%g, %g]", name, x, lo, hi);
+               "option %s: %s is out of range [%s, %s]", name, item.c_str(), number_text(lo).c_str(),
+               number_text(hi).c_str());
     out.push_back(x);
   }
   PetscCheck(!out.empty(), PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "option %s: empty list", name);

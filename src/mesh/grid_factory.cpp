@@ -1,5 +1,6 @@
 #include "mesh/grid_factory.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "io/plot3d.hpp"
@@ -66,6 +67,19 @@ Grid extrude_grid(const Grid &g2, double depth) {
   return g;
 }
 
+void pitch_grid(Grid &g, double degrees, double x_axis) {
+  const double t = degrees * M_PI / 180.0, c = std::cos(t), s = std::sin(t);
+  for (auto &b : g.blocks) {
+    std::vector<double> &up = g.dim == 2 ? b.y : b.z;
+    for (std::size_t n = 0; n < b.node_count(); ++n) {
+      const double dx = b.x[n] - x_axis, dy = up[n];
+      // nose-up is clockwise in the x–up plane (x downstream)
+      b.x[n] = x_axis + c * dx + s * dy;
+      up[n] = -s * dx + c * dy;
+    }
+  }
+}
+
 Grid make_grid(const GridSpec &spec) {
   Grid grid;
   double tau = 0.0;
@@ -101,6 +115,7 @@ Grid make_grid(const GridSpec &spec) {
   }
   check_grid(grid);
   if (spec.extrude > 0.0) grid = extrude_grid(grid, spec.extrude);
+  if (spec.pitch_deg != 0.0) pitch_grid(grid, spec.pitch_deg, spec.pitch_axis);
   return grid;
 }
 

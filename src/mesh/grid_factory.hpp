@@ -22,6 +22,8 @@ struct GridSpec {
   bool blunt_te = false;
   int smoothing_iterations = -1;
   double extrude = 0.0; // > 0: one 3D layer of this depth (the 2D case on the 3D path)
+  double pitch_deg = 0.0;   // rotate the whole grid nose-up about (pitch_axis, 0)
+  double pitch_axis = 0.25;
   std::string data_dir = SDEU_DATA_DIR;
 };
 
@@ -32,6 +34,9 @@ Grid make_grid(const GridSpec &spec);
 // becomes z) with slip walls on both k faces: the 2D problem solved by the
 // 3D code.
 Grid extrude_grid(const Grid &g2, double depth);
+
+// Rigid nose-up rotation of every node about (x_axis, 0) in the chord–up plane.
+void pitch_grid(Grid &g, double degrees, double x_axis);
 
 bool is_parabolic_arc(const std::string &airfoil, double *thickness = nullptr);
 

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Bad input gives one clear message naming the problem and a non-zero exit.
+source "$(dirname "$0")/lib.sh"
+
+expect_fail "unknown option with suggestion" "unknown option -grid_nii; did you mean -grid_ni" \
+  "$SDEU" grid $SMALL -grid_nii 40
+expect_fail "misspelled solver option" "option -steady_ksp_typ .*did you mean -steady_ksp_type" \
+  "$SDEU" steady $SMALL -steady_ksp_typ gmres
+expect_fail "solver option without prefix" "use -steady_ksp_type" "$SDEU" steady $SMALL -ksp_type gmres
+expect_fail "unknown command" "unknown command 'stedy'" "$SDEU" stedy
+expect_fail "missing case file" "cannot read case file 'nothere.opts'" "$SDEU" grid nothere.opts
+printf -- '-grid_ni 40\ngrid_nj 20\n' > malformed.opts
+expect_fail "malformed case file" "malformed.opts" "$SDEU" grid malformed.opts
+expect_fail "Mach zero" "option -mach = 0 is out of range" "$SDEU" steady $SMALL -mach 0
+expect_fail "Mach negative" "option -mach = -0.5 is out of range" "$SDEU" steady $SMALL -mach -0.5
+expect_fail "Mach NaN" "option -mach: 'nan' is not a finite number" "$SDEU" steady $SMALL -mach nan
+expect_fail "alpha not a number" "option -alpha: '1.2x' is not a number" "$SDEU" steady $SMALL -alpha 1.2x
+expect_fail "pitch axis out of range" "option -pitch_axis = 7 is out of range" "$SDEU" lfd $SMALL -pitch_axis 7
+expect_fail "negative k_red" "option -lfd_k_red: -0.1 is out of range" "$SDEU" lfd $SMALL -lfd_k_red 0.1,-0.1
+expect_fail "unknown mode" "unknown motion mode 'twist'" "$SDEU" lfd $SMALL -lfd_modes pitch,twist -output_dir o1
+expect_fail "missing grid file" "nofile.xyz" "$SDEU" grid -grid_file nofile.xyz
+printf '1\n3 3\n0 1 2 0 1 2 0 1 x\n' > bad.xyz
+expect_fail "malformed grid file" "bad.xyz" "$SDEU" grid -grid_file bad.xyz
+# a grid with an inverted cell: block 0 cell (1,1) folded
+python3 - <<'PY'
+ni, nj = 4, 4
+xs = [[float(i) for i in range(ni)] for j in range(nj)]
+ys = [[float(j) for i in range(ni)] for j in range(nj)]
+xs[1][1], xs[1][2] = 2.6, 0.4   # swap two nodes: negative / bow-tie cells
+with open("inverted.xyz", "w") as f:
+    f.write("1\n%d %d\n" % (ni, nj))
+    f.write(" ".join(str(xs[j][i]) for j in range(nj) for i in range(ni)) + "\n")
+    f.write(" ".join(str(ys[j][i]) for j in range(nj) for i in range(ni)) + "\n")
+PY
+expect_fail "inverted cell" "block 0.*cell \([0-9],[0-9]\)" "$SDEU" grid -grid_file inverted.xyz
+expect_fail "unwritable output directory" "output directory" "$SDEU" grid $SMALL -output_dir /dev/null/out
+expect_fail "bad choice" "option -lfd_reuse: 'always' is not one of none, frequency, sweep" "$SDEU" lfd $SMALL -lfd_reuse always
+
+# a steady solve that does not converge: non-zero exit, partial results
+# marked, the earlier good results left as they were
+expect_ok "good steady solve" "$SDEU" steady $SMALL -output_dir keep
+cp keep/steady.json good.json
+expect_fail "non-convergence" "did not converge" "$SDEU" steady $SMALL -output_dir keep -steady_max_it 2
+check "earlier steady.json untouched" "open('keep/steady.json').read() == open('good.json').read()"
+check "partial results marked" "__import__('json').load(open('keep/steady.unconverged.json'))['converged'] == False"
+# the frequency domain refuses a state of another flow
+expect_fail "state of another flow" "steady state .* is for Mach 1.4" "$SDEU" lfd $SMALL -mach 1.5 -output_dir keep
+finish
