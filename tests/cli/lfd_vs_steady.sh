@@ -27,9 +27,9 @@ rig = json.load(open("mean/lfd_rigid.json"))["results"]
 ok = True
 for key in ("CL", "CM"):
     fd = (p[key] - m[key]) / (2 * d)
-    k0 = lfd[0][key]
+    k0 = rig[0][key]   # the rigidly pitched grid: the same discrete problem as the steady solves
     err = abs(k0[0] - fd) / abs(fd)
-    print("  %s_alpha: steady central difference %.6f, lfd k=0 %.6f (Im %.1e), rel. error %.2e" % (key, fd, k0[0], k0[1], err))
+    print("  %s_alpha: steady central difference %.6f, lfd k=0 (rigid) %.6f (Im %.1e), rel. error %.2e" % (key, fd, k0[0], k0[1], err))
     ok = ok and err < 1e-3 and abs(k0[1]) < 1e-9 * abs(k0[0])
 for a, b in zip(lfd, rig):
     for key in ("CL", "CM"):
