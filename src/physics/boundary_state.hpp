@@ -52,13 +52,23 @@ State<T, D> far_field_state(const State<T, D> &q_in, const State<double, D> &q_i
   const T r_minus = Uf - T(2.0 / (g - 1.0)) * cf;
   const T Ub = T(0.5) * (r_plus + r_minus);
   const T cb = T(0.25 * (g - 1.0)) * (r_plus - r_minus);
-  const Primitive<T, D> &up = value(Ub) < 0.0 ? wf : wi; // upstream side
-  const T Uup = value(Ub) < 0.0 ? Uf : Ui;
-  const T entropy = up.p / pow(up.rho, g);
+  // Entropy and tangential velocity come from upstream: the free stream where
+  // Ub < 0 (inflow), the interior where Ub > 0. The switch is smoothed over
+  // |Ub| < 0.02 c (a C¹ cubic step), so that R stays differentiable on the
+  // far-field faces the flow crosses tangentially.
+  const T s = Ub / (T(0.02) * cb);
+  T w_in; // weight of the interior state
+  if (value(s) <= -1.0) w_in = T(0.0);
+  else if (value(s) >= 1.0) w_in = T(1.0);
+  else w_in = T(0.5) + T(0.75) * s - T(0.25) * s * s * s;
+  const T entropy = w_in * wi.p / pow(wi.rho, g) + (T(1.0) - w_in) * wf.p / pow(wf.rho, g);
   Primitive<T, D> wb;
   wb.rho = pow(T(cb * cb / (T(g) * entropy)), 1.0 / (g - 1.0));
   wb.p = wb.rho * cb * cb / T(g);
-  for (int d = 0; d < D; ++d) wb.u[d] = up.u[d] + (Ub - Uup) * n[d];
+  for (int d = 0; d < D; ++d) {
+    const T ut_in = wi.u[d] - Ui * n[d], ut_inf = wf.u[d] - Uf * n[d]; // tangential parts (and v_n n)
+    wb.u[d] = w_in * ut_in + (T(1.0) - w_in) * ut_inf + Ub * n[d];
+  }
   return to_conserved<D>(wb, gas);
 }
 

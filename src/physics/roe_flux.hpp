@@ -78,7 +78,10 @@ State<T, D> roe_flux(const State<T, D> &qL, const State<T, D> &qR, const Vector<
   const T a_plus = (dp + rho * c * dun) / (T(2.0) * c2);
   const T a_entropy = drho - dp / c2;
 
-  const T delta = T(opt.entropy_fix) * (abs_value(U) + c);
+  // Eq. 16 with |U| smoothed over 1 % of c: a kink of δ at U = 0 (stagnation
+  // points, the wake, tangential far-field faces) would make R only piecewise
+  // differentiable, and finite differences of it noisy.
+  const T delta = T(opt.entropy_fix) * (sqrt(U * U + T(1e-4) * c2) + c);
   const T l_minus = harten_yee_abs(T(U - c), delta);
   const T l_zero = harten_yee_abs(U, delta);
   const T l_plus = harten_yee_abs(T(U + c), delta);

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Bad input gives one clear message naming the problem and a non-zero exit.
-source "$(dirname "$0")/lib.sh"
+source "$(dirname "$0")/lib.bash"
 
 expect_fail "unknown option with suggestion" "unknown option -grid_nii; did you mean -grid_ni" \
   "$SDEU" grid $SMALL -grid_nii 40

@@ -7,7 +7,7 @@
 # momentum components). Agreement to 0.1 % (central difference, O(δ²),
 # δ = 0.05°). Also: rigid and blended grid deformation give the same loads
 # within 0.5 %, a discretization difference.
-source "$(dirname "$0")/lib.sh"
+source "$(dirname "$0")/lib.bash"
 GRID="-grid_airfoil naca0012 -grid_ni 120 -grid_ni_wake 16 -grid_nj 20 -grid_farfield 15 -quiet -moment_axis 0.5"
 expect_ok "steady +0.05" "$SDEU" steady $GRID -mach 0.5 -grid_pitch 0.05 -grid_pitch_axis 0.5 -output_dir plus
 expect_ok "steady -0.05" "$SDEU" steady $GRID -mach 0.5 -grid_pitch -0.05 -grid_pitch_axis 0.5 -output_dir minus
