@@ -20,10 +20,11 @@ PetscErrorCode default_matrix_type(const char *prefix, MatType *type) {
 }
 } // namespace
 
-PetscErrorCode create_flow_matrix(MPI_Comm comm, const Connectivity &conn, int nv, const char *prefix, Mat *A) {
-  MatType mat_type;
+PetscErrorCode create_flow_matrix(MPI_Comm comm, const Connectivity &conn, int nv, const char *prefix, Mat *A,
+                                  MatType type) {
+  MatType mat_type = type;
   PetscFunctionBeginUser;
-  PetscCall(default_matrix_type(prefix, &mat_type));
+  if (!mat_type) PetscCall(default_matrix_type(prefix, &mat_type));
   // Block-row couplings: every cell of every face stencil touching the row.
   std::vector<std::set<int>> cols(conn.cells);
   for (const Face &f : conn.faces)
@@ -43,7 +44,7 @@ PetscErrorCode create_flow_matrix(MPI_Comm comm, const Connectivity &conn, int n
   PetscCall(MatSetBlockSize(*A, nv));
   PetscCall(MatSetOptionsPrefix(*A, prefix));
   PetscCall(MatSetType(*A, mat_type));
-  PetscCall(MatSetFromOptions(*A));
+  if (!type) PetscCall(MatSetFromOptions(*A));
   PetscCall(MatXAIJSetPreallocation(*A, nv, nnz.data(), nullptr, nullptr, nullptr));
   PetscCall(MatSetOption(*A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
   PetscFunctionReturn(0);

@@ -16,7 +16,9 @@ namespace sdeu {
 // Creates the (unassembled, preallocated) matrix: BAIJ, or AIJ when the
 // options ask for a direct solver package that takes AIJ only (UMFPACK, KLU,
 // SuperLU, CHOLMOD); -<prefix>mat_type overrides either.
-PetscErrorCode create_flow_matrix(MPI_Comm comm, const Connectivity &conn, int nv, const char *prefix, Mat *A);
+// `type`, if given, is used instead of the automatic choice.
+PetscErrorCode create_flow_matrix(MPI_Comm comm, const Connectivity &conn, int nv, const char *prefix, Mat *A,
+                                  MatType type = nullptr);
 
 // A = ∂R/∂q(q) + diag(d_c)·I. `diag` may be null (no diagonal term).
 template <int D>

@@ -24,12 +24,14 @@ FrequencySweepSolver::~FrequencySweepSolver() {
   KSPDestroy(&ksp_);
   MatDestroy(&A_);
   MatDestroy(&J_);
+  MatDestroy(&P_);
+  MatDestroy(&P0_);
   VecDestroy(&iV_);
   VecDestroy(&r_);
 }
 
 PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, Mat J, const std::vector<double> &volume, int nv,
-                                           const SweepSolverOptions &o) {
+                                           const SweepSolverOptions &o, Mat pseudo_time) {
   PC pc;
   PetscClassId id;
   PetscFunctionBeginUser;
@@ -56,13 +58,24 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, Mat J, const std::vect
   PetscCall(PCSetType(pc, PCILU));
   PetscCall(PCFactorSetLevels(pc, 2));
   PetscCall(KSPSetTolerances(ksp_, o.rtol, 1e-300, PETSC_DEFAULT, 2000));
-  PetscCall(KSPSetOperators(ksp_, A_, A_));
+  if (pseudo_time) {
+    PetscCall(MatDuplicate(pseudo_time, MAT_COPY_VALUES, &P0_));
+    PetscCall(MatDuplicate(pseudo_time, MAT_COPY_VALUES, &P_));
+    PetscCall(KSPSetType(ksp_, KSPRICHARDSON));
+    PetscCall(KSPSetPCSide(ksp_, PC_LEFT));
+    PetscCall(KSPSetNormType(ksp_, KSP_NORM_UNPRECONDITIONED));
+    PetscCall(PCSetType(pc, PCSOR));
+    PetscCall(PCSORSetSymmetric(pc, SOR_LOCAL_SYMMETRIC_SWEEP));
+    PetscCall(KSPSetTolerances(ksp_, o.rtol, 1e-300, PETSC_DEFAULT, 200000));
+  }
+  PetscCall(KSPSetOperators(ksp_, A_, P_ ? P_ : A_));
   PetscCall(KSPSetFromOptions(ksp_));
   KSPType kt;
   PCType pt;
   PetscCall(KSPGetType(ksp_, &kt));
   PetscCall(PCGetType(pc, &pt));
-  description_ = std::string(kt) + " + " + (pt ? pt : "none") + ", reuse " + reuse_policy_name(o.policy);
+  description_ = std::string(pseudo_time ? "pseudo-time: " : "") + kt + " + " + (pt ? pt : "none") + ", reuse " +
+                 reuse_policy_name(o.policy);
   PetscFunctionReturn(0);
 }
 
@@ -78,6 +91,10 @@ PetscErrorCode FrequencySweepSolver::set_frequency(double omega) {
   PetscCall(VecCopy(iV_, r_));
   PetscCall(VecScale(r_, PetscScalar(omega)));
   PetscCall(MatDiagonalSet(A_, r_, ADD_VALUES));
+  if (P_) {
+    PetscCall(MatCopy(P0_, P_, SAME_NONZERO_PATTERN));
+    PetscCall(MatDiagonalSet(P_, r_, ADD_VALUES));
+  }
   new_frequency_ = true;
   omega_ = omega;
   if (opt_.policy != ReusePolicy::Sweep) stale_ = true;
@@ -93,7 +110,7 @@ PetscErrorCode FrequencySweepSolver::solve(Vec b, Vec x, SolveStats *s) {
   for (int attempt = 0; attempt < 2; ++attempt) {
     // operators changed in place (new frequency): tell KSP, keep or rebuild the PC
     PetscCall(KSPSetReusePreconditioner(ksp_, stale_ ? PETSC_FALSE : PETSC_TRUE));
-    if (new_frequency_ || stale_) PetscCall(KSPSetOperators(ksp_, A_, A_));
+    if (new_frequency_ || stale_) PetscCall(KSPSetOperators(ksp_, A_, P_ ? P_ : A_));
     new_frequency_ = false;
     if (stale_) {
       double t0 = MPI_Wtime();

@@ -16,6 +16,13 @@
 //
 // Every solution is checked by its true residual ‖b − A q̃‖/‖b‖, not the
 // Krylov estimate.
+//
+// Pseudo-time marching (the paper's method, a baseline): with a second
+// matrix P = ∂R₁/∂q + V/Δτ (first-order Jacobian plus the local pseudo time
+// step), the default solver becomes Richardson iteration preconditioned by
+// one symmetric block Gauss–Seidel sweep of P(ω) = P + iωV: implicit
+// LU-SSOR pseudo-time stepping of V dq̃/dτ = −(A q̃ − b) to the same
+// tolerance.
 #pragma once
 
 #include <petscksp.h>
@@ -50,7 +57,8 @@ public:
   ~FrequencySweepSolver();
 
   // J: the assembled ∂R/∂q (not kept: copied); volume: V per cell; nv: block size.
-  PetscErrorCode setup(MPI_Comm comm, Mat J, const std::vector<double> &volume, int nv, const SweepSolverOptions &o);
+  PetscErrorCode setup(MPI_Comm comm, Mat J, const std::vector<double> &volume, int nv, const SweepSolverOptions &o,
+                       Mat pseudo_time = nullptr);
   PetscErrorCode set_frequency(double omega);
   PetscErrorCode solve(Vec b, Vec x, SolveStats *stats);
   PetscErrorCode create_vectors(Vec *x, Vec *b) const;
@@ -59,6 +67,7 @@ public:
 private:
   MPI_Comm comm_ = MPI_COMM_NULL;
   Mat J_ = nullptr, A_ = nullptr;
+  Mat P0_ = nullptr, P_ = nullptr; // pseudo-time preconditioning matrix (null: P = A)
   Vec iV_ = nullptr, r_ = nullptr; // i·V on the diagonal; residual work vector
   KSP ksp_ = nullptr;
   SweepSolverOptions opt_;

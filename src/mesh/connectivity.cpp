@@ -234,18 +234,34 @@ Connectivity build_connectivity(const Grid &grid) {
         if (t <= 0.01 || t >= 0.99) continue;
         dist = std::hypot(a.centroid[0] - (p0[0] + t * ex), a.centroid[1] - (p0[1] + t * ey));
       } else {
-        double r2 = 0.0;
-        for (int d = 0; d < 3; ++d) r2 += std::pow(a.centroid[d] - b.centroid[d], 2);
-        if (std::sqrt(r2) > 0.9 * b.size) continue;
+        // a's centroid must project strictly inside b's quadrilateral (5 % of
+        // its smallest edge away from every edge), and lie on its plane
         const double *p[4] = {&X[3 * bn[0]], &X[3 * bn[1]], &X[3 * bn[2]], &X[3 * bn[3]]};
-        double d1[3], d2[3], s[3];
+        double d1[3], d2[3], sv[3];
         for (int d = 0; d < 3; ++d) d1[d] = p[2][d] - p[0][d], d2[d] = p[3][d] - p[1][d];
-        s[0] = d1[1] * d2[2] - d1[2] * d2[1];
-        s[1] = d1[2] * d2[0] - d1[0] * d2[2];
-        s[2] = d1[0] * d2[1] - d1[1] * d2[0];
-        const double ns = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
-        dist = std::abs(s[0] * (a.centroid[0] - b.centroid[0]) + s[1] * (a.centroid[1] - b.centroid[1]) +
-                        s[2] * (a.centroid[2] - b.centroid[2])) / ns;
+        sv[0] = d1[1] * d2[2] - d1[2] * d2[1];
+        sv[1] = d1[2] * d2[0] - d1[0] * d2[2];
+        sv[2] = d1[0] * d2[1] - d1[1] * d2[0];
+        const double ns = std::sqrt(sv[0] * sv[0] + sv[1] * sv[1] + sv[2] * sv[2]);
+        bool inside = ns > 0.0;
+        double min_edge = 1e300;
+        for (int e = 0; e < 4; ++e) {
+          const double *u = p[e], *v = p[(e + 1) % 4];
+          double ed[3], w[3];
+          for (int d = 0; d < 3; ++d) ed[d] = v[d] - u[d], w[d] = a.centroid[d] - u[d];
+          min_edge = std::min(min_edge, std::sqrt(ed[0] * ed[0] + ed[1] * ed[1] + ed[2] * ed[2]));
+        }
+        for (int e = 0; e < 4 && inside; ++e) {
+          const double *u = p[e], *v = p[(e + 1) % 4];
+          double ed[3], w[3];
+          for (int d = 0; d < 3; ++d) ed[d] = v[d] - u[d], w[d] = a.centroid[d] - u[d];
+          const double c[3] = {ed[1] * w[2] - ed[2] * w[1], ed[2] * w[0] - ed[0] * w[2], ed[0] * w[1] - ed[1] * w[0]};
+          const double el = std::sqrt(ed[0] * ed[0] + ed[1] * ed[1] + ed[2] * ed[2]);
+          inside = (c[0] * sv[0] + c[1] * sv[1] + c[2] * sv[2]) / (ns * el) > 0.05 * min_edge;
+        }
+        if (!inside) continue;
+        dist = std::abs(sv[0] * (a.centroid[0] - b.centroid[0]) + sv[1] * (a.centroid[1] - b.centroid[1]) +
+                        sv[2] * (a.centroid[2] - b.centroid[2])) / ns;
       }
       if (dist < 1e-6 * a.size)
         throw std::runtime_error("mismatched block interface: face " + std::string(block_side_name(BlockSide(a.side))) +

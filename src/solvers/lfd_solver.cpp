@@ -65,9 +65,21 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
   PetscCall(assemble_flow_jacobian<D>(p.conn, scheme, p.geom, qbar.data(), nullptr, J));
   summary->seconds_assembly = MPI_Wtime() - t0;
 
+  Mat P = nullptr;
+  if (o.pseudo_time) {
+    // first-order Jacobian + V/Δτ, Δτ the local pseudo time step at CFL pseudo_cfl
+    Scheme<D> first = scheme;
+    first.muscl.order = Reconstruction::FirstOrder;
+    const std::vector<double> rad = spectral_radius<D>(p, qbar.data());
+    std::vector<PetscScalar> diag(p.conn.cells);
+    for (std::size_t c = 0; c < p.conn.cells; ++c) diag[c] = rad[c] / o.pseudo_cfl;
+    PetscCall(create_flow_matrix(comm, p.conn, NV, "lfd_", &P, MATAIJ)); // PETSc's SOR needs AIJ
+    PetscCall(assemble_flow_jacobian<D>(p.conn, first, p.geom, qbar.data(), diag.data(), P));
+  }
   FrequencySweepSolver solver;
-  PetscCall(solver.setup(comm, J, p.geom.volume, NV, o.solver));
+  PetscCall(solver.setup(comm, J, p.geom.volume, NV, o.solver, P));
   PetscCall(MatDestroy(&J));
+  PetscCall(MatDestroy(&P));
   summary->solver = solver.description();
   if (after_setup) PetscCall(after_setup());
   Vec x, b;

@@ -26,6 +26,8 @@ struct LfdOptions {
   DeformationOptions deformation;
   bool frozen_limiter = false;
   SweepSolverOptions solver;
+  bool pseudo_time = false;  // the paper's pseudo-time marching instead (baseline)
+  double pseudo_cfl = 5.0;
   bool quiet = false;
 };
 
