@@ -125,6 +125,15 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Stead
   j["linear_solver"] = res.ksp_type + " + " + res.pc_type + " (" + res.mat_type + ")";
   j["state_file"] = "steady.state";
   j["history"] = history_json<D>(res);
+  if (res.worst_cell >= 0) {
+    const CellIndex &w = p.conn.cell_index[res.worst_cell];
+    Json jw = Json::object();
+    jw["block"] = w.block;
+    jw["i"] = w.i;
+    jw["j"] = w.j;
+    jw["k"] = w.k;
+    j["largest_residual_cell"] = jw;
+  }
 
   std::vector<std::vector<double>> cp_rows;
   for (const auto &pt : surface_pressure<D, double>(p.conn, p.scheme, p.geom, p.X.data(), q.data(), p.axes.q_inf))

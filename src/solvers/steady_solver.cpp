@@ -139,7 +139,8 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
   if (!o.quiet)
     PetscCall(PetscPrintf(comm, "  %4d %12.4e %10.3e %9s %6s %6s %8.3f\n", 0, res->r, 1.0, "-", "-", "-",
                           MPI_Wtime() - t_start));
-  double r_prev = res->r, cfl_floor = o.cfl_initial;
+  double r_prev = res->r, cfl = o.cfl_initial;
+  int rejected = 0;
   for (int it = 1;; ++it) {
     if (res->r <= o.rtol * res->r0 || res->r <= o.atol || res->r <= res->round_off_floor) {
       res->converged = true;
@@ -152,10 +153,6 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
       res->reason = "maximum number of iterations reached";
       break;
     }
-    // switched evolution relaxation (Mulder & van Leer 1985): CFL from the
-    // residual drop since the start, never below what earlier steps reached
-    const double cfl =
-        std::min(o.cfl_max, std::max(cfl_floor, o.cfl_initial * std::pow(res->r0 / res->r, o.cfl_exponent)));
     const std::vector<double> rad = spectral_radius<D>(p, q.data());
     for (std::size_t c = 0; c < p.conn.cells; ++c) diag[c] = rad[c] / cfl;
 
@@ -205,40 +202,63 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
     }
     PetscCall(VecRestoreArrayRead(x, &xx));
 
+    // Trial steps: ω keeps ρ and p positive (≤ 20 % change), then is halved
+    // while the trial state is unphysical (a domain error) or its residual
+    // grows by more than 1.5×; a step that fails six cuts is rejected and
+    // the CFL cut to a quarter.
     double omega = finite ? positivity_relaxation<D>(p, q, dq.data(), 0.2) : 0.0;
+    const double omega_guard = omega;
     double r_trial = NAN;
-    for (int cut = 0; finite && cut < 12; ++cut, omega *= 0.5) {
+    bool accepted = false;
+    for (int cut = 0; finite && cut < 6; ++cut, omega *= 0.5) {
       for (std::size_t i = 0; i < q.size(); ++i) qtrial[i] = q[i] + omega * dq[i];
-      if (!physical<D>(p, qtrial)) continue; // domain error: cut back
+      if (!physical<D>(p, qtrial)) continue;
       PetscCall(PetscLogEventBegin(ev.residual, 0, 0, 0, 0));
       t0 = MPI_Wtime();
       r_trial = residual_norm<D>(p, qtrial.data(), Rtrial, &bad);
       res->t_residual += MPI_Wtime() - t0;
       PetscCall(PetscLogEventEnd(ev.residual, 0, 0, 0, 0));
-      if (std::isfinite(r_trial)) break;
+      if (std::isfinite(r_trial) && r_trial <= 1.5 * res->r) {
+        accepted = true;
+        break;
+      }
     }
-    if (!std::isfinite(r_trial)) {
-      // no physical trial state: retreat in pseudo time and try again
-      cfl_floor = std::max(1e-3, 0.1 * cfl);
-      PetscCheck(cfl > 1e-2, comm, PETSC_ERR_NOT_CONVERGED,
-                 "steady solve: no physical update at iteration %d even at CFL %g (linear solver: %s)", it, cfl,
+    if (!accepted) {
+      PetscCheck(++rejected <= 30 && cfl > 1e-3, comm, PETSC_ERR_NOT_CONVERGED,
+                 "steady solve: no acceptable update at iteration %d even at CFL %g (linear solver: %s)", it, cfl,
                  KSPConvergedReasons[kr]);
+      cfl *= 0.25;
       --it;
       continue;
     }
-    // a strongly limited step does not earn a larger CFL
-    cfl_floor = omega < 0.1 ? std::min(cfl, std::max(0.1 * o.cfl_initial, 0.5 * cfl)) : std::max(cfl_floor, cfl);
+    const double cfl_used = cfl;
+    // switched evolution relaxation (Mulder & van Leer 1985): CFL_0 (‖R_0‖/‖R_n‖)^p,
+    // never below what earlier steps reached, at most ×10 per step; a step
+    // limited by the guards holds it, a strongly limited one halves it.
+    if (omega >= 1.0)
+      cfl = std::min(o.cfl_max, std::max(cfl, std::min(10.0 * cfl, o.cfl_initial * std::pow(res->r0 / r_trial, o.cfl_exponent))));
+    else if (omega < 0.1)
+      cfl = std::max(0.1 * o.cfl_initial, 0.5 * cfl);
+    (void)omega_guard;
     q.swap(qtrial);
     R.swap(Rtrial);
     r_prev = res->r;
     res->r = r_trial;
     res->iterations = it;
-    res->history.push_back({it, res->r, cfl, omega, MPI_Wtime() - t_start, int(lits)});
+    res->history.push_back({it, res->r, cfl_used, omega, MPI_Wtime() - t_start, int(lits)});
     if (!o.quiet)
-      PetscCall(PetscPrintf(comm, "  %4d %12.4e %10.3e %9.2e %6d %6.3f %8.3f\n", it, res->r, res->r / res->r0, cfl,
+      PetscCall(PetscPrintf(comm, "  %4d %12.4e %10.3e %9.2e %6d %6.3f %8.3f\n", it, res->r, res->r / res->r0, cfl_used,
                             int(lits), omega, MPI_Wtime() - t_start));
   }
   res->wall_seconds = MPI_Wtime() - t_start;
+  {
+    double worst = -1.0;
+    for (std::size_t c = 0; c < p.conn.cells; ++c) {
+      double s2 = 0.0;
+      for (int m = 0; m < NV; ++m) s2 += R[NV * c + m] * R[NV * c + m];
+      if (s2 > worst) worst = s2, res->worst_cell = long(c);
+    }
+  }
   PetscCall(VecDestroy(&x));
   PetscCall(VecDestroy(&b));
   PetscCall(MatDestroy(&A));

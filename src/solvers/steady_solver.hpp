@@ -52,6 +52,7 @@ struct SteadyResult {
   std::vector<SteadyIteration> history;
   double wall_seconds = 0.0, t_residual = 0.0, t_assembly = 0.0, t_pc_setup = 0.0, t_ksp = 0.0;
   std::string ksp_type, pc_type, mat_type;
+  long worst_cell = -1; // cell of the largest residual at the end (diagnostics)
 };
 
 // `after_setup`, if given, runs once the solver has read its options (the

@@ -1,0 +1,313 @@
+#!/usr/bin/env python3
+"""sdeu benchmarks: every ratio measured side by side in one run on this machine.
+
+    python3 bench/run_bench.py [--build build] [--out bench/results] [--sections steady,lfd,timedomain,core]
+
+Sections
+  core        residual and Jacobian cost per cell, 2D and 3D paths (bench_core_residual)
+  steady      NACA 0012, Mach 0.8, alpha 1.25 deg, 180 x 30: Newton-Krylov to the round-off
+              floor; exact vs first-order preconditioning matrix, ILU(0/1/2), natural vs RCM
+              ordering, AIJ vs BAIJ, ILU vs direct LU (UMFPACK, MUMPS)
+  lfd         the three paper cases on the paper grids: steady solve, one frequency and a
+              10-frequency sweep (2 modes), their cost relative to the steady solve, memory per
+              cell, GMRES iterations against k_red, and the preconditioner reuse policies
+  timedomain  (a) nonlinear time marching to a periodic state (3 periods; steps per period
+              doubled until the first harmonic is within 0.5 % of its step-converged
+              (Richardson) value), (b) the paper's pseudo-time SDEu, (c) sdeu lfd: times, the
+              ratios (a)/(c) and (b)/(c), agreement of the loads; a figure per case
+
+Results: <out>/bench.md (tables), <out>/*.json (raw), <out>/timedomain_<case>.png.
+"""
+import argparse
+import json
+import math
+import os
+import platform
+import shutil
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+CASES = {
+    "naca0012_m05": dict(file="cases/naca0012_m05.opts", k_td=[0.5, 2.0], k_sweep=[0.4 * (i + 1) for i in range(10)]),
+    "naca64a010_m0796": dict(file="cases/naca64a010_m0796.opts", k_td=[0.1, 0.404],
+                             k_sweep=[0.05, 0.1, 0.15, 0.202, 0.25, 0.3, 0.404, 0.45, 0.5, 0.606]),
+    "parabolic_m14": dict(file="cases/parabolic_m14.opts", k_td=[0.5, 1.0], k_sweep=[0.2 * (i + 1) for i in range(10)]),
+}
+
+
+def machine():
+    model = "unknown"
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    mem = ""
+    try:
+        for line in open("/proc/meminfo"):
+            if line.startswith("MemTotal"):
+                mem = "%.0f GiB" % (int(line.split()[1]) / 1024 / 1024)
+    except OSError:
+        pass
+    return "%s, %d cores, %s, %s, %s" % (model, os.cpu_count() or 0, mem, platform.system(), time.strftime("%Y-%m-%d"))
+
+
+class Runner:
+    def __init__(self, build, scratch):
+        self.sdeu = os.path.join(build, "sdeu")
+        self.build = build
+        self.scratch = scratch
+
+    def run(self, command, case, outdir, *extra, check=True):
+        """Run `sdeu command case extra` in <scratch>/outdir; returns (json dict or None, seconds, max RSS MiB)."""
+        out = os.path.join(self.scratch, outdir)
+        args = [self.sdeu, command]
+        if case:
+            args.append(os.path.join(ROOT, case))
+        args += ["-output_dir", out, "-quiet"] + [str(e) for e in extra]
+        timer = ["/usr/bin/time", "-f", "%M"] if os.path.exists("/usr/bin/time") else []
+        t0 = time.time()
+        p = subprocess.run(timer + args, capture_output=True, text=True)
+        wall = time.time() - t0
+        rss = None
+        if timer:
+            try:
+                rss = int(p.stderr.strip().splitlines()[-1]) / 1024.0
+            except (ValueError, IndexError):
+                rss = None
+        if p.returncode != 0 and check:
+            sys.stderr.write(p.stdout + p.stderr)
+            raise SystemExit("bench: %s failed" % " ".join(args))
+        name = {"steady": "steady.json", "lfd": "lfd.json", "unsteady": "unsteady.json"}.get(command)
+        data = None
+        if name and os.path.exists(os.path.join(out, name)):
+            data = json.load(open(os.path.join(out, name)))
+        return data, wall, rss
+
+
+def table(header, rows):
+    widths = [max(len(str(h)), *(len(str(r[i])) for r in rows)) for i, h in enumerate(header)]
+    line = "| " + " | ".join(str(h).ljust(w) for h, w in zip(header, widths)) + " |"
+    sep = "|" + "|".join("-" * (w + 2) for w in widths) + "|"
+    body = ["| " + " | ".join(str(c).ljust(w) for c, w in zip(r, widths)) + " |" for r in rows]
+    return "\n".join([line, sep] + body)
+
+
+def section_core(r, md, raw):
+    exe = os.path.join(r.build, "bench", "bench_core_residual")
+    p = subprocess.run([exe], capture_output=True, text=True, check=True)
+    md.append("## Discretization cost per cell (one core)\n\n```\n" + p.stdout.strip() + "\n```\n")
+    raw["core"] = p.stdout
+
+
+def section_steady(r, md, raw):
+    base = ["-grid_airfoil", "naca0012", "-mach", "0.8", "-alpha", "1.25", "-steady_write_vtk", "0"]
+    variants = [
+        ("GMRES + ILU(1), BAIJ, natural (default)", []),
+        ("first-order preconditioning matrix", ["-steady_jacobian", "first_order"]),
+        ("ILU(0)", ["-steady_pc_factor_levels", "0"]),
+        ("ILU(2)", ["-steady_pc_factor_levels", "2"]),
+        ("ILU(1), RCM ordering", ["-steady_pc_factor_mat_ordering_type", "rcm"]),
+        ("ILU(1), AIJ", ["-steady_mat_type", "aij"]),
+        ("LU, UMFPACK (AIJ)", ["-steady_pc_type", "lu", "-steady_pc_factor_mat_solver_type", "umfpack"]),
+        ("LU, MUMPS", ["-steady_pc_type", "lu", "-steady_pc_factor_mat_solver_type", "mumps"]),
+        ("LU, PETSc (nested dissection)", ["-steady_pc_type", "lu", "-steady_mat_type", "aij"]),
+    ]
+    rows, res = [], []
+    for label, extra in variants:
+        d, wall, rss = r.run("steady", None, "steady_bench", *(base + extra), check=False)
+        if d is None:
+            rows.append([label, "failed", "", "", "", "", "", "", ""])
+            continue
+        s = d["seconds"]
+        n = max(1, d["nonlinear_iterations"])
+        rows.append([label, d["nonlinear_iterations"], d["linear_iterations"], "%.1e" % d["residual_ratio"],
+                     "%.2f" % d["wall_seconds"], "%.3f" % (s["jacobian_assembly"] / n), "%.3f" % (s["pc_setup"] / n),
+                     "%.3f" % (s["ksp_solve"] / n), "%.0f" % rss if rss else "?"])
+        res.append(dict(label=label, options=extra, steady=d, rss_mib=rss))
+    raw["steady"] = res
+    default = res[0]["steady"]
+    md.append("## Steady Newton-Krylov: NACA 0012, Mach 0.8, alpha 1.25 deg, 180 x 30 C-grid (5400 cells)\n")
+    md.append("From free stream to the round-off floor of the residual; seconds per Newton step split into "
+              "Jacobian assembly, preconditioner set-up (factorization) and Krylov solve; memory is the "
+              "peak resident size of the whole process.\n")
+    md.append(table(["variant", "Newton its", "linear its", "‖R‖/‖R0‖", "seconds", "assembly/step",
+                     "factor/step", "Krylov/step", "RSS MiB"], rows))
+    md.append("\nDefault: CL %.4f, CD %.5f, CM %.4f. Convergence history of the default run:\n" %
+              (default["CL"], default["CD"], default["CM"]))
+    hist = [[h["iteration"], "%.3e" % h["residual"], "%.2e" % h["cfl"], h["linear_iterations"],
+             "%.3f" % h["relaxation"]] for h in default["history"]]
+    md.append(table(["it", "‖R‖", "CFL", "linear its", "relaxation"], hist) + "\n")
+
+
+def section_lfd(r, md, raw):
+    md.append("## Frequency domain on the paper grids\n")
+    md.append("One frequency = both modes (pitch, plunge) at one k_red; the sweep = 10 frequencies x 2 modes, "
+              "GMRES + ILU(2) with the preconditioner reused across the sweep. Ratios to the steady solve "
+              "of the same case, measured in this run.\n")
+    rows, its_rows, reuse_rows, out = [], [], [], {}
+    for name, c in CASES.items():
+        steady, _, rss_s = r.run("steady", c["file"], "lfd_" + name, "-steady_write_vtk", "0")
+        one, _, _ = r.run("lfd", c["file"], "lfd_" + name, "-lfd_k_red", c["k_td"][0], "-lfd_write_vtk", "0")
+        ks = ",".join("%g" % k for k in c["k_sweep"])
+        sweep, _, rss_l = r.run("lfd", c["file"], "lfd_" + name, "-lfd_k_red", ks, "-lfd_write_vtk", "0")
+        t_s, t_1 = steady["wall_seconds"], sum(e["wall_seconds"] for e in one["results"])
+        t_10 = sweep["wall_seconds"]
+        rows.append([name, steady["cells"], steady["nonlinear_iterations"], "%.2f" % t_s, "%.3f" % t_1,
+                     "%.0f %%" % (100 * t_1 / t_s), "%.2f" % t_10, "%.2f" % (t_10 / t_s),
+                     "%.1f" % (1024.0 * rss_l / steady["cells"]) if rss_l else "?"])
+        for e in sweep["results"]:
+            if e["mode"] == "pitch":
+                its_rows.append([name, "%g" % e["k_red"], e["linear_iterations"], "%.3f" % e["wall_seconds"],
+                                 "yes" if e["preconditioner_built"] else ""])
+        for pol in ("none", "frequency", "sweep"):
+            d, _, _ = r.run("lfd", c["file"], "lfd_" + name, "-lfd_k_red", ks, "-lfd_write_vtk", "0", "-lfd_reuse", pol)
+            its = sum(e["linear_iterations"] for e in d["results"])
+            built = sum(1 for e in d["results"] if e["preconditioner_built"])
+            reuse_rows.append([name, pol, built, its, "%.2f" % d["wall_seconds"]])
+        out[name] = dict(steady=steady, one=one, sweep=sweep)
+    md.append(table(["case", "cells", "Newton its", "steady s", "1 frequency s", "1 freq / steady",
+                     "10-freq sweep s", "sweep / steady", "KiB per cell (lfd peak RSS)"], rows))
+    md.append("\n### GMRES iterations against k_red (pitch, sweep reuse)\n")
+    md.append(table(["case", "k_red", "GMRES its", "seconds", "new preconditioner"], its_rows))
+    md.append("\n### Preconditioner reuse policies (10 frequencies x 2 modes)\n")
+    md.append(table(["case", "policy", "factorizations", "GMRES its (total)", "seconds"], reuse_rows) + "\n")
+    raw["lfd"] = out
+
+
+def richardson(values):
+    """Step-converged first harmonic from the two finest BDF2 runs (order 2)."""
+    a, b = values[-2], values[-1]
+    return b + (b - a) / 3.0
+
+
+def section_timedomain(r, md, raw, amplitude=0.01):
+    md.append("## Time marching (a), pseudo-time SDEu (b) and the direct frequency-domain solve (c)\n")
+    md.append("Pitch, amplitude %g deg for (a). (a): BDF2 dual time stepping, 3 periods, Newton inner "
+              "iterations to 1e-8; steps per period doubled from 16 until the first harmonic of c_L is "
+              "within 0.5 %% of the Richardson-extrapolated step-converged value (the time of that run is "
+              "the cost of (a)). (b): Richardson iteration with one SSOR sweep of the first-order "
+              "Jacobian plus V/dtau (CFL 5), the paper's implicit pseudo-time marching, to the same "
+              "relative residual 1e-8 as (c). (c): sdeu lfd, GMRES + ILU(2), one mode.\n" % amplitude)
+    rows, out = [], {}
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        plt = None
+    for name, c in CASES.items():
+        r.run("steady", c["file"], "td_" + name, "-steady_write_vtk", "0")
+        case_out = []
+        for k in c["k_td"]:
+            lfd, _, _ = r.run("lfd", c["file"], "td_" + name, "-lfd_k_red", k, "-lfd_modes", "pitch",
+                              "-lfd_write_vtk", "0", "-lfd_rtol", "1e-8")
+            t_c = lfd["results"][0]["wall_seconds"] + lfd["seconds_jacobian_assembly"] + lfd["seconds_motion_source"]
+            cl_c = complex(*lfd["results"][0]["CL"])
+            pt, _, _ = r.run("lfd", c["file"], "td_" + name, "-lfd_k_red", k, "-lfd_modes", "pitch",
+                             "-lfd_write_vtk", "0", "-lfd_rtol", "1e-8", "-lfd_pseudo_time")
+            t_b = pt["results"][0]["wall_seconds"] + pt["seconds_jacobian_assembly"] + pt["seconds_motion_source"]
+            cl_b = complex(*pt["results"][0]["CL"])
+            runs, steps = [], 16
+            while True:
+                td, _, _ = r.run("unsteady", c["file"], "td_" + name, "-unsteady_k_red", k, "-unsteady_amplitude",
+                                 amplitude, "-unsteady_periods", 3, "-unsteady_steps_per_period", steps)
+                runs.append((steps, td))
+                if len(runs) >= 3:
+                    cls = [complex(*x[1]["CL"]) for x in runs]
+                    conv = richardson(cls)
+                    errs = [abs(v - conv) / abs(conv) for v in cls]
+                    good = [i for i, e in enumerate(errs[:-1]) if e <= 5e-3]
+                    if good or steps >= 512:
+                        break
+                steps *= 2
+            cls = [complex(*x[1]["CL"]) for x in runs]
+            conv = richardson(cls)
+            errs = [abs(v - conv) / abs(conv) for v in cls]
+            pick = next((i for i, e in enumerate(errs) if e <= 5e-3), len(runs) - 1)
+            t_a = runs[pick][1]["wall_seconds"]
+            cl_a = cls[pick]
+            rows.append([name, "%g" % k, runs[pick][0], "%.2f" % t_a, "%.2f" % t_b, "%.3f" % t_c,
+                         "%.0f" % (t_a / t_c), "%.0f" % (t_b / t_c),
+                         "%.2f %%" % (100 * abs(conv - cl_c) / abs(cl_c)),
+                         "%.2f %%" % (100 * abs(cl_b - cl_c) / abs(cl_c)),
+                         "%.1e" % runs[pick][1]["periodicity_error"]])
+            case_out.append(dict(k=k, lfd=lfd, pseudo=pt, td=[dict(steps=s, json=d) for s, d in runs],
+                                 td_converged=[conv.real, conv.imag], errors=errs, t_a=t_a, t_b=t_b, t_c=t_c,
+                                 steps=runs[pick][0]))
+        # sweep: (c) measured for 10 frequencies, (a) and (b) as the sum over the 10 frequencies of the
+        # per-frequency times measured above, interpolated in k (labelled as such)
+        ks = ",".join("%g" % k for k in c["k_sweep"])
+        sweep, _, _ = r.run("lfd", c["file"], "td_" + name, "-lfd_k_red", ks, "-lfd_modes", "pitch",
+                            "-lfd_write_vtk", "0", "-lfd_rtol", "1e-8")
+        out[name] = dict(points=case_out, sweep_lfd_seconds=sweep["wall_seconds"], sweep=sweep)
+        if plt:
+            fig, ax = plt.subplots(1, 2, figsize=(10, 4))
+            kk = [e["k_red"] for e in sweep["results"]]
+            for i, part in enumerate((lambda z: z.real, lambda z: z.imag)):
+                ax[i].plot(kk, [part(complex(*e["CL"])) for e in sweep["results"]], "o-", label="(c) SDEu, direct (sdeu lfd)")
+                ax[i].plot([p["k"] for p in case_out], [part(complex(*p["pseudo"]["results"][0]["CL"])) for p in case_out],
+                           "x", ms=10, label="(b) SDEu, pseudo-time")
+                ax[i].plot([p["k"] for p in case_out], [part(complex(*p["td_converged"])) for p in case_out], "s",
+                           mfc="none", ms=10, label="(a) nonlinear time marching")
+                ax[i].set_xlabel("k_red = omega c / U")
+                ax[i].set_ylabel(("Re" if i == 0 else "Im") + " c_L,1 per rad")
+                ax[i].grid(alpha=0.3)
+            ax[0].legend(fontsize=8)
+            fig.suptitle(name + ": first harmonic of the lift, pitch")
+            fig.tight_layout()
+            fig.savefig(os.path.join(r.out, "timedomain_%s.png" % name), dpi=110)
+            plt.close(fig)
+    md.append(table(["case", "k_red", "steps/period", "(a) s", "(b) s", "(c) s", "(a)/(c)", "(b)/(c)",
+                     "|a-c|/|c| (c_L,1)", "|b-c|/|c|", "periodicity"], rows))
+    srows = []
+    for name, o in out.items():
+        ta = sum(p["t_a"] for p in o["points"])
+        tb = sum(p["t_b"] for p in o["points"])
+        n = len(o["points"])
+        srows.append([name, "%.2f" % o["sweep_lfd_seconds"], "%.0f (= 10 x mean of the %d measured)" % (10 * ta / n, n),
+                      "%.0f (= 10 x mean of the %d measured)" % (10 * tb / n, n),
+                      "%.0f" % (10 * ta / n / o["sweep_lfd_seconds"]), "%.0f" % (10 * tb / n / o["sweep_lfd_seconds"])])
+    md.append("\n### 10-frequency sweep (pitch)\n")
+    md.append("(c) is measured for the whole sweep (one preconditioner reused); (a) and (b) cost the same per "
+              "frequency whatever the frequency is to first order, so their sweep is 10 x the mean of the "
+              "frequencies measured above (an extrapolation, said so).\n")
+    md.append(table(["case", "(c) sweep s", "(a) sweep s", "(b) sweep s", "(a)/(c)", "(b)/(c)"], srows) + "\n")
+    raw["timedomain"] = out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "bench", "results"))
+    ap.add_argument("--sections", default="core,steady,lfd,timedomain")
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    scratch = os.path.join(a.out, "scratch")
+    r = Runner(a.build, scratch)
+    r.out = a.out
+    md = ["# sdeu benchmark\n", "Machine: %s. Command: `python3 bench/run_bench.py`.\n" % machine()]
+    raw = {"machine": machine()}
+    for s in a.sections.split(","):
+        t0 = time.time()
+        {"core": section_core, "steady": section_steady, "lfd": section_lfd, "timedomain": section_timedomain}[s](r, md, raw)
+        print("bench: section %s done in %.0f s" % (s, time.time() - t0), flush=True)
+    text = "\n".join(md) + "\n"
+    tag = "bench" if a.sections == "core,steady,lfd,timedomain" else "bench_" + a.sections.replace(",", "_")
+    with open(os.path.join(a.out, tag + ".md.tmp"), "w") as f:
+        f.write(text)
+    os.replace(os.path.join(a.out, tag + ".md.tmp"), os.path.join(a.out, tag + ".md"))
+    with open(os.path.join(a.out, tag + ".json.tmp"), "w") as f:
+        json.dump(raw, f, indent=1, default=str)
+    os.replace(os.path.join(a.out, tag + ".json.tmp"), os.path.join(a.out, tag + ".json"))
+    shutil.rmtree(scratch, ignore_errors=True)
+    print(text)
+
+
+if __name__ == "__main__":
+    main()
