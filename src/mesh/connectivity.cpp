@@ -214,8 +214,10 @@ Connectivity build_connectivity(const Grid &grid) {
     }
   }
 
-  // A face left unmatched whose centroid lies (almost) on another unmatched
-  // face is a mismatched interface: the blocks overlap but their nodes differ.
+  // A face left unmatched whose centroid lies within a tenth of its size of
+  // the inside of another unmatched face is a mismatched interface: the
+  // blocks touch but their nodes differ (walls and other patched faces are
+  // not candidates).
   for (std::size_t oa = 0; oa < order.size(); ++oa) {
     const BoundaryFaceInfo &a = bfaces[order[oa]];
     if (a.matched) continue;
@@ -263,7 +265,7 @@ Connectivity build_connectivity(const Grid &grid) {
         dist = std::abs(sv[0] * (a.centroid[0] - b.centroid[0]) + sv[1] * (a.centroid[1] - b.centroid[1]) +
                         sv[2] * (a.centroid[2] - b.centroid[2])) / ns;
       }
-      if (dist < 1e-6 * a.size)
+      if (dist < 0.1 * a.size)
         throw std::runtime_error("mismatched block interface: face " + std::string(block_side_name(BlockSide(a.side))) +
                                  " of " + describe_cell(grid, conn.cell_index[a.cell]) + " lies on face " +
                                  block_side_name(BlockSide(b.side)) + " of " +
