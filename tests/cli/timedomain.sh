@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# The nonlinear time domain at small amplitude (0.01°) against the frequency
+# domain: the first harmonic of c_L and c_M converges to sdeu lfd as the
+# time step is halved, and the Richardson-extrapolated value agrees within
+# 0.5 %. Coarse parabolic arc at Mach 1.4, pitch about mid-chord, k_red 0.5.
+# (tests/cli/timedomain_long.sh does the three paper cases on the paper grids.)
+source "$(dirname "$0")/lib.bash"
+C="$SMALL -pitch_axis 0.5 -moment_axis 0.5 -output_dir o"
+expect_ok "steady" "$SDEU" steady $C
+expect_ok "lfd" "$SDEU" lfd $C -lfd_k_red 0.5 -lfd_modes pitch -lfd_write_vtk 0
+for n in 16 32 64; do
+  expect_ok "time domain, $n steps per period" "$SDEU" unsteady $C -unsteady_k_red 0.5 -unsteady_amplitude 0.01 \
+    -unsteady_periods 3 -unsteady_steps_per_period $n
+  cp o/unsteady.json td$n.json
+done
+if python3 "$(dirname "$0")/timedomain_check.py" o/lfd.json td16.json td32.json td64.json; then
+  echo "ok   time domain -> frequency domain"
+else
+  echo "FAIL time domain vs frequency domain"; failures=$((failures + 1))
+fi
+finish
