@@ -113,6 +113,14 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
   Scheme<D> first_order = p.scheme;
   first_order.muscl.order = Reconstruction::FirstOrder;
 
+  for (std::size_t c = 0; c < p.conn.cells; ++c) {
+    const State<double, D> s0 = load_state<D>(q.data(), int(c));
+    const double pr = pressure<D>(s0, p.scheme.gas);
+    const CellIndex &ci = p.conn.cell_index[c];
+    PetscCheck(s0[kDensity] > 0.0 && pr > 0.0, comm, PETSC_ERR_USER_INPUT,
+               "the initial state is not physical in cell %zu (block %d, i %d, j %d, k %d): density %g, pressure %g",
+               c, ci.block, ci.i, ci.j, ci.k, s0[kDensity], pr);
+  }
   std::vector<double> R, Rtrial, qtrial(q.size()), diag_real(p.conn.cells);
   std::vector<PetscScalar> diag(p.conn.cells);
   long bad = -1;

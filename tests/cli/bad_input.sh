@@ -45,4 +45,26 @@ check "earlier steady.json untouched" "open('keep/steady.json').read() == open('
 check "partial results marked" "__import__('json').load(open('keep/steady.unconverged.json'))['converged'] == False"
 # the frequency domain refuses a state of another flow
 expect_fail "state of another flow" "steady state .* is for Mach 1.4" "$SDEU" lfd $SMALL -mach 1.5 -output_dir keep
+# a restart state with an unphysical cell (negative energy): the solve stops at
+# once and names the cell; a NaN in the state file is refused when read
+python3 - <<'PY'
+lines = open("keep/steady.state").read().split("\n")
+k = lines.index("data") + 8
+v = lines[k].split(); v[-1] = "-1.0"; lines[k] = " ".join(v)
+open("negative.state", "w").write("\n".join(lines))
+v = lines[k].split(); v[0] = "nan"; lines[k] = " ".join(v)
+open("nan.state", "w").write("\n".join(lines))
+PY
+expect_fail "unphysical restart state" "not physical in cell 7 .block 0, i 7, j 0" "$SDEU" steady $SMALL -output_dir r1 -steady_restart negative.state
+expect_fail "NaN in a state file" "nan.state" "$SDEU" steady $SMALL -output_dir r2 -steady_restart nan.state
+
+# an interrupted run leaves no truncated result file and the earlier results intact
+"$SDEU" steady -grid_airfoil naca0012 -grid_ni 320 -grid_nj 64 -grid_ni_wake 40 -quiet -output_dir keep2 -steady_max_it 3 > /dev/null 2>&1
+cp keep2/steady.unconverged.json before.json
+("$SDEU" steady -grid_airfoil naca0012 -grid_ni 320 -grid_nj 64 -grid_ni_wake 40 -quiet -output_dir keep2 -steady_max_it 50 > /dev/null 2>&1 &)
+sleep 2
+pkill -9 -f "sdeu-real steady -grid_airfoil naca0012 -grid_ni 320" || true
+sleep 0.5
+check "interrupted run: earlier partial results intact" "open('keep2/steady.unconverged.json').read() == open('before.json').read()"
+check "interrupted run: every JSON file parses" "all(__import__('json').load(open('keep2/' + f)) is not None for f in __import__('os').listdir('keep2') if f.endswith('.json'))"
 finish
