@@ -14,6 +14,7 @@
 
 #include "cli/app_common.hpp"
 #include "cli/options.hpp"
+#include "cli/program_dir.hpp"
 #include "io/csv.hpp"
 #include "io/state_file.hpp"
 #include "io/vtk.hpp"
@@ -45,14 +46,6 @@ PetscErrorCode read_lfd_options(LfdOptions *o, bool quiet) {
   PetscFunctionReturn(0);
 }
 
-std::string self_dir() {
-  char buf[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) return ".";
-  buf[n] = 0;
-  std::string s(buf);
-  return s.substr(0, s.find_last_of('/'));
-}
 
 // The steady state, computed by the real-arithmetic program when missing.
 PetscErrorCode ensure_steady_state(const AppContext &ctx, int argc, char **argv, const std::string &path) {
@@ -64,7 +57,7 @@ PetscErrorCode ensure_steady_state(const AppContext &ctx, int argc, char **argv,
   PetscCheck(run_steady, ctx.comm, PETSC_ERR_FILE_OPEN, "steady state %s is missing (run sdeu steady first)",
              path.c_str());
   PetscCall(PetscPrintf(ctx.comm, "sdeu lfd: %s is missing; running the steady solve first\n", path.c_str()));
-  const std::string prog = self_dir() + "/sdeu-real";
+  const std::string prog = program_dir() + "/sdeu-real";
   std::vector<std::string> args = {prog, "steady"};
   if (!ctx.case_file.empty()) args.push_back(ctx.case_file);
   for (int i = 1; i < argc; ++i) args.push_back(argv[i]);

@@ -13,17 +13,10 @@
 #include <vector>
 
 #include "cli/option_table.hpp"
+#include "cli/program_dir.hpp"
 
 namespace {
 
-std::string self_dir() {
-  char buf[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) return ".";
-  buf[n] = 0;
-  std::string p(buf);
-  return p.substr(0, p.find_last_of('/'));
-}
 
 void usage(std::FILE *out) {
   std::fprintf(out,
@@ -63,6 +56,8 @@ int run_program(const std::string &program, const std::vector<std::string> &args
 
 } // namespace
 
+using sdeu::program_dir;
+
 int main(int argc, char **argv) {
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "help")) {
     usage(stdout);
@@ -74,7 +69,7 @@ int main(int argc, char **argv) {
   }
   const std::string cmd = argv[1];
   std::vector<std::string> args(argv + 1, argv + argc);
-  const std::string dir = self_dir();
+  const std::string dir = program_dir();
   if (cmd == "grid" || cmd == "steady" || cmd == "unsteady") return run_program(dir + "/sdeu-real", args);
   if (cmd == "lfd") return run_program(dir + "/sdeu-complex", args);
   if (cmd == "run") {
