@@ -108,15 +108,19 @@ def section_core(r, md, raw):
 def section_steady(r, md, raw):
     base = ["-grid_airfoil", "naca0012", "-mach", "0.8", "-alpha", "1.25", "-steady_write_vtk", "0"]
     variants = [
-        ("GMRES + ILU(1), BAIJ, natural (default)", []),
-        ("first-order preconditioning matrix", ["-steady_jacobian", "first_order"]),
-        ("ILU(0)", ["-steady_pc_factor_levels", "0"]),
-        ("ILU(2)", ["-steady_pc_factor_levels", "2"]),
+        ("GMRES + ILU(1) of the first-order Jacobian, BAIJ (default)", []),
+        ("ILU(1) of the exact Jacobian", ["-steady_jacobian", "exact"]),
+        ("ILU(2) of the exact Jacobian", ["-steady_jacobian", "exact", "-steady_pc_factor_levels", "2"]),
+        ("ILU(0), first-order", ["-steady_pc_factor_levels", "0"]),
+        ("ILU(2), first-order", ["-steady_pc_factor_levels", "2"]),
         ("ILU(1), RCM ordering", ["-steady_pc_factor_mat_ordering_type", "rcm"]),
         ("ILU(1), AIJ", ["-steady_mat_type", "aij"]),
-        ("LU, UMFPACK (AIJ)", ["-steady_pc_type", "lu", "-steady_pc_factor_mat_solver_type", "umfpack"]),
-        ("LU, MUMPS", ["-steady_pc_type", "lu", "-steady_pc_factor_mat_solver_type", "mumps"]),
-        ("LU, PETSc (nested dissection)", ["-steady_pc_type", "lu", "-steady_mat_type", "aij"]),
+        ("LU of the exact Jacobian, UMFPACK (AIJ)", ["-steady_jacobian", "exact", "-steady_pc_type", "lu",
+                                                    "-steady_pc_factor_mat_solver_type", "umfpack"]),
+        ("LU of the exact Jacobian, MUMPS", ["-steady_jacobian", "exact", "-steady_pc_type", "lu",
+                                            "-steady_pc_factor_mat_solver_type", "mumps"]),
+        ("LU of the exact Jacobian, PETSc (nested dissection)", ["-steady_jacobian", "exact", "-steady_pc_type", "lu",
+                                                                "-steady_mat_type", "aij"]),
     ]
     rows, res = [], []
     for label, extra in variants:
@@ -209,10 +213,17 @@ def section_timedomain(r, md, raw, amplitude=0.01):
                               "-lfd_write_vtk", "0", "-lfd_rtol", "1e-8")
             t_c = lfd["results"][0]["wall_seconds"] + lfd["seconds_jacobian_assembly"] + lfd["seconds_motion_source"]
             cl_c = complex(*lfd["results"][0]["CL"])
-            pt, _, _ = r.run("lfd", c["file"], "td_" + name, "-lfd_k_red", k, "-lfd_modes", "pitch",
-                             "-lfd_write_vtk", "0", "-lfd_rtol", "1e-8", "-lfd_pseudo_time")
-            t_b = pt["results"][0]["wall_seconds"] + pt["seconds_jacobian_assembly"] + pt["seconds_motion_source"]
-            cl_b = complex(*pt["results"][0]["CL"])
+            t0 = time.time()
+            pt, _, _ = r.run("lfd", c["file"], "td_pt_" + name, "-lfd_k_red", k, "-lfd_modes", "pitch",
+                             "-lfd_write_vtk", "0", "-lfd_rtol", "1e-8", "-lfd_pseudo_time", "-lfd_ksp_max_it", 30000,
+                             check=False)
+            if pt is None:  # pseudo time did not reach the tolerance within 30000 steps
+                t_b, cl_b = float("nan"), complex(float("nan"), float("nan"))
+                b_note = "no convergence in 30000 steps (%.0f s)" % (time.time() - t0)
+            else:
+                t_b = pt["results"][0]["wall_seconds"] + pt["seconds_jacobian_assembly"] + pt["seconds_motion_source"]
+                cl_b = complex(*pt["results"][0]["CL"])
+                b_note = ""
             runs, steps = [], 16
             while True:
                 td, _, _ = r.run("unsteady", c["file"], "td_" + name, "-unsteady_k_red", k, "-unsteady_amplitude",
@@ -232,12 +243,12 @@ def section_timedomain(r, md, raw, amplitude=0.01):
             pick = next((i for i, e in enumerate(errs) if e <= 5e-3), len(runs) - 1)
             t_a = runs[pick][1]["wall_seconds"]
             cl_a = cls[pick]
-            rows.append([name, "%g" % k, runs[pick][0], "%.2f" % t_a, "%.2f" % t_b, "%.3f" % t_c,
-                         "%.0f" % (t_a / t_c), "%.0f" % (t_b / t_c),
+            rows.append([name, "%g" % k, runs[pick][0], "%.2f" % t_a, b_note or "%.2f" % t_b, "%.3f" % t_c,
+                         "%.0f" % (t_a / t_c), "-" if b_note else "%.0f" % (t_b / t_c),
                          "%.2f %%" % (100 * abs(conv - cl_c) / abs(cl_c)),
-                         "%.2f %%" % (100 * abs(cl_b - cl_c) / abs(cl_c)),
+                         "-" if b_note else "%.3f %%" % (100 * abs(cl_b - cl_c) / abs(cl_c)),
                          "%.1e" % runs[pick][1]["periodicity_error"]])
-            case_out.append(dict(k=k, lfd=lfd, pseudo=pt, td=[dict(steps=s, json=d) for s, d in runs],
+            case_out.append(dict(k=k, lfd=lfd, pseudo=pt, pseudo_note=b_note, cl_b=[cl_b.real, cl_b.imag], td=[dict(steps=s, json=d) for s, d in runs],
                                  td_converged=[conv.real, conv.imag], errors=errs, t_a=t_a, t_b=t_b, t_c=t_c,
                                  steps=runs[pick][0]))
         # sweep: (c) measured for 10 frequencies, (a) and (b) as the sum over the 10 frequencies of the
@@ -251,7 +262,7 @@ def section_timedomain(r, md, raw, amplitude=0.01):
             kk = [e["k_red"] for e in sweep["results"]]
             for i, part in enumerate((lambda z: z.real, lambda z: z.imag)):
                 ax[i].plot(kk, [part(complex(*e["CL"])) for e in sweep["results"]], "o-", label="(c) SDEu, direct (sdeu lfd)")
-                ax[i].plot([p["k"] for p in case_out], [part(complex(*p["pseudo"]["results"][0]["CL"])) for p in case_out],
+                ax[i].plot([p["k"] for p in case_out], [part(complex(*p["cl_b"])) for p in case_out],
                            "x", ms=10, label="(b) SDEu, pseudo-time")
                 ax[i].plot([p["k"] for p in case_out], [part(complex(*p["td_converged"])) for p in case_out], "s",
                            mfc="none", ms=10, label="(a) nonlinear time marching")
@@ -268,7 +279,7 @@ def section_timedomain(r, md, raw, amplitude=0.01):
     srows = []
     for name, o in out.items():
         ta = sum(p["t_a"] for p in o["points"])
-        tb = sum(p["t_b"] for p in o["points"])
+        tb = sum(p["t_b"] for p in o["points"])  # nan if pseudo time failed somewhere
         n = len(o["points"])
         srows.append([name, "%.2f" % o["sweep_lfd_seconds"], "%.0f (= 10 x mean of the %d measured)" % (10 * ta / n, n),
                       "%.0f (= 10 x mean of the %d measured)" % (10 * tb / n, n),

@@ -26,35 +26,48 @@ template <int D> struct FaceJacobian {
   State<double, D> F;       // the flux itself
 };
 
-template <int D, class Visit>
-void for_each_face_jacobian(const Connectivity &conn, const Scheme<D> &s, const Geometry<double> &g, const double *q,
-                            Visit &&visit) {
+// One AD pass per face. NC = 4 stencil cells for MUSCL; NC = 2 (L, R) for the
+// first-order scheme, whose flux does not see LL and RR: half the derivatives.
+template <int D, int NC, class Visit>
+void for_each_face_jacobian_nc(const Connectivity &conn, const Scheme<D> &s, const Geometry<double> &g, const double *q,
+                               Visit &&visit) {
   constexpr int NV = D + 2;
-  using Deriv = Eigen::Matrix<double, 4 * NV, 1>;
+  constexpr int first = NC == 4 ? 0 : 1; // stencil slots 0..3 = LL, L, R, RR
+  using Deriv = Eigen::Matrix<double, NC * NV, 1>;
   using AD = Eigen::AutoDiffScalar<Deriv>;
   FaceJacobian<D> J;
   for (std::size_t fi = 0; fi < conn.faces.size(); ++fi) {
     const Face &f = conn.faces[fi];
     State<AD, D> st[4];
-    for (int k = 0; k < 4; ++k) {
+    for (int k = first; k < first + NC; ++k) {
       if (f.cell[k] == kNoCell) continue;
-      for (int m = 0; m < NV; ++m) st[k][m] = AD(q[NV * f.cell[k] + m], 4 * NV, k * NV + m);
+      for (int m = 0; m < NV; ++m) st[k][m] = AD(q[NV * f.cell[k] + m], NC * NV, (k - first) * NV + m);
     }
     const Point<AD> S{{AD(g.area[fi][0]), AD(g.area[fi][1]), AD(g.area[fi][2])}};
     const AD gf(g.grid_flux[fi]);
-    const State<AD, D> F = face_flux<D, AD>(s, f.boundary, f.cell[0] != kNoCell ? &st[0] : nullptr, st[1],
-                                            f.cell[2] != kNoCell ? &st[2] : nullptr,
-                                            f.cell[3] != kNoCell ? &st[3] : nullptr, S, gf, s.limiter_eps[fi]);
+    const bool ll = NC == 4 && f.cell[0] != kNoCell, rr = NC == 4 && f.cell[3] != kNoCell;
+    const State<AD, D> F = face_flux<D, AD>(s, f.boundary, ll ? &st[0] : nullptr, st[1],
+                                            f.cell[2] != kNoCell ? &st[2] : nullptr, rr ? &st[3] : nullptr, S, gf,
+                                            s.limiter_eps[fi]);
     J.cell = f.cell;
+    if (NC == 2) J.cell[0] = J.cell[3] = kNoCell;
     for (int m = 0; m < NV; ++m) {
       J.F[m] = F[m].value();
       const Deriv &d = F[m].derivatives();
       const bool empty = d.size() == 0; // a flux component independent of q
       for (int k = 0; k < 4; ++k)
-        for (int n = 0; n < NV; ++n) J.dF[k](m, n) = empty ? 0.0 : d[k * NV + n];
+        for (int n = 0; n < NV; ++n)
+          J.dF[k](m, n) = (empty || k < first || k >= first + NC) ? 0.0 : d[(k - first) * NV + n];
     }
     visit(fi, J);
   }
+}
+
+template <int D, class Visit>
+void for_each_face_jacobian(const Connectivity &conn, const Scheme<D> &s, const Geometry<double> &g, const double *q,
+                            Visit &&visit) {
+  if (s.muscl.order == Reconstruction::FirstOrder) for_each_face_jacobian_nc<D, 2>(conn, s, g, q, visit);
+  else for_each_face_jacobian_nc<D, 4>(conn, s, g, q, visit);
 }
 
 // y = (∂R/∂q) v, matrix-free from the face blocks (for tests and checks).

@@ -18,7 +18,7 @@ namespace sdeu {
 namespace {
 
 PetscErrorCode read_steady_options(SteadyOptions *o, bool quiet) {
-  std::string jac = "exact";
+  std::string jac = o->first_order_pc ? "first_order" : "exact";
   PetscFunctionBeginUser;
   PetscCall(opt::get_int("-steady_max_it", &o->max_it, 0, 100000));
   PetscCall(opt::get_real("-steady_rtol", &o->rtol, 0.0, 1.0));

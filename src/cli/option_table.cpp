@@ -44,7 +44,7 @@ const std::vector<OptionInfo> &option_table() {
       {"-steady_cfl_initial", "C", "10", "initial pseudo-time CFL", kCmdSteady | kCmdRun},
       {"-steady_cfl_max", "C", "1e12", "largest CFL of the continuation", kCmdSteady | kCmdRun},
       {"-steady_cfl_exponent", "E", "1.5", "CFL grows as (r0/r)^E (switched evolution relaxation)", kCmdSteady | kCmdRun},
-      {"-steady_jacobian", "exact|first_order", "exact", "matrix for the preconditioner", kCmdSteady | kCmdRun},
+      {"-steady_jacobian", "exact|first_order", "first_order", "matrix the ILU preconditioner is built from", kCmdSteady | kCmdRun},
       {"-steady_restart", "FILE", "", "start from a saved steady state", kCmdSteady | kCmdRun},
       {"-steady_write_vtk", "", "true", "write the mean flow as VTK", kCmdSteady | kCmdRun},
       // frequency domain

@@ -86,8 +86,10 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
   PetscCall(solver.create_vectors(&x, &b));
 
   if (!o.quiet)
-    PetscCall(PetscPrintf(comm, "  %8s %-10s %10s %24s %24s %6s %9s %8s\n", "k_red", "mode", "", "CL (re, im)",
-                          "CM (re, im)", "its", "residual", "sec"));
+    PetscCall(PetscPrintf(comm, "  %8s %-10s %24s %24s %6s %9s %7s %7s\n", "k_red", "mode", "CL (re, im)",
+                          "CM (re, im)", "its", "residual", "sec", "left"));
+  const std::size_t total_solves = o.k_red.size() * modes.size();
+  const double t_solves = MPI_Wtime();
   std::vector<double> re(qbar.size()), im(qbar.size()), wx(p.X.size());
   for (double k : o.k_red) {
     const double omega = k * p.flow.mach; // ω c/a∞ with U∞ = M∞ a∞, c = 1
@@ -126,9 +128,10 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
       e.preconditioner_built = st.preconditioner_built;
       e.wall_seconds = MPI_Wtime() - tj;
       if (!o.quiet)
-        PetscCall(PetscPrintf(comm, "  %8.4f %-10s %10s (%10.5f, %10.5f) (%10.5f, %10.5f) %6d %9.2e %8.3f%s\n", k,
-                              e.mode.c_str(), "", e.CL.real(), e.CL.imag(), e.CM.real(), e.CM.imag(),
+        PetscCall(PetscPrintf(comm, "  %8.4f %-10s (%10.5f, %10.5f) (%10.5f, %10.5f) %6d %9.2e %7.3f %6.0fs%s\n", k,
+                              e.mode.c_str(), e.CL.real(), e.CL.imag(), e.CM.real(), e.CM.imag(),
                               e.linear_iterations, e.true_residual, e.wall_seconds,
+                              (MPI_Wtime() - t_solves) / (out->size() + 1) * (total_solves - out->size() - 1),
                               e.preconditioner_built ? " (new PC)" : ""));
       out->push_back(std::move(e));
     }

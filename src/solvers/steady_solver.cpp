@@ -100,8 +100,17 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
   PetscCall(KSPGMRESSetRestart(ksp, 60));
   PetscCall(KSPGetPC(ksp, &pc));
   PetscCall(PCSetType(pc, PCILU));
+  // ILU(1) of the first-order Jacobian (the default preconditioning matrix);
+  // ILU(1) of the exact second-order Jacobian stalls GMRES at CFL ~300 on
+  // fine grids (bench/results/bench.md compares the variants)
   PetscCall(PCFactorSetLevels(pc, 1));
   PetscCall(PCFactorSetMatOrderingType(pc, MATORDERINGNATURAL));
+  // Right preconditioning: GMRES then minimises the true linear residual, so
+  // the Eisenstat-Walker forcing term bounds ||J dq + R|| / ||R||. With left
+  // preconditioning it bounds the ILU-preconditioned residual only, which on
+  // fine grids at CFL >~ 100 (ILU of the second-order Jacobian far from
+  // diagonal dominance) let "converged" steps have ||J dq + R|| > ||R||.
+  PetscCall(KSPSetPCSide(ksp, PC_RIGHT));
   PetscCall(KSPSetFromOptions(ksp));
   PetscBool user_rtol = PETSC_FALSE;
   PetscCall(PetscOptionsHasName(nullptr, "steady_", "-ksp_rtol", &user_rtol));
@@ -143,9 +152,10 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
     res->mat_type = mt;
   }
   if (!o.quiet)
-    PetscCall(PetscPrintf(comm, "  %4s %12s %10s %9s %6s %6s %8s\n", "it", "|R|", "|R|/|R0|", "CFL", "lin", "relax", "sec"));
+    PetscCall(PetscPrintf(comm, "  %4s %12s %10s %8s %9s %6s %6s %8s\n", "it", "|R|", "|R|/|R0|", "rate", "CFL", "lin",
+                          "relax", "sec"));
   if (!o.quiet)
-    PetscCall(PetscPrintf(comm, "  %4d %12.4e %10.3e %9s %6s %6s %8.3f\n", 0, res->r, 1.0, "-", "-", "-",
+    PetscCall(PetscPrintf(comm, "  %4d %12.4e %10.3e %8s %9s %6s %6s %8.3f\n", 0, res->r, 1.0, "-", "-", "-", "-",
                           MPI_Wtime() - t_start));
   double r_prev = res->r, cfl = o.cfl_initial;
   int rejected = 0;
@@ -210,12 +220,12 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
     }
     PetscCall(VecRestoreArrayRead(x, &xx));
 
-    // Trial steps: ω keeps ρ and p positive (≤ 20 % change), then is halved
+    // Trial steps: ω keeps ρ and p positive (≤ 50 % change; 20 % held the CFL
+    // for tens of steps while a shock moved), then is halved
     // while the trial state is unphysical (a domain error) or its residual
     // grows by more than 1.5×; a step that fails six cuts is rejected and
     // the CFL cut to a quarter.
-    double omega = finite ? positivity_relaxation<D>(p, q, dq.data(), 0.2) : 0.0;
-    const double omega_guard = omega;
+    double omega = finite ? positivity_relaxation<D>(p, q, dq.data(), 0.5) : 0.0;
     double r_trial = NAN;
     bool accepted = false;
     for (int cut = 0; finite && cut < 6; ++cut, omega *= 0.5) {
@@ -247,7 +257,6 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
       cfl = std::min(o.cfl_max, std::max(cfl, std::min(10.0 * cfl, o.cfl_initial * std::pow(res->r0 / r_trial, o.cfl_exponent))));
     else if (omega < 0.1)
       cfl = std::max(0.1 * o.cfl_initial, 0.5 * cfl);
-    (void)omega_guard;
     q.swap(qtrial);
     R.swap(Rtrial);
     r_prev = res->r;
@@ -255,7 +264,8 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
     res->iterations = it;
     res->history.push_back({it, res->r, cfl_used, omega, MPI_Wtime() - t_start, int(lits)});
     if (!o.quiet)
-      PetscCall(PetscPrintf(comm, "  %4d %12.4e %10.3e %9.2e %6d %6.3f %8.3f\n", it, res->r, res->r / res->r0, cfl_used,
+      PetscCall(PetscPrintf(comm, "  %4d %12.4e %10.3e %8.2e %9.2e %6d %6.3f %8.3f\n", it, res->r, res->r / res->r0,
+                            res->r / r_prev, cfl_used,
                             int(lits), omega, MPI_Wtime() - t_start));
   }
   res->wall_seconds = MPI_Wtime() - t_start;

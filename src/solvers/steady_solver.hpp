@@ -10,8 +10,9 @@
 // relative change per step, halved further while a trial state is not
 // physical or its residual is not finite: a domain error cuts the step back).
 //
-// The linear solver is a PETSc KSP with prefix -steady_: GMRES + ILU(k) on
-// the BAIJ matrix by default; any -steady_ksp_* / -steady_pc_* option
+// The linear solver is a PETSc KSP with prefix -steady_: right-preconditioned
+// GMRES on the exact Jacobian (BAIJ), ILU(1) of the first-order Jacobian as
+// the preconditioner by default (-steady_jacobian exact: ILU of the exact one); any -steady_ksp_* / -steady_pc_* option
 // applies, e.g. -steady_pc_type lu -steady_pc_factor_mat_solver_type umfpack.
 #pragma once
 
@@ -33,7 +34,7 @@ struct SteadyOptions {
   double cfl_initial = 10.0;
   double cfl_max = 1e12;
   double cfl_exponent = 1.5;
-  bool first_order_pc = false; // precondition with the first-order Jacobian
+  bool first_order_pc = true; // ILU of the first-order Jacobian preconditions GMRES on the exact one
   bool quiet = false;
 };
 

@@ -103,8 +103,8 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
   };
   record(0.0, X, q, p.geom);
   if (!o.quiet)
-    PetscCall(PetscPrintf(comm, "  %6s %9s %10s %10s %10s %5s %5s %10s %8s\n", "step", "t", "a(t)", "CL", "CM", "newt",
-                          "lin", "|R*|/|R*0|", "sec"));
+    PetscCall(PetscPrintf(comm, "  %6s %9s %10s %10s %10s %5s %5s %10s %8s %8s\n", "step", "t", "a(t)", "CL", "CM",
+                          "newt", "lin", "|R*|/|R*0|", "sec", "left"));
   for (int n = 0; n < nsteps; ++n) {
     const bool bdf2 = n > 0;
     const std::vector<double> X_new = grid_at(n + 1);
@@ -169,9 +169,10 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
     dV_prev = dV;
     record((n + 1) * dt, X, q, g);
     if (!o.quiet && ((n + 1) % std::max(1, o.steps_per_period / 8) == 0 || n + 1 == nsteps))
-      PetscCall(PetscPrintf(comm, "  %6d %9.4f %10.3e %10.6f %10.6f %5d %5d %10.2e %8.2f\n", n + 1, (n + 1) * dt,
-                            res->a.back(), res->CL.back(), res->CM.back(), newton, lin, r0 > 0 ? r / r0 : 0.0,
-                            MPI_Wtime() - t_start));
+      PetscCall(PetscPrintf(comm, "  %6d %9.4f %10.3e %10.6f %10.6f %5d %5d %10.2e %8.2f %7.0fs\n", n + 1,
+                            (n + 1) * dt, res->a.back(), res->CL.back(), res->CM.back(), newton, lin,
+                            r0 > 0 ? r / r0 : 0.0, MPI_Wtime() - t_start,
+                            (MPI_Wtime() - t_start) / (n + 1) * (nsteps - n - 1))); // estimated time left
   }
   res->steps = nsteps;
 
