@@ -96,6 +96,8 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Stead
                           p.conn.cells, flow.mach, flow.alpha_deg));
   PetscCall(solve_steady<D>(ctx.comm, p, so, q, &res, [&] { return check_options_used(ctx, kCmdSteady, "-steady_"); }));
 
+  // PETSc's finite-difference check of the Jacobian, at the final (shocked, limited) state
+  if (opt::has("-steady_snes_test_jacobian")) PetscCall(test_steady_jacobian<D>(ctx.comm, p, q));
   const Loads<double> L = integrate_loads<D, double>(p.conn, p.scheme, p.geom, p.X.data(), q.data(), p.axes);
   Json j = Json::object();
   j["case"] = ctx.case_name;

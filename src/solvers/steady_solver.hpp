@@ -62,6 +62,10 @@ template <int D>
 PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const SteadyOptions &o, std::vector<double> &q,
                             SteadyResult *res, const std::function<PetscErrorCode()> &after_setup = {});
 
+// PETSc's Jacobian test (SNESTestJacobian) at state q, for
+// -steady_snes_test_jacobian (steady_jacobian_test.cpp).
+template <int D> PetscErrorCode test_steady_jacobian(MPI_Comm comm, const FlowProblem<D> &p, const std::vector<double> &q);
+
 // ‖R(q)‖₂ and, on a non-finite residual, the first offending cell.
 template <int D> double residual_norm(const FlowProblem<D> &p, const double *q, std::vector<double> &R, long *bad_cell);
 
