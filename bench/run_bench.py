@@ -304,18 +304,22 @@ def main():
     r.out = a.out
     md = ["# sdeu benchmark\n", "Machine: %s. Command: `python3 bench/run_bench.py`.\n" % machine()]
     raw = {"machine": machine()}
+    tag = "bench" if a.sections == "core,steady,lfd,timedomain" else "bench_" + a.sections.replace(",", "_")
+
+    def save():  # after every section, so a failure later keeps what was measured
+        with open(os.path.join(a.out, tag + ".md.tmp"), "w") as f:
+            f.write("\n".join(md) + "\n")
+        os.replace(os.path.join(a.out, tag + ".md.tmp"), os.path.join(a.out, tag + ".md"))
+        with open(os.path.join(a.out, tag + ".json.tmp"), "w") as f:
+            json.dump(raw, f, indent=1, default=str)
+        os.replace(os.path.join(a.out, tag + ".json.tmp"), os.path.join(a.out, tag + ".json"))
+
     for s in a.sections.split(","):
         t0 = time.time()
         {"core": section_core, "steady": section_steady, "lfd": section_lfd, "timedomain": section_timedomain}[s](r, md, raw)
         print("bench: section %s done in %.0f s" % (s, time.time() - t0), flush=True)
+        save()
     text = "\n".join(md) + "\n"
-    tag = "bench" if a.sections == "core,steady,lfd,timedomain" else "bench_" + a.sections.replace(",", "_")
-    with open(os.path.join(a.out, tag + ".md.tmp"), "w") as f:
-        f.write(text)
-    os.replace(os.path.join(a.out, tag + ".md.tmp"), os.path.join(a.out, tag + ".md"))
-    with open(os.path.join(a.out, tag + ".json.tmp"), "w") as f:
-        json.dump(raw, f, indent=1, default=str)
-    os.replace(os.path.join(a.out, tag + ".json.tmp"), os.path.join(a.out, tag + ".json"))
     shutil.rmtree(scratch, ignore_errors=True)
     print(text)
 

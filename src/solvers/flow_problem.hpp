@@ -68,4 +68,21 @@ template <int D> std::vector<double> spectral_radius(const FlowProblem<D> &p, co
   return rad;
 }
 
+// ‖Σ_f |F_f|‖₂: the size of the terms that cancel in R, so ε_mach times it is
+// the round-off level below which ‖R‖ cannot fall.
+template <int D> double flux_magnitude_norm(const FlowProblem<D> &p, const Geometry<double> &g, const double *q) {
+  constexpr int NV = D + 2;
+  std::vector<double> acc(p.unknowns(), 0.0);
+  for (std::size_t fi = 0; fi < p.conn.faces.size(); ++fi) {
+    const Face &f = p.conn.faces[fi];
+    const State<double, D> F = face_flux<D, double>(p.scheme, f, g, fi, q);
+    for (int side : {1, 2})
+      if (f.cell[side] != kNoCell)
+        for (int m = 0; m < NV; ++m) acc[NV * f.cell[side] + m] += std::abs(F[m]);
+  }
+  double s = 0.0;
+  for (double a : acc) s += a * a;
+  return std::sqrt(s);
+}
+
 } // namespace sdeu

@@ -53,23 +53,6 @@ template <int D> double positivity_relaxation(const FlowProblem<D> &p, const std
 
 } // namespace
 
-// ‖Σ_f |F_f|‖₂: the size of the terms that cancel in R, so ε_mach times it is
-// the round-off level below which ‖R‖ cannot fall.
-template <int D> double flux_magnitude_norm(const FlowProblem<D> &p, const double *q) {
-  constexpr int NV = D + 2;
-  std::vector<double> acc(p.unknowns(), 0.0);
-  for (std::size_t fi = 0; fi < p.conn.faces.size(); ++fi) {
-    const Face &f = p.conn.faces[fi];
-    const State<double, D> F = face_flux<D, double>(p.scheme, f, p.geom, fi, q);
-    for (int side : {1, 2})
-      if (f.cell[side] != kNoCell)
-        for (int m = 0; m < NV; ++m) acc[NV * f.cell[side] + m] += std::abs(F[m]);
-  }
-  double s = 0.0;
-  for (double a : acc) s += a * a;
-  return std::sqrt(s);
-}
-
 template <int D> double residual_norm(const FlowProblem<D> &p, const double *q, std::vector<double> &R, long *bad_cell) {
   R.resize(p.unknowns());
   residual<D>(p.conn, p.scheme, p.geom, q, R.data());
@@ -140,7 +123,7 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
   PetscCall(PetscLogEventEnd(ev.residual, 0, 0, 0, 0));
   PetscCheck(bad < 0, comm, PETSC_ERR_FP, "the initial state gives a non-finite residual in cell %ld", bad);
   // round-off floor: 2 ulps of the flux terms that cancel in R
-  res->round_off_floor = 2.0 * 2.2e-16 * flux_magnitude_norm<D>(p, q.data());
+  res->round_off_floor = 2.0 * 2.2e-16 * flux_magnitude_norm<D>(p, p.geom, q.data());
   {
     const char *kt, *pt;
     PetscCall(KSPGetType(ksp, &kt));

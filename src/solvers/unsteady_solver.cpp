@@ -134,9 +134,15 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
       return std::sqrt(s);
     };
     double r0 = dual_residual(q_new), r = r0;
+    // round-off floor of R*: a few ulps of the flux terms and of the time term
+    double time_term = 0.0;
+    for (std::size_t c = 0; c < p.conn.cells; ++c)
+      for (int m = 0; m < NV; ++m) time_term += std::pow(c_new * V_new[c] * q_new[NV * c + m], 2);
+    const double floor = 4.0 * 2.2e-16 * (flux_magnitude_norm<D>(p, g, q_new.data()) + std::sqrt(time_term));
+    const double atol = std::max(o.inner_atol, floor);
     int newton = 0, lin = 0;
     PetscCheck(std::isfinite(r0), comm, PETSC_ERR_FP, "non-finite residual at time step %d", n + 1);
-    while (r > o.inner_rtol * r0 && r > o.inner_atol && newton < o.inner_max_it) {
+    while (r > o.inner_rtol * r0 && r > atol && newton < o.inner_max_it) {
       PetscCall(assemble_flow_jacobian<D>(p.conn, p.scheme, g, q_new.data(), diag.data(), A));
       PetscCall(KSPSetOperators(ksp, A, A));
       PetscScalar *bb;
@@ -156,7 +162,7 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
       PetscCheck(std::isfinite(r), comm, PETSC_ERR_FP, "non-finite residual at time step %d, Newton iteration %d",
                  n + 1, newton);
     }
-    if (r > o.inner_rtol * r0 && r > o.inner_atol) res->unconverged_steps++;
+    if (r > o.inner_rtol * r0 && r > atol) res->unconverged_steps++;
     res->worst_inner_ratio = std::max(res->worst_inner_ratio, r0 > 0 ? r / r0 : 0.0);
     res->newton_iterations += newton;
     res->linear_iterations += lin;
