@@ -30,6 +30,14 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
+# Debian's matplotlib belongs to /usr/bin/python3; another python3 first on the
+# PATH (pyenv) may lack it: run under Debian's then.
+try:
+    import matplotlib  # noqa: F401
+except ImportError:
+    if os.path.exists("/usr/bin/python3") and os.path.realpath(sys.executable) != os.path.realpath("/usr/bin/python3"):
+        os.execv("/usr/bin/python3", ["/usr/bin/python3"] + sys.argv)
+
 CASES = {
     "naca0012_m05": dict(file="cases/naca0012_m05.opts", k_td=[0.5, 2.0], k_sweep=[0.4 * (i + 1) for i in range(10)]),
     "naca64a010_m0796": dict(file="cases/naca64a010_m0796.opts", k_td=[0.1, 0.404],
@@ -199,12 +207,6 @@ def section_timedomain(r, md, raw, amplitude=0.01):
               "Jacobian plus V/dtau (CFL 5), the paper's implicit pseudo-time marching, to the same "
               "relative residual 1e-8 as (c). (c): sdeu lfd, GMRES + ILU(2), one mode.\n" % amplitude)
     rows, out = [], {}
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        plt = None
     for name, c in CASES.items():
         r.run("steady", c["file"], "td_" + name, "-steady_write_vtk", "0")
         case_out = []
@@ -257,23 +259,7 @@ def section_timedomain(r, md, raw, amplitude=0.01):
         sweep, _, _ = r.run("lfd", c["file"], "td_" + name, "-lfd_k_red", ks, "-lfd_modes", "pitch",
                             "-lfd_write_vtk", "0", "-lfd_rtol", "1e-8")
         out[name] = dict(points=case_out, sweep_lfd_seconds=sweep["wall_seconds"], sweep=sweep)
-        if plt:
-            fig, ax = plt.subplots(1, 2, figsize=(10, 4))
-            kk = [e["k_red"] for e in sweep["results"]]
-            for i, part in enumerate((lambda z: z.real, lambda z: z.imag)):
-                ax[i].plot(kk, [part(complex(*e["CL"])) for e in sweep["results"]], "o-", label="(c) SDEu, direct (sdeu lfd)")
-                ax[i].plot([p["k"] for p in case_out], [part(complex(*p["cl_b"])) for p in case_out],
-                           "x", ms=10, label="(b) SDEu, pseudo-time")
-                ax[i].plot([p["k"] for p in case_out], [part(complex(*p["td_converged"])) for p in case_out], "s",
-                           mfc="none", ms=10, label="(a) nonlinear time marching")
-                ax[i].set_xlabel("k_red = omega c / U")
-                ax[i].set_ylabel(("Re" if i == 0 else "Im") + " c_L,1 per rad")
-                ax[i].grid(alpha=0.3)
-            ax[0].legend(fontsize=8)
-            fig.suptitle(name + ": first harmonic of the lift, pitch")
-            fig.tight_layout()
-            fig.savefig(os.path.join(r.out, "timedomain_%s.png" % name), dpi=110)
-            plt.close(fig)
+        plot_timedomain(r.out, name, case_out, sweep)
     md.append(table(["case", "k_red", "steps/period", "(a) s", "(b) s", "(c) s", "(a)/(c)", "(b)/(c)",
                      "|a-c|/|c| (c_L,1)", "|b-c|/|c|", "periodicity"], rows))
     srows = []
@@ -292,12 +278,45 @@ def section_timedomain(r, md, raw, amplitude=0.01):
     raw["timedomain"] = out
 
 
+def plot_timedomain(out_dir, name, points, sweep):
+    """Re and Im of c_L,1 against k_red: (c) over the sweep, (a) and (b) at the measured points."""
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("bench: no matplotlib, figure of %s skipped" % name)
+        return
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
+    kk = [e["k_red"] for e in sweep["results"]]
+    for i, part in enumerate((lambda z: z.real, lambda z: z.imag)):
+        ax[i].plot(kk, [part(complex(*e["CL"])) for e in sweep["results"]], "o-", label="(c) SDEu, direct (sdeu lfd)")
+        ax[i].plot([p["k"] for p in points], [part(complex(*p["cl_b"])) for p in points], "x", ms=10,
+                   label="(b) SDEu, pseudo-time")
+        ax[i].plot([p["k"] for p in points], [part(complex(*p["td_converged"])) for p in points], "s", mfc="none",
+                   ms=10, label="(a) nonlinear time marching")
+        ax[i].set_xlabel("k_red = omega c / U")
+        ax[i].set_ylabel(("Re" if i == 0 else "Im") + " c_L,1 per rad")
+        ax[i].grid(alpha=0.3)
+    ax[0].legend(fontsize=8)
+    fig.suptitle(name + ": first harmonic of the lift, pitch")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out_dir, "timedomain_%s.png" % name), dpi=110)
+    plt.close(fig)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--out", default=os.path.join(ROOT, "bench", "results"))
     ap.add_argument("--sections", default="core,steady,lfd,timedomain")
+    ap.add_argument("--plot-only", action="store_true", help="redraw the figures from <out>/bench.json")
     a = ap.parse_args()
+    if a.plot_only:
+        raw = json.load(open(os.path.join(a.out, "bench.json")))
+        for name, o in raw.get("timedomain", {}).items():
+            plot_timedomain(a.out, name, o["points"], o["sweep"])
+        return
     os.makedirs(a.out, exist_ok=True)
     scratch = os.path.join(a.out, "scratch")
     r = Runner(a.build, scratch)

@@ -31,7 +31,7 @@ FrequencySweepSolver::~FrequencySweepSolver() {
 }
 
 PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, Mat J, const std::vector<double> &volume, int nv,
-                                           const SweepSolverOptions &o, Mat pseudo_time) {
+                                           const SweepSolverOptions &o, Mat P, bool pseudo_time) {
   PC pc;
   PetscClassId id;
   PetscFunctionBeginUser;
@@ -58,9 +58,11 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, Mat J, const std::vect
   PetscCall(PCSetType(pc, PCILU));
   PetscCall(PCFactorSetLevels(pc, 2));
   PetscCall(KSPSetTolerances(ksp_, o.rtol, 1e-300, PETSC_DEFAULT, 2000));
+  if (P) {
+    PetscCall(MatDuplicate(P, MAT_COPY_VALUES, &P0_));
+    PetscCall(MatDuplicate(P, MAT_COPY_VALUES, &P_));
+  }
   if (pseudo_time) {
-    PetscCall(MatDuplicate(pseudo_time, MAT_COPY_VALUES, &P0_));
-    PetscCall(MatDuplicate(pseudo_time, MAT_COPY_VALUES, &P_));
     PetscCall(KSPSetType(ksp_, KSPRICHARDSON));
     PetscCall(KSPSetPCSide(ksp_, PC_LEFT));
     PetscCall(KSPSetNormType(ksp_, KSP_NORM_UNPRECONDITIONED));
@@ -74,7 +76,7 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, Mat J, const std::vect
   PCType pt;
   PetscCall(KSPGetType(ksp_, &kt));
   PetscCall(PCGetType(pc, &pt));
-  description_ = std::string(pseudo_time ? "pseudo-time: " : "") + kt + " + " + (pt ? pt : "none") + ", reuse " +
+  description_ = std::string(pseudo_time ? "pseudo-time: " : P ? "first-order preconditioning matrix: " : "") + kt + " + " + (pt ? pt : "none") + ", reuse " +
                  reuse_policy_name(o.policy);
   PetscFunctionReturn(0);
 }

@@ -57,8 +57,11 @@ public:
   ~FrequencySweepSolver();
 
   // J: the assembled ∂R/∂q (not kept: copied); volume: V per cell; nv: block size.
+  // P, if given, is the preconditioning matrix (P + iωV is factored instead of
+  // A(ω)); with `pseudo_time` the solver is the pseudo-time Richardson
+  // iteration described above, otherwise GMRES + ILU of P(ω).
   PetscErrorCode setup(MPI_Comm comm, Mat J, const std::vector<double> &volume, int nv, const SweepSolverOptions &o,
-                       Mat pseudo_time = nullptr);
+                       Mat P = nullptr, bool pseudo_time = false);
   PetscErrorCode set_frequency(double omega);
   PetscErrorCode solve(Vec b, Vec x, SolveStats *stats);
   PetscErrorCode create_vectors(Vec *x, Vec *b) const;

@@ -38,6 +38,9 @@ PetscErrorCode read_lfd_options(LfdOptions *o, bool quiet) {
   PetscCall(opt::get_int("-lfd_reuse_max_its", &o->solver.rebuild_iterations, 1, 100000));
   PetscCall(opt::get_real("-lfd_rtol", &o->solver.rtol, 1e-15, 1e-1));
   PetscCall(opt::get_bool("-lfd_pseudo_time", &o->pseudo_time));
+  std::string pcm = o->first_order_pc ? "first_order" : "exact";
+  PetscCall(opt::get_choice("-lfd_jacobian", {"exact", "first_order"}, &pcm));
+  o->first_order_pc = pcm == "first_order";
   PetscCall(opt::get_real("-lfd_pseudo_cfl", &o->pseudo_cfl, 0.0, 1e6, true));
   o->deformation.kind = deformation == "rigid" ? Deformation::Rigid : Deformation::Blend;
   o->frozen_limiter = limiter == "frozen";

@@ -96,6 +96,11 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Unste
   PetscCall(guarded(ctx.comm, [&] {
     write_csv(ctx.output_dir + "/" + tag + "_history.csv", {"t", "a", "CL", "CD", "CM"}, rows,
               "time in chord / a_inf; a: mode amplitude (radians for pitch)");
+    std::vector<std::vector<double>> cp_rows;
+    for (std::size_t f = 0; f < res.cp1.size(); ++f)
+      cp_rows.push_back({res.cp_x[f], res.cp_y[f], res.cp_mean[f], res.cp1[f].real(), res.cp1[f].imag()});
+    write_csv(ctx.output_dir + "/" + tag + "_cp.csv", {"x", D == 2 ? "y" : "z", "cp_mean", "cp_re", "cp_im"}, cp_rows,
+              "time domain, last period: mean and first harmonic of c_p per unit amplitude (lfd convention)");
   }));
   PetscCall(write_json(ctx, std::string(tag) + ".json", j));
   PetscCall(write_json(ctx, "unsteady.json", j));

@@ -57,6 +57,7 @@ const std::vector<OptionInfo> &option_table() {
       {"-lfd_reuse", "none|frequency|sweep", "sweep", "preconditioner reuse across frequencies", kCmdLfd | kCmdRun},
       {"-lfd_reuse_max_its", "N", "60", "rebuild the reused preconditioner past N iterations", kCmdLfd | kCmdRun},
       {"-lfd_rtol", "R", "1e-10", "linear solve tolerance (true residual)", kCmdLfd | kCmdRun},
+      {"-lfd_jacobian", "exact|first_order", "exact", "matrix the ILU preconditioner is built from (+ i omega V)", kCmdLfd | kCmdRun},
       {"-lfd_pseudo_time", "", "false", "march the SDEu in pseudo time (LU-SSOR), the paper's method", kCmdLfd | kCmdRun},
       {"-lfd_pseudo_cfl", "C", "5", "pseudo-time CFL of -lfd_pseudo_time", kCmdLfd | kCmdRun},
       {"-lfd_decay_radius", "R", "10", "blend deformation: wall distance where the grid stops moving", kCmdLfd | kCmdUnsteady | kCmdRun},

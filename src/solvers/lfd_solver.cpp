@@ -76,8 +76,14 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
     PetscCall(create_flow_matrix(comm, p.conn, NV, "lfd_", &P, MATAIJ)); // PETSc's SOR needs AIJ
     PetscCall(assemble_flow_jacobian<D>(p.conn, first, p.geom, qbar.data(), diag.data(), P));
   }
+  if (!o.pseudo_time && o.first_order_pc) {
+    Scheme<D> first = scheme;
+    first.muscl.order = Reconstruction::FirstOrder;
+    PetscCall(create_flow_matrix(comm, p.conn, NV, "lfd_", &P));
+    PetscCall(assemble_flow_jacobian<D>(p.conn, first, p.geom, qbar.data(), nullptr, P));
+  }
   FrequencySweepSolver solver;
-  PetscCall(solver.setup(comm, J, p.geom.volume, NV, o.solver, P));
+  PetscCall(solver.setup(comm, J, p.geom.volume, NV, o.solver, P, o.pseudo_time));
   PetscCall(MatDestroy(&J));
   PetscCall(MatDestroy(&P));
   summary->solver = solver.description();

@@ -27,6 +27,7 @@ struct LfdOptions {
   bool frozen_limiter = false;
   SweepSolverOptions solver;
   bool pseudo_time = false;  // the paper's pseudo-time marching instead (baseline)
+  bool first_order_pc = false; // ILU of the first-order Jacobian + iωV preconditions GMRES
   double pseudo_cfl = 5.0;
   bool quiet = false;
 };

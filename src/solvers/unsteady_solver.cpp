@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "jacobian/jacobian_assembly.hpp"
+#include "physics/surface.hpp"
 
 namespace sdeu {
 
@@ -83,11 +84,11 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
   PetscCall(MatCreateVecs(A, &x, &b));
   if (after_setup) PetscCall(after_setup());
 
-  const int nsteps = o.periods * o.steps_per_period;
   std::vector<double> q(qbar), q_old(qbar), q_new(qbar.size()), R(qbar.size()), dq(qbar.size());
   std::vector<double> X_old = p.X, X = p.X, V_old = p.geom.volume, V = p.geom.volume;
   std::vector<double> dV_prev(p.conn.faces.size(), 0.0);
   std::vector<PetscScalar> diag(p.conn.cells);
+  const int nsteps = o.periods * o.steps_per_period;
   auto record = [&](double t, const std::vector<double> &Xn, const std::vector<double> &qn, const Geometry<double> &g) {
     // body-fixed moment reference: the reference point moves with the body
     const double a = o.amplitude * std::sin(omega * t);
@@ -100,6 +101,21 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
     res->CL.push_back(L.CL);
     res->CD.push_back(L.CD);
     res->CM.push_back(L.CM);
+    // surface pressure in the last period, accumulated into its Fourier coefficients
+    const int step = int(res->t.size()) - 1;
+    if (step > nsteps - o.steps_per_period) {
+      const auto sp = surface_pressure<D, double>(p.conn, p.scheme, g, p.X.data(), qn.data(), p.axes.q_inf);
+      if (res->cp1.empty()) {
+        res->cp1.assign(sp.size(), 0.0);
+        res->cp_mean.assign(sp.size(), 0.0);
+        for (const auto &pt : sp) res->cp_x.push_back(pt.x), res->cp_y.push_back(D == 2 ? pt.y : pt.z);
+      }
+      const std::complex<double> e = std::exp(std::complex<double>(0.0, -omega * t));
+      for (std::size_t f = 0; f < sp.size(); ++f) {
+        res->cp1[f] += sp[f].cp * e * (2.0 / o.steps_per_period);
+        res->cp_mean[f] += sp[f].cp / o.steps_per_period;
+      }
+    }
   };
   record(0.0, X, q, p.geom);
   if (!o.quiet)
@@ -188,6 +204,7 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
   auto transfer = [&](const std::vector<double> &f, std::size_t first, int n) {
     return fourier_coefficient(res->t, f, first, first + P, omega, n) / std::pow(motion, n);
   };
+  for (auto &c : res->cp1) c /= motion; // per unit amplitude, lfd convention
   res->CL1 = transfer(res->CL, N - P, 1);
   res->CM1 = transfer(res->CM, N - P, 1);
   res->CL_mean = fourier_coefficient(res->t, res->CL, N - P, N, omega, 0).real();

@@ -47,6 +47,11 @@ struct UnsteadyResult {
   std::vector<double> t, a, CL, CD, CM;
   std::vector<std::complex<double>> CL_harmonics, CM_harmonics; // n = 1..harmonics, per unit amplitude^n
   std::complex<double> CL1, CM1;
+  // surface pressure on the wall faces (order of surface_pressure): mean and
+  // first harmonic per unit amplitude over the last period, at the mean
+  // positions of the faces
+  std::vector<double> cp_x, cp_y, cp_mean;
+  std::vector<std::complex<double>> cp1;
   double CL_mean = 0.0, CM_mean = 0.0, periodicity_error = 0.0;
   int steps = 0, newton_iterations = 0, linear_iterations = 0, unconverged_steps = 0;
   double wall_seconds = 0.0, worst_inner_ratio = 0.0;
