@@ -1,8 +1,10 @@
 """Compare time-domain runs (several steps per period) with the frequency domain.
 
 usage: timedomain_check.py LFD_JSON TD_JSON_16 TD_JSON_32 ... (increasing steps per period)
-Checks: the error against lfd falls as the steps double (BDF2: about 4x), and the
-Richardson-extrapolated time-domain first harmonic agrees with lfd within 0.5 % (c_L and c_M).
+Checks: the time-domain first harmonic converges as the steps double (successive changes
+shrink; BDF2: about 4x), and its Richardson-extrapolated value agrees with lfd within 0.5 %
+(c_L and c_M). (The error against lfd itself need not fall monotonically: what remains of the
+start-up transient after 3 periods, ~0.2 % for subsonic cases, is of the same order.)
 """
 import json
 import sys
@@ -20,6 +22,7 @@ for key in ("CL", "CM"):
         key, tds[0]["k_red"], "%.4f%+.4fi" % (ref.real, ref.imag),
         " ".join("%d:%.4f%+.4fi" % (t["steps_per_period"], v.real, v.imag) for t, v in zip(tds, vals)),
         " ".join("%.1e" % e for e in errs), ext.real, ext.imag, e_ext))
-    ok = ok and e_ext < 5e-3 and errs[-1] < errs[0]
+    changes = [abs(vals[i + 1] - vals[i]) for i in range(len(vals) - 1)]
+    ok = ok and e_ext < 5e-3 and all(changes[i + 1] < changes[i] for i in range(len(changes) - 1))
     ok = ok and all(t["periodicity_error"] < 1e-2 for t in tds)
 sys.exit(0 if ok else 1)
