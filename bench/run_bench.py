@@ -216,6 +216,9 @@ def section_timedomain(r, md, raw, amplitude=0.01):
             t_c = lfd["results"][0]["wall_seconds"] + lfd["seconds_jacobian_assembly"] + lfd["seconds_motion_source"]
             cl_c = complex(*lfd["results"][0]["CL"])
             t0 = time.time()
+            stale = os.path.join(r.scratch, "td_pt_" + name, "lfd.json")
+            if os.path.exists(stale):
+                os.remove(stale)  # a failed run must not leave the previous frequency's result to be read
             pt, _, _ = r.run("lfd", c["file"], "td_pt_" + name, "-lfd_k_red", k, "-lfd_modes", "pitch",
                              "-lfd_write_vtk", "0", "-lfd_rtol", "1e-8", "-lfd_pseudo_time", "-lfd_ksp_max_it", 30000,
                              check=False)

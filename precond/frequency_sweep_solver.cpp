@@ -4,6 +4,15 @@
 
 namespace sdeu {
 
+namespace {
+// A no-op monitor. PETSc's Richardson takes a shortcut when no monitor is
+// set and the PC can apply Richardson itself (PCSOR): it then iterates on the
+// preconditioning matrix P instead of the operator A, converging to P⁻¹b.
+// The pseudo-time marching needs the true iteration on A with P as the
+// (implicit pseudo-time) preconditioner, so a monitor keeps the general path.
+PetscErrorCode keep_general_richardson(KSP, PetscInt, PetscReal, void *) { return 0; }
+} // namespace
+
 ReusePolicy parse_reuse_policy(const std::string &s) {
   if (s == "none") return ReusePolicy::None;
   if (s == "frequency") return ReusePolicy::Frequency;
@@ -69,6 +78,7 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, Mat J, const std::vect
     PetscCall(PCSetType(pc, PCSOR));
     PetscCall(PCSORSetSymmetric(pc, SOR_LOCAL_SYMMETRIC_SWEEP));
     PetscCall(KSPSetTolerances(ksp_, o.rtol, 1e-300, PETSC_DEFAULT, 200000));
+    PetscCall(KSPMonitorSet(ksp_, keep_general_richardson, nullptr, nullptr));
   }
   PetscCall(KSPSetOperators(ksp_, A_, P_ ? P_ : A_));
   PetscCall(KSPSetFromOptions(ksp_));
