@@ -264,7 +264,7 @@ def section_timedomain(r, md, raw, amplitude=0.01):
         out[name] = dict(points=case_out, sweep_lfd_seconds=sweep["wall_seconds"], sweep=sweep)
         plot_timedomain(r.out, name, case_out, sweep)
     md.append(table(["case", "k_red", "steps/period", "(a) s", "(b) s", "(c) s", "(a)/(c)", "(b)/(c)",
-                     "|a-c|/|c| (c_L,1)", "|b-c|/|c|", "periodicity"], rows))
+                     "a vs c (c_L,1)", "b vs c", "periodicity"], rows))
     srows = []
     for name, o in out.items():
         ta = sum(p["t_a"] for p in o["points"])
