@@ -249,8 +249,8 @@ Connectivity build_connectivity(const Grid &grid) {
         double min_edge = 1e300;
         for (int e = 0; e < 4; ++e) {
           const double *u = p[e], *v = p[(e + 1) % 4];
-          double ed[3], w[3];
-          for (int d = 0; d < 3; ++d) ed[d] = v[d] - u[d], w[d] = a.centroid[d] - u[d];
+          double ed[3];
+          for (int d = 0; d < 3; ++d) ed[d] = v[d] - u[d];
           min_edge = std::min(min_edge, std::sqrt(ed[0] * ed[0] + ed[1] * ed[1] + ed[2] * ed[2]));
         }
         for (int e = 0; e < 4 && inside; ++e) {

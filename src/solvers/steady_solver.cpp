@@ -113,7 +113,7 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
                "the initial state is not physical in cell %zu (block %d, i %d, j %d, k %d): density %g, pressure %g",
                c, ci.block, ci.i, ci.j, ci.k, s0[kDensity], pr);
   }
-  std::vector<double> R, Rtrial, qtrial(q.size()), diag_real(p.conn.cells);
+  std::vector<double> R, Rtrial, qtrial(q.size());
   std::vector<PetscScalar> diag(p.conn.cells);
   long bad = -1;
   PetscCall(PetscLogEventBegin(ev.residual, 0, 0, 0, 0));
