@@ -1,5 +1,6 @@
 #include "precond/frequency_sweep_solver.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace sdeu {
@@ -49,6 +50,7 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, Mat J, const std::vect
   PetscCall(PetscClassIdRegister("sdeu lfd", &id));
   PetscCall(PetscLogEventRegister("LfdPCSetUp", id, &ev_pc_));
   PetscCall(PetscLogEventRegister("LfdKSPSolve", id, &ev_solve_));
+  PetscCall(PetscLogEventRegister("LfdGuess", id, &ev_guess_));
   PetscCall(MatDuplicate(J, MAT_COPY_VALUES, &J_));
   PetscCall(MatDuplicate(J, MAT_COPY_VALUES, &A_));
   PetscCall(MatCreateVecs(J, &iV_, &r_));
@@ -82,6 +84,10 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, Mat J, const std::vect
   }
   PetscCall(KSPSetOperators(ksp_, A_, P_ ? P_ : A_));
   PetscCall(KSPSetFromOptions(ksp_));
+  PetscCall(KSPGetTolerances(ksp_, nullptr, nullptr, nullptr, &max_its_));
+  // Sweep reuse is for factorizations; SOR reads the matrix at every sweep.
+  if (pseudo_time && opt_.policy == ReusePolicy::Sweep) opt_.policy = ReusePolicy::Frequency;
+  PetscCall(guess_.setup(J_, iV_, o.guess_basis));
   KSPType kt;
   PCType pt;
   PetscCall(KSPGetType(ksp_, &kt));
@@ -115,10 +121,19 @@ PetscErrorCode FrequencySweepSolver::set_frequency(double omega) {
 
 PetscErrorCode FrequencySweepSolver::solve(Vec b, Vec x, SolveStats *s) {
   PC pc;
+  PetscReal rtol, abstol, dtol, nb;
   PetscFunctionBeginUser;
   *s = SolveStats{};
   if (opt_.policy == ReusePolicy::None) stale_ = true;
   PetscCall(KSPGetPC(ksp_, &pc));
+  PetscCall(KSPGetTolerances(ksp_, &rtol, &abstol, &dtol, nullptr));
+  PetscCall(VecNorm(b, NORM_2, &nb));
+
+  PetscCall(PetscLogEventBegin(ev_guess_, 0, 0, 0, 0));
+  PetscCall(guess_.guess(omega_, b, x, &s->guess_residual));
+  PetscCall(PetscLogEventEnd(ev_guess_, 0, 0, 0, 0));
+  bool nonzero = guess_.size() > 0;
+
   for (int attempt = 0; attempt < 2; ++attempt) {
     // operators changed in place (new frequency): tell KSP, keep or rebuild the PC
     PetscCall(KSPSetReusePreconditioner(ksp_, stale_ ? PETSC_FALSE : PETSC_TRUE));
@@ -135,6 +150,11 @@ PetscErrorCode FrequencySweepSolver::solve(Vec b, Vec x, SolveStats *s) {
       stale_ = false;
       pc_omega_ = omega_;
     }
+    // a PC from another frequency gets a bounded number of iterations
+    const bool reused = pc_omega_ != omega_;
+    PetscCall(KSPSetTolerances(ksp_, rtol, abstol, dtol,
+                               reused ? std::min<PetscInt>(max_its_, opt_.rebuild_iterations) : max_its_));
+    PetscCall(KSPSetInitialGuessNonzero(ksp_, nonzero ? PETSC_TRUE : PETSC_FALSE));
     double t0 = MPI_Wtime();
     PetscCall(PetscLogEventBegin(ev_solve_, 0, 0, 0, 0));
     PetscCall(KSPSolve(ksp_, b, x));
@@ -146,23 +166,22 @@ PetscErrorCode FrequencySweepSolver::solve(Vec b, Vec x, SolveStats *s) {
     PetscCall(KSPGetConvergedReason(ksp_, &reason));
     s->iterations += int(its);
     // true residual
-    PetscReal nb, nr;
+    PetscReal nr;
     PetscCall(MatMult(A_, x, r_));
     PetscCall(VecAYPX(r_, -1.0, b));
     PetscCall(VecNorm(r_, NORM_2, &nr));
-    PetscCall(VecNorm(b, NORM_2, &nb));
     s->true_residual = nb > 0 ? nr / nb : nr;
     const bool ok = reason > 0 && s->true_residual <= 10.0 * opt_.rtol;
-    // a PC from another frequency that now costs too many iterations is
-    // rebuilt at the next solve; one built at this frequency is kept
-    if (opt_.policy == ReusePolicy::Sweep && its > opt_.rebuild_iterations && pc_omega_ != omega_) stale_ = true;
     if (ok) break;
-    // a reused preconditioner that failed: rebuild it here and solve once more
-    PetscCheck(!s->preconditioner_built && pc_omega_ != omega_, comm_, PETSC_ERR_NOT_CONVERGED,
+    // a reused preconditioner that was not good enough: rebuild it at this
+    // frequency and go on from the current iterate
+    PetscCheck(reused && !PetscIsNanReal(nr), comm_, PETSC_ERR_NOT_CONVERGED,
                "frequency-domain linear solve did not converge (%s after %d iterations, true residual %.3e)",
                KSPConvergedReasons[reason], int(its), s->true_residual);
     stale_ = true;
+    nonzero = true;
   }
+  PetscCall(guess_.add(x));
   PetscFunctionReturn(0);
 }
 

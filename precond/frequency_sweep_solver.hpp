@@ -14,6 +14,13 @@
 //               past that it is rebuilt at the current frequency (a factor
 //               from a nearby ω is a good preconditioner for A(ω'))
 //
+// A PC reused from another frequency gets at most -lfd_reuse_max_its
+// iterations; past that it is rebuilt at the current frequency and the solve
+// continues from where it stopped.
+//
+// Each solve starts from the minimal-residual combination of the solutions
+// found so far (precond/solution_space_guess.hpp, -lfd_guess_basis).
+//
 // Every solution is checked by its true residual ‖b − A q̃‖/‖b‖, not the
 // Krylov estimate.
 //
@@ -27,6 +34,8 @@
 
 #include <petscksp.h>
 
+#include "precond/solution_space_guess.hpp"
+
 #include <string>
 #include <vector>
 
@@ -39,12 +48,14 @@ const char *reuse_policy_name(ReusePolicy p);
 struct SweepSolverOptions {
   ReusePolicy policy = ReusePolicy::Sweep;
   int rebuild_iterations = 60;
-  double rtol = 1e-10;
+  double rtol = 1e-6;
+  int guess_basis = 10; // solutions kept for the initial guess (0: start from zero)
 };
 
 struct SolveStats {
   int iterations = 0;
   double true_residual = 0.0;
+  double guess_residual = 1.0; // ‖b − A x0‖/‖b‖ of the initial guess
   bool preconditioner_built = false;
   double seconds_pc = 0.0, seconds_ksp = 0.0;
 };
@@ -76,7 +87,9 @@ private:
   SweepSolverOptions opt_;
   bool stale_ = true, new_frequency_ = true;
   double omega_ = 0.0, pc_omega_ = -1.0; // current frequency, and the one the PC was built at
-  PetscLogEvent ev_pc_ = 0, ev_solve_ = 0;
+  PetscInt max_its_ = 0; // the KSP's own limit (from options)
+  SolutionSpaceGuess guess_;
+  PetscLogEvent ev_pc_ = 0, ev_solve_ = 0, ev_guess_ = 0;
   std::string description_;
 };
 

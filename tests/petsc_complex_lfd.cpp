@@ -55,6 +55,13 @@ std::vector<LfdEntry> run(const Case &c, LfdOptions o, bool keep = false) {
 
 double rel(cplx a, cplx b) { return std::abs(a - b) / std::abs(b); }
 
+// The checks below compare at 1e-8 .. 1e-9: solve far below that.
+LfdOptions tight_options() {
+  LfdOptions o;
+  o.solver.rtol = 1e-11;
+  return o;
+}
+
 } // namespace
 
 TEST(Build, ComplexArithmetic) {
@@ -73,7 +80,7 @@ TEST(Build, ComplexArithmetic) {
 
 TEST(Lfd, SolutionSatisfiesTheSystem) {
   const Case c = parabolic_case();
-  LfdOptions o;
+  LfdOptions o = tight_options();
   o.k_red = {0.7};
   o.modes = {"pitch"};
   o.pitch_axis = 0.5;
@@ -102,7 +109,7 @@ TEST(Lfd, SolutionSatisfiesTheSystem) {
 
 TEST(Lfd, ZeroFrequencyIsRealAndQuasiSteadyPlungeMatchesPitch) {
   const Case c = parabolic_case();
-  LfdOptions o;
+  LfdOptions o = tight_options();
   o.k_red = {0.0, 1e-3};
   o.modes = {"pitch", "plunge"};
   o.pitch_axis = 0.5;
@@ -120,7 +127,7 @@ TEST(Lfd, ZeroFrequencyIsRealAndQuasiSteadyPlungeMatchesPitch) {
 
 TEST(Lfd, LinearInTheModeAmplitudeAndIndependentOfTheDeformation) {
   const Case c = parabolic_case();
-  LfdOptions o;
+  LfdOptions o = tight_options();
   o.k_red = {0.5};
   o.modes = {"pitch"};
   o.pitch_axis = 0.5;
@@ -154,7 +161,7 @@ TEST(Lfd, LinearInTheModeAmplitudeAndIndependentOfTheDeformation) {
 // axis in pitch (the axis moves by ỹ = −(x − x_p) and sees the mean drag).
 TEST(Lfd, MomentTransferBetweenAxes) {
   const Case a = parabolic_case(0.25), b = parabolic_case(0.6);
-  LfdOptions o;
+  LfdOptions o = tight_options();
   o.k_red = {0.0, 0.8};
   o.modes = {"pitch"};
   o.pitch_axis = 0.4;
@@ -171,7 +178,7 @@ TEST(Lfd, MomentTransferBetweenAxes) {
 // airfoil oscillating about α₀ = 0 (the mean flow carries no asymmetry).
 TEST(Lfd, SymmetricAirfoilHasNoFirstHarmonicDrag) {
   const Case c = parabolic_case();
-  LfdOptions o;
+  LfdOptions o = tight_options();
   o.k_red = {0.3};
   o.modes = {"pitch", "plunge"};
   const auto r = run(c, o);
@@ -180,7 +187,7 @@ TEST(Lfd, SymmetricAirfoilHasNoFirstHarmonicDrag) {
 
 TEST(Lfd, PreconditionerReusePoliciesAgree) {
   const Case c = parabolic_case();
-  LfdOptions o;
+  LfdOptions o = tight_options();
   o.k_red = {0.2, 0.4, 0.6};
   o.modes = {"pitch", "plunge"};
   std::vector<std::vector<LfdEntry>> all;
@@ -201,4 +208,43 @@ TEST(Lfd, PreconditionerReusePoliciesAgree) {
   EXPECT_EQ(built_none, 6);
   EXPECT_EQ(built_freq, 3);
   EXPECT_LE(built_sweep, built_freq);
+
+  // a reused preconditioner allowed only 3 iterations: rebuilt at the new
+  // frequency, the solve continues from where it stopped, same answers
+  o.solver.policy = ReusePolicy::Sweep;
+  o.solver.rebuild_iterations = 3;
+  const auto capped = run(c, o);
+  int built_capped = 0;
+  for (std::size_t k = 0; k < capped.size(); ++k) {
+    built_capped += capped[k].preconditioner_built;
+    EXPECT_LT(rel(capped[k].CL, all[0][k].CL), 1e-8);
+    EXPECT_LT(capped[k].true_residual, 10 * o.solver.rtol);
+  }
+  EXPECT_EQ(built_capped, 3); // every new frequency needed its own
+}
+
+TEST(Lfd, InitialGuessFromEarlierSolutions) {
+  const Case c = parabolic_case();
+  LfdOptions o = tight_options();
+  o.k_red = {0.2, 0.3, 0.3};
+  o.modes = {"pitch", "plunge"};
+  o.solver.guess_basis = 0;
+  const auto cold = run(c, o);
+  o.solver.guess_basis = 10;
+  const auto warm = run(c, o);
+  ASSERT_EQ(warm.size(), 6u);
+  // only the start changes: the same solutions to the solve tolerance
+  for (std::size_t k = 0; k < warm.size(); ++k) {
+    EXPECT_LT(rel(warm[k].CL, cold[k].CL), 1e-8);
+    EXPECT_LT(rel(warm[k].CM, cold[k].CM), 1e-8);
+    EXPECT_EQ(cold[k].guess_residual, 1.0);
+  }
+  EXPECT_EQ(warm[0].guess_residual, 1.0); // nothing stored yet
+  // a frequency solved already: the minimal-residual combination of the
+  // stored solutions is that solution (A(ω) X y built from J X and V X)
+  EXPECT_LT(warm[4].guess_residual, 1e-9);
+  EXPECT_LT(warm[5].guess_residual, 1e-9);
+  EXPECT_LE(warm[4].linear_iterations, 1);
+  // a new frequency: the combination is a real improvement on zero
+  EXPECT_LT(warm[2].guess_residual, 0.5);
 }

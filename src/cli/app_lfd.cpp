@@ -37,6 +37,7 @@ PetscErrorCode read_lfd_options(LfdOptions *o, bool quiet) {
   PetscCall(opt::get_choice("-lfd_reuse", {"none", "frequency", "sweep"}, &reuse));
   PetscCall(opt::get_int("-lfd_reuse_max_its", &o->solver.rebuild_iterations, 1, 100000));
   PetscCall(opt::get_real("-lfd_rtol", &o->solver.rtol, 1e-15, 1e-1));
+  PetscCall(opt::get_int("-lfd_guess_basis", &o->solver.guess_basis, 0, 1000));
   PetscCall(opt::get_bool("-lfd_pseudo_time", &o->pseudo_time));
   std::string pcm = o->first_order_pc ? "first_order" : "exact";
   PetscCall(opt::get_choice("-lfd_jacobian", {"exact", "first_order"}, &pcm));
@@ -141,6 +142,7 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOp
     r["generalized_force"] = q;
     r["linear_iterations"] = e.linear_iterations;
     r["true_residual"] = e.true_residual;
+    r["guess_residual"] = e.guess_residual;
     r["preconditioner_built"] = e.preconditioner_built;
     r["wall_seconds"] = e.wall_seconds;
     list.push(r);

@@ -92,8 +92,8 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
   PetscCall(solver.create_vectors(&x, &b));
 
   if (!o.quiet)
-    PetscCall(PetscPrintf(comm, "  %8s %-10s %24s %24s %6s %9s %7s %7s\n", "k_red", "mode", "CL (re, im)",
-                          "CM (re, im)", "its", "residual", "sec", "left"));
+    PetscCall(PetscPrintf(comm, "  %8s %-10s %24s %24s %6s %8s %9s %7s %7s\n", "k_red", "mode", "CL (re, im)",
+                          "CM (re, im)", "its", "guess", "residual", "sec", "left"));
   const std::size_t total_solves = o.k_red.size() * modes.size();
   const double t_solves = MPI_Wtime();
   std::vector<double> re(qbar.size()), im(qbar.size()), wx(p.X.size());
@@ -131,12 +131,13 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
         e.generalized_force.push_back(cplx(t_re.generalized_force[i], t_im.generalized_force[i]));
       e.linear_iterations = st.iterations;
       e.true_residual = st.true_residual;
+      e.guess_residual = st.guess_residual;
       e.preconditioner_built = st.preconditioner_built;
       e.wall_seconds = MPI_Wtime() - tj;
       if (!o.quiet)
-        PetscCall(PetscPrintf(comm, "  %8.4f %-10s (%10.5f, %10.5f) (%10.5f, %10.5f) %6d %9.2e %7.3f %6.0fs%s\n", k,
+        PetscCall(PetscPrintf(comm, "  %8.4f %-10s (%10.5f, %10.5f) (%10.5f, %10.5f) %6d %8.1e %9.2e %7.3f %6.0fs%s\n", k,
                               e.mode.c_str(), e.CL.real(), e.CL.imag(), e.CM.real(), e.CM.imag(),
-                              e.linear_iterations, e.true_residual, e.wall_seconds,
+                              e.linear_iterations, e.guess_residual, e.true_residual, e.wall_seconds,
                               (MPI_Wtime() - t_solves) / (out->size() + 1) * (total_solves - out->size() - 1),
                               e.preconditioner_built ? " (new PC)" : ""));
       out->push_back(std::move(e));

@@ -40,7 +40,7 @@ struct LfdEntry {
   std::vector<cplx> generalized_force;  // Q_ij for i over all modes, this mode j
   std::vector<cplx> field;              // q̃ per cell (kept only if asked)
   int linear_iterations = 0;
-  double true_residual = 0.0, wall_seconds = 0.0;
+  double true_residual = 0.0, guess_residual = 1.0, wall_seconds = 0.0;
   bool preconditioner_built = false;
 };
 

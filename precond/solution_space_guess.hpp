@@ -1,0 +1,56 @@
+// Initial guesses for the solves of a sweep, from the solutions already found.
+//
+// Every solution x_s of the sweep (any mode, any frequency) is kept together
+// with J x_s. Because the SDEu operator is affine in the frequency,
+//
+//   A(ω) = ∂R/∂q + iω V   ⇒   A(ω) x_s = J x_s + iω V x_s,
+//
+// the images of the stored solutions at a new frequency cost no matrix
+// product, and the minimal-residual combination
+//
+//   x0 = X y,   y = argmin ‖b − A(ω) X y‖₂
+//
+// follows from a QR factorization (classical Gram–Schmidt, twice) of the
+// n × m matrix A(ω) X, m ≤ capacity. The response to one mode is a smooth
+// function of ω, and the responses to the other modes at the same frequency
+// share its slowly converging global components (the acoustic and wake
+// modes that ILU does not capture), so GMRES starts well below ‖b‖.
+//
+// The guess changes only the starting point: the solve still ends at the
+// same true-residual tolerance, so the results do not depend on it beyond
+// that tolerance.
+#pragma once
+
+#include <petscmat.h>
+
+#include <vector>
+
+namespace sdeu {
+
+class SolutionSpaceGuess {
+public:
+  SolutionSpaceGuess() = default;
+  SolutionSpaceGuess(const SolutionSpaceGuess &) = delete;
+  SolutionSpaceGuess &operator=(const SolutionSpaceGuess &) = delete;
+  ~SolutionSpaceGuess();
+
+  // J: ∂R/∂q (referenced, not copied); iV: i·V on the diagonal; capacity: the
+  // most recent solutions kept (0: no guesses).
+  PetscErrorCode setup(Mat J, Vec iV, int capacity);
+  int size() const { return int(X_.size()); }
+
+  // x = X y as above (x = 0 when nothing is stored); *relative_residual =
+  // ‖b − A(ω) x‖/‖b‖ of that guess.
+  PetscErrorCode guess(double omega, Vec b, Vec x, double *relative_residual);
+
+  // Keeps x (and J x); the oldest solution is dropped when full.
+  PetscErrorCode add(Vec x);
+
+private:
+  Mat J_ = nullptr;
+  Vec iV_ = nullptr;
+  int capacity_ = 0;
+  std::vector<Vec> X_, JX_, W_; // solutions, J times them, work columns of A(ω)X
+};
+
+} // namespace sdeu
