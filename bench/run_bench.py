@@ -40,7 +40,8 @@ except ImportError:
 
 CASES = {
     "naca0012_m05": dict(file="cases/naca0012_m05.opts", k_td=[0.5, 2.0], k_sweep=[0.4 * (i + 1) for i in range(10)]),
-    "naca64a010_m0796": dict(file="cases/naca64a010_m0796.opts", k_td=[0.1, 0.404],
+    # transonic: 0.01 deg is already outside the linear range of the shock motion (tests/cli/timedomain_long.sh)
+    "naca64a010_m0796": dict(file="cases/naca64a010_m0796.opts", k_td=[0.1, 0.404], amplitude=0.001,
                              k_sweep=[0.05, 0.1, 0.15, 0.202, 0.25, 0.3, 0.404, 0.45, 0.5, 0.606]),
     "parabolic_m14": dict(file="cases/parabolic_m14.opts", k_td=[0.5, 1.0], k_sweep=[0.2 * (i + 1) for i in range(10)]),
 }
@@ -160,7 +161,10 @@ def section_steady(r, md, raw):
 def section_lfd(r, md, raw):
     md.append("## Frequency domain on the paper grids\n")
     md.append("One frequency = both modes (pitch, plunge) at one k_red; the sweep = 10 frequencies x 2 modes, "
-              "GMRES + ILU(2) with the preconditioner reused across the sweep. Ratios to the steady solve "
+              "GMRES + ILU with the preconditioner of the case file (ILU(3) of the first-order Jacobian in "
+              "RCM order on the C-grids, ILU(1) of the exact Jacobian in RCM order on the H-grid), reused across "
+              "the sweep, each solve started from the best combination of the earlier solutions, to the default "
+              "relative residual 1e-6 (loads to about 1e-6). Ratios to the steady solve "
               "of the same case, measured in this run.\n")
     rows, its_rows, reuse_rows, out = [], [], [], {}
     for name, c in CASES.items():
@@ -200,19 +204,23 @@ def richardson(values):
 
 def section_timedomain(r, md, raw, amplitude=0.01):
     md.append("## Time marching (a), pseudo-time SDEu (b) and the direct frequency-domain solve (c)\n")
-    md.append("Pitch, amplitude %g deg for (a). (a): BDF2 dual time stepping, 3 periods, Newton inner "
+    md.append("Pitch, amplitude %g deg for (a) (0.001 deg for the transonic case, whose shock response is "
+              "measurably nonlinear at 0.01 deg). (a): BDF2 dual time stepping, 3 periods (5 or 8 when the "
+              "first harmonic still changes by more than 5e-4 over the last period), Newton inner "
               "iterations to 1e-8; steps per period doubled from 16 until the first harmonic of c_L is "
               "within 0.5 %% of the Richardson-extrapolated step-converged value (the time of that run is "
               "the cost of (a)). (b): Richardson iteration with one SSOR sweep of the first-order "
-              "Jacobian plus V/dtau (CFL 5), the paper's implicit pseudo-time marching, to the same "
-              "relative residual 1e-8 as (c). (c): sdeu lfd, GMRES + ILU(2), one mode.\n" % amplitude)
+              "Jacobian plus V/dtau at the largest stable pseudo CFL of the case file (40, 30, 1000), the paper's "
+              "implicit pseudo-time marching, to the same relative residual 1e-6 as (c). (c): sdeu lfd with the "
+              "case file's GMRES + ILU, one mode; its time includes the Jacobian assembly and the motion "
+              "source.\n" % amplitude)
     rows, out = [], {}
     for name, c in CASES.items():
         r.run("steady", c["file"], "td_" + name, "-steady_write_vtk", "0")
         case_out = []
         for k in c["k_td"]:
             lfd, _, _ = r.run("lfd", c["file"], "td_" + name, "-lfd_k_red", k, "-lfd_modes", "pitch",
-                              "-lfd_write_vtk", "0", "-lfd_rtol", "1e-8")
+                              "-lfd_write_vtk", "0")
             t_c = lfd["results"][0]["wall_seconds"] + lfd["seconds_jacobian_assembly"] + lfd["seconds_motion_source"]
             cl_c = complex(*lfd["results"][0]["CL"])
             t0 = time.time()
@@ -220,7 +228,7 @@ def section_timedomain(r, md, raw, amplitude=0.01):
             if os.path.exists(stale):
                 os.remove(stale)  # a failed run must not leave the previous frequency's result to be read
             pt, _, _ = r.run("lfd", c["file"], "td_pt_" + name, "-lfd_k_red", k, "-lfd_modes", "pitch",
-                             "-lfd_write_vtk", "0", "-lfd_rtol", "1e-8", "-lfd_pseudo_time", "-lfd_ksp_max_it", 30000,
+                             "-lfd_write_vtk", "0", "-lfd_pseudo_time", "-lfd_ksp_max_it", 30000,
                              check=False)
             if pt is None:  # pseudo time did not reach the tolerance within 30000 steps
                 t_b, cl_b = float("nan"), complex(float("nan"), float("nan"))
@@ -229,41 +237,48 @@ def section_timedomain(r, md, raw, amplitude=0.01):
                 t_b = pt["results"][0]["wall_seconds"] + pt["seconds_jacobian_assembly"] + pt["seconds_motion_source"]
                 cl_b = complex(*pt["results"][0]["CL"])
                 b_note = ""
-            runs, steps = [], 16
+            amp = c.get("amplitude", amplitude)
+            periods = 3
             while True:
-                td, _, _ = r.run("unsteady", c["file"], "td_" + name, "-unsteady_k_red", k, "-unsteady_amplitude",
-                                 amplitude, "-unsteady_periods", 3, "-unsteady_steps_per_period", steps)
-                runs.append((steps, td))
-                if len(runs) >= 3:
-                    cls = [complex(*x[1]["CL"]) for x in runs]
-                    conv = richardson(cls)
-                    errs = [abs(v - conv) / abs(conv) for v in cls]
-                    good = [i for i, e in enumerate(errs[:-1]) if e <= 5e-3]
-                    if good or steps >= 512:
-                        break
-                steps *= 2
-            cls = [complex(*x[1]["CL"]) for x in runs]
-            conv = richardson(cls)
-            errs = [abs(v - conv) / abs(conv) for v in cls]
-            pick = next((i for i, e in enumerate(errs) if e <= 5e-3), len(runs) - 1)
+                runs, steps = [], 16
+                while True:
+                    td, _, _ = r.run("unsteady", c["file"], "td_" + name, "-unsteady_k_red", k, "-unsteady_amplitude",
+                                     amp, "-unsteady_periods", periods, "-unsteady_steps_per_period", steps)
+                    runs.append((steps, td))
+                    if len(runs) >= 3:
+                        cls = [complex(*x[1]["CL"]) for x in runs]
+                        conv = richardson(cls)
+                        errs = [abs(v - conv) / abs(conv) for v in cls]
+                        good = [i for i, e in enumerate(errs[:-1]) if e <= 5e-3]
+                        if good or steps >= 512:
+                            break
+                    steps *= 2
+                cls = [complex(*x[1]["CL"]) for x in runs]
+                conv = richardson(cls)
+                errs = [abs(v - conv) / abs(conv) for v in cls]
+                pick = next((i for i, e in enumerate(errs) if e <= 5e-3), len(runs) - 1)
+                # a periodic state: the first harmonic changes by at most 5e-4 over the last period
+                if runs[pick][1]["periodicity_error"] <= 5e-4 or periods >= 8:
+                    break
+                periods = 5 if periods == 3 else 8
             t_a = runs[pick][1]["wall_seconds"]
             cl_a = cls[pick]
-            rows.append([name, "%g" % k, runs[pick][0], "%.2f" % t_a, b_note or "%.2f" % t_b, "%.3f" % t_c,
+            rows.append([name, "%g" % k, "%g" % amp, periods, runs[pick][0], "%.2f" % t_a, b_note or "%.2f" % t_b, "%.3f" % t_c,
                          "%.0f" % (t_a / t_c), "-" if b_note else "%.0f" % (t_b / t_c),
                          "%.2f %%" % (100 * abs(conv - cl_c) / abs(cl_c)),
                          "-" if b_note else "%.3f %%" % (100 * abs(cl_b - cl_c) / abs(cl_c)),
                          "%.1e" % runs[pick][1]["periodicity_error"]])
             case_out.append(dict(k=k, lfd=lfd, pseudo=pt, pseudo_note=b_note, cl_b=[cl_b.real, cl_b.imag], td=[dict(steps=s, json=d) for s, d in runs],
                                  td_converged=[conv.real, conv.imag], errors=errs, t_a=t_a, t_b=t_b, t_c=t_c,
-                                 steps=runs[pick][0]))
+                                 steps=runs[pick][0], periods=periods, amplitude=amp))
         # sweep: (c) measured for 10 frequencies, (a) and (b) as the sum over the 10 frequencies of the
         # per-frequency times measured above, interpolated in k (labelled as such)
         ks = ",".join("%g" % k for k in c["k_sweep"])
         sweep, _, _ = r.run("lfd", c["file"], "td_" + name, "-lfd_k_red", ks, "-lfd_modes", "pitch",
-                            "-lfd_write_vtk", "0", "-lfd_rtol", "1e-8")
+                            "-lfd_write_vtk", "0")
         out[name] = dict(points=case_out, sweep_lfd_seconds=sweep["wall_seconds"], sweep=sweep)
         plot_timedomain(r.out, name, case_out, sweep)
-    md.append(table(["case", "k_red", "steps/period", "(a) s", "(b) s", "(c) s", "(a)/(c)", "(b)/(c)",
+    md.append(table(["case", "k_red", "amplitude deg", "periods", "steps/period", "(a) s", "(b) s", "(c) s", "(a)/(c)", "(b)/(c)",
                      "a vs c (c_L,1)", "b vs c", "periodicity"], rows))
     srows = []
     for name, o in out.items():
