@@ -119,6 +119,13 @@ PetscErrorCode FrequencySweepSolver::set_frequency(double omega) {
   PetscFunctionReturn(0);
 }
 
+PetscInt FrequencySweepSolver::reuse_limit() const {
+  if (opt_.rebuild_iterations > 0) return std::min<PetscInt>(max_its_, opt_.rebuild_iterations);
+  if (fresh_its_ < 0 || !(seconds_per_it_ > 0.0)) return max_its_;
+  const double setup_its = seconds_setup_ / seconds_per_it_;
+  return std::min<PetscInt>(max_its_, PetscInt(fresh_its_ + setup_its) + 1);
+}
+
 PetscErrorCode FrequencySweepSolver::solve(Vec b, Vec x, SolveStats *s) {
   PC pc;
   PetscReal rtol, abstol, dtol, nb;
@@ -146,20 +153,21 @@ PetscErrorCode FrequencySweepSolver::solve(Vec b, Vec x, SolveStats *s) {
       PetscCall(PCSetUp(pc));
       PetscCall(PetscLogEventEnd(ev_pc_, 0, 0, 0, 0));
       s->seconds_pc += MPI_Wtime() - t0;
+      seconds_setup_ = MPI_Wtime() - t0;
       s->preconditioner_built = true;
       stale_ = false;
       pc_omega_ = omega_;
     }
     // a PC from another frequency gets a bounded number of iterations
     const bool reused = pc_omega_ != omega_;
-    PetscCall(KSPSetTolerances(ksp_, rtol, abstol, dtol,
-                               reused ? std::min<PetscInt>(max_its_, opt_.rebuild_iterations) : max_its_));
+    PetscCall(KSPSetTolerances(ksp_, rtol, abstol, dtol, reused ? reuse_limit() : max_its_));
     PetscCall(KSPSetInitialGuessNonzero(ksp_, nonzero ? PETSC_TRUE : PETSC_FALSE));
     double t0 = MPI_Wtime();
     PetscCall(PetscLogEventBegin(ev_solve_, 0, 0, 0, 0));
     PetscCall(KSPSolve(ksp_, b, x));
     PetscCall(PetscLogEventEnd(ev_solve_, 0, 0, 0, 0));
-    s->seconds_ksp += MPI_Wtime() - t0;
+    const double t_ksp = MPI_Wtime() - t0;
+    s->seconds_ksp += t_ksp;
     PetscInt its;
     KSPConvergedReason reason;
     PetscCall(KSPGetIterationNumber(ksp_, &its));
@@ -172,6 +180,7 @@ PetscErrorCode FrequencySweepSolver::solve(Vec b, Vec x, SolveStats *s) {
     PetscCall(VecNorm(r_, NORM_2, &nr));
     s->true_residual = nb > 0 ? nr / nb : nr;
     const bool ok = reason > 0 && s->true_residual <= 10.0 * opt_.rtol;
+    if (ok && !reused && attempt == 0 && its > 0) fresh_its_ = int(its), seconds_per_it_ = t_ksp / double(its);
     if (ok) break;
     // a reused preconditioner that was not good enough: rebuild it at this
     // frequency and go on from the current iterate

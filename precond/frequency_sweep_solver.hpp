@@ -10,13 +10,15 @@
 //   none      : rebuilt for every solve (every mode, every frequency)
 //   frequency : built once per frequency, shared by all modes there
 //   sweep     : built at the first frequency and kept across frequencies as
-//               long as a solve needs at most -lfd_reuse_max_its iterations;
-//               past that it is rebuilt at the current frequency (a factor
-//               from a nearby ω is a good preconditioner for A(ω'))
+//               long as it pays: a factor from a nearby ω is a good
+//               preconditioner for A(ω'), but less good than a fresh one
 //
-// A PC reused from another frequency gets at most -lfd_reuse_max_its
-// iterations; past that it is rebuilt at the current frequency and the solve
-// continues from where it stopped.
+// A PC reused from another frequency gets at most N iterations; past that it
+// is rebuilt at the current frequency and the solve continues from where it
+// stopped. N is -lfd_reuse_max_its, or by default the break-even count: the
+// iterations of the last solve with a fresh PC plus the PC set-up time in
+// iterations (a cheap ILU is rebuilt almost every frequency, an expensive
+// factorization is kept long).
 //
 // Each solve starts from the minimal-residual combination of the solutions
 // found so far (precond/solution_space_guess.hpp, -lfd_guess_basis).
@@ -47,7 +49,7 @@ const char *reuse_policy_name(ReusePolicy p);
 
 struct SweepSolverOptions {
   ReusePolicy policy = ReusePolicy::Sweep;
-  int rebuild_iterations = 60;
+  int rebuild_iterations = 0; // 0: the break-even count
   double rtol = 1e-6;
   int guess_basis = 10; // solutions kept for the initial guess (0: start from zero)
 };
@@ -88,6 +90,11 @@ private:
   bool stale_ = true, new_frequency_ = true;
   double omega_ = 0.0, pc_omega_ = -1.0; // current frequency, and the one the PC was built at
   PetscInt max_its_ = 0; // the KSP's own limit (from options)
+  // last solve with a PC built at its own frequency: iterations, seconds per
+  // iteration; and the last PC set-up time (for the break-even count)
+  int fresh_its_ = -1;
+  double seconds_per_it_ = 0.0, seconds_setup_ = 0.0;
+  PetscInt reuse_limit() const;
   SolutionSpaceGuess guess_;
   PetscLogEvent ev_pc_ = 0, ev_solve_ = 0, ev_guess_ = 0;
   std::string description_;

@@ -35,7 +35,7 @@ PetscErrorCode read_lfd_options(LfdOptions *o, bool quiet) {
   PetscCall(opt::get_real("-lfd_decay_radius", &o->deformation.decay_radius, 0.0, 1e6, true));
   PetscCall(opt::get_choice("-lfd_limiter", {"linearized", "frozen"}, &limiter));
   PetscCall(opt::get_choice("-lfd_reuse", {"none", "frequency", "sweep"}, &reuse));
-  PetscCall(opt::get_int("-lfd_reuse_max_its", &o->solver.rebuild_iterations, 1, 100000));
+  PetscCall(opt::get_int("-lfd_reuse_max_its", &o->solver.rebuild_iterations, 0, 100000));
   PetscCall(opt::get_real("-lfd_rtol", &o->solver.rtol, 1e-15, 1e-1));
   PetscCall(opt::get_int("-lfd_guess_basis", &o->solver.guess_basis, 0, 1000));
   PetscCall(opt::get_bool("-lfd_pseudo_time", &o->pseudo_time));
