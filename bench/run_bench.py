@@ -158,6 +158,19 @@ def section_steady(r, md, raw):
     md.append(table(["it", "‖R‖", "CFL", "linear its", "relaxation"], hist) + "\n")
 
 
+REPEATS = 3
+
+
+def best_of(run, seconds):
+    """The run (json, peak RSS) with the least seconds(json) out of REPEATS."""
+    best = None
+    for _ in range(REPEATS):
+        d, _, rss = run()
+        if best is None or seconds(d) < seconds(best[0]):
+            best = (d, rss)
+    return best
+
+
 def section_lfd(r, md, raw):
     md.append("## Frequency domain on the paper grids\n")
     md.append("One frequency = both modes (pitch, plunge) at one k_red; the sweep = 10 frequencies x 2 modes, "
@@ -165,13 +178,17 @@ def section_lfd(r, md, raw):
               "RCM order on the C-grids, ILU(1) of the exact Jacobian in RCM order on the H-grid), reused across "
               "the sweep, each solve started from the best combination of the earlier solutions, to the default "
               "relative residual 1e-6 (loads to about 1e-6). Ratios to the steady solve "
-              "of the same case, measured in this run.\n")
+              "of the same case, measured in this run; every time is the best of %d runs.\n" % REPEATS)
     rows, its_rows, reuse_rows, out = [], [], [], {}
     for name, c in CASES.items():
-        steady, _, rss_s = r.run("steady", c["file"], "lfd_" + name, "-steady_write_vtk", "0")
-        one, _, _ = r.run("lfd", c["file"], "lfd_" + name, "-lfd_k_red", c["k_td"][0], "-lfd_write_vtk", "0")
+        # runs of a second or less vary by +-30 % on this machine: each timing is the best of REPEATS
+        steady, rss_s = best_of(lambda: r.run("steady", c["file"], "lfd_" + name, "-steady_write_vtk", "0"),
+                                lambda d: d["wall_seconds"])
+        one, _ = best_of(lambda: r.run("lfd", c["file"], "lfd_" + name, "-lfd_k_red", c["k_td"][0], "-lfd_write_vtk", "0"),
+                         lambda d: sum(e["wall_seconds"] for e in d["results"]))
         ks = ",".join("%g" % k for k in c["k_sweep"])
-        sweep, _, rss_l = r.run("lfd", c["file"], "lfd_" + name, "-lfd_k_red", ks, "-lfd_write_vtk", "0")
+        sweep, rss_l = best_of(lambda: r.run("lfd", c["file"], "lfd_" + name, "-lfd_k_red", ks, "-lfd_write_vtk", "0"),
+                               lambda d: d["wall_seconds"])
         t_s, t_1 = steady["wall_seconds"], sum(e["wall_seconds"] for e in one["results"])
         t_10 = sweep["wall_seconds"]
         rows.append([name, steady["cells"], steady["nonlinear_iterations"], "%.2f" % t_s, "%.3f" % t_1,

@@ -49,6 +49,15 @@ PetscErrorCode check_options_used(const AppContext &ctx, unsigned command_mask, 
       if (starts_with(name, p)) prefix = p;
     if (prefix && (!solver_prefix || std::strcmp(prefix, solver_prefix) != 0)) continue; // another command's solver
     if (prefix && !final) continue; // PETSc reads some solver options only when solving (viewers, monitors)
+    // a well-formed solver option that the solver chosen does not read (a case
+    // file's ILU levels under -lfd_pc_type lu): say so, it is not an error
+    bool known = false;
+    for (const char *sfx : kSolverSuffixes) known = known || (prefix && name == std::string(prefix) + sfx);
+    if (known) {
+      PetscCall(PetscFPrintf(ctx.comm, PETSC_STDERR, "sdeu: note: %s %s does not apply to the %s solver chosen; ignored\n",
+                             name.c_str(), values[i] ? values[i] : "", std::string(prefix + 1, std::strlen(prefix) - 2).c_str()));
+      continue;
+    }
     std::vector<std::string> extra;
     if (solver_prefix)
       for (const char *s : kSolverSuffixes) extra.push_back(std::string(solver_prefix) + s);

@@ -7,6 +7,16 @@ expect_fail "unknown option with suggestion" "unknown option -grid_nii; did you 
 expect_fail "misspelled solver option" "option -steady_ksp_typ .*did you mean -steady_ksp_type" \
   "$SDEU" steady $SMALL -steady_ksp_typ gmres
 expect_fail "solver option without prefix" "use -steady_ksp_type" "$SDEU" steady $SMALL -ksp_type gmres
+expect_fail "misspelled lfd option" "option -lfd_pc_factor_level .*did you mean -lfd_pc_factor_levels" \
+  "$SDEU" lfd $SMALL -lfd_k_red 0.5 -output_dir o_opts -lfd_pc_factor_level 3
+# not bad input: a case file's ILU levels do not apply once -lfd_pc_type lu is chosen
+printf -- '-lfd_pc_factor_levels 3\n' > ilu.opts
+if out=$("$SDEU" lfd ilu.opts $SMALL -lfd_k_red 0.5 -output_dir o_opts -lfd_pc_type lu 2>&1) &&
+   echo "$out" | grep -q "note: -lfd_pc_factor_levels 3 does not apply to the lfd solver chosen"; then
+  echo "ok   case-file ILU option under a direct solver: a note, exit 0"
+else
+  echo "FAIL case-file ILU option under a direct solver"; echo "$out" | tail -5; failures=$((failures + 1))
+fi
 expect_fail "unknown command" "unknown command 'stedy'" "$SDEU" stedy
 expect_fail "missing case file" "cannot read case file 'nothere.opts'" "$SDEU" grid nothere.opts
 printf -- '-grid_ni 40\ngrid_nj 20\n' > malformed.opts
