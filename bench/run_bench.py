@@ -229,29 +229,39 @@ def section_timedomain(r, md, raw, amplitude=0.01):
               "the cost of (a)). (b): Richardson iteration with one SSOR sweep of the first-order "
               "Jacobian plus V/dtau at the largest stable pseudo CFL of the case file (40, 30, 1000), the paper's "
               "implicit pseudo-time marching, to the same relative residual 1e-6 as (c). (c): sdeu lfd with the "
-              "case file's GMRES + ILU, one mode; its time includes the Jacobian assembly and the motion "
-              "source.\n" % amplitude)
+              "case file's GMRES + ILU, one mode; the times of (b) and (c) include the Jacobian assembly and "
+              "the motion source and are the best of %d runs; (a) is one run.\n" % (amplitude, REPEATS))
     rows, out = [], {}
     for name, c in CASES.items():
         r.run("steady", c["file"], "td_" + name, "-steady_write_vtk", "0")
         case_out = []
         for k in c["k_td"]:
-            lfd, _, _ = r.run("lfd", c["file"], "td_" + name, "-lfd_k_red", k, "-lfd_modes", "pitch",
-                              "-lfd_write_vtk", "0")
-            t_c = lfd["results"][0]["wall_seconds"] + lfd["seconds_jacobian_assembly"] + lfd["seconds_motion_source"]
+            def t_lfd(d):  # the solve, its Jacobian assembly and its motion source
+                return d["results"][0]["wall_seconds"] + d["seconds_jacobian_assembly"] + d["seconds_motion_source"]
+            lfd, _ = best_of(lambda: r.run("lfd", c["file"], "td_" + name, "-lfd_k_red", k, "-lfd_modes", "pitch",
+                                           "-lfd_write_vtk", "0"), t_lfd)
+            t_c = t_lfd(lfd)
             cl_c = complex(*lfd["results"][0]["CL"])
             t0 = time.time()
             stale = os.path.join(r.scratch, "td_pt_" + name, "lfd.json")
             if os.path.exists(stale):
                 os.remove(stale)  # a failed run must not leave the previous frequency's result to be read
-            pt, _, _ = r.run("lfd", c["file"], "td_pt_" + name, "-lfd_k_red", k, "-lfd_modes", "pitch",
-                             "-lfd_write_vtk", "0", "-lfd_pseudo_time", "-lfd_ksp_max_it", 30000,
-                             check=False)
+            pt = None
+            for _ in range(REPEATS):  # best of REPEATS, like (c); a failure is not repeated
+                if os.path.exists(stale):
+                    os.remove(stale)
+                d, _, _ = r.run("lfd", c["file"], "td_pt_" + name, "-lfd_k_red", k, "-lfd_modes", "pitch",
+                                "-lfd_write_vtk", "0", "-lfd_pseudo_time", "-lfd_ksp_max_it", 30000, check=False)
+                if d is None:
+                    pt = None
+                    break
+                if pt is None or t_lfd(d) < t_lfd(pt):
+                    pt = d
             if pt is None:  # pseudo time did not reach the tolerance within 30000 steps
                 t_b, cl_b = float("nan"), complex(float("nan"), float("nan"))
                 b_note = "no convergence in 30000 steps (%.0f s)" % (time.time() - t0)
             else:
-                t_b = pt["results"][0]["wall_seconds"] + pt["seconds_jacobian_assembly"] + pt["seconds_motion_source"]
+                t_b = t_lfd(pt)
                 cl_b = complex(*pt["results"][0]["CL"])
                 b_note = ""
             amp = c.get("amplitude", amplitude)
@@ -291,8 +301,8 @@ def section_timedomain(r, md, raw, amplitude=0.01):
         # sweep: (c) measured for 10 frequencies, (a) and (b) as the sum over the 10 frequencies of the
         # per-frequency times measured above, interpolated in k (labelled as such)
         ks = ",".join("%g" % k for k in c["k_sweep"])
-        sweep, _, _ = r.run("lfd", c["file"], "td_" + name, "-lfd_k_red", ks, "-lfd_modes", "pitch",
-                            "-lfd_write_vtk", "0")
+        sweep, _ = best_of(lambda: r.run("lfd", c["file"], "td_" + name, "-lfd_k_red", ks, "-lfd_modes", "pitch",
+                                         "-lfd_write_vtk", "0"), lambda d: d["wall_seconds"])
         out[name] = dict(points=case_out, sweep_lfd_seconds=sweep["wall_seconds"], sweep=sweep)
         plot_timedomain(r.out, name, case_out, sweep)
     md.append(table(["case", "k_red", "amplitude deg", "periods", "steps/period", "(a) s", "(b) s", "(c) s", "(a)/(c)", "(b)/(c)",
@@ -306,7 +316,7 @@ def section_timedomain(r, md, raw, amplitude=0.01):
                       "%.0f (= 10 x mean of the %d measured)" % (10 * tb / n, n),
                       "%.0f" % (10 * ta / n / o["sweep_lfd_seconds"]), "%.0f" % (10 * tb / n / o["sweep_lfd_seconds"])])
     md.append("\n### 10-frequency sweep (pitch)\n")
-    md.append("(c) is measured for the whole sweep (one preconditioner reused); (a) and (b) cost the same per "
+    md.append("(c) is measured for the whole sweep (best of 3 runs); (a) and (b) cost the same per "
               "frequency whatever the frequency is to first order, so their sweep is 10 x the mean of the "
               "frequencies measured above (an extrapolation, said so).\n")
     md.append(table(["case", "(c) sweep s", "(a) sweep s", "(b) sweep s", "(a)/(c)", "(b)/(c)"], srows) + "\n")
