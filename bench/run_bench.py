@@ -222,8 +222,9 @@ def richardson(values):
 def section_timedomain(r, md, raw, amplitude=0.01):
     md.append("## Time marching (a), pseudo-time SDEu (b) and the direct frequency-domain solve (c)\n")
     md.append("Pitch, amplitude %g deg for (a) (0.001 deg for the transonic case, whose shock response is "
-              "measurably nonlinear at 0.01 deg). (a): BDF2 dual time stepping, 3 periods (5 or 8 when the "
-              "first harmonic still changes by more than 5e-4 over the last period), Newton inner "
+              "measurably nonlinear at 0.01 deg). (a): BDF2 dual time stepping, at least 3 periods and "
+              "then on until the first harmonics of c_L and c_M change by at most 5e-4 over a period "
+              "(-unsteady_periodic_tol), Newton inner "
               "iterations to 1e-8; steps per period doubled from 16 until the first harmonic of c_L is "
               "within 0.5 %% of the Richardson-extrapolated step-converged value (the time of that run is "
               "the cost of (a)). (b): Richardson iteration with one SSOR sweep of the first-order "
@@ -265,29 +266,26 @@ def section_timedomain(r, md, raw, amplitude=0.01):
                 cl_b = complex(*pt["results"][0]["CL"])
                 b_note = ""
             amp = c.get("amplitude", amplitude)
-            periods = 3
+            runs, steps = [], 16
             while True:
-                runs, steps = [], 16
-                while True:
-                    td, _, _ = r.run("unsteady", c["file"], "td_" + name, "-unsteady_k_red", k, "-unsteady_amplitude",
-                                     amp, "-unsteady_periods", periods, "-unsteady_steps_per_period", steps)
-                    runs.append((steps, td))
-                    if len(runs) >= 3:
-                        cls = [complex(*x[1]["CL"]) for x in runs]
-                        conv = richardson(cls)
-                        errs = [abs(v - conv) / abs(conv) for v in cls]
-                        good = [i for i, e in enumerate(errs[:-1]) if e <= 5e-3]
-                        if good or steps >= 512:
-                            break
-                    steps *= 2
-                cls = [complex(*x[1]["CL"]) for x in runs]
-                conv = richardson(cls)
-                errs = [abs(v - conv) / abs(conv) for v in cls]
-                pick = next((i for i, e in enumerate(errs) if e <= 5e-3), len(runs) - 1)
-                # a periodic state: the first harmonic changes by at most 5e-4 over the last period
-                if runs[pick][1]["periodicity_error"] <= 5e-4 or periods >= 8:
-                    break
-                periods = 5 if periods == 3 else 8
+                # at least 3 periods, then on until the first harmonics change by at most 5e-4 over one
+                td, _, _ = r.run("unsteady", c["file"], "td_" + name, "-unsteady_k_red", k, "-unsteady_amplitude",
+                                 amp, "-unsteady_periods", 3, "-unsteady_periodic_tol", 5e-4,
+                                 "-unsteady_max_periods", 12, "-unsteady_steps_per_period", steps)
+                runs.append((steps, td))
+                if len(runs) >= 3:
+                    cls = [complex(*x[1]["CL"]) for x in runs]
+                    conv = richardson(cls)
+                    errs = [abs(v - conv) / abs(conv) for v in cls]
+                    good = [i for i, e in enumerate(errs[:-1]) if e <= 5e-3]
+                    if good or steps >= 512:
+                        break
+                steps *= 2
+            cls = [complex(*x[1]["CL"]) for x in runs]
+            conv = richardson(cls)
+            errs = [abs(v - conv) / abs(conv) for v in cls]
+            pick = next((i for i, e in enumerate(errs) if e <= 5e-3), len(runs) - 1)
+            periods = runs[pick][1]["periods"]
             t_a = runs[pick][1]["wall_seconds"]
             cl_a = cls[pick]
             rows.append([name, "%g" % k, "%g" % amp, periods, runs[pick][0], "%.2f" % t_a, b_note or "%.2f" % t_b, "%.3f" % t_c,

@@ -21,6 +21,8 @@ PetscErrorCode read_unsteady_options(UnsteadyOptions *o, double *amplitude_input
   PetscCall(opt::get_real("-unsteady_k_red", &o->k_red, 0.0, 50.0, true));
   PetscCall(opt::get_real("-unsteady_amplitude", amplitude_input, 0.0, 10.0, true));
   PetscCall(opt::get_int("-unsteady_periods", &o->periods, 1, 10000));
+  PetscCall(opt::get_real("-unsteady_periodic_tol", &o->periodic_tol, 0.0, 1.0));
+  PetscCall(opt::get_int("-unsteady_max_periods", &o->max_periods, 1, 10000));
   PetscCall(opt::get_int("-unsteady_steps_per_period", &o->steps_per_period, 4, 1000000));
   PetscCall(opt::get_real("-unsteady_inner_rtol", &o->inner_rtol, 0.0, 1.0));
   PetscCall(opt::get_int("-unsteady_inner_max_it", &o->inner_max_it, 1, 1000));
@@ -78,7 +80,9 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Unste
   }
   j["CL_harmonics"] = hl;
   j["CM_harmonics"] = hm;
-  j["periods"] = o.periods;
+  j["periods"] = res.periods;
+  j["periodic_tol"] = o.periodic_tol;
+  j["periodic"] = res.periodic;
   j["steps_per_period"] = o.steps_per_period;
   j["periodicity_error"] = res.periodicity_error;
   j["newton_iterations"] = res.newton_iterations;
@@ -109,6 +113,10 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Unste
                           "  CL1 (%.5f, %.5f)  CM1 (%.5f, %.5f)  per unit amplitude; periodicity error %.2e; %.1f s\n",
                           res.CL1.real(), res.CL1.imag(), res.CM1.real(), res.CM1.imag(), res.periodicity_error,
                           res.wall_seconds));
+  PetscCheck(res.periodic, ctx.comm, PETSC_ERR_NOT_CONVERGED,
+             "no periodic state within -unsteady_max_periods %d: the first harmonics still change by %.2e over the "
+             "last period (-unsteady_periodic_tol %g); results written with \"periodic\": false",
+             res.periods, res.periodicity_error, o.periodic_tol);
   PetscCheck(res.unconverged_steps == 0, ctx.comm, PETSC_ERR_NOT_CONVERGED,
              "%d time steps did not reach the inner tolerance %g (worst %.2e); results written but not trustworthy",
              res.unconverged_steps, o.inner_rtol, res.worst_inner_ratio);

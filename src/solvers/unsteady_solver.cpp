@@ -88,7 +88,12 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
   std::vector<double> X_old = p.X, X = p.X, V_old = p.geom.volume, V = p.geom.volume;
   std::vector<double> dV_prev(p.conn.faces.size(), 0.0);
   std::vector<PetscScalar> diag(p.conn.cells);
-  const int nsteps = o.periods * o.steps_per_period;
+  // Fixed number of periods, or (periodic_tol > 0) at least o.periods and then
+  // period by period until the first harmonics of c_L and c_M change by at most
+  // periodic_tol over the last period (the start-up transient has decayed).
+  const int P = o.steps_per_period;
+  const int max_periods = o.periodic_tol > 0.0 ? std::max(o.periods, o.max_periods) : o.periods;
+  int nsteps = o.periods * P; // the current plan; grows while not periodic
   auto record = [&](double t, const std::vector<double> &Xn, const std::vector<double> &qn, const Geometry<double> &g) {
     // body-fixed moment reference: the reference point moves with the body
     const double a = o.amplitude * std::sin(omega * t);
@@ -101,14 +106,16 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
     res->CL.push_back(L.CL);
     res->CD.push_back(L.CD);
     res->CM.push_back(L.CM);
-    // surface pressure in the last period, accumulated into its Fourier coefficients
+    // surface pressure of the current period (steps jP+1 .. (j+1)P), accumulated
+    // into its Fourier coefficients; what is left at the end is the last period
     const int step = int(res->t.size()) - 1;
-    if (step > nsteps - o.steps_per_period) {
+    if (step > 0) {
       const auto sp = surface_pressure<D, double>(p.conn, p.scheme, g, p.X.data(), qn.data(), p.axes.q_inf);
-      if (res->cp1.empty()) {
+      if (res->cp_x.empty())
+        for (const auto &pt : sp) res->cp_x.push_back(pt.x), res->cp_y.push_back(D == 2 ? pt.y : pt.z);
+      if ((step - 1) % P == 0) { // a new period starts
         res->cp1.assign(sp.size(), 0.0);
         res->cp_mean.assign(sp.size(), 0.0);
-        for (const auto &pt : sp) res->cp_x.push_back(pt.x), res->cp_y.push_back(D == 2 ? pt.y : pt.z);
       }
       const std::complex<double> e = std::exp(std::complex<double>(0.0, -omega * t));
       for (std::size_t f = 0; f < sp.size(); ++f) {
@@ -121,6 +128,20 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
   if (!o.quiet)
     PetscCall(PetscPrintf(comm, "  %6s %9s %10s %10s %10s %5s %5s %10s %8s %8s\n", "step", "t", "a(t)", "CL", "CM",
                           "newt", "lin", "|R*|/|R*0|", "sec", "left"));
+  const std::complex<double> motion(0.0, -o.amplitude); // a(t) = A sin ωt = Re(−iA e^{iωt})
+  // change of the first harmonics of c_L and c_M from the period ending at
+  // sample N − P to the one ending at N (relative)
+  auto period_change = [&]() {
+    const std::size_t N = res->t.size();
+    if (N < 2 * std::size_t(P) + 1) return double(NAN);
+    double worst = 0.0;
+    for (const std::vector<double> *f : {&res->CL, &res->CM}) {
+      const auto now = fourier_coefficient(res->t, *f, N - P, N, omega, 1) / motion;
+      const auto before = fourier_coefficient(res->t, *f, N - 2 * P, N - P, omega, 1) / motion;
+      worst = std::max(worst, std::abs(now - before) / std::max(1e-300, std::abs(now)));
+    }
+    return worst;
+  };
   for (int n = 0; n < nsteps; ++n) {
     const bool bdf2 = n > 0;
     const std::vector<double> X_new = grid_at(n + 1);
@@ -195,12 +216,22 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
                             (n + 1) * dt, res->a.back(), res->CL.back(), res->CM.back(), newton, lin,
                             r0 > 0 ? r / r0 : 0.0, MPI_Wtime() - t_start,
                             (MPI_Wtime() - t_start) / (n + 1) * (nsteps - n - 1))); // estimated time left
+    // at the end of the plan: one more period while the harmonics still change
+    if (n + 1 == nsteps && o.periodic_tol > 0.0 && nsteps < max_periods * P) {
+      const double change = period_change();
+      if (!(change <= o.periodic_tol)) {
+        nsteps += P;
+        if (!o.quiet)
+          PetscCall(PetscPrintf(comm, "  first harmonics changed by %.2e over period %d (tolerance %.1e): one more period\n",
+                                change, (n + 1) / P, o.periodic_tol));
+      }
+    }
   }
   res->steps = nsteps;
+  res->periods = nsteps / P;
 
   // Fourier analysis of the last period (samples t_k, k = N−P+1..N) and the one before.
-  const std::size_t N = res->t.size(), P = std::size_t(o.steps_per_period);
-  const std::complex<double> motion(0.0, -o.amplitude); // a(t) = A sin ωt = Re(−iA e^{iωt})
+  const std::size_t N = res->t.size();
   auto transfer = [&](const std::vector<double> &f, std::size_t first, int n) {
     return fourier_coefficient(res->t, f, first, first + P, omega, n) / std::pow(motion, n);
   };
@@ -213,12 +244,8 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
     res->CL_harmonics.push_back(transfer(res->CL, N - P, h));
     res->CM_harmonics.push_back(transfer(res->CM, N - P, h));
   }
-  if (N >= 2 * P + 1) {
-    const std::complex<double> before = transfer(res->CL, N - 2 * P, 1);
-    res->periodicity_error = std::abs(res->CL1 - before) / std::max(1e-300, std::abs(res->CL1));
-  } else {
-    res->periodicity_error = NAN;
-  }
+  res->periodicity_error = period_change();
+  res->periodic = !(o.periodic_tol > 0.0) || res->periodicity_error <= o.periodic_tol;
   res->wall_seconds = MPI_Wtime() - t_start;
   PetscCall(VecDestroy(&x));
   PetscCall(VecDestroy(&b));

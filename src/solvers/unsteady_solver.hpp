@@ -32,7 +32,9 @@ struct UnsteadyOptions {
   std::string mode = "pitch";
   double k_red = 0.1;
   double amplitude = 1.0; // mode units (radians for pitch: the caller converts degrees)
-  int periods = 3;
+  int periods = 3;           // periods marched (the least, with periodic_tol)
+  double periodic_tol = 0.0; // > 0: go on until the first harmonics change by at most this over a period
+  int max_periods = 50;      // the most periods marched with periodic_tol
   int steps_per_period = 64;
   double inner_rtol = 1e-8; // on ‖R*‖ relative to its value at the start of the step
   double inner_atol = 1e-13;
@@ -53,7 +55,8 @@ struct UnsteadyResult {
   std::vector<double> cp_x, cp_y, cp_mean;
   std::vector<std::complex<double>> cp1;
   double CL_mean = 0.0, CM_mean = 0.0, periodicity_error = 0.0;
-  int steps = 0, newton_iterations = 0, linear_iterations = 0, unconverged_steps = 0;
+  int steps = 0, periods = 0, newton_iterations = 0, linear_iterations = 0, unconverged_steps = 0;
+  bool periodic = true; // false: periodic_tol was set and not reached within max_periods
   double wall_seconds = 0.0, worst_inner_ratio = 0.0;
 };
 

@@ -18,4 +18,20 @@ if python3 "$(dirname "$0")/timedomain_check.py" o/lfd.json td16.json td32.json 
 else
   echo "FAIL time domain vs frequency domain"; failures=$((failures + 1))
 fi
+# marching to a periodic state: period by period until the first harmonics
+# change by at most 1e-6; the result is that of the same number of fixed periods
+TD="$SDEU unsteady $C -unsteady_k_red 0.5 -unsteady_amplitude 0.01 -unsteady_steps_per_period 16"
+expect_ok "time domain to a periodic state" $TD -unsteady_periods 2 -unsteady_periodic_tol 1e-6
+cp o/unsteady.json periodic.json
+np=$(json periodic.json 'j["periods"]')
+expect_ok "time domain, the same number of fixed periods" $TD -unsteady_periods "$np"
+if [ "$(json periodic.json 'j["periodic"] and j["periodicity_error"] <= 1e-6 and j["periods"] > 2')" = True ] &&
+   [ "$(json o/unsteady.json "abs(complex(*j['CL']) - complex(*$(json periodic.json 'j["CL"]'))) < 1e-12")" = True ]; then
+  echo "ok   periodic state after $np periods, as the fixed march"
+else
+  echo "FAIL periodic state: $(json periodic.json '(j["periods"], j["periodicity_error"], j["periodic"])')"
+  failures=$((failures + 1))
+fi
+expect_fail "no periodic state within the period limit" "no periodic state within -unsteady_max_periods 3" \
+  $TD -unsteady_periods 2 -unsteady_periodic_tol 1e-14 -unsteady_max_periods 3
 finish
