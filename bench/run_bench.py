@@ -132,8 +132,18 @@ def section_steady(r, md, raw):
                                                                 "-steady_mat_type", "aij"]),
     ]
     rows, res = [], []
+    stale = os.path.join(r.scratch, "steady_bench", "steady.json")
     for label, extra in variants:
-        d, wall, rss = r.run("steady", None, "steady_bench", *(base + extra), check=False)
+        d, rss = None, None
+        for _ in range(REPEATS):  # best of REPEATS (runs of a second vary by +-30 %); a failure is not repeated
+            if os.path.exists(stale):
+                os.remove(stale)  # a failed run must not leave the previous variant's result to be read
+            di, _, rssi = r.run("steady", None, "steady_bench", *(base + extra), check=False)
+            if di is None:
+                d = None
+                break
+            if d is None or di["wall_seconds"] < d["wall_seconds"]:
+                d, rss = di, rssi
         if d is None:
             rows.append([label, "failed", "", "", "", "", "", "", ""])
             continue
@@ -146,7 +156,7 @@ def section_steady(r, md, raw):
     raw["steady"] = res
     default = res[0]["steady"]
     md.append("## Steady Newton-Krylov: NACA 0012, Mach 0.8, alpha 1.25 deg, 180 x 30 C-grid (5400 cells)\n")
-    md.append("From free stream to the round-off floor of the residual; seconds per Newton step split into "
+    md.append("From free stream to the round-off floor of the residual (best of %d runs); seconds per Newton step split into " % REPEATS +
               "Jacobian assembly, preconditioner set-up (factorization) and Krylov solve; memory is the "
               "peak resident size of the whole process.\n")
     md.append(table(["variant", "Newton its", "linear its", "‖R‖/‖R0‖", "seconds", "assembly/step",
