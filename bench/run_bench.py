@@ -134,16 +134,8 @@ def section_steady(r, md, raw):
     rows, res = [], []
     stale = os.path.join(r.scratch, "steady_bench", "steady.json")
     for label, extra in variants:
-        d, rss = None, None
-        for _ in range(REPEATS):  # best of REPEATS (runs of a second vary by +-30 %); a failure is not repeated
-            if os.path.exists(stale):
-                os.remove(stale)  # a failed run must not leave the previous variant's result to be read
-            di, _, rssi = r.run("steady", None, "steady_bench", *(base + extra), check=False)
-            if di is None:
-                d = None
-                break
-            if d is None or di["wall_seconds"] < d["wall_seconds"]:
-                d, rss = di, rssi
+        d, rss = best_of(lambda: r.run("steady", None, "steady_bench", *(base + extra), check=False),
+                         lambda d: d["wall_seconds"], stale)
         if d is None:
             rows.append([label, "failed", "", "", "", "", "", "", ""])
             continue
@@ -171,12 +163,18 @@ def section_steady(r, md, raw):
 REPEATS = 3
 
 
-def best_of(run, seconds):
-    """The run (json, peak RSS) with the least seconds(json) out of REPEATS."""
-    best = None
+def best_of(run, seconds, stale=None):
+    """The run (json, peak RSS) with the least seconds(json) out of REPEATS; runs of a second vary
+    by +-30 % on this machine. With `stale` (the result file), the file is removed before each run,
+    so that a failed run is not read as a result; a failure gives (None, None) and is not repeated."""
+    best = (None, None)
     for _ in range(REPEATS):
+        if stale and os.path.exists(stale):
+            os.remove(stale)
         d, _, rss = run()
-        if best is None or seconds(d) < seconds(best[0]):
+        if d is None:
+            return None, None
+        if best[0] is None or seconds(d) < seconds(best[0]):
             best = (d, rss)
     return best
 
@@ -191,7 +189,6 @@ def section_lfd(r, md, raw):
               "of the same case, measured in this run; every time is the best of %d runs.\n" % REPEATS)
     rows, its_rows, reuse_rows, out = [], [], [], {}
     for name, c in CASES.items():
-        # runs of a second or less vary by +-30 % on this machine: each timing is the best of REPEATS
         steady, rss_s = best_of(lambda: r.run("steady", c["file"], "lfd_" + name, "-steady_write_vtk", "0"),
                                 lambda d: d["wall_seconds"])
         one, _ = best_of(lambda: r.run("lfd", c["file"], "lfd_" + name, "-lfd_k_red", c["k_td"][0], "-lfd_write_vtk", "0"),
@@ -255,19 +252,9 @@ def section_timedomain(r, md, raw, amplitude=0.01):
             cl_c = complex(*lfd["results"][0]["CL"])
             t0 = time.time()
             stale = os.path.join(r.scratch, "td_pt_" + name, "lfd.json")
-            if os.path.exists(stale):
-                os.remove(stale)  # a failed run must not leave the previous frequency's result to be read
-            pt = None
-            for _ in range(REPEATS):  # best of REPEATS, like (c); a failure is not repeated
-                if os.path.exists(stale):
-                    os.remove(stale)
-                d, _, _ = r.run("lfd", c["file"], "td_pt_" + name, "-lfd_k_red", k, "-lfd_modes", "pitch",
-                                "-lfd_write_vtk", "0", "-lfd_pseudo_time", "-lfd_ksp_max_it", 30000, check=False)
-                if d is None:
-                    pt = None
-                    break
-                if pt is None or t_lfd(d) < t_lfd(pt):
-                    pt = d
+            pt, _ = best_of(lambda: r.run("lfd", c["file"], "td_pt_" + name, "-lfd_k_red", k, "-lfd_modes", "pitch",
+                                          "-lfd_write_vtk", "0", "-lfd_pseudo_time", "-lfd_ksp_max_it", 30000,
+                                          check=False), t_lfd, stale)
             if pt is None:  # pseudo time did not reach the tolerance within 30000 steps
                 t_b, cl_b = float("nan"), complex(float("nan"), float("nan"))
                 b_note = "no convergence in 30000 steps (%.0f s)" % (time.time() - t0)

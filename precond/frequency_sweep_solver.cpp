@@ -152,8 +152,8 @@ PetscErrorCode FrequencySweepSolver::solve(Vec b, Vec x, SolveStats *s) {
       PetscCall(KSPSetUp(ksp_));
       PetscCall(PCSetUp(pc));
       PetscCall(PetscLogEventEnd(ev_pc_, 0, 0, 0, 0));
-      s->seconds_pc += MPI_Wtime() - t0;
       seconds_setup_ = MPI_Wtime() - t0;
+      s->seconds_pc += seconds_setup_;
       s->preconditioner_built = true;
       stale_ = false;
       pc_omega_ = omega_;

@@ -20,14 +20,19 @@ std::size_t count_kind(const Connectivity &c, BoundaryKind k) {
   return n;
 }
 
-} // namespace
-
-TEST(Connectivity, CGridWakeCut) {
+// C-grid of 60 x 12 cells, 10 wake cells on each side of the cut
+Grid cgrid_60x12() {
   GridSpec s;
   s.ni = 60;
   s.ni_wake = 10;
   s.nj = 12;
-  const Grid g = make_grid(s);
+  return make_grid(s);
+}
+
+} // namespace
+
+TEST(Connectivity, CGridWakeCut) {
+  const Grid g = cgrid_60x12();
   const Connectivity c = build_connectivity(g);
   // 40 wall faces on j = 0, the 2·10 wake faces of j = 0 pair into 10 interior faces
   EXPECT_EQ(count_kind(c, BoundaryKind::Wall), 40u);
@@ -52,11 +57,7 @@ TEST(Connectivity, CGridWakeCut) {
 }
 
 TEST(Connectivity, ConservationAcrossTheWakeCut) {
-  GridSpec s;
-  s.ni = 60;
-  s.ni_wake = 10;
-  s.nj = 12;
-  const Grid g = make_grid(s);
+  const Grid g = cgrid_60x12();
   const Connectivity c = build_connectivity(g);
   const auto X = gather_coordinates(g);
   const auto geo = compute_geometry(c, X.data());

@@ -106,14 +106,14 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
     res->CL.push_back(L.CL);
     res->CD.push_back(L.CD);
     res->CM.push_back(L.CM);
-    // surface pressure of the current period (steps jP+1 .. (j+1)P), accumulated
-    // into its Fourier coefficients; what is left at the end is the last period
+    // surface pressure in the last period of the plan, accumulated into its
+    // Fourier coefficients (a plan extended by one period starts afresh)
     const int step = int(res->t.size()) - 1;
-    if (step > 0) {
+    if (step > nsteps - P) {
       const auto sp = surface_pressure<D, double>(p.conn, p.scheme, g, p.X.data(), qn.data(), p.axes.q_inf);
       if (res->cp_x.empty())
         for (const auto &pt : sp) res->cp_x.push_back(pt.x), res->cp_y.push_back(D == 2 ? pt.y : pt.z);
-      if ((step - 1) % P == 0) { // a new period starts
+      if (step == nsteps - P + 1) { // the period starts
         res->cp1.assign(sp.size(), 0.0);
         res->cp_mean.assign(sp.size(), 0.0);
       }
