@@ -28,7 +28,7 @@ set(PETSC_ARCH_DIR /usr/lib/petscdir/petsc3.18 CACHE PATH "PETSc 3.18 installati
 
 # --- PETSc-free core --------------------------------------------------------
 file(GLOB SDEU_CORE_SOURCES CONFIGURE_DEPENDS
-  src/mesh/*.cpp src/physics/*.cpp src/io/*.cpp src/cli/option_table.cpp)
+  src/mesh/*.cpp src/physics/*.cpp src/io/*.cpp src/cli/option_table.cpp jacobian/jacobian_csr.cpp)
 add_library(sdeu_core STATIC ${SDEU_CORE_SOURCES})
 target_include_directories(sdeu_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sdeu_core PUBLIC Eigen3::Eigen)
@@ -39,13 +39,13 @@ target_compile_definitions(sdeu_core PUBLIC SDEU_DATA_DIR="${CMAKE_CURRENT_SOURC
 # shared by both flavours; then what only real (steady, time domain) and only
 # complex (frequency domain) work needs
 file(GLOB SDEU_PETSC_SOURCES CONFIGURE_DEPENDS
-  src/cli/app_grid.cpp src/cli/app_common.cpp src/cli/options.cpp src/cli/check_options.cpp jacobian/*.cpp
+  src/cli/app_grid.cpp src/cli/app_common.cpp src/cli/options.cpp src/cli/check_options.cpp jacobian/jacobian_assembly.cpp
   src/solvers/steady_*.cpp)
 file(GLOB SDEU_PETSC_REAL_SOURCES CONFIGURE_DEPENDS
   src/solvers/unsteady_*.cpp src/cli/app_steady.cpp
   src/cli/app_unsteady.cpp src/cli/app_summary.cpp)
 file(GLOB SDEU_PETSC_COMPLEX_SOURCES CONFIGURE_DEPENDS
-  src/solvers/lfd_*.cpp precond/*.cpp src/cli/app_lfd.cpp)
+  jacobian/shifted_operator.cpp src/solvers/lfd_*.cpp precond/*.cpp src/cli/app_lfd.cpp)
 
 function(sdeu_petsc_flavour flavour)
   set(pcdir ${PETSC_ARCH_DIR}/x86_64-linux-gnu-${flavour}/lib/pkgconfig)

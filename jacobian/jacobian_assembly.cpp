@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cstring>
-#include <set>
 
 namespace sdeu {
 
@@ -18,27 +17,16 @@ PetscErrorCode default_matrix_type(const char *prefix, MatType *type) {
       if (!std::strcmp(solver, aij_only)) *type = MATAIJ;
   PetscFunctionReturn(0);
 }
-} // namespace
 
-PetscErrorCode create_flow_matrix(MPI_Comm comm, const Connectivity &conn, int nv, const char *prefix, Mat *A,
-                                  MatType type) {
+PetscErrorCode create_preallocated(MPI_Comm comm, const BlockCsr &pattern, const char *prefix, Mat *A, MatType type) {
   MatType mat_type = type;
+  const int nv = pattern.nv;
   PetscFunctionBeginUser;
   if (!mat_type) PetscCall(default_matrix_type(prefix, &mat_type));
-  // Block-row couplings: every cell of every face stencil touching the row.
-  std::vector<std::set<int>> cols(conn.cells);
-  for (const Face &f : conn.faces)
-    for (int r : {f.cell[1], f.cell[2]}) {
-      if (r == kNoCell) continue;
-      for (int c : f.cell)
-        if (c != kNoCell) cols[r].insert(c);
-    }
-  std::vector<PetscInt> nnz(conn.cells);
-  for (std::size_t c = 0; c < conn.cells; ++c) {
-    cols[c].insert(int(c));
-    nnz[c] = PetscInt(cols[c].size());
-  }
-  const PetscInt n = PetscInt(conn.cells) * nv;
+  const std::size_t cells = pattern.rows();
+  std::vector<PetscInt> nnz(cells);
+  for (std::size_t c = 0; c < cells; ++c) nnz[c] = PetscInt(pattern.row[c + 1] - pattern.row[c]);
+  const PetscInt n = PetscInt(cells) * nv;
   PetscCall(MatCreate(comm, A));
   PetscCall(MatSetSizes(*A, n, n, PETSC_DETERMINE, PETSC_DETERMINE));
   PetscCall(MatSetBlockSize(*A, nv));
@@ -47,6 +35,43 @@ PetscErrorCode create_flow_matrix(MPI_Comm comm, const Connectivity &conn, int n
   if (!type) PetscCall(MatSetFromOptions(*A));
   PetscCall(MatXAIJSetPreallocation(*A, nv, nnz.data(), nullptr, nullptr, nullptr));
   PetscCall(MatSetOption(*A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
+  PetscFunctionReturn(0);
+}
+} // namespace
+
+PetscErrorCode create_flow_matrix(MPI_Comm comm, const Connectivity &conn, int nv, const char *prefix, Mat *A,
+                                  MatType type) {
+  PetscFunctionBeginUser;
+  // block-row couplings: every cell of every face stencil touching the row
+  BlockCsr pattern = flow_matrix_pattern(conn, nv);
+  pattern.val.clear();
+  PetscCall(create_preallocated(comm, pattern, prefix, A, type));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode flow_matrix_from_csr(MPI_Comm comm, const BlockCsr &J, const PetscScalar *diag, const char *prefix,
+                                    Mat *A, MatType type) {
+  const int nv = J.nv;
+  PetscFunctionBeginUser;
+  PetscCall(create_preallocated(comm, J, prefix, A, type));
+  std::vector<PetscInt> cols;
+  std::vector<PetscScalar> v;
+  for (std::size_t r = 0; r < J.rows(); ++r) {
+    const int k0 = J.row[r], nc = J.row[r + 1] - k0;
+    cols.assign(J.col.begin() + k0, J.col.begin() + k0 + nc);
+    v.assign(std::size_t(nc) * nv * nv, 0.0);
+    for (int c = 0; c < nc; ++c) { // row-oriented nv × (nc·nv) for MatSetValuesBlocked
+      const double *b = J.block(k0 + c);
+      for (int m = 0; m < nv; ++m)
+        for (int n = 0; n < nv; ++n) v[std::size_t(m) * nc * nv + c * nv + n] = b[m * nv + n];
+      if (diag && cols[c] == PetscInt(r))
+        for (int m = 0; m < nv; ++m) v[std::size_t(m) * nc * nv + c * nv + m] += diag[r];
+    }
+    const PetscInt row = PetscInt(r);
+    PetscCall(MatSetValuesBlocked(*A, 1, &row, nc, cols.data(), v.data(), INSERT_VALUES));
+  }
+  PetscCall(MatAssemblyBegin(*A, MAT_FINAL_ASSEMBLY));
+  PetscCall(MatAssemblyEnd(*A, MAT_FINAL_ASSEMBLY));
   PetscFunctionReturn(0);
 }
 

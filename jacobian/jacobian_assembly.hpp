@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "jacobian/flux_jacobian.hpp"
+#include "jacobian/jacobian_csr.hpp"
 
 namespace sdeu {
 
@@ -24,5 +25,10 @@ PetscErrorCode create_flow_matrix(MPI_Comm comm, const Connectivity &conn, int n
 template <int D>
 PetscErrorCode assemble_flow_jacobian(const Connectivity &conn, const Scheme<D> &s, const Geometry<double> &g,
                                       const double *q, const PetscScalar *diag, Mat A);
+
+// A = J + diag(d_c)·I as a PETSc matrix of the same pattern (type chosen as
+// in create_flow_matrix), J from the real block CSR; `diag` may be null.
+PetscErrorCode flow_matrix_from_csr(MPI_Comm comm, const BlockCsr &J, const PetscScalar *diag, const char *prefix,
+                                    Mat *A, MatType type = nullptr);
 
 } // namespace sdeu

@@ -36,32 +36,33 @@ struct MotionSource {
   std::vector<double> dR_dx, dR_dxdot, dV_q;
 };
 
+// One forward-AD pass with two directions: slot 0 moves the nodes by x̃
+// (metrics and volumes), slot 1 gives them the velocity x̃ (face velocities,
+// grid fluxes); the face velocities are zero on the mean grid, so slot 0
+// sees no grid flux, as ∂R/∂x at ẋ = 0 should.
 template <int D>
 MotionSource motion_source(const Connectivity &conn, const Scheme<D> &s, const std::vector<double> &X,
                            const std::vector<double> &q, const std::vector<double> &dX) {
   constexpr int NV = D + 2;
+  using Dual2 = Eigen::AutoDiffScalar<Eigen::Matrix<double, 2, 1>>;
+  std::vector<Dual2> Xd(X.size()), Xdot(X.size()), qd(q.size()), R(q.size());
+  for (std::size_t i = 0; i < X.size(); ++i) {
+    Xd[i] = Dual2(X[i], Eigen::Vector2d(dX[i], 0.0));
+    Xdot[i] = Dual2(0.0, Eigen::Vector2d(0.0, dX[i]));
+  }
+  for (std::size_t i = 0; i < q.size(); ++i) qd[i] = Dual2(q[i], Eigen::Vector2d::Zero());
+  const Geometry<Dual2> g = compute_geometry<Dual2>(conn, Xd.data(), Xdot.data());
+  residual<D, Dual2>(conn, s, g, qd.data(), R.data());
   MotionSource m;
-  const std::vector<Dual> qd = make_dual(q, nullptr);
-  std::vector<Dual> R(q.size());
-  auto tangents = [&](std::vector<double> &out) {
-    out.resize(R.size());
-    for (std::size_t i = 0; i < R.size(); ++i) out[i] = tangent(R[i]);
-  };
-  {
-    const std::vector<Dual> Xd = make_dual(X, &dX);
-    const Geometry<Dual> g = compute_geometry<Dual>(conn, Xd.data(), nullptr);
-    residual<D, Dual>(conn, s, g, qd.data(), R.data());
-    tangents(m.dR_dx);
-    m.dV_q.resize(q.size());
-    for (std::size_t c = 0; c < conn.cells; ++c)
-      for (int k = 0; k < NV; ++k) m.dV_q[NV * c + k] = tangent(g.volume[c]) * q[NV * c + k];
+  m.dR_dx.resize(q.size());
+  m.dR_dxdot.resize(q.size());
+  m.dV_q.resize(q.size());
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    m.dR_dx[i] = R[i].derivatives()[0];
+    m.dR_dxdot[i] = R[i].derivatives()[1];
   }
-  {
-    const std::vector<Dual> Xd = make_dual(X, nullptr), Xdot = make_dual(std::vector<double>(X.size(), 0.0), &dX);
-    const Geometry<Dual> g = compute_geometry<Dual>(conn, Xd.data(), Xdot.data());
-    residual<D, Dual>(conn, s, g, qd.data(), R.data());
-    tangents(m.dR_dxdot);
-  }
+  for (std::size_t c = 0; c < conn.cells; ++c)
+    for (int k = 0; k < NV; ++k) m.dV_q[NV * c + k] = g.volume[c].derivatives()[0] * q[NV * c + k];
   return m;
 }
 

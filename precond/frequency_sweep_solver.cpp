@@ -32,16 +32,13 @@ const char *reuse_policy_name(ReusePolicy p) {
 
 FrequencySweepSolver::~FrequencySweepSolver() {
   KSPDestroy(&ksp_);
-  MatDestroy(&A_);
-  MatDestroy(&J_);
-  MatDestroy(&P_);
-  MatDestroy(&P0_);
+  MatDestroy(&pc_mat_);
   VecDestroy(&iV_);
   VecDestroy(&r_);
 }
 
-PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, Mat J, const std::vector<double> &volume, int nv,
-                                           const SweepSolverOptions &o, Mat P, bool pseudo_time) {
+PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, const std::vector<double> &volume,
+                                           const SweepSolverOptions &o, Mat *P, bool first_order, bool pseudo_time) {
   PC pc;
   PetscClassId id;
   PetscFunctionBeginUser;
@@ -51,9 +48,12 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, Mat J, const std::vect
   PetscCall(PetscLogEventRegister("LfdPCSetUp", id, &ev_pc_));
   PetscCall(PetscLogEventRegister("LfdKSPSolve", id, &ev_solve_));
   PetscCall(PetscLogEventRegister("LfdGuess", id, &ev_guess_));
-  PetscCall(MatDuplicate(J, MAT_COPY_VALUES, &J_));
-  PetscCall(MatDuplicate(J, MAT_COPY_VALUES, &A_));
-  PetscCall(MatCreateVecs(J, &iV_, &r_));
+  const int nv = J.nv;
+  PetscCall(op_.setup(comm, std::move(J), volume));
+  first_order_ = first_order;
+  pc_mat_ = *P, *P = nullptr;
+  pc_mat_omega_ = 0.0;
+  PetscCall(MatCreateVecs(pc_mat_, &iV_, &r_));
   PetscScalar *d;
   PetscCall(VecGetArray(iV_, &d));
   for (std::size_t c = 0; c < volume.size(); ++c)
@@ -69,10 +69,6 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, Mat J, const std::vect
   PetscCall(PCSetType(pc, PCILU));
   PetscCall(PCFactorSetLevels(pc, 2));
   PetscCall(KSPSetTolerances(ksp_, o.rtol, 1e-300, PETSC_DEFAULT, 2000));
-  if (P) {
-    PetscCall(MatDuplicate(P, MAT_COPY_VALUES, &P0_));
-    PetscCall(MatDuplicate(P, MAT_COPY_VALUES, &P_));
-  }
   if (pseudo_time) {
     PetscCall(KSPSetType(ksp_, KSPRICHARDSON));
     PetscCall(KSPSetPCSide(ksp_, PC_LEFT));
@@ -82,37 +78,35 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, Mat J, const std::vect
     PetscCall(KSPSetTolerances(ksp_, o.rtol, 1e-300, PETSC_DEFAULT, 200000));
     PetscCall(KSPMonitorSet(ksp_, keep_general_richardson, nullptr, nullptr));
   }
-  PetscCall(KSPSetOperators(ksp_, A_, P_ ? P_ : A_));
+  PetscCall(KSPSetOperators(ksp_, op_.shifted(), pc_mat_));
   PetscCall(KSPSetFromOptions(ksp_));
   PetscCall(KSPGetTolerances(ksp_, nullptr, nullptr, nullptr, &max_its_));
   // Sweep reuse is for factorizations; SOR reads the matrix at every sweep.
   if (pseudo_time && opt_.policy == ReusePolicy::Sweep) opt_.policy = ReusePolicy::Frequency;
-  PetscCall(guess_.setup(J_, iV_, o.guess_basis));
+  PetscCall(guess_.setup(op_.jacobian(), iV_, o.guess_basis));
   KSPType kt;
   PCType pt;
   PetscCall(KSPGetType(ksp_, &kt));
   PetscCall(PCGetType(pc, &pt));
-  description_ = std::string(pseudo_time ? "pseudo-time: " : P ? "first-order preconditioning matrix: " : "") + kt + " + " + (pt ? pt : "none") + ", reuse " +
+  description_ = std::string(pseudo_time ? "pseudo-time: " : first_order_ ? "first-order preconditioning matrix: " : "") + kt + " + " + (pt ? pt : "none") + ", reuse " +
                  reuse_policy_name(o.policy);
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode FrequencySweepSolver::create_vectors(Vec *x, Vec *b) const {
   PetscFunctionBeginUser;
-  PetscCall(MatCreateVecs(J_, x, b));
+  PetscCall(MatCreateVecs(pc_mat_, x, b));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode FrequencySweepSolver::set_frequency(double omega) {
   PetscFunctionBeginUser;
-  PetscCall(MatCopy(J_, A_, SAME_NONZERO_PATTERN));
+  op_.set_frequency(omega);
+  // the imaginary diagonal moves from ω_old V to ω V; the real part is untouched
   PetscCall(VecCopy(iV_, r_));
-  PetscCall(VecScale(r_, PetscScalar(omega)));
-  PetscCall(MatDiagonalSet(A_, r_, ADD_VALUES));
-  if (P_) {
-    PetscCall(MatCopy(P0_, P_, SAME_NONZERO_PATTERN));
-    PetscCall(MatDiagonalSet(P_, r_, ADD_VALUES));
-  }
+  PetscCall(VecScale(r_, PetscScalar(omega - pc_mat_omega_)));
+  PetscCall(MatDiagonalSet(pc_mat_, r_, ADD_VALUES));
+  pc_mat_omega_ = omega;
   new_frequency_ = true;
   omega_ = omega;
   if (opt_.policy != ReusePolicy::Sweep) stale_ = true;
@@ -144,7 +138,7 @@ PetscErrorCode FrequencySweepSolver::solve(Vec b, Vec x, SolveStats *s) {
   for (int attempt = 0; attempt < 2; ++attempt) {
     // operators changed in place (new frequency): tell KSP, keep or rebuild the PC
     PetscCall(KSPSetReusePreconditioner(ksp_, stale_ ? PETSC_FALSE : PETSC_TRUE));
-    if (new_frequency_ || stale_) PetscCall(KSPSetOperators(ksp_, A_, P_ ? P_ : A_));
+    if (new_frequency_ || stale_) PetscCall(KSPSetOperators(ksp_, op_.shifted(), pc_mat_));
     new_frequency_ = false;
     if (stale_) {
       double t0 = MPI_Wtime();
@@ -175,7 +169,7 @@ PetscErrorCode FrequencySweepSolver::solve(Vec b, Vec x, SolveStats *s) {
     s->iterations += int(its);
     // true residual
     PetscReal nr;
-    PetscCall(MatMult(A_, x, r_));
+    PetscCall(MatMult(op_.shifted(), x, r_));
     PetscCall(VecAYPX(r_, -1.0, b));
     PetscCall(VecNorm(r_, NORM_2, &nr));
     s->true_residual = nb > 0 ? nr / nb : nr;

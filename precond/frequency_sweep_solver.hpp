@@ -4,7 +4,10 @@
 //
 // solved by a PETSc KSP (prefix -lfd_; GMRES + ILU(k) by default, any KSP/PC
 // from options, direct LU via -lfd_pc_type lu -lfd_pc_factor_mat_solver_type
-// umfpack|mumps). ∂R/∂q is assembled once; each frequency adds iωV to a copy.
+// umfpack|mumps). ∂R/∂q is assembled once. The Krylov operator applies it
+// in real arithmetic (jacobian/shifted_operator.hpp); the preconditioning
+// matrix (∂R/∂q itself, or the first-order Jacobian) is complex and gets
+// iωV on its diagonal in place at each frequency.
 //
 // Reuse of the preconditioner (-lfd_reuse):
 //   none      : rebuilt for every solve (every mode, every frequency)
@@ -36,6 +39,7 @@
 
 #include <petscksp.h>
 
+#include "jacobian/shifted_operator.hpp"
 #include "precond/solution_space_guess.hpp"
 
 #include <string>
@@ -69,12 +73,14 @@ public:
   FrequencySweepSolver &operator=(const FrequencySweepSolver &) = delete;
   ~FrequencySweepSolver();
 
-  // J: the assembled ∂R/∂q (not kept: copied); volume: V per cell; nv: block size.
-  // P, if given, is the preconditioning matrix (P + iωV is factored instead of
-  // A(ω)); with `pseudo_time` the solver is the pseudo-time Richardson
-  // iteration described above, otherwise GMRES + ILU of P(ω).
-  PetscErrorCode setup(MPI_Comm comm, Mat J, const std::vector<double> &volume, int nv, const SweepSolverOptions &o,
-                       Mat P = nullptr, bool pseudo_time = false);
+  // J: ∂R/∂q in real blocks (the operator); volume: V per cell; *P: the
+  // preconditioning matrix assembled from J (the exact Jacobian) or from the
+  // first-order scheme (`first_order`), taken over (its diagonal gets iωV at
+  // each frequency; *P is null on return). With `pseudo_time` the solver is
+  // the pseudo-time Richardson iteration described above, otherwise GMRES +
+  // ILU of P(ω).
+  PetscErrorCode setup(MPI_Comm comm, BlockCsr J, const std::vector<double> &volume, const SweepSolverOptions &o,
+                       Mat *P, bool first_order, bool pseudo_time = false);
   PetscErrorCode set_frequency(double omega);
   PetscErrorCode solve(Vec b, Vec x, SolveStats *stats);
   PetscErrorCode create_vectors(Vec *x, Vec *b) const;
@@ -82,8 +88,9 @@ public:
 
 private:
   MPI_Comm comm_ = MPI_COMM_NULL;
-  Mat J_ = nullptr, A_ = nullptr;
-  Mat P0_ = nullptr, P_ = nullptr; // pseudo-time preconditioning matrix (null: P = A)
+  ShiftedOperator op_;             // A(ω), the Krylov operator
+  Mat pc_mat_ = nullptr;           // preconditioning matrix, + iω V on its diagonal
+  double pc_mat_omega_ = 0.0;      // the ω now in pc_mat_'s diagonal
   Vec iV_ = nullptr, r_ = nullptr; // i·V on the diagonal; residual work vector
   KSP ksp_ = nullptr;
   SweepSolverOptions opt_;
@@ -98,6 +105,7 @@ private:
   SolutionSpaceGuess guess_;
   PetscLogEvent ev_pc_ = 0, ev_solve_ = 0, ev_guess_ = 0;
   std::string description_;
+  bool first_order_ = false;
 };
 
 } // namespace sdeu

@@ -8,7 +8,9 @@
 #include <cmath>
 
 #include "jacobian/flux_jacobian.hpp"
+#include "jacobian/jacobian_assembly.hpp"
 #include "jacobian/motion_sensitivity.hpp"
+#include "jacobian/shifted_operator.hpp"
 #include "mesh/grid_factory.hpp"
 #include "petsc_test_main.hpp"
 #include "solvers/lfd_solver.hpp"
@@ -76,6 +78,56 @@ TEST(Build, ComplexArithmetic) {
   EXPECT_NEAR(PetscRealPart(dot), 6.0, 1e-14);
   EXPECT_NEAR(PetscImaginaryPart(dot), 0.0, 1e-14);
   VecDestroy(&v);
+}
+
+// The Krylov operator (real blocks, complex vectors) against the assembled
+// complex PETSc matrix J + iσV that the preconditioner factors.
+TEST(Lfd, RealOperatorMatchesTheAssembledComplexMatrix) {
+  const Case c = parabolic_case();
+  BlockCsr J = flow_matrix_pattern(c.p.conn, 4);
+  assemble_flow_jacobian<2>(c.p.conn, c.p.scheme, c.p.geom, c.q.data(), J);
+  const double sigma = 0.83;
+  std::vector<PetscScalar> diag;
+  for (double V : c.p.geom.volume) diag.push_back(PetscScalar(0.0, sigma * V));
+  Mat A;
+  ASSERT_EQ(flow_matrix_from_csr(PETSC_COMM_WORLD, J, diag.data(), "test_", &A), 0);
+  ShiftedOperator op;
+  ASSERT_EQ(op.setup(PETSC_COMM_WORLD, J, c.p.geom.volume), 0);
+  op.set_frequency(sigma);
+  Vec x, y, z;
+  MatCreateVecs(A, &x, &y);
+  VecDuplicate(y, &z);
+  PetscScalar *xx;
+  VecGetArray(x, &xx);
+  PetscInt n;
+  VecGetLocalSize(x, &n);
+  for (PetscInt i = 0; i < n; ++i) xx[i] = PetscScalar(std::sin(0.37 * i), std::cos(1.3 * i));
+  VecRestoreArray(x, &xx);
+  for (Mat shell : {op.shifted(), op.jacobian()}) {
+    MatMult(shell, x, y);
+    if (shell == op.jacobian()) { // J x = A x − iσV x
+      Vec w;
+      VecDuplicate(x, &w);
+      for (PetscInt i = 0; i < n; ++i) VecSetValue(w, i, -diag[i / 4], INSERT_VALUES);
+      VecAssemblyBegin(w);
+      VecAssemblyEnd(w);
+      VecPointwiseMult(w, w, x);
+      MatMult(A, x, z);
+      VecAXPY(z, 1.0, w);
+      VecDestroy(&w);
+    } else {
+      MatMult(A, x, z);
+    }
+    PetscReal nz, nd;
+    VecNorm(z, NORM_2, &nz);
+    VecAXPY(z, -1.0, y);
+    VecNorm(z, NORM_2, &nd);
+    EXPECT_LT(nd / nz, 1e-14);
+  }
+  VecDestroy(&x);
+  VecDestroy(&y);
+  VecDestroy(&z);
+  MatDestroy(&A);
 }
 
 TEST(Lfd, SolutionSatisfiesTheSystem) {

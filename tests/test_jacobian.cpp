@@ -10,6 +10,7 @@
 
 #include "grids_for_tests.hpp"
 #include "jacobian/flux_jacobian.hpp"
+#include "jacobian/jacobian_csr.hpp"
 
 using namespace sdeu;
 using cplx = std::complex<double>;
@@ -95,6 +96,39 @@ template <int D> void check_jacobian(const Case<D> &c, double tol_cs, double tol
   EXPECT_LT(err_fd, tol_fd);
 }
 
+// The block-CSR assembly (the frequency-domain operator and preconditioning
+// matrix) against the matrix-free product of the same face blocks checked
+// above; the first-order pattern holds only the L, R couplings.
+template <int D> void check_csr(const Case<D> &c) {
+  constexpr int NV = D + 2;
+  const auto g = compute_geometry(c.conn, c.X.data(), c.Xdot.data());
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> v(c.q.size());
+  for (auto &x : v) x = u(rng);
+  const bool first = c.s.muscl.order == Reconstruction::FirstOrder;
+  BlockCsr J = flow_matrix_pattern(c.conn, NV, first);
+  assemble_flow_jacobian<D>(c.conn, c.s, g, c.q.data(), J);
+  const std::vector<double> ref = jacobian_times<D>(c.conn, c.s, g, c.q.data(), v.data());
+  double n_err = 0, n_ref = 0;
+  for (std::size_t r = 0; r < J.rows(); ++r)
+    for (int m = 0; m < NV; ++m) {
+      double y = 0.0;
+      for (int k = J.row[r]; k < J.row[r + 1]; ++k)
+        for (int n = 0; n < NV; ++n) y += J.block(k)[m * NV + n] * v[NV * J.col[k] + n];
+      n_err += std::pow(y - ref[NV * r + m], 2);
+      n_ref += std::pow(ref[NV * r + m], 2);
+    }
+  EXPECT_LT(std::sqrt(n_err / n_ref), 1e-14);
+  // couplings per row: itself and its 2D face neighbours (first order), or
+  // also the next-but-one cells along each grid line (MUSCL)
+  const int most = first ? 1 + 2 * D : 1 + 4 * D;
+  for (std::size_t r = 0; r < J.rows(); ++r) {
+    EXPECT_LE(J.row[r + 1] - J.row[r], most);
+    EXPECT_GE(J.find(int(r), int(r)), 0);
+  }
+}
+
 Grid box_with_wall(int n) {
   Grid g = test_grids::curved_box(n, 2.0, 0.15);
   g.patches[0].kind = BoundaryKind::Wall; // j-min a slip wall, the rest far field
@@ -118,4 +152,11 @@ TEST(Jacobian, FirstOrder) {
 }
 TEST(Jacobian, ThreeD) {
   check_jacobian<3>(make_case<3>(test_grids::extrude(box_with_wall(8), 0.5), 0.8, false, 5), 1e-12, 1e-7);
+}
+TEST(JacobianCsr, MatchesTheMatrixFreeProduct) {
+  check_csr<2>(make_case<2>(box_with_wall(12), 0.8, true, 6));
+  auto c = make_case<2>(box_with_wall(10), 0.8, false, 7);
+  c.s.muscl.order = Reconstruction::FirstOrder;
+  check_csr<2>(c);
+  check_csr<3>(make_case<3>(test_grids::extrude(box_with_wall(8), 0.5), 0.8, false, 8));
 }

@@ -118,7 +118,10 @@ std::vector<double> grid_perturbation(const Connectivity &conn, const std::vecto
     double wsum = 0.0, acc[3] = {0, 0, 0}, dmin2 = 1e300;
     for (std::size_t k = 0; k < wn.size(); ++k) {
       double r2 = 0.0;
-      for (int c = 0; c < 3; ++c) r2 += std::pow(X[3 * n + c] - X[3 * wn[k] + c], 2);
+      for (int c = 0; c < 3; ++c) {
+        const double d = X[3 * n + c] - X[3 * wn[k] + c];
+        r2 += d * d;
+      }
       dmin2 = std::min(dmin2, r2);
       const double w = 1.0 / (r2 * std::sqrt(r2));
       wsum += w;

@@ -12,7 +12,14 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
                          const std::function<PetscErrorCode()> &after_setup) {
   constexpr int NV = D + 2;
   const double t_start = MPI_Wtime();
+  PetscClassId cid;
+  PetscLogEvent ev_source, ev_assembly, ev_setup, ev_loads;
   PetscFunctionBeginUser;
+  PetscCall(PetscClassIdRegister("sdeu lfd", &cid));
+  PetscCall(PetscLogEventRegister("LfdMotionSource", cid, &ev_source));
+  PetscCall(PetscLogEventRegister("LfdJacAssem", cid, &ev_assembly));
+  PetscCall(PetscLogEventRegister("LfdSolverSetUp", cid, &ev_setup));
+  PetscCall(PetscLogEventRegister("LfdLoads", cid, &ev_loads));
 
   // modes, grid perturbations, motion sources
   std::vector<MotionMode> modes;
@@ -20,6 +27,7 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
   std::vector<MotionSource> source;
   std::vector<std::array<double, 3>> dref;
   double t0 = MPI_Wtime();
+  PetscCall(PetscLogEventBegin(ev_source, 0, 0, 0, 0));
   try {
     for (const auto &name : o.modes) {
       modes.push_back(parse_mode(name, o.pitch_axis, o.flap_hinge));
@@ -35,6 +43,7 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
   } catch (const std::exception &e) {
     SETERRQ(comm, PETSC_ERR_USER_INPUT, "%s", e.what());
   }
+  PetscCall(PetscLogEventEnd(ev_source, 0, 0, 0, 0));
   summary->seconds_source = MPI_Wtime() - t0;
 
   // mode shapes at the wall faces, for the generalized forces
@@ -59,33 +68,37 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
   // ∂R/∂q once (exact, or with the limiter frozen as in the paper)
   Scheme<D> scheme = p.scheme;
   scheme.muscl.frozen_limiter = o.frozen_limiter;
-  Mat J;
   t0 = MPI_Wtime();
-  PetscCall(create_flow_matrix(comm, p.conn, NV, "lfd_", &J));
-  PetscCall(assemble_flow_jacobian<D>(p.conn, scheme, p.geom, qbar.data(), nullptr, J));
-  summary->seconds_assembly = MPI_Wtime() - t0;
+  PetscCall(PetscLogEventBegin(ev_assembly, 0, 0, 0, 0));
+  BlockCsr J = flow_matrix_pattern(p.conn, NV);
+  assemble_flow_jacobian<D>(p.conn, scheme, p.geom, qbar.data(), J);
 
+  // the preconditioning matrix: J itself, or the first-order Jacobian (+ V/Δτ
+  // for the pseudo-time marching, Δτ the local step at CFL pseudo_cfl)
   Mat P = nullptr;
-  if (o.pseudo_time) {
-    // first-order Jacobian + V/Δτ, Δτ the local pseudo time step at CFL pseudo_cfl
+  const bool first_order = o.pseudo_time || o.first_order_pc;
+  if (first_order) {
     Scheme<D> first = scheme;
     first.muscl.order = Reconstruction::FirstOrder;
-    const std::vector<double> rad = spectral_radius<D>(p, qbar.data());
-    std::vector<PetscScalar> diag(p.conn.cells);
-    for (std::size_t c = 0; c < p.conn.cells; ++c) diag[c] = rad[c] / o.pseudo_cfl;
-    PetscCall(create_flow_matrix(comm, p.conn, NV, "lfd_", &P, MATAIJ)); // PETSc's SOR needs AIJ
-    PetscCall(assemble_flow_jacobian<D>(p.conn, first, p.geom, qbar.data(), diag.data(), P));
+    BlockCsr J1 = flow_matrix_pattern(p.conn, NV, true);
+    assemble_flow_jacobian<D>(p.conn, first, p.geom, qbar.data(), J1);
+    std::vector<PetscScalar> diag;
+    if (o.pseudo_time) {
+      const std::vector<double> rad = spectral_radius<D>(p, qbar.data());
+      for (std::size_t c = 0; c < p.conn.cells; ++c) diag.push_back(rad[c] / o.pseudo_cfl);
+    }
+    // PETSc's SOR (pseudo time) needs AIJ
+    PetscCall(flow_matrix_from_csr(comm, J1, o.pseudo_time ? diag.data() : nullptr, "lfd_", &P,
+                                   o.pseudo_time ? MATAIJ : nullptr));
+  } else {
+    PetscCall(flow_matrix_from_csr(comm, J, nullptr, "lfd_", &P));
   }
-  if (!o.pseudo_time && o.first_order_pc) {
-    Scheme<D> first = scheme;
-    first.muscl.order = Reconstruction::FirstOrder;
-    PetscCall(create_flow_matrix(comm, p.conn, NV, "lfd_", &P));
-    PetscCall(assemble_flow_jacobian<D>(p.conn, first, p.geom, qbar.data(), nullptr, P));
-  }
+  summary->seconds_assembly = MPI_Wtime() - t0;
+  PetscCall(PetscLogEventEnd(ev_assembly, 0, 0, 0, 0));
   FrequencySweepSolver solver;
-  PetscCall(solver.setup(comm, J, p.geom.volume, NV, o.solver, P, o.pseudo_time));
-  PetscCall(MatDestroy(&J));
-  PetscCall(MatDestroy(&P));
+  PetscCall(PetscLogEventBegin(ev_setup, 0, 0, 0, 0));
+  PetscCall(solver.setup(comm, std::move(J), p.geom.volume, o.solver, &P, first_order, o.pseudo_time));
+  PetscCall(PetscLogEventEnd(ev_setup, 0, 0, 0, 0));
   summary->solver = solver.description();
   if (after_setup) PetscCall(after_setup());
   Vec x, b;
@@ -118,9 +131,11 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
       PetscCall(VecRestoreArrayRead(x, &xx));
 
       // L̃ = [∂L/∂q Re q̃ + ∂L/∂x x̃] + i[∂L/∂q Im q̃ + ω ∂L/∂ẋ x̃]
+      PetscCall(PetscLogEventBegin(ev_loads, 0, 0, 0, 0));
       for (std::size_t i = 0; i < wx.size(); ++i) wx[i] = omega * dX[j][i];
       const auto t_re = load_tangent<D>(p.conn, p.scheme, p.axes, p.X, qbar, &re, &dX[j], nullptr, weights, dref[j].data());
       const auto t_im = load_tangent<D>(p.conn, p.scheme, p.axes, p.X, qbar, &im, nullptr, &wx, weights);
+      PetscCall(PetscLogEventEnd(ev_loads, 0, 0, 0, 0));
       e.mode = modes[j].name;
       e.k_red = k;
       e.CL = cplx(t_re.CL, t_im.CL);

@@ -1,0 +1,67 @@
+#include "jacobian/jacobian_csr.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace sdeu {
+
+int BlockCsr::find(int r, int c) const {
+  const int *first = col.data() + row[r], *last = col.data() + row[r + 1];
+  const int *p = std::lower_bound(first, last, c);
+  return p != last && *p == c ? int(p - col.data()) : -1;
+}
+
+BlockCsr flow_matrix_pattern(const Connectivity &conn, int nv, bool first_order) {
+  // at most 1 + 4 faces × 4 stencil cells per row in 2D; collect, sort, unique
+  std::vector<std::vector<int>> cols(conn.cells);
+  for (std::size_t c = 0; c < conn.cells; ++c) cols[c].push_back(int(c));
+  for (const Face &f : conn.faces)
+    for (int r : {f.cell[1], f.cell[2]}) {
+      if (r == kNoCell) continue;
+      for (int k = first_order ? 1 : 0; k < (first_order ? 3 : 4); ++k)
+        if (f.cell[k] != kNoCell) cols[r].push_back(f.cell[k]);
+    }
+  BlockCsr J;
+  J.nv = nv;
+  J.row.assign(conn.cells + 1, 0);
+  for (std::size_t c = 0; c < conn.cells; ++c) {
+    auto &v = cols[c];
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+    J.row[c + 1] = J.row[c] + int(v.size());
+  }
+  J.col.reserve(J.row.back());
+  for (const auto &v : cols) J.col.insert(J.col.end(), v.begin(), v.end());
+  J.val.assign(std::size_t(J.row.back()) * nv * nv, 0.0);
+  return J;
+}
+
+template <int D>
+void assemble_flow_jacobian(const Connectivity &conn, const Scheme<D> &s, const Geometry<double> &g, const double *q,
+                            BlockCsr &J) {
+  constexpr int NV = D + 2;
+  if (J.nv != NV || J.rows() != conn.cells) throw std::logic_error("assemble_flow_jacobian: pattern of another grid");
+  std::fill(J.val.begin(), J.val.end(), 0.0);
+  for_each_face_jacobian<D>(conn, s, g, q, [&](std::size_t, const FaceJacobian<D> &F) {
+    for (int side = 1; side <= 2; ++side) { // row L gets +∂F/∂q_c, row R −∂F/∂q_c
+      const int r = F.cell[side];
+      if (r == kNoCell) continue;
+      const double sign = side == 1 ? 1.0 : -1.0;
+      for (int k = 0; k < 4; ++k) {
+        if (F.cell[k] == kNoCell) continue;
+        const int pos = J.find(r, F.cell[k]);
+        if (pos < 0) throw std::logic_error("assemble_flow_jacobian: stencil cell outside the pattern");
+        double *b = J.val.data() + std::size_t(pos) * NV * NV;
+        for (int m = 0; m < NV; ++m)
+          for (int n = 0; n < NV; ++n) b[m * NV + n] += sign * F.dF[k](m, n);
+      }
+    }
+  });
+}
+
+template void assemble_flow_jacobian<2>(const Connectivity &, const Scheme<2> &, const Geometry<double> &,
+                                        const double *, BlockCsr &);
+template void assemble_flow_jacobian<3>(const Connectivity &, const Scheme<3> &, const Geometry<double> &,
+                                        const double *, BlockCsr &);
+
+} // namespace sdeu

@@ -1,0 +1,39 @@
+// ∂R/∂q in real arithmetic as NV×NV blocks in block-compressed rows, the
+// pattern taken from the face stencils (row L and row R of a face couple to
+// LL, L, R, RR; Eq. 17), the values from the same face-Jacobian kernel as the
+// PETSc assembly (flux_jacobian.hpp). PETSc-free: the frequency-domain
+// operator applies it directly (shifted_operator.hpp) and the preconditioning
+// matrix is copied from it (jacobian_assembly.hpp), so the AD pass runs once.
+#pragma once
+
+#include <vector>
+
+#include "jacobian/flux_jacobian.hpp"
+
+namespace sdeu {
+
+struct BlockCsr {
+  int nv = 0;
+  std::vector<int> row; // cells + 1 offsets into col
+  std::vector<int> col; // block columns of each row, ascending
+  std::vector<double> val; // nv×nv row-major block per entry of col
+
+  std::size_t rows() const { return row.empty() ? 0 : row.size() - 1; }
+  // position of block (r, c) in col/val; −1 when (r, c) is not in the pattern
+  int find(int r, int c) const;
+  const double *block(int k) const { return val.data() + std::size_t(k) * nv * nv; }
+};
+
+// The pattern of ∂R/∂q (every stencil cell of every face touching a row,
+// and the diagonal), values zero. `first_order`: the stencil of the
+// first-order scheme (L, R only), the 5-point (2D) pattern an ILU of the
+// first-order Jacobian fills from.
+BlockCsr flow_matrix_pattern(const Connectivity &conn, int nv, bool first_order = false);
+
+// J ← ∂R/∂q(q) on the pattern of flow_matrix_pattern(conn, D + 2, first order?)
+// (the scheme's reconstruction order must fit the pattern).
+template <int D>
+void assemble_flow_jacobian(const Connectivity &conn, const Scheme<D> &s, const Geometry<double> &g, const double *q,
+                            BlockCsr &J);
+
+} // namespace sdeu

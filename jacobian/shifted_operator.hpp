@@ -1,0 +1,51 @@
+// The frequency-domain operator A(ω) = ∂R/∂q + iωV (Eq. 12–13 in discrete
+// form) applied with ∂R/∂q stored in real arithmetic.
+//
+// ∂R/∂q of the mean flow is real; only the shift iωV is imaginary. The
+// complex PETSc build would store the Jacobian as complex numbers, twice the
+// bytes, and every Krylov iteration streams the whole matrix once: this
+// operator keeps the NV×NV blocks as doubles (jacobian_csr.hpp) and applies
+//   y = J x + iω V x,    x, y complex,
+// in one pass (each real block multiplies the real and the imaginary part of
+// its column block), so a matrix product reads half the memory. The
+// assembled complex matrix is still what a factorization (ILU, LU) needs; it
+// is the preconditioning matrix, not the operator.
+#pragma once
+
+#include <petscmat.h>
+
+#include <vector>
+
+#include "jacobian/jacobian_csr.hpp"
+
+namespace sdeu {
+
+class ShiftedOperator {
+public:
+  ShiftedOperator() = default;
+  ShiftedOperator(const ShiftedOperator &) = delete;
+  ShiftedOperator &operator=(const ShiftedOperator &) = delete;
+  ~ShiftedOperator();
+
+  // J: ∂R/∂q (kept); volume: V per cell. The rows are the cells of this
+  // process; columns index the same cells (one process: the face loops are
+  // not distributed yet).
+  PetscErrorCode setup(MPI_Comm comm, BlockCsr J, const std::vector<double> &volume);
+  void set_frequency(double omega) { omega_ = omega; }
+  double frequency() const { return omega_; }
+
+  // Shell matrices (owned here): A(ω) at the frequency set, and J = A(0).
+  Mat shifted() const { return shifted_; }
+  Mat jacobian() const { return jacobian_; }
+
+  // y = (J + iσV) x
+  PetscErrorCode apply(double sigma, Vec x, Vec y) const;
+
+private:
+  BlockCsr J_;
+  std::vector<double> volume_;
+  double omega_ = 0.0;
+  Mat shifted_ = nullptr, jacobian_ = nullptr;
+};
+
+} // namespace sdeu
