@@ -184,7 +184,8 @@ def section_lfd(r, md, raw):
     md.append("One frequency = both modes (pitch, plunge) at one k_red; the sweep = 10 frequencies x 2 modes, "
               "GMRES + ILU with the preconditioner of the case file (ILU(3) of the first-order Jacobian in "
               "RCM order on the C-grids, ILU(1) of the exact Jacobian in RCM order on the H-grid), reused across "
-              "the sweep, each solve started from the best combination of the earlier solutions, to the default "
+              "the sweep, each solve started from the best combination of the earlier solutions, the operator "
+              "J + i omega V applied with J in real arithmetic, to the default "
               "relative residual 1e-6 (loads to about 1e-6). Ratios to the steady solve "
               "of the same case, measured in this run; every time is the best of %d runs.\n" % REPEATS)
     rows, its_rows, reuse_rows, out = [], [], [], {}
@@ -192,14 +193,17 @@ def section_lfd(r, md, raw):
         steady, rss_s = best_of(lambda: r.run("steady", c["file"], "lfd_" + name, "-steady_write_vtk", "0"),
                                 lambda d: d["wall_seconds"])
         one, _ = best_of(lambda: r.run("lfd", c["file"], "lfd_" + name, "-lfd_k_red", c["k_td"][0], "-lfd_write_vtk", "0"),
-                         lambda d: sum(e["wall_seconds"] for e in d["results"]))
+                         lambda d: d["wall_seconds"])
         ks = ",".join("%g" % k for k in c["k_sweep"])
         sweep, rss_l = best_of(lambda: r.run("lfd", c["file"], "lfd_" + name, "-lfd_k_red", ks, "-lfd_write_vtk", "0"),
                                lambda d: d["wall_seconds"])
-        t_s, t_1 = steady["wall_seconds"], sum(e["wall_seconds"] for e in one["results"])
+        # one frequency: the whole lfd run (Jacobian, motion sources, preconditioner, both solves, loads)
+        t_s, t_1 = steady["wall_seconds"], one["wall_seconds"]
+        t_fixed = one["seconds_jacobian_assembly"] + one["seconds_motion_source"]
         t_10 = sweep["wall_seconds"]
         rows.append([name, steady["cells"], steady["nonlinear_iterations"], "%.2f" % t_s, "%.3f" % t_1,
-                     "%.0f %%" % (100 * t_1 / t_s), "%.2f" % t_10, "%.2f" % (t_10 / t_s),
+                     "%.3f" % t_fixed, "%.0f %%" % (100 * t_1 / t_s), "%.2f" % t_10, "%.2f" % (t_10 / t_s),
+                     "%.0f %%" % (100 * (t_10 - t_1) / 9 / t_s),
                      "%.1f" % (1024.0 * rss_l / steady["cells"]) if rss_l else "?"])
         for e in sweep["results"]:
             if e["mode"] == "pitch":
@@ -211,8 +215,12 @@ def section_lfd(r, md, raw):
             built = sum(1 for e in d["results"] if e["preconditioner_built"])
             reuse_rows.append([name, pol, built, its, "%.2f" % d["wall_seconds"]])
         out[name] = dict(steady=steady, one=one, sweep=sweep)
-    md.append(table(["case", "cells", "Newton its", "steady s", "1 frequency s", "1 freq / steady",
-                     "10-freq sweep s", "sweep / steady", "KiB per cell (lfd peak RSS)"], rows))
+    md.append(table(["case", "cells", "Newton its", "steady s", "1 frequency s", "of which Jacobian + sources s",
+                     "1 freq / steady", "10-freq sweep s", "sweep / steady", "each further freq / steady",
+                     "KiB per cell (lfd peak RSS)"], rows))
+    md.append("\n'1 frequency' is the whole `sdeu lfd` run at one k_red (wall_seconds of lfd.json: Jacobian, motion "
+              "sources, preconditioner, both solves, loads); 'each further freq' is (sweep - 1 frequency) / 9, the "
+              "marginal cost of a frequency once the Jacobian and motion sources exist.\n")
     md.append("\n### GMRES iterations against k_red (pitch, sweep reuse)\n")
     md.append(table(["case", "k_red", "GMRES its", "seconds", "new preconditioner"], its_rows))
     md.append("\n### Preconditioner reuse policies (10 frequencies x 2 modes)\n")

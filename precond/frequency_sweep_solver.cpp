@@ -80,6 +80,18 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, const std:
   }
   PetscCall(KSPSetOperators(ksp_, op_.shifted(), pc_mat_));
   PetscCall(KSPSetFromOptions(ksp_));
+  if (pseudo_time) { // the paper's method is the Richardson iteration; a case file's Krylov choice does not apply
+    PetscBool richardson;
+    PetscCall(PetscObjectTypeCompare((PetscObject)ksp_, KSPRICHARDSON, &richardson));
+    if (!richardson) {
+      KSPType kt;
+      PetscCall(KSPGetType(ksp_, &kt));
+      PetscCall(PetscPrintf(comm, "sdeu: note: -lfd_pseudo_time marches by Richardson iteration; -lfd_ksp_type %s ignored\n", kt));
+      PetscCall(KSPSetType(ksp_, KSPRICHARDSON));
+      PetscCall(KSPSetPCSide(ksp_, PC_LEFT));
+      PetscCall(KSPSetNormType(ksp_, KSP_NORM_UNPRECONDITIONED));
+    }
+  }
   PetscCall(KSPGetTolerances(ksp_, nullptr, nullptr, nullptr, &max_its_));
   // Sweep reuse is for factorizations; SOR reads the matrix at every sweep.
   if (pseudo_time && opt_.policy == ReusePolicy::Sweep) opt_.policy = ReusePolicy::Frequency;
