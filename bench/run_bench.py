@@ -10,7 +10,7 @@ Sections
               ordering, AIJ vs BAIJ, ILU vs direct LU (UMFPACK, MUMPS)
   lfd         the three paper cases on the paper grids: steady solve, one frequency and a
               10-frequency sweep (2 modes), their cost relative to the steady solve, memory per
-              cell, GMRES iterations against k_red, and the preconditioner reuse policies
+              cell, Krylov iterations against k_red, and the preconditioner reuse policies
   timedomain  (a) nonlinear time marching to a periodic state (3 periods; steps per period
               doubled until the first harmonic is within 0.5 % of its step-converged
               (Richardson) value), (b) the paper's pseudo-time SDEu, (c) sdeu lfd: times, the
@@ -182,8 +182,9 @@ def best_of(run, seconds, stale=None):
 def section_lfd(r, md, raw):
     md.append("## Frequency domain on the paper grids\n")
     md.append("One frequency = both modes (pitch, plunge) at one k_red; the sweep = 10 frequencies x 2 modes, "
-              "GMRES + ILU with the preconditioner of the case file (ILU(3) of the first-order Jacobian in "
-              "RCM order on the C-grids, ILU(1) of the exact Jacobian in RCM order on the H-grid), reused across "
+              "the Krylov method and preconditioner of the case file (BiCGStab + ILU(3) of the first-order "
+              "Jacobian in RCM order on the C-grids, GMRES + ILU(1) of the exact Jacobian in RCM order on the "
+              "H-grid), the preconditioner reused across "
               "the sweep, each solve started from the best combination of the earlier solutions, the operator "
               "J + i omega V applied with J in real arithmetic, to the default "
               "relative residual 1e-6 (loads to about 1e-6). Ratios to the steady solve "
@@ -221,10 +222,10 @@ def section_lfd(r, md, raw):
     md.append("\n'1 frequency' is the whole `sdeu lfd` run at one k_red (wall_seconds of lfd.json: Jacobian, motion "
               "sources, preconditioner, both solves, loads); 'each further freq' is (sweep - 1 frequency) / 9, the "
               "marginal cost of a frequency once the Jacobian and motion sources exist.\n")
-    md.append("\n### GMRES iterations against k_red (pitch, sweep reuse)\n")
-    md.append(table(["case", "k_red", "GMRES its", "seconds", "new preconditioner"], its_rows))
+    md.append("\n### Krylov iterations against k_red (pitch, sweep reuse; BiCGStab on the C-grids, GMRES on the H-grid)\n")
+    md.append(table(["case", "k_red", "Krylov its", "seconds", "new preconditioner"], its_rows))
     md.append("\n### Preconditioner reuse policies (10 frequencies x 2 modes)\n")
-    md.append(table(["case", "policy", "factorizations", "GMRES its (total)", "seconds"], reuse_rows) + "\n")
+    md.append(table(["case", "policy", "factorizations", "Krylov its (total)", "seconds"], reuse_rows) + "\n")
     raw["lfd"] = out
 
 
@@ -245,7 +246,7 @@ def section_timedomain(r, md, raw, amplitude=0.01):
               "the cost of (a)). (b): Richardson iteration with one SSOR sweep of the first-order "
               "Jacobian plus V/dtau at the largest stable pseudo CFL of the case file (40, 30, 1000), the paper's "
               "implicit pseudo-time marching, to the same relative residual 1e-6 as (c). (c): sdeu lfd with the "
-              "case file's GMRES + ILU, one mode; the times of (b) and (c) include the Jacobian assembly and "
+              "case file's Krylov method + ILU, one mode; the times of (b) and (c) include the Jacobian assembly and "
               "the motion source and are the best of %d runs; (a) is one run.\n" % (amplitude, REPEATS))
     rows, out = [], {}
     for name, c in CASES.items():
