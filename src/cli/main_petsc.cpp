@@ -74,6 +74,17 @@ int main(int argc, char **argv) {
   ctx.argv = args.data();
   ctx.case_name = ctx.case_file.empty() ? "default" : base_name(ctx.case_file);
   ctx.output_dir = "out/" + ctx.case_name;
+  // The grid, the face loops and the matrix assembly are not distributed yet
+  // (every process would assemble the whole grid into rows it does not own):
+  // refuse a parallel run instead of computing a wrong answer.
+  PetscMPIInt size = 1;
+  MPI_Comm_size(ctx.comm, &size);
+  if (size > 1) {
+    PetscPrintf(ctx.comm, "sdeu: error: %d MPI processes: sdeu runs on one process (the face loops and the matrix "
+                          "assembly are not distributed yet)\n", int(size));
+    PetscFinalize();
+    return 1;
+  }
   ierr = sdeu::opt::get_string("-output_dir", &ctx.output_dir);
   if (!ierr) ierr = sdeu::opt::get_bool("-quiet", &ctx.quiet);
   if (!ierr) {
