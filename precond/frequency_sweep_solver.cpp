@@ -111,8 +111,15 @@ PetscErrorCode FrequencySweepSolver::create_vectors(Vec *x, Vec *b) const {
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode FrequencySweepSolver::set_frequency(double omega) {
+PetscErrorCode FrequencySweepSolver::set_frequency(double omega, int frequencies_left) {
   PetscFunctionBeginUser;
+  // the iterations of the frequency just finished
+  if (freq_its_ > 0 && !freq_rebuilt_) {
+    if (freq_built_) built_freq_its_ = freq_its_, last_excess_ = 0;
+    else if (built_freq_its_ >= 0) last_excess_ = std::max(0, freq_its_ - built_freq_its_);
+  }
+  freq_its_ = 0;
+  freq_built_ = freq_rebuilt_ = false;
   op_.set_frequency(omega);
   // the imaginary diagonal moves from ω_old V to ω V; the real part is untouched
   PetscCall(VecCopy(iV_, r_));
@@ -122,6 +129,10 @@ PetscErrorCode FrequencySweepSolver::set_frequency(double omega) {
   new_frequency_ = true;
   omega_ = omega;
   if (opt_.policy != ReusePolicy::Sweep) stale_ = true;
+  // look-ahead: renew a degrading PC before the frequencies still to come
+  if (opt_.policy == ReusePolicy::Sweep && !stale_ && opt_.rebuild_iterations == 0 && frequencies_left > 0 &&
+      seconds_per_it_ > 0.0 && double(last_excess_) * frequencies_left > seconds_setup_ / seconds_per_it_)
+    stale_ = true;
   PetscFunctionReturn(0);
 }
 
@@ -163,6 +174,8 @@ PetscErrorCode FrequencySweepSolver::solve(Vec b, Vec x, SolveStats *s) {
       s->preconditioner_built = true;
       stale_ = false;
       pc_omega_ = omega_;
+      if (attempt == 0 && freq_its_ == 0) freq_built_ = true;
+      else freq_rebuilt_ = true;
     }
     // a PC from another frequency gets a bounded number of iterations
     const bool reused = pc_omega_ != omega_;
@@ -196,6 +209,7 @@ PetscErrorCode FrequencySweepSolver::solve(Vec b, Vec x, SolveStats *s) {
     stale_ = true;
     nonzero = true;
   }
+  freq_its_ += s->iterations;
   PetscCall(guess_.add(x));
   PetscFunctionReturn(0);
 }

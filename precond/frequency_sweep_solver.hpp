@@ -21,7 +21,13 @@
 // stopped. N is -lfd_reuse_max_its, or by default the break-even count: the
 // iterations of the last solve with a fresh PC plus the PC set-up time in
 // iterations (a cheap ILU is rebuilt almost every frequency, an expensive
-// factorization is kept long).
+// factorization is kept long). That bound looks at one solve; the sweep
+// also looks ahead: at a new frequency the PC is rebuilt at once when the
+// extra iterations it cost at the last frequency (over those at the
+// frequency it was built at), paid again at each frequency still to come,
+// would exceed its set-up time in iterations. A PC that degrades slowly
+// with the distance in ω is then renewed before the last frequencies, not
+// dragged to the end of the sweep.
 //
 // Each solve starts from the minimal-residual combination of the solutions
 // found so far (precond/solution_space_guess.hpp, -lfd_guess_basis).
@@ -81,7 +87,9 @@ public:
   // ILU of P(ω).
   PetscErrorCode setup(MPI_Comm comm, BlockCsr J, const std::vector<double> &volume, const SweepSolverOptions &o,
                        Mat *P, bool first_order, bool pseudo_time = false);
-  PetscErrorCode set_frequency(double omega);
+  // frequencies_left: the frequencies still to come in the sweep, this one
+  // included (0: unknown, no look-ahead)
+  PetscErrorCode set_frequency(double omega, int frequencies_left = 0);
   PetscErrorCode solve(Vec b, Vec x, SolveStats *stats);
   PetscErrorCode create_vectors(Vec *x, Vec *b) const;
   std::string description() const { return description_; }
@@ -100,6 +108,10 @@ private:
   // last solve with a PC built at its own frequency: iterations, seconds per
   // iteration; and the last PC set-up time (for the break-even count)
   int fresh_its_ = -1;
+  // iterations at the current frequency, at the one the PC was built at, and
+  // the excess of the last frequency over that (the look-ahead above)
+  int freq_its_ = 0, built_freq_its_ = -1, last_excess_ = 0;
+  bool freq_built_ = false, freq_rebuilt_ = false; // PC built at the start of / during this frequency
   double seconds_per_it_ = 0.0, seconds_setup_ = 0.0;
   PetscInt reuse_limit() const;
   SolutionSpaceGuess guess_;

@@ -110,9 +110,10 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
   const std::size_t total_solves = o.k_red.size() * modes.size();
   const double t_solves = MPI_Wtime();
   std::vector<double> re(qbar.size()), im(qbar.size()), wx(p.X.size());
-  for (double k : o.k_red) {
+  for (std::size_t ik = 0; ik < o.k_red.size(); ++ik) {
+    const double k = o.k_red[ik];
     const double omega = k * p.flow.mach; // ω c/a∞ with U∞ = M∞ a∞, c = 1
-    PetscCall(solver.set_frequency(omega));
+    PetscCall(solver.set_frequency(omega, int(o.k_red.size() - ik)));
     for (std::size_t j = 0; j < modes.size(); ++j) {
       const double tj = MPI_Wtime();
       const MotionSource &S = source[j];
