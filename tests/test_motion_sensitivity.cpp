@@ -170,6 +170,19 @@ TEST(Deformation, WallFollowsTheModeAndFarFieldStays) {
   for (std::size_t n = 0; n < c.conn.nodes; ++n) {
     double dmin = 1e300;
     for (int w : wn) dmin = std::min(dmin, std::hypot(c.X[3 * n] - c.X[3 * w], c.X[3 * n + 1] - c.X[3 * w + 1]));
-    if (dmin > 1.5) EXPECT_EQ(dX[3 * n] * dX[3 * n] + dX[3 * n + 1] * dX[3 * n + 1], 0.0);
+    if (dmin > 1.5) {
+      EXPECT_EQ(dX[3 * n] * dX[3 * n] + dX[3 * n + 1] * dX[3 * n + 1], 0.0);
+    }
   }
+}
+
+// one blend for several modes (shared weights) gives each mode what it gets alone
+TEST(Deformation, ModesTogetherEqualModesAlone) {
+  const MotionCase c = make_setup(5);
+  const std::vector<MotionMode> modes = {parse_mode("pitch", 0.25, 0.75), parse_mode("plunge", 0.25, 0.75),
+                                         parse_mode("flap", 0.25, 0.75)};
+  const auto together = grid_perturbations(c.conn, c.X, modes, DeformationOptions{});
+  ASSERT_EQ(together.size(), modes.size());
+  for (std::size_t j = 0; j < modes.size(); ++j)
+    EXPECT_EQ(together[j], grid_perturbation(c.conn, c.X, modes[j], DeformationOptions{})) << modes[j].name;
 }

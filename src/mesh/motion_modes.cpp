@@ -95,27 +95,39 @@ std::vector<int> wall_nodes(const Connectivity &conn) {
   return out;
 }
 
-std::vector<double> grid_perturbation(const Connectivity &conn, const std::vector<double> &X, const MotionMode &m,
-                                      const DeformationOptions &opt) {
-  std::vector<double> dX(X.size(), 0.0);
+std::vector<std::vector<double>> grid_perturbations(const Connectivity &conn, const std::vector<double> &X,
+                                                   const std::vector<MotionMode> &modes, const DeformationOptions &opt) {
+  const std::size_t nm = modes.size();
+  std::vector<std::vector<double>> dX(nm, std::vector<double>(X.size(), 0.0));
   if (opt.kind == Deformation::Rigid) {
-    if (m.kind != ModeKind::Pitch && m.kind != ModeKind::Plunge)
-      throw std::runtime_error("mode '" + m.name + "' is not a rigid-body mode: use -lfd_deformation blend");
-    for (std::size_t n = 0; n < conn.nodes; ++n) mode_displacement(m, conn.dim, &X[3 * n], &dX[3 * n]);
+    for (std::size_t j = 0; j < nm; ++j) {
+      const MotionMode &m = modes[j];
+      if (m.kind != ModeKind::Pitch && m.kind != ModeKind::Plunge)
+        throw std::runtime_error("mode '" + m.name + "' is not a rigid-body mode: use -lfd_deformation blend");
+      for (std::size_t n = 0; n < conn.nodes; ++n) mode_displacement(m, conn.dim, &X[3 * n], &dX[j][3 * n]);
+    }
     return dX;
   }
+  if (nm == 0) return dX;
   const std::vector<int> wn = wall_nodes(conn);
   if (wn.empty()) throw std::runtime_error("the grid has no wall: nothing to move");
-  std::vector<double> wd(3 * wn.size());
-  for (std::size_t k = 0; k < wn.size(); ++k) mode_displacement(m, conn.dim, &X[3 * wn[k]], &wd[3 * k]);
+  // wall displacements of every mode, [k][3·j + c]
+  std::vector<double> wd(3 * nm * wn.size());
+  for (std::size_t k = 0; k < wn.size(); ++k)
+    for (std::size_t j = 0; j < nm; ++j) mode_displacement(modes[j], conn.dim, &X[3 * wn[k]], &wd[3 * (nm * k + j)]);
   std::vector<char> is_wall(conn.nodes, 0);
   for (std::size_t k = 0; k < wn.size(); ++k) {
     is_wall[wn[k]] = 1;
-    for (int c = 0; c < 3; ++c) dX[3 * wn[k] + c] = wd[3 * k + c];
+    for (std::size_t j = 0; j < nm; ++j)
+      for (int c = 0; c < 3; ++c) dX[j][3 * wn[k] + c] = wd[3 * (nm * k + j) + c];
   }
+  // inverse-distance (1/r³) blend of the wall displacements, faded to zero
+  // at the decay radius; the weights are shared by all modes
+  std::vector<double> acc(3 * nm);
   for (std::size_t n = 0; n < conn.nodes; ++n) {
     if (is_wall[n]) continue;
-    double wsum = 0.0, acc[3] = {0, 0, 0}, dmin2 = 1e300;
+    double wsum = 0.0, dmin2 = 1e300;
+    std::fill(acc.begin(), acc.end(), 0.0);
     for (std::size_t k = 0; k < wn.size(); ++k) {
       double r2 = 0.0;
       for (int c = 0; c < 3; ++c) {
@@ -125,13 +137,20 @@ std::vector<double> grid_perturbation(const Connectivity &conn, const std::vecto
       dmin2 = std::min(dmin2, r2);
       const double w = 1.0 / (r2 * std::sqrt(r2));
       wsum += w;
-      for (int c = 0; c < 3; ++c) acc[c] += w * wd[3 * k + c];
+      const double *wk = &wd[3 * nm * k];
+      for (std::size_t e = 0; e < 3 * nm; ++e) acc[e] += w * wk[e];
     }
     const double s = std::min(1.0, std::sqrt(dmin2) / opt.decay_radius);
     const double phi = 1.0 - 3.0 * s * s + 2.0 * s * s * s;
-    for (int c = 0; c < 3; ++c) dX[3 * n + c] = phi * acc[c] / wsum;
+    for (std::size_t j = 0; j < nm; ++j)
+      for (int c = 0; c < 3; ++c) dX[j][3 * n + c] = phi * acc[3 * j + c] / wsum;
   }
   return dX;
+}
+
+std::vector<double> grid_perturbation(const Connectivity &conn, const std::vector<double> &X, const MotionMode &m,
+                                      const DeformationOptions &opt) {
+  return grid_perturbations(conn, X, {m}, opt)[0];
 }
 
 } // namespace sdeu

@@ -57,5 +57,9 @@ std::vector<int> wall_nodes(const Connectivity &conn);
 // x̃ for every grid node (3 values per node, global numbering).
 std::vector<double> grid_perturbation(const Connectivity &conn, const std::vector<double> &X, const MotionMode &m,
                                       const DeformationOptions &opt);
+// The same for several modes at once: the blending weights, which depend on
+// the grid only, are computed once for all of them.
+std::vector<std::vector<double>> grid_perturbations(const Connectivity &conn, const std::vector<double> &X,
+                                                   const std::vector<MotionMode> &modes, const DeformationOptions &opt);
 
 } // namespace sdeu

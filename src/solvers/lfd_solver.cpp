@@ -29,15 +29,15 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
   double t0 = MPI_Wtime();
   PetscCall(PetscLogEventBegin(ev_source, 0, 0, 0, 0));
   try {
-    for (const auto &name : o.modes) {
-      modes.push_back(parse_mode(name, o.pitch_axis, o.flap_hinge));
-      dX.push_back(grid_perturbation(p.conn, p.X, modes.back(), o.deformation));
-      source.push_back(motion_source<D>(p.conn, p.scheme, p.X, qbar, dX.back()));
+    for (const auto &name : o.modes) modes.push_back(parse_mode(name, o.pitch_axis, o.flap_hinge));
+    dX = grid_perturbations(p.conn, p.X, modes, o.deformation);
+    for (std::size_t j = 0; j < modes.size(); ++j) {
+      source.push_back(motion_source<D>(p.conn, p.scheme, p.X, qbar, dX[j]));
       // the moment axis moves with the body in rigid-body and flap modes; a
       // surface mode from a file has no body motion to carry it: axis fixed
       const double ref[3] = {p.axes.moment_axis, 0.0, 0.0};
       std::array<double, 3> d{0.0, 0.0, 0.0};
-      if (modes.back().kind != ModeKind::File) mode_displacement(modes.back(), D, ref, d.data());
+      if (modes[j].kind != ModeKind::File) mode_displacement(modes[j], D, ref, d.data());
       dref.push_back(d);
     }
   } catch (const std::exception &e) {
