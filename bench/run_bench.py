@@ -189,7 +189,7 @@ def section_lfd(r, md, raw):
               "J + i omega V applied with J in real arithmetic, to the default "
               "relative residual 1e-6 (loads to about 1e-6). Ratios to the steady solve "
               "of the same case, measured in this run; every time is the best of %d runs.\n" % REPEATS)
-    rows, its_rows, reuse_rows, out = [], [], [], {}
+    rows, its_rows, reuse_rows, ksp_rows, out = [], [], [], [], {}
     for name, c in CASES.items():
         steady, rss_s = best_of(lambda: r.run("steady", c["file"], "lfd_" + name, "-steady_write_vtk", "0"),
                                 lambda d: d["wall_seconds"])
@@ -215,6 +215,11 @@ def section_lfd(r, md, raw):
             its = sum(e["linear_iterations"] for e in d["results"])
             built = sum(1 for e in d["results"] if e["preconditioner_built"])
             reuse_rows.append([name, pol, built, its, "%.2f" % d["wall_seconds"]])
+        # the Krylov method: the case files' choice against the other one, same sweep
+        for ksp in ("gmres", "bcgs"):
+            d, _ = best_of(lambda: r.run("lfd", c["file"], "lfd_" + name, "-lfd_k_red", ks, "-lfd_write_vtk", "0",
+                                         "-lfd_ksp_type", ksp), lambda d: d["wall_seconds"])
+            ksp_rows.append([name, ksp, sum(e["linear_iterations"] for e in d["results"]), "%.2f" % d["wall_seconds"]])
         out[name] = dict(steady=steady, one=one, sweep=sweep)
     md.append(table(["case", "cells", "Newton its", "steady s", "1 frequency s", "of which Jacobian + sources s",
                      "1 freq / steady", "10-freq sweep s", "sweep / steady", "each further freq / steady",
@@ -226,6 +231,9 @@ def section_lfd(r, md, raw):
     md.append(table(["case", "k_red", "Krylov its", "seconds", "new preconditioner"], its_rows))
     md.append("\n### Preconditioner reuse policies (10 frequencies x 2 modes)\n")
     md.append(table(["case", "policy", "factorizations", "Krylov its (total)", "seconds"], reuse_rows) + "\n")
+    md.append("\n### Krylov method (10 frequencies x 2 modes, sweep reuse; best of %d runs)\n" % REPEATS)
+    md.append("BiCGStab counts an iteration per two operator and two preconditioner applications, GMRES per one.\n")
+    md.append(table(["case", "-lfd_ksp_type", "Krylov its (total)", "seconds"], ksp_rows) + "\n")
     raw["lfd"] = out
 
 
