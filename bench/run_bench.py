@@ -187,7 +187,7 @@ def section_lfd(r, md, raw):
               "H-grid), the preconditioner reused across "
               "the sweep, each solve started from the best combination of the earlier solutions, the operator "
               "J + i omega V applied with J in real arithmetic, to the default "
-              "relative residual 1e-6 (loads to about 1e-6). Ratios to the steady solve "
+              "relative residual 1e-5 (loads to about 1e-5). Ratios to the steady solve "
               "of the same case, measured in this run; every time is the best of %d runs.\n" % REPEATS)
     rows, its_rows, reuse_rows, ksp_rows, out = [], [], [], [], {}
     for name, c in CASES.items():
@@ -253,7 +253,7 @@ def section_timedomain(r, md, raw, amplitude=0.01):
               "within 0.5 %% of the Richardson-extrapolated step-converged value (the time of that run is "
               "the cost of (a)). (b): Richardson iteration with one SSOR sweep of the first-order "
               "Jacobian plus V/dtau at the largest stable pseudo CFL of the case file (40, 30, 1000), the paper's "
-              "implicit pseudo-time marching, to the same relative residual 1e-6 as (c). (c): sdeu lfd with the "
+              "implicit pseudo-time marching, to the same relative residual 1e-5 as (c). (c): sdeu lfd with the "
               "case file's Krylov method + ILU, one mode; the times of (b) and (c) include the Jacobian assembly and "
               "the motion source and are the best of %d runs; (a) is one run.\n" % (amplitude, REPEATS))
     rows, out = [], {}

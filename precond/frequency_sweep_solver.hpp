@@ -60,7 +60,11 @@ const char *reuse_policy_name(ReusePolicy p);
 struct SweepSolverOptions {
   ReusePolicy policy = ReusePolicy::Sweep;
   int rebuild_iterations = 0; // 0: the break-even count
-  double rtol = 1e-6;
+  // ‖b − A q̃‖/‖b‖. 1e-5 leaves the loads an iteration error of about 1e-5
+  // (1e-4 reaches 1e-4 at times; tests/cli/lfd_vs_steady.sh checks < 1e-4):
+  // a hundredth of the tightest verification tolerance (0.1 %), far below
+  // the discretization error.
+  double rtol = 1e-5;
   int guess_basis = 10; // solutions kept for the initial guess (0: start from zero)
 };
 

@@ -56,7 +56,7 @@ const std::vector<OptionInfo> &option_table() {
       {"-lfd_limiter", "linearized|frozen", "linearized", "limiter perturbation: exact or frozen (paper)", kCmdLfd | kCmdRun},
       {"-lfd_reuse", "none|frequency|sweep", "sweep", "preconditioner reuse across frequencies", kCmdLfd | kCmdRun},
       {"-lfd_reuse_max_its", "N", "0", "rebuild a reused preconditioner past N iterations (0: break-even count)", kCmdLfd | kCmdRun},
-      {"-lfd_rtol", "R", "1e-6", "linear solve tolerance (true residual; loads to about R relative)", kCmdLfd | kCmdRun},
+      {"-lfd_rtol", "R", "1e-5", "linear solve tolerance (true residual; loads to about R relative)", kCmdLfd | kCmdRun},
       {"-lfd_guess_basis", "N", "10", "start each solve from the best combination of the last N solutions", kCmdLfd | kCmdRun},
       {"-lfd_jacobian", "exact|first_order", "exact", "matrix the ILU preconditioner is built from (+ i omega V)", kCmdLfd | kCmdRun},
       {"-lfd_pseudo_time", "", "false", "march the SDEu in pseudo time (LU-SSOR), the paper's method", kCmdLfd | kCmdRun},

@@ -6,7 +6,9 @@
 # instead is not the same discrete problem, as MUSCL limits the Cartesian
 # momentum components). Agreement to 0.1 % (central difference, O(δ²),
 # δ = 0.05°). Also: rigid and blended grid deformation give the same loads
-# within 0.5 %, a discretization difference.
+# within 0.5 %, a discretization difference. And the default linear-solve
+# tolerance (1e-5) leaves the loads an iteration error below 1e-4 of their
+# magnitude (against a solve to 1e-11): a tenth of the 0.1 % above.
 source "$(dirname "$0")/lib.bash"
 GRID="-grid_airfoil naca0012 -grid_ni 120 -grid_ni_wake 16 -grid_nj 20 -grid_farfield 15 -quiet -moment_axis 0.5"
 expect_ok "steady +0.05" "$SDEU" steady $GRID -mach 0.5 -grid_pitch 0.05 -grid_pitch_axis 0.5 -output_dir plus
@@ -40,4 +42,25 @@ for a, b in zip(lfd, rig):
 raise SystemExit(0 if ok else 1)
 PY
 if python3 compare.py; then echo "ok   lfd k=0 = steady finite difference; rigid = blend"; else echo "FAIL comparison"; failures=$((failures+1)); fi
+expect_ok "lfd default tolerance" "$SDEU" lfd $GRID -mach 0.5 -alpha 0 -output_dir mean -lfd_k_red 0.5,2 \
+  -lfd_modes pitch,plunge -pitch_axis 0.5 -lfd_write_vtk 0
+mv mean/lfd.json mean/lfd_default.json
+expect_ok "lfd tight tolerance" "$SDEU" lfd $GRID -mach 0.5 -alpha 0 -output_dir mean -lfd_k_red 0.5,2 \
+  -lfd_modes pitch,plunge -pitch_axis 0.5 -lfd_write_vtk 0 -lfd_rtol 1e-11
+mv mean/lfd.json mean/lfd_tight.json
+cat > tolerance.py <<'PY'
+import json, math
+dflt = json.load(open("mean/lfd_default.json"))["results"]
+tight = json.load(open("mean/lfd_tight.json"))["results"]
+ok = len(dflt) == len(tight) == 4
+for a, b in zip(dflt, tight):
+    za = [complex(*a[k]) for k in ("CL", "CM")]
+    zb = [complex(*b[k]) for k in ("CL", "CM")]
+    err = math.sqrt(sum(abs(x - y) ** 2 for x, y in zip(za, zb)) / sum(abs(y) ** 2 for y in zb))
+    print("  k=%g %-6s default tolerance (%d its) vs 1e-11 (%d its): loads differ by %.1e relative"
+          % (a["k_red"], a["mode"], a["linear_iterations"], b["linear_iterations"], err))
+    ok = ok and err < 1e-4
+raise SystemExit(0 if ok else 1)
+PY
+if python3 tolerance.py; then echo "ok   default tolerance: loads to 1e-4"; else echo "FAIL default tolerance"; failures=$((failures+1)); fi
 finish
