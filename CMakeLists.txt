@@ -28,8 +28,12 @@ set(PETSC_ARCH_DIR /usr/lib/petscdir/petsc3.18 CACHE PATH "PETSc 3.18 installati
 
 # --- PETSc-free core --------------------------------------------------------
 file(GLOB SDEU_CORE_SOURCES CONFIGURE_DEPENDS
-  src/mesh/*.cpp src/physics/*.cpp src/io/*.cpp src/cli/option_table.cpp jacobian/jacobian_csr.cpp)
+  src/mesh/*.cpp src/physics/*.cpp src/io/*.cpp src/cli/option_table.cpp jacobian/jacobian_csr.cpp precond/block_ilu.cpp)
 add_library(sdeu_core STATIC ${SDEU_CORE_SOURCES})
+# the block ILU's triangular solves are the hottest loops of a frequency
+# sweep: vectorized, and complex products without the C99 Annex G inf/nan
+# recovery calls (-fcx-limited-range; the factors are finite)
+set_source_files_properties(precond/block_ilu.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fcx-limited-range")
 target_include_directories(sdeu_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sdeu_core PUBLIC Eigen3::Eigen)
 target_compile_definitions(sdeu_core PUBLIC SDEU_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -45,7 +49,8 @@ file(GLOB SDEU_PETSC_REAL_SOURCES CONFIGURE_DEPENDS
   src/solvers/unsteady_*.cpp src/cli/app_steady.cpp
   src/cli/app_unsteady.cpp src/cli/app_summary.cpp)
 file(GLOB SDEU_PETSC_COMPLEX_SOURCES CONFIGURE_DEPENDS
-  jacobian/shifted_operator.cpp src/solvers/lfd_*.cpp precond/*.cpp src/cli/app_lfd.cpp)
+  jacobian/shifted_operator.cpp src/solvers/lfd_*.cpp precond/frequency_sweep_solver.cpp precond/solution_space_guess.cpp
+  src/cli/app_lfd.cpp)
 
 function(sdeu_petsc_flavour flavour)
   set(pcdir ${PETSC_ARCH_DIR}/x86_64-linux-gnu-${flavour}/lib/pkgconfig)

@@ -37,6 +37,7 @@ public:
   // Shell matrices (owned here): A(ω) at the frequency set, and J = A(0).
   Mat shifted() const { return shifted_; }
   Mat jacobian() const { return jacobian_; }
+  const BlockCsr &matrix() const { return J_; }
 
   // y = (J + iσV) x
   PetscErrorCode apply(double sigma, Vec x, Vec y) const;

@@ -1,6 +1,9 @@
 #include "precond/frequency_sweep_solver.hpp"
 
+#include "jacobian/jacobian_assembly.hpp"
+
 #include <algorithm>
+#include <cstring>
 #include <stdexcept>
 
 namespace sdeu {
@@ -37,28 +40,111 @@ FrequencySweepSolver::~FrequencySweepSolver() {
   VecDestroy(&r_);
 }
 
-PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, const std::vector<double> &volume,
-                                           const SweepSolverOptions &o, Mat *P, bool first_order, bool pseudo_time) {
+namespace {
+PetscErrorCode bilu_setup(PC pc) {
+  FrequencySweepSolver *s;
+  PetscFunctionBeginUser;
+  PetscCall(PCShellGetContext(pc, &s));
+  PetscCall(s->factor_block_ilu());
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode bilu_apply(PC pc, Vec x, Vec y) {
+  FrequencySweepSolver *s;
+  PetscFunctionBeginUser;
+  PetscCall(PCShellGetContext(pc, &s));
+  PetscCall(s->apply_block_ilu(x, y));
+  PetscFunctionReturn(0);
+}
+
+// the ordering of the block graph by PETSc (MatGetOrdering on the block
+// pattern as a scalar matrix): perm[new] = old block row
+PetscErrorCode block_ordering(const BlockCsr &P, const char *type, std::vector<int> *perm) {
+  Mat G;
+  IS rperm, cperm;
+  const PetscInt n = PetscInt(P.rows());
+  PetscFunctionBeginUser;
+  perm->clear();
+  if (!std::strcmp(type, MATORDERINGNATURAL)) PetscFunctionReturn(0);
+  std::vector<PetscInt> nnz(n);
+  for (PetscInt r = 0; r < n; ++r) nnz[r] = P.row[r + 1] - P.row[r];
+  PetscCall(MatCreateSeqAIJ(PETSC_COMM_SELF, n, n, 0, nnz.data(), &G));
+  for (PetscInt r = 0; r < n; ++r)
+    for (int k = P.row[r]; k < P.row[r + 1]; ++k) PetscCall(MatSetValue(G, r, P.col[k], 1.0, INSERT_VALUES));
+  PetscCall(MatAssemblyBegin(G, MAT_FINAL_ASSEMBLY));
+  PetscCall(MatAssemblyEnd(G, MAT_FINAL_ASSEMBLY));
+  PetscCall(MatGetOrdering(G, type, &rperm, &cperm));
+  const PetscInt *idx;
+  PetscCall(ISGetIndices(rperm, &idx));
+  perm->assign(idx, idx + n);
+  PetscCall(ISRestoreIndices(rperm, &idx));
+  PetscCall(ISDestroy(&rperm));
+  PetscCall(ISDestroy(&cperm));
+  PetscCall(MatDestroy(&G));
+  PetscFunctionReturn(0);
+}
+} // namespace
+
+PetscErrorCode FrequencySweepSolver::factor_block_ilu() {
+  PetscFunctionBeginUser;
+  try {
+    bilu_.factor(pc_csr(), volume_, omega_);
+  } catch (const std::exception &e) {
+    SETERRQ(comm_, PETSC_ERR_MAT_LU_ZRPVT, "%s (at omega = %g)", e.what(), omega_);
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FrequencySweepSolver::apply_block_ilu(Vec x, Vec y) const {
+  const PetscScalar *xx;
+  PetscScalar *yy;
+  PetscFunctionBeginUser;
+  PetscCall(VecGetArrayRead(x, &xx));
+  PetscCall(VecGetArrayWrite(y, &yy));
+  bilu_.solve(xx, yy);
+  PetscCall(VecRestoreArrayRead(x, &xx));
+  PetscCall(VecRestoreArrayWrite(y, &yy));
+  // a complex multiply and add per stored factor entry (PETSc counts complex operations)
+  PetscCall(PetscLogFlops(2.0 * double(bilu_.blocks()) * pc_csr().nv * pc_csr().nv));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P1, const std::vector<double> &p_diag,
+                                           const std::vector<double> &volume, const SweepSolverOptions &o,
+                                           bool pseudo_time) {
   PC pc;
   PetscClassId id;
+  PetscBool user_pc = PETSC_FALSE;
   PetscFunctionBeginUser;
   comm_ = comm;
   opt_ = o;
+  volume_ = volume;
   PetscCall(PetscClassIdRegister("sdeu lfd", &id));
   PetscCall(PetscLogEventRegister("LfdPCSetUp", id, &ev_pc_));
   PetscCall(PetscLogEventRegister("LfdKSPSolve", id, &ev_solve_));
   PetscCall(PetscLogEventRegister("LfdGuess", id, &ev_guess_));
   const int nv = J.nv;
   PetscCall(op_.setup(comm, std::move(J), volume));
-  first_order_ = first_order;
-  pc_mat_ = *P, *P = nullptr;
+  first_order_ = P1.rows() > 0;
+  P1_ = std::move(P1);
   pc_mat_omega_ = 0.0;
-  PetscCall(MatCreateVecs(pc_mat_, &iV_, &r_));
+  PetscCall(MatCreateVecs(op_.shifted(), &iV_, &r_));
   PetscScalar *d;
   PetscCall(VecGetArray(iV_, &d));
   for (std::size_t c = 0; c < volume.size(); ++c)
     for (int m = 0; m < nv; ++m) d[nv * c + m] = PetscScalar(0.0, volume[c]);
   PetscCall(VecRestoreArray(iV_, &d));
+
+  // sdeu's block ILU unless the pseudo-time marching (SOR) or a PETSc
+  // preconditioner (-lfd_pc_type) is asked for; PETSc's needs the assembled
+  // complex preconditioning matrix
+  PetscCall(PetscOptionsHasName(nullptr, "lfd_", "-pc_type", &user_pc));
+  use_bilu_ = !pseudo_time && !user_pc;
+  if (!use_bilu_) {
+    std::vector<PetscScalar> diag(p_diag.begin(), p_diag.end());
+    PetscCall(flow_matrix_from_csr(comm, pc_csr(), diag.empty() ? nullptr : diag.data(), "lfd_", &pc_mat_,
+                                   pseudo_time ? MATAIJ : nullptr)); // PETSc's SOR needs AIJ
+  }
 
   PetscCall(KSPCreate(comm, &ksp_));
   PetscCall(KSPSetOptionsPrefix(ksp_, "lfd_"));
@@ -66,9 +152,27 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, const std:
   PetscCall(KSPGMRESSetRestart(ksp_, 100));
   PetscCall(KSPSetPCSide(ksp_, PC_RIGHT)); // the Krylov residual is then the true residual
   PetscCall(KSPGetPC(ksp_, &pc));
-  PetscCall(PCSetType(pc, PCILU));
-  PetscCall(PCFactorSetLevels(pc, 2));
   PetscCall(KSPSetTolerances(ksp_, o.rtol, 1e-300, PETSC_DEFAULT, 2000));
+  std::string pc_name;
+  if (use_bilu_) {
+    std::vector<int> perm;
+    PetscCall(block_ordering(pc_csr(), o.bilu_ordering.c_str(), &perm));
+    try {
+      bilu_.analyse(pc_csr(), o.bilu_levels, perm, o.bilu_single);
+    } catch (const std::exception &e) {
+      SETERRQ(comm, PETSC_ERR_ARG_WRONG, "%s", e.what());
+    }
+    PetscCall(PCSetType(pc, PCSHELL));
+    PetscCall(PCShellSetContext(pc, this));
+    PetscCall(PCShellSetSetUp(pc, bilu_setup));
+    PetscCall(PCShellSetApply(pc, bilu_apply));
+    pc_name = "block ILU(" + std::to_string(o.bilu_levels) + ") " + (o.bilu_single ? "single" : "double") +
+              " precision, " + o.bilu_ordering + " ordering";
+    PetscCall(PCShellSetName(pc, pc_name.c_str()));
+  } else {
+    PetscCall(PCSetType(pc, PCILU));
+    PetscCall(PCFactorSetLevels(pc, 2));
+  }
   if (pseudo_time) {
     PetscCall(KSPSetType(ksp_, KSPRICHARDSON));
     PetscCall(KSPSetPCSide(ksp_, PC_LEFT));
@@ -78,7 +182,7 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, const std:
     PetscCall(KSPSetTolerances(ksp_, o.rtol, 1e-300, PETSC_DEFAULT, 200000));
     PetscCall(KSPMonitorSet(ksp_, keep_general_richardson, nullptr, nullptr));
   }
-  PetscCall(KSPSetOperators(ksp_, op_.shifted(), pc_mat_));
+  PetscCall(KSPSetOperators(ksp_, op_.shifted(), pc_matrix()));
   PetscCall(KSPSetFromOptions(ksp_));
   PetscCall(KSPGetTolerances(ksp_, nullptr, nullptr, nullptr, &max_its_));
   // Sweep reuse is for factorizations; SOR reads the matrix at every sweep.
@@ -88,25 +192,32 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, const std:
   PCType pt;
   PetscCall(KSPGetType(ksp_, &kt));
   PetscCall(PCGetType(pc, &pt));
-  description_ = std::string(pseudo_time ? "pseudo-time: " : first_order_ ? "first-order preconditioning matrix: " : "") + kt + " + " + (pt ? pt : "none") + ", reuse " +
-                 reuse_policy_name(o.policy);
+  if (!use_bilu_) pc_name = pt ? pt : "none";
+  description_ = std::string(pseudo_time ? "pseudo-time: " : first_order_ ? "first-order preconditioning matrix: " : "") +
+                 kt + " + " + pc_name + ", reuse " + reuse_policy_name(o.policy);
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode FrequencySweepSolver::create_vectors(Vec *x, Vec *b) const {
   PetscFunctionBeginUser;
-  PetscCall(MatCreateVecs(pc_mat_, x, b));
+  PetscCall(MatCreateVecs(op_.shifted(), x, b));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode FrequencySweepSolver::set_frequency(double omega) {
   PetscFunctionBeginUser;
   op_.set_frequency(omega);
+  // the shell operator's values changed: assembling it gives it a new state,
+  // which makes PCSetUp refactor (the block ILU's P(ω) is that operator's)
+  PetscCall(MatAssemblyBegin(op_.shifted(), MAT_FINAL_ASSEMBLY));
+  PetscCall(MatAssemblyEnd(op_.shifted(), MAT_FINAL_ASSEMBLY));
   // the imaginary diagonal moves from ω_old V to ω V; the real part is untouched
-  PetscCall(VecCopy(iV_, r_));
-  PetscCall(VecScale(r_, PetscScalar(omega - pc_mat_omega_)));
-  PetscCall(MatDiagonalSet(pc_mat_, r_, ADD_VALUES));
-  pc_mat_omega_ = omega;
+  if (pc_mat_) {
+    PetscCall(VecCopy(iV_, r_));
+    PetscCall(VecScale(r_, PetscScalar(omega - pc_mat_omega_)));
+    PetscCall(MatDiagonalSet(pc_mat_, r_, ADD_VALUES));
+    pc_mat_omega_ = omega;
+  }
   new_frequency_ = true;
   omega_ = omega;
   if (opt_.policy != ReusePolicy::Sweep) stale_ = true;
@@ -138,7 +249,7 @@ PetscErrorCode FrequencySweepSolver::solve(Vec b, Vec x, SolveStats *s) {
   for (int attempt = 0; attempt < 2; ++attempt) {
     // operators changed in place (new frequency): tell KSP, keep or rebuild the PC
     PetscCall(KSPSetReusePreconditioner(ksp_, stale_ ? PETSC_FALSE : PETSC_TRUE));
-    if (new_frequency_ || stale_) PetscCall(KSPSetOperators(ksp_, op_.shifted(), pc_mat_));
+    if (new_frequency_ || stale_) PetscCall(KSPSetOperators(ksp_, op_.shifted(), pc_matrix()));
     new_frequency_ = false;
     if (stale_) {
       double t0 = MPI_Wtime();

@@ -40,6 +40,7 @@
 #include <petscksp.h>
 
 #include "jacobian/shifted_operator.hpp"
+#include "precond/block_ilu.hpp"
 #include "precond/solution_space_guess.hpp"
 
 #include <string>
@@ -56,6 +57,9 @@ struct SweepSolverOptions {
   int rebuild_iterations = 0; // 0: the break-even count
   double rtol = 1e-6;
   int guess_basis = 10; // solutions kept for the initial guess (0: start from zero)
+  int bilu_levels = 1;                // block ILU fill level
+  std::string bilu_ordering = "rcm";  // a PETSc MatOrderingType
+  bool bilu_single = true;            // factors stored in single precision
 };
 
 struct SolveStats {
@@ -73,23 +77,34 @@ public:
   FrequencySweepSolver &operator=(const FrequencySweepSolver &) = delete;
   ~FrequencySweepSolver();
 
-  // J: ∂R/∂q in real blocks (the operator); volume: V per cell; *P: the
-  // preconditioning matrix assembled from J (the exact Jacobian) or from the
-  // first-order scheme (`first_order`), taken over (its diagonal gets iωV at
-  // each frequency; *P is null on return). With `pseudo_time` the solver is
-  // the pseudo-time Richardson iteration described above, otherwise GMRES +
-  // ILU of P(ω).
-  PetscErrorCode setup(MPI_Comm comm, BlockCsr J, const std::vector<double> &volume, const SweepSolverOptions &o,
-                       Mat *P, bool first_order, bool pseudo_time = false);
+  // J: ∂R/∂q in real blocks (the operator); P1: the first-order Jacobian
+  // when it is the preconditioning matrix (empty: J is); p_diag: a real
+  // per-cell diagonal added to the preconditioning matrix (V/Δτ of the
+  // pseudo-time marching; empty: none); volume: V per cell. With
+  // `pseudo_time` the solver is the pseudo-time Richardson iteration
+  // described above, otherwise GMRES + the block ILU of P(ω) (or the PETSc
+  // preconditioner -lfd_pc_type names, on the assembled P(ω)).
+  PetscErrorCode setup(MPI_Comm comm, BlockCsr J, BlockCsr P1, const std::vector<double> &p_diag,
+                       const std::vector<double> &volume, const SweepSolverOptions &o, bool pseudo_time = false);
   PetscErrorCode set_frequency(double omega);
   PetscErrorCode solve(Vec b, Vec x, SolveStats *stats);
   PetscErrorCode create_vectors(Vec *x, Vec *b) const;
   std::string description() const { return description_; }
 
+  // the PCSHELL callbacks of the block ILU
+  PetscErrorCode factor_block_ilu();
+  PetscErrorCode apply_block_ilu(Vec x, Vec y) const;
+
 private:
   MPI_Comm comm_ = MPI_COMM_NULL;
   ShiftedOperator op_;             // A(ω), the Krylov operator
-  Mat pc_mat_ = nullptr;           // preconditioning matrix, + iω V on its diagonal
+  BlockCsr P1_;                    // first-order Jacobian (if it preconditions)
+  const BlockCsr &pc_csr() const { return first_order_ ? P1_ : op_.matrix(); }
+  std::vector<double> volume_;
+  bool use_bilu_ = false;
+  BlockIlu bilu_;
+  Mat pc_mat_ = nullptr;           // assembled preconditioning matrix (PETSc PCs), + iω V on its diagonal
+  Mat pc_matrix() const { return pc_mat_ ? pc_mat_ : op_.shifted(); }
   double pc_mat_omega_ = 0.0;      // the ω now in pc_mat_'s diagonal
   Vec iV_ = nullptr, r_ = nullptr; // i·V on the diagonal; residual work vector
   KSP ksp_ = nullptr;

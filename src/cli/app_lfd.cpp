@@ -38,6 +38,11 @@ PetscErrorCode read_lfd_options(LfdOptions *o, bool quiet) {
   PetscCall(opt::get_int("-lfd_reuse_max_its", &o->solver.rebuild_iterations, 0, 100000));
   PetscCall(opt::get_real("-lfd_rtol", &o->solver.rtol, 1e-15, 1e-1));
   PetscCall(opt::get_int("-lfd_guess_basis", &o->solver.guess_basis, 0, 1000));
+  PetscCall(opt::get_int("-lfd_bilu_levels", &o->solver.bilu_levels, 0, 20));
+  PetscCall(opt::get_choice("-lfd_bilu_ordering", {"rcm", "nd", "natural", "qmd", "1wd"}, &o->solver.bilu_ordering));
+  std::string precision = o->solver.bilu_single ? "single" : "double";
+  PetscCall(opt::get_choice("-lfd_bilu_precision", {"single", "double"}, &precision));
+  o->solver.bilu_single = precision == "single";
   PetscCall(opt::get_bool("-lfd_pseudo_time", &o->pseudo_time));
   std::string pcm = o->first_order_pc ? "first_order" : "exact";
   PetscCall(opt::get_choice("-lfd_jacobian", {"exact", "first_order"}, &pcm));

@@ -75,29 +75,23 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
 
   // the preconditioning matrix: J itself, or the first-order Jacobian (+ V/Δτ
   // for the pseudo-time marching, Δτ the local step at CFL pseudo_cfl)
-  Mat P = nullptr;
-  const bool first_order = o.pseudo_time || o.first_order_pc;
-  if (first_order) {
+  BlockCsr J1;
+  std::vector<double> diag;
+  if (o.pseudo_time || o.first_order_pc) {
     Scheme<D> first = scheme;
     first.muscl.order = Reconstruction::FirstOrder;
-    BlockCsr J1 = flow_matrix_pattern(p.conn, NV, true);
+    J1 = flow_matrix_pattern(p.conn, NV, true);
     assemble_flow_jacobian<D>(p.conn, first, p.geom, qbar.data(), J1);
-    std::vector<PetscScalar> diag;
-    if (o.pseudo_time) {
-      const std::vector<double> rad = spectral_radius<D>(p, qbar.data());
-      for (std::size_t c = 0; c < p.conn.cells; ++c) diag.push_back(rad[c] / o.pseudo_cfl);
-    }
-    // PETSc's SOR (pseudo time) needs AIJ
-    PetscCall(flow_matrix_from_csr(comm, J1, o.pseudo_time ? diag.data() : nullptr, "lfd_", &P,
-                                   o.pseudo_time ? MATAIJ : nullptr));
-  } else {
-    PetscCall(flow_matrix_from_csr(comm, J, nullptr, "lfd_", &P));
+  }
+  if (o.pseudo_time) {
+    const std::vector<double> rad = spectral_radius<D>(p, qbar.data());
+    for (std::size_t c = 0; c < p.conn.cells; ++c) diag.push_back(rad[c] / o.pseudo_cfl);
   }
   summary->seconds_assembly = MPI_Wtime() - t0;
   PetscCall(PetscLogEventEnd(ev_assembly, 0, 0, 0, 0));
   FrequencySweepSolver solver;
   PetscCall(PetscLogEventBegin(ev_setup, 0, 0, 0, 0));
-  PetscCall(solver.setup(comm, std::move(J), p.geom.volume, o.solver, &P, first_order, o.pseudo_time));
+  PetscCall(solver.setup(comm, std::move(J), std::move(J1), diag, p.geom.volume, o.solver, o.pseudo_time));
   PetscCall(PetscLogEventEnd(ev_setup, 0, 0, 0, 0));
   summary->solver = solver.description();
   if (after_setup) PetscCall(after_setup());

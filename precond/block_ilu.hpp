@@ -1,0 +1,60 @@
+// Block ILU(k) of the frequency-domain preconditioning matrix
+//
+//   P(σ) = Jp + iσ V,   Jp real (∂R/∂q, or the first-order Jacobian),
+//
+// with NV×NV blocks, factored in double and stored in single precision.
+//
+// Why our own: in a GMRES iteration the triangular solves with the ILU
+// factors are the largest cost, and they are bound by the bytes of the
+// factors streamed from memory. A preconditioner only has to be close to
+// P⁻¹, not exact: storing the factors as complex<float> halves those bytes
+// while the Krylov iteration, the operator and every vector stay in double,
+// so the solution still meets the requested residual (checked as the true
+// residual). Factorization runs in double, row by row (IKJ), rounding each
+// finished row; the diagonal blocks are kept inverted. The fill pattern is
+// the standard level-of-fill ILU(k) of the block graph, in the ordering the
+// caller gives (PETSc's RCM, nested dissection, ...).
+//
+// PETSc-free; precond/frequency_sweep_solver.cpp wraps it as a PCSHELL.
+#pragma once
+
+#include <complex>
+#include <vector>
+
+#include "jacobian/jacobian_csr.hpp"
+
+namespace sdeu {
+
+class BlockIlu {
+public:
+  // Symbolic phase: fill pattern of ILU(levels) of the pattern of Jp in the
+  // ordering `perm` (perm[new] = old block row; empty: natural order).
+  void analyse(const BlockCsr &Jp, int levels, const std::vector<int> &perm, bool single_precision = true);
+
+  // Numeric phase: factors of Jp + iσ diag(V) (Jp on the analysed pattern).
+  // Throws std::runtime_error naming the block row when a pivot block is
+  // singular.
+  void factor(const BlockCsr &Jp, const std::vector<double> &volume, double sigma);
+
+  // x = (L U)⁻¹ b, both in the original ordering; x may not alias b.
+  void solve(const std::complex<double> *b, std::complex<double> *x) const;
+
+  std::size_t rows() const { return n_; }
+  std::size_t blocks() const { return col_.size(); }      // stored blocks of L + U (diagonal included)
+  std::size_t bytes() const;                              // of the stored factors
+  int levels() const { return levels_; }
+  bool single_precision() const { return single_; }
+
+private:
+  int nv_ = 0, levels_ = 0;
+  bool single_ = true;
+  std::size_t n_ = 0;
+  std::vector<int> perm_, iperm_;       // new → old, old → new
+  std::vector<int> row_, col_, diag_;   // factor pattern in the new ordering; diag_[i] = position of (i, i)
+  std::vector<int> src_;                // per position: index of the Jp block (−1: fill)
+  std::vector<std::complex<float>> f32_;  // factor blocks (single)
+  std::vector<std::complex<double>> f64_; // factor blocks (double)
+  mutable std::vector<std::complex<double>> work_;
+};
+
+} // namespace sdeu

@@ -1,0 +1,125 @@
+// The block ILU(k) of the frequency-domain preconditioner (precond/block_ilu):
+// with fill enough for the whole profile it is the exact LU (solves to
+// round-off in double storage, to single-precision round-off in float);
+// ILU(0) keeps the matrix pattern, ILU(k) adds the level-k fill of a 5-point
+// grid; any ordering gives the same exact LU; bad input names the problem.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "precond/block_ilu.hpp"
+
+using namespace sdeu;
+using cplx = std::complex<double>;
+
+namespace {
+
+// 5-point coupling of an ni × nj grid of cells, random nv×nv blocks, the
+// diagonal blocks made dominant (as V/Δt or iωV and upwinding make them)
+BlockCsr grid_matrix(int ni, int nj, int nv, unsigned seed) {
+  BlockCsr J;
+  J.nv = nv;
+  J.row.push_back(0);
+  for (int j = 0; j < nj; ++j)
+    for (int i = 0; i < ni; ++i) {
+      const int c = j * ni + i;
+      if (j > 0) J.col.push_back(c - ni);
+      if (i > 0) J.col.push_back(c - 1);
+      J.col.push_back(c);
+      if (i < ni - 1) J.col.push_back(c + 1);
+      if (j < nj - 1) J.col.push_back(c + ni);
+      J.row.push_back(int(J.col.size()));
+    }
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  J.val.resize(J.col.size() * nv * nv);
+  for (std::size_t r = 0; r < J.rows(); ++r)
+    for (int k = J.row[r]; k < J.row[r + 1]; ++k)
+      for (int m = 0; m < nv; ++m)
+        for (int n = 0; n < nv; ++n)
+          J.val[(std::size_t(k) * nv + m) * nv + n] = u(rng) + (J.col[k] == int(r) && m == n ? 6.0 : 0.0);
+  return J;
+}
+
+// ‖(J + iσV) x − b‖ / ‖b‖ for x = ILU⁻¹ b
+double residual_of_solve(const BlockIlu &ilu, const BlockCsr &J, const std::vector<double> &V, double sigma) {
+  const int nv = J.nv;
+  const std::size_t n = J.rows() * nv;
+  std::vector<cplx> b(n), x(n);
+  for (std::size_t i = 0; i < n; ++i) b[i] = cplx(std::sin(0.7 * i), std::cos(0.3 * i));
+  ilu.solve(b.data(), x.data());
+  double num = 0, den = 0;
+  for (std::size_t r = 0; r < J.rows(); ++r)
+    for (int m = 0; m < nv; ++m) {
+      cplx y = cplx(0.0, sigma * V[r]) * x[nv * r + m];
+      for (int k = J.row[r]; k < J.row[r + 1]; ++k)
+        for (int c = 0; c < nv; ++c) y += J.block(k)[m * nv + c] * x[nv * J.col[k] + c];
+      num += std::norm(y - b[nv * r + m]);
+      den += std::norm(b[nv * r + m]);
+    }
+  return std::sqrt(num / den);
+}
+
+} // namespace
+
+TEST(BlockIlu, FullFillIsTheExactLuInAnyOrdering) {
+  const BlockCsr J = grid_matrix(7, 5, 4, 1);
+  const std::vector<double> V(J.rows(), 0.3);
+  std::vector<int> shuffled(J.rows());
+  for (std::size_t i = 0; i < shuffled.size(); ++i) shuffled[i] = int((i * 11) % shuffled.size()); // 11 ⟂ 35
+  for (const auto &perm : {std::vector<int>{}, shuffled}) {
+    BlockIlu lu;
+    lu.analyse(J, 1000, perm, false);
+    lu.factor(J, V, 2.5);
+    EXPECT_LT(residual_of_solve(lu, J, V, 2.5), 1e-12);
+    // single-precision storage: exact to float round-off, and not better
+    BlockIlu lu32;
+    lu32.analyse(J, 1000, perm, true);
+    lu32.factor(J, V, 2.5);
+    const double r32 = residual_of_solve(lu32, J, V, 2.5);
+    EXPECT_LT(r32, 1e-5);
+    EXPECT_GT(r32, 1e-10);
+  }
+}
+
+TEST(BlockIlu, FillLevels) {
+  const BlockCsr J = grid_matrix(9, 6, 5, 2);
+  const std::vector<double> V(J.rows(), 1.0);
+  BlockIlu ilu0, ilu1, ilu2;
+  ilu0.analyse(J, 0, {});
+  ilu1.analyse(J, 1, {});
+  ilu2.analyse(J, 2, {});
+  EXPECT_EQ(ilu0.blocks(), J.col.size()); // no fill
+  // natural order on a 5-point grid: level 1 fills (i+1, j−1) and (i−1, j+1)
+  // of every interior cell, one new block per row above and below
+  EXPECT_EQ(ilu1.blocks(), J.col.size() + 2 * std::size_t(9 - 1) * (6 - 1));
+  EXPECT_GT(ilu2.blocks(), ilu1.blocks());
+  // more fill, better approximation of the inverse
+  double r[3];
+  int l = 0;
+  for (BlockIlu *p : {&ilu0, &ilu1, &ilu2}) {
+    p->factor(J, V, 0.5);
+    r[l++] = residual_of_solve(*p, J, V, 0.5);
+  }
+  EXPECT_GT(r[0], r[1]);
+  EXPECT_GT(r[1], r[2]);
+  EXPECT_GT(r[2], 1e-8); // still incomplete
+}
+
+TEST(BlockIlu, BadInputIsNamed) {
+  BlockCsr J = grid_matrix(4, 3, 4, 3);
+  const std::vector<double> V(J.rows(), 1.0);
+  BlockIlu ilu;
+  EXPECT_THROW(ilu.analyse(J, -1, {}), std::runtime_error);
+  EXPECT_THROW(ilu.analyse(J, 1, std::vector<int>(J.rows(), 0)), std::runtime_error); // not a permutation
+  ilu.analyse(J, 1, {});
+  for (int k = J.row[5]; k < J.row[6]; ++k) // row 5 all zero: a zero pivot without a shift
+    for (int e = 0; e < 16; ++e) J.val[std::size_t(k) * 16 + e] = 0.0;
+  try {
+    ilu.factor(J, V, 0.0);
+    FAIL() << "a singular pivot was not reported";
+  } catch (const std::runtime_error &e) {
+    EXPECT_NE(std::string(e.what()).find("row 5"), std::string::npos) << e.what();
+  }
+}
