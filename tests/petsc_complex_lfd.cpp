@@ -300,3 +300,39 @@ TEST(Lfd, InitialGuessFromEarlierSolutions) {
   // a new frequency: the combination is a real improvement on zero
   EXPECT_LT(warm[2].guess_residual, 0.5);
 }
+
+// sdeu's block ILU (the default preconditioner) against PETSc's ILU of the
+// assembled complex matrix, same fill level and RCM ordering: with factors in
+// double precision the two are the same preconditioner, so the Krylov
+// iterations match (up to round-off in the last one) and so do the answers;
+// with single-precision factors only the iteration may differ a little.
+TEST(Lfd, BlockIluIsPetscIlu) {
+  const Case c = parabolic_case();
+  LfdOptions o = tight_options();
+  o.k_red = {0.3, 1.2};
+  o.modes = {"pitch", "plunge"};
+  o.solver.policy = ReusePolicy::Frequency;
+  PetscOptionsSetValue(nullptr, "-lfd_pc_factor_levels", "1");
+  PetscOptionsSetValue(nullptr, "-lfd_pc_factor_mat_ordering_type", "rcm");
+  o.solver.bilu_single = false;
+  const auto ours = run(c, o);
+  o.solver.bilu_single = true;
+  const auto single = run(c, o);
+  PetscOptionsSetValue(nullptr, "-lfd_pc_type", "ilu");
+  const auto petsc = run(c, o);
+  PetscOptionsClearValue(nullptr, "-lfd_pc_type");
+  PetscOptionsClearValue(nullptr, "-lfd_pc_factor_levels");
+  PetscOptionsClearValue(nullptr, "-lfd_pc_factor_mat_ordering_type");
+  ASSERT_EQ(ours.size(), 4u);
+  ASSERT_EQ(petsc.size(), 4u);
+  for (std::size_t k = 0; k < ours.size(); ++k) {
+    EXPECT_NEAR(ours[k].linear_iterations, petsc[k].linear_iterations, 1) << "solve " << k;
+    EXPECT_NEAR(single[k].linear_iterations, petsc[k].linear_iterations, 3) << "solve " << k;
+    EXPECT_GT(petsc[k].linear_iterations, 3); // an incomplete factorization, not a direct solve
+    for (const auto *r : {&ours, &single}) {
+      EXPECT_LT(rel((*r)[k].CL, petsc[k].CL), 1e-8);
+      EXPECT_LT(rel((*r)[k].CM, petsc[k].CM), 1e-8);
+      EXPECT_LT((*r)[k].true_residual, 10 * o.solver.rtol);
+    }
+  }
+}

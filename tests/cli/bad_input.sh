@@ -9,6 +9,10 @@ expect_fail "misspelled solver option" "option -steady_ksp_typ .*did you mean -s
 expect_fail "solver option without prefix" "use -steady_ksp_type" "$SDEU" steady $SMALL -ksp_type gmres
 expect_fail "misspelled lfd option" "option -lfd_pc_factor_level .*did you mean -lfd_pc_factor_levels" \
   "$SDEU" lfd $SMALL -lfd_k_red 0.5 -output_dir o_opts -lfd_pc_factor_level 3
+expect_fail "unknown ILU ordering" "-lfd_pc_factor_mat_ordering_type foo: not a cell ordering" \
+  "$SDEU" lfd $SMALL -lfd_k_red 0.5 -output_dir o_opts -lfd_pc_factor_mat_ordering_type foo
+expect_fail "negative ILU fill level" "-lfd_pc_factor_levels -1: the fill level of the block ILU must be 0 to 20" \
+  "$SDEU" lfd $SMALL -lfd_k_red 0.5 -output_dir o_opts -lfd_pc_factor_levels -1
 # not bad input: a case file's ILU levels do not apply once -lfd_pc_type lu is chosen
 printf -- '-lfd_pc_factor_levels 3\n' > ilu.opts
 if out=$("$SDEU" lfd ilu.opts $SMALL -lfd_k_red 0.5 -output_dir o_opts -lfd_pc_type lu 2>&1) &&

@@ -1,0 +1,383 @@
+#include "precond/block_ilu.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <numeric>
+#include <type_traits>
+#include <stdexcept>
+#include <string>
+
+namespace sdeu {
+
+namespace {
+
+using cd = std::complex<double>;
+
+// The factorization and the solves are compiled twice, for x86-64-v3
+// (AVX2, FMA) and the baseline, and the loader picks what the CPU runs
+// (GCC function multiversioning): twice as fast where AVX2 exists, and
+// still correct where not.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define SDEU_MULTIVERSION __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define SDEU_MULTIVERSION
+#endif
+// the kernels are inlined into each clone, so they get its instruction set
+#define SDEU_INLINE inline __attribute__((always_inline))
+
+// A factor block is stored planar: its nv² real parts, then its nv² imaginary
+// parts, each column-major (a(m, n) at [n·nv + m]), as S (float or double).
+// The triangular solves keep their work vector planar as well (per cell and
+// right-hand side: nv real parts, then nv imaginary parts), so a block column
+// times a scalar is one short SIMD vector operation with no shuffles: the
+// solves are the hottest loop of a frequency sweep. The factorization works
+// in interleaved complex double and rounds each finished row into storage.
+// This file is compiled with -fcx-limited-range: complex products are the
+// plain formula, without the C99 Annex G inf/nan recovery (a library call per
+// product), which the finite factors never need.
+
+// entry e of the factor block at position p
+template <class S> inline cd entry(const S *F, std::size_t p, int e, int nb2) {
+  const S *a = F + 2 * std::size_t(nb2) * p;
+  return cd(double(a[e]), double(a[nb2 + e]));
+}
+
+// C = A B (C, A interleaved double, column-major; B the factor block at q)
+template <int NV, class S> inline void block_times(int nvr, const cd *A, const S *F, std::size_t q, cd *C) {
+  const int nv = NV ? NV : nvr, nb2 = nv * nv;
+  for (int n = 0; n < nv; ++n) {
+    cd *c = C + n * nv;
+    for (int m = 0; m < nv; ++m) c[m] = 0.0;
+    for (int k = 0; k < nv; ++k) {
+      const cd b = entry(F, q, n * nv + k, nb2);
+      const cd *a = A + k * nv;
+      for (int m = 0; m < nv; ++m) c[m] += a[m] * b;
+    }
+  }
+}
+
+// C −= A B (as block_times)
+template <int NV, class S> inline void block_times_sub(int nvr, const cd *A, const S *F, std::size_t q, cd *C) {
+  const int nv = NV ? NV : nvr, nb2 = nv * nv;
+  for (int n = 0; n < nv; ++n) {
+    cd *c = C + n * nv;
+    for (int k = 0; k < nv; ++k) {
+      const cd b = entry(F, q, n * nv + k, nb2);
+      const cd *a = A + k * nv;
+      for (int m = 0; m < nv; ++m) c[m] -= a[m] * b;
+    }
+  }
+}
+
+// --- the planar solve kernels ----------------------------------------------
+// y_r −= A x_r (or y_r = A y_r for the inverted diagonal) for every
+// right-hand side r; x, y planar (2·nv doubles per right-hand side, `stride`
+// apart). The 4×4 case (2D) uses four-wide vectors (AVX2 in the x86-64-v3
+// clone); the block is loaded once for all right-hand sides.
+typedef double v4d __attribute__((vector_size(32)));
+typedef float v4f __attribute__((vector_size(16)));
+SDEU_INLINE v4d load4(const double *p) {
+  v4d v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+SDEU_INLINE v4d load4(const float *p) {
+  v4f v;
+  std::memcpy(&v, p, sizeof v);
+  return __builtin_convertvector(v, v4d);
+}
+SDEU_INLINE void store4(double *p, v4d v) { std::memcpy(p, &v, sizeof v); }
+
+template <class S> SDEU_INLINE void sub4(const S *a, const double *x, double *y, int nrhs, std::size_t stride) {
+  v4d ar[4], ai[4];
+  for (int n = 0; n < 4; ++n) ar[n] = load4(a + 4 * n), ai[n] = load4(a + 16 + 4 * n);
+  for (int r = 0; r < nrhs; ++r, x += stride, y += stride) {
+    v4d yr = load4(y), yi = load4(y + 4);
+    for (int n = 0; n < 4; ++n) {
+      const double xr = x[n], xi = x[4 + n];
+      yr -= ar[n] * xr - ai[n] * xi;
+      yi -= ar[n] * xi + ai[n] * xr;
+    }
+    store4(y, yr), store4(y + 4, yi);
+  }
+}
+
+template <class S> SDEU_INLINE void diag4(const S *a, double *y, int nrhs, std::size_t stride) {
+  v4d ar[4], ai[4];
+  for (int n = 0; n < 4; ++n) ar[n] = load4(a + 4 * n), ai[n] = load4(a + 16 + 4 * n);
+  for (int r = 0; r < nrhs; ++r, y += stride) {
+    v4d tr = {0.0, 0.0, 0.0, 0.0}, ti = tr;
+    for (int n = 0; n < 4; ++n) {
+      const double xr = y[n], xi = y[4 + n];
+      tr += ar[n] * xr - ai[n] * xi;
+      ti += ar[n] * xi + ai[n] * xr;
+    }
+    store4(y, tr), store4(y + 4, ti);
+  }
+}
+
+// any block size (3D: 5×5)
+template <class S> SDEU_INLINE void sub_n(int nv, const S *a, const double *x, double *y, int nrhs, std::size_t stride) {
+  const int nb2 = nv * nv;
+  for (int r = 0; r < nrhs; ++r, x += stride, y += stride)
+    for (int n = 0; n < nv; ++n) {
+      const double xr = x[n], xi = x[nv + n];
+      for (int m = 0; m < nv; ++m) {
+        const double are = a[n * nv + m], aim = a[nb2 + n * nv + m];
+        y[m] -= are * xr - aim * xi;
+        y[nv + m] -= are * xi + aim * xr;
+      }
+    }
+}
+
+template <class S> SDEU_INLINE void diag_n(int nv, const S *a, double *y, int nrhs, std::size_t stride) {
+  const int nb2 = nv * nv;
+  double t[16];
+  for (int r = 0; r < nrhs; ++r, y += stride) {
+    for (int m = 0; m < 2 * nv; ++m) t[m] = 0.0;
+    for (int n = 0; n < nv; ++n) {
+      const double xr = y[n], xi = y[nv + n];
+      for (int m = 0; m < nv; ++m) {
+        const double are = a[n * nv + m], aim = a[nb2 + n * nv + m];
+        t[m] += are * xr - aim * xi;
+        t[nv + m] += are * xi + aim * xr;
+      }
+    }
+    for (int m = 0; m < 2 * nv; ++m) y[m] = t[m];
+  }
+}
+
+// in place inverse of a complex nv×nv block by Gauss–Jordan with partial
+// pivoting; false when singular (no usable pivot)
+bool invert_block(int nv, std::complex<double> *A) {
+  std::vector<std::complex<double>> M(A, A + nv * nv), I(nv * nv, 0.0);
+  for (int i = 0; i < nv; ++i) I[i * nv + i] = 1.0;
+  double scale = 0.0;
+  for (const auto &z : M) scale = std::max(scale, std::abs(z));
+  if (!(scale > 0.0) || !std::isfinite(scale)) return false;
+  for (int c = 0; c < nv; ++c) {
+    int p = c;
+    for (int r = c + 1; r < nv; ++r)
+      if (std::abs(M[r * nv + c]) > std::abs(M[p * nv + c])) p = r;
+    if (!(std::abs(M[p * nv + c]) > 1e-14 * scale)) return false;
+    if (p != c)
+      for (int k = 0; k < nv; ++k) std::swap(M[p * nv + k], M[c * nv + k]), std::swap(I[p * nv + k], I[c * nv + k]);
+    const std::complex<double> inv = 1.0 / M[c * nv + c];
+    for (int k = 0; k < nv; ++k) M[c * nv + k] *= inv, I[c * nv + k] *= inv;
+    for (int r = 0; r < nv; ++r) {
+      if (r == c) continue;
+      const std::complex<double> f = M[r * nv + c];
+      if (f == 0.0) continue;
+      for (int k = 0; k < nv; ++k) M[r * nv + k] -= f * M[c * nv + k], I[r * nv + k] -= f * I[c * nv + k];
+    }
+  }
+  std::copy(I.begin(), I.end(), A);
+  return true;
+}
+
+// returns the (original) block row of a singular pivot, or −1; no exception
+// leaves a multiversioned function (with GCC 12, one thrown through a target_clones function ended the program)
+template <int NV, class S>
+SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int> &row, const std::vector<int> &col,
+                 const std::vector<int> &diag, const std::vector<int> &src, const std::vector<int> &perm,
+                 const BlockCsr &Jp, const std::vector<double> &volume, double sigma, S *F) {
+  const int nv = NV ? NV : nvr, nb2 = nv * nv;
+  std::vector<int> pos(n, -1);
+  std::vector<cd> W, L(nb2), D(nb2);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int p0 = row[i], p1 = row[i + 1], len = p1 - p0;
+    W.assign(std::size_t(nb2) * len, 0.0);
+    for (int p = p0; p < p1; ++p) {
+      pos[col[p]] = p - p0;
+      if (src[p] >= 0) {
+        const double *a = Jp.block(src[p]); // row-major real
+        cd *w = W.data() + std::size_t(nb2) * (p - p0);
+        for (int m = 0; m < nv; ++m)
+          for (int k = 0; k < nv; ++k) w[k * nv + m] = a[m * nv + k];
+      }
+    }
+    cd *Wd = W.data() + std::size_t(nb2) * (diag[i] - p0);
+    for (int m = 0; m < nv; ++m) Wd[m * nv + m] += cd(0.0, sigma * volume[perm[i]]);
+    for (int p = p0; p < diag[i]; ++p) { // L part, ascending columns k < i
+      const int k = col[p];
+      cd *Wp = W.data() + std::size_t(nb2) * (p - p0);
+      block_times<NV, S>(nv, Wp, F, diag[k], L.data()); // L_ik = W_ik U_kk⁻¹
+      std::copy(L.begin(), L.end(), Wp);
+      for (int q = diag[k] + 1; q < row[k + 1]; ++q) {
+        const int j = pos[col[q]];
+        if (j >= 0) block_times_sub<NV, S>(nv, L.data(), F, q, W.data() + std::size_t(nb2) * j);
+      }
+    }
+    for (int m = 0; m < nv; ++m) // row-major for the inversion
+      for (int k = 0; k < nv; ++k) D[m * nv + k] = Wd[k * nv + m];
+    if (!invert_block(nv, D.data())) return perm[i];
+    for (int m = 0; m < nv; ++m)
+      for (int k = 0; k < nv; ++k) Wd[k * nv + m] = D[m * nv + k];
+    for (int p = p0; p < p1; ++p) { // planar storage
+      S *out = F + 2 * std::size_t(nb2) * p;
+      const cd *w = W.data() + std::size_t(nb2) * (p - p0);
+      for (int e = 0; e < nb2; ++e) out[e] = S(w[e].real()), out[nb2 + e] = S(w[e].imag());
+    }
+    for (int p = p0; p < p1; ++p) pos[col[p]] = -1;
+  }
+  return -1;
+}
+
+// (LU)⁻¹ for nrhs right-hand sides at once: y is the planar work vector,
+// [cell][rhs][re nv, im nv]
+template <int NV, class S>
+SDEU_MULTIVERSION void solve_rows(int nvr, std::size_t n, const std::vector<int> &row, const std::vector<int> &col,
+                                  const std::vector<int> &diag, const std::vector<int> &perm, const S *F,
+                                  const cd *const *b, int nrhs, double *y, cd *const *x) {
+  const int nv = NV ? NV : nvr, nb2 = nv * nv;
+  const std::size_t stride = 2 * std::size_t(nv), cell = stride * nrhs;
+  for (std::size_t i = 0; i < n; ++i) { // L y = P b (unit lower)
+    double *yi = y + cell * i;
+    for (int r = 0; r < nrhs; ++r) {
+      const cd *bi = b[r] + std::size_t(nv) * perm[i];
+      for (int m = 0; m < nv; ++m) yi[stride * r + m] = bi[m].real(), yi[stride * r + nv + m] = bi[m].imag();
+    }
+    for (int p = row[i]; p < diag[i]; ++p) {
+      if constexpr (NV == 4) sub4(F + 2 * std::size_t(nb2) * p, y + cell * col[p], yi, nrhs, stride);
+      else sub_n(nv, F + 2 * std::size_t(nb2) * p, y + cell * col[p], yi, nrhs, stride);
+    }
+  }
+  for (std::size_t i = n; i-- > 0;) { // U x = y, the diagonal blocks stored inverted
+    double *yi = y + cell * i;
+    for (int p = diag[i] + 1; p < row[i + 1]; ++p) {
+      if constexpr (NV == 4) sub4(F + 2 * std::size_t(nb2) * p, y + cell * col[p], yi, nrhs, stride);
+      else sub_n(nv, F + 2 * std::size_t(nb2) * p, y + cell * col[p], yi, nrhs, stride);
+    }
+    if constexpr (NV == 4) diag4(F + 2 * std::size_t(nb2) * diag[i], yi, nrhs, stride);
+    else diag_n(nv, F + 2 * std::size_t(nb2) * diag[i], yi, nrhs, stride);
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    for (int r = 0; r < nrhs; ++r) {
+      cd *xi = x[r] + std::size_t(nv) * perm[i];
+      const double *yi = y + cell * i + stride * r;
+      for (int m = 0; m < nv; ++m) xi[m] = cd(yi[m], yi[nv + m]);
+    }
+}
+
+} // namespace
+
+void BlockIlu::analyse(const BlockCsr &Jp, int levels, const std::vector<int> &perm, bool single_precision) {
+  if (levels < 0) throw std::runtime_error("block ILU: negative fill level " + std::to_string(levels));
+  if (Jp.nv < 1 || Jp.nv > 8) throw std::runtime_error("block ILU: block size " + std::to_string(Jp.nv) + " not in 1..8");
+  nv_ = Jp.nv;
+  n_ = Jp.rows();
+  levels_ = levels;
+  single_ = single_precision;
+  perm_ = perm;
+  if (perm_.empty()) {
+    perm_.resize(n_);
+    std::iota(perm_.begin(), perm_.end(), 0);
+  }
+  if (perm_.size() != n_) throw std::runtime_error("block ILU: ordering of the wrong size");
+  iperm_.assign(n_, -1);
+  for (std::size_t i = 0; i < n_; ++i) {
+    if (perm_[i] < 0 || std::size_t(perm_[i]) >= n_ || iperm_[perm_[i]] >= 0)
+      throw std::runtime_error("block ILU: the ordering is not a permutation");
+    iperm_[perm_[i]] = int(i);
+  }
+
+  // level-of-fill ILU(k): row i of the factor is row i of P plus the fill
+  // (i, j) from every eliminated k < i with lev(i,k) + lev(k,j) + 1 ≤ levels;
+  // the row is kept as a sorted linked list over column indices.
+  const int END = int(n_);
+  std::vector<int> next(n_ + 1), lev(n_), mark(n_, -1), srcidx(n_, -1), levs;
+  row_.assign(1, 0);
+  col_.clear();
+  diag_.assign(n_, -1);
+  src_.clear();
+  std::vector<std::pair<int, int>> orig;
+  for (std::size_t i = 0; i < n_; ++i) {
+    const int old = perm_[i];
+    orig.clear();
+    for (int k = Jp.row[old]; k < Jp.row[old + 1]; ++k) orig.emplace_back(iperm_[Jp.col[k]], k);
+    bool has_diag = false;
+    for (const auto &o : orig) has_diag |= o.first == int(i);
+    if (!has_diag) orig.emplace_back(int(i), -1);
+    std::sort(orig.begin(), orig.end());
+    int head = orig[0].first;
+    for (std::size_t a = 0; a < orig.size(); ++a) {
+      const int c = orig[a].first;
+      next[c] = a + 1 < orig.size() ? orig[a + 1].first : END;
+      lev[c] = 0;
+      mark[c] = int(i);
+      srcidx[c] = orig[a].second;
+    }
+    for (int k = head; k < int(i); k = next[k]) {
+      if (lev[k] >= levels) continue; // any fill through k would exceed the level
+      int prev = k;
+      for (int q = diag_[k] + 1; q < row_[k + 1]; ++q) {
+        const int j = col_[q], nl = lev[k] + levs[q] + 1;
+        if (nl > levels) continue;
+        if (mark[j] == int(i)) {
+          lev[j] = std::min(lev[j], nl);
+        } else {
+          while (next[prev] < j) prev = next[prev];
+          next[j] = next[prev];
+          next[prev] = j;
+          mark[j] = int(i);
+          lev[j] = nl;
+          srcidx[j] = -1;
+        }
+        prev = j;
+      }
+    }
+    for (int c = head; c != END; c = next[c]) {
+      if (c == int(i)) diag_[i] = int(col_.size());
+      col_.push_back(c);
+      levs.push_back(lev[c]);
+      src_.push_back(srcidx[c]);
+    }
+    row_.push_back(int(col_.size()));
+  }
+  const std::size_t values = 2 * std::size_t(nv_) * nv_ * col_.size(); // planar: re and im
+  f32_.clear();
+  f64_.clear();
+  if (single_) f32_.assign(values, 0.0f);
+  else f64_.assign(values, 0.0);
+}
+
+void BlockIlu::factor(const BlockCsr &Jp, const std::vector<double> &volume, double sigma) {
+  if (Jp.rows() != n_ || Jp.nv != nv_ || volume.size() != n_)
+    throw std::runtime_error("block ILU: factor() on a matrix other than the analysed one");
+  auto run = [&](auto *F) {
+    using S = std::remove_pointer_t<decltype(F)>;
+    switch (nv_) {
+    case 4: return factor_rows<4, S>(nv_, n_, row_, col_, diag_, src_, perm_, Jp, volume, sigma, F);
+    default: return factor_rows<0, S>(nv_, n_, row_, col_, diag_, src_, perm_, Jp, volume, sigma, F);
+    }
+  };
+  const int bad = single_ ? run(f32_.data()) : run(f64_.data());
+  if (bad >= 0)
+    throw std::runtime_error("block ILU: singular pivot block at row " + std::to_string(bad) +
+                             " (a zero or non-finite diagonal of the preconditioning matrix)");
+}
+
+void BlockIlu::solve(const std::complex<double> *b, std::complex<double> *x) const { solve(&b, &x, 1); }
+
+void BlockIlu::solve(const std::complex<double> *const *b, std::complex<double> *const *x, int nrhs) const {
+  if (nrhs < 1) return;
+  const std::size_t need = n_ * nv_ * 2 * std::size_t(nrhs);
+  if (work_.size() < need) work_.resize(need);
+  auto run = [&](const auto *F) {
+    using S = std::remove_const_t<std::remove_pointer_t<decltype(F)>>;
+    switch (nv_) {
+    case 4: solve_rows<4, S>(nv_, n_, row_, col_, diag_, perm_, F, b, nrhs, work_.data(), x); break;
+    default: solve_rows<0, S>(nv_, n_, row_, col_, diag_, perm_, F, b, nrhs, work_.data(), x);
+    }
+  };
+  if (single_) run(static_cast<const float *>(f32_.data()));
+  else run(static_cast<const double *>(f64_.data()));
+}
+
+std::size_t BlockIlu::bytes() const {
+  return f32_.size() * sizeof(float) + f64_.size() * sizeof(double) +
+         (col_.size() + src_.size() + row_.size() + diag_.size()) * sizeof(int);
+}
+
+} // namespace sdeu
