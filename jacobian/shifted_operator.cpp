@@ -1,6 +1,7 @@
 #include "jacobian/shifted_operator.hpp"
 
 #include <algorithm>
+#include <cstring>
 
 namespace sdeu {
 
@@ -10,6 +11,7 @@ struct ShellContext {
   const ShiftedOperator *op;
   bool shifted;
 };
+
 
 PetscErrorCode shell_mult(Mat A, Vec x, Vec y) {
   ShellContext *c;
@@ -27,29 +29,69 @@ PetscErrorCode shell_destroy(Mat A) {
   PetscFunctionReturn(0);
 }
 
-// y_b = Σ_c J_bc x_c + iσ V_b x_b for every block row b; x, y interleaved (re, im)
+// y_b = Σ_c J_bc x_c + iσ V_b x_b for every block row b and each of the m
+// stacked vectors (`stride` doubles apart); x, y interleaved (re, im)
 template <int NV>
 void mult_blocks(std::size_t nb, const int *row, const int *col, const double *val, const double *vol,
-                 double sigma, const double *x, double *y, int nv_runtime = NV) {
+                 double sigma, const double *x, double *y, int m, std::size_t stride, int nv_runtime = NV) {
   const int nv = NV > 0 ? NV : nv_runtime;
   double yr[8], yi[8];
-  for (std::size_t b = 0; b < nb; ++b) {
-    for (int m = 0; m < nv; ++m) yr[m] = yi[m] = 0.0;
-    for (int k = row[b]; k < row[b + 1]; ++k) {
-      const double *a = val + std::size_t(k) * nv * nv;
-      const double *xc = x + 2 * std::size_t(col[k]) * nv;
-      for (int m = 0; m < nv; ++m)
-        for (int n = 0; n < nv; ++n) {
-          yr[m] += a[m * nv + n] * xc[2 * n];
-          yi[m] += a[m * nv + n] * xc[2 * n + 1];
-        }
+  for (std::size_t b = 0; b < nb; ++b)
+    for (int r = 0; r < m; ++r) {
+      const double *xr_ = x + r * stride;
+      for (int q = 0; q < nv; ++q) yr[q] = yi[q] = 0.0;
+      for (int k = row[b]; k < row[b + 1]; ++k) {
+        const double *a = val + std::size_t(k) * nv * nv;
+        const double *xc = xr_ + 2 * std::size_t(col[k]) * nv;
+        for (int q = 0; q < nv; ++q)
+          for (int n = 0; n < nv; ++n) {
+            yr[q] += a[q * nv + n] * xc[2 * n];
+            yi[q] += a[q * nv + n] * xc[2 * n + 1];
+          }
+      }
+      const double w = sigma * vol[b];
+      const double *xb = xr_ + 2 * b * nv;
+      double *yb = y + r * stride + 2 * b * nv;
+      for (int q = 0; q < nv; ++q) {
+        yb[2 * q] = yr[q] - w * xb[2 * q + 1];
+        yb[2 * q + 1] = yi[q] + w * xb[2 * q];
+      }
     }
-    const double w = sigma * vol[b];
-    const double *xb = x + 2 * b * nv;
-    double *yb = y + 2 * b * nv;
-    for (int m = 0; m < nv; ++m) {
-      yb[2 * m] = yr[m] - w * xb[2 * m + 1];
-      yb[2 * m + 1] = yi[m] + w * xb[2 * m];
+}
+
+// The 4×4 (2D) case with four-wide vectors over the rows of a block: the
+// blocks are kept column-major (`colmajor`, a transposed copy), so column n
+// of a block times the scalar x_n (re, im broadcast) is one vector product
+// each; per block row the real and imaginary sums are interleaved into y once.
+// Compiled for x86-64-v3 (AVX2, FMA) and the baseline; the loader picks.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+#endif
+void mult_blocks4(std::size_t nb, const int *row, const int *col, const double *colmajor, const double *vol,
+                  double sigma, const double *x, double *y, int nrhs, std::size_t stride) {
+  typedef double v4d __attribute__((vector_size(32)));
+  for (int r = 0; r < nrhs; ++r) {
+    const double *xs = x + r * stride;
+    double *ys = y + r * stride;
+    for (std::size_t b = 0; b < nb; ++b) {
+      v4d yr = {0.0, 0.0, 0.0, 0.0}, yi = yr;
+      for (int k = row[b]; k < row[b + 1]; ++k) {
+        const double *a = colmajor + std::size_t(k) * 16;
+        const double *xc = xs + 8 * std::size_t(col[k]);
+        for (int n = 0; n < 4; ++n) {
+          v4d an;
+          std::memcpy(&an, a + 4 * n, 32);
+          yr += an * xc[2 * n];
+          yi += an * xc[2 * n + 1];
+        }
+      }
+      const double w = sigma * vol[b];
+      const double *xb = xs + 8 * b;
+      double *yb = ys + 8 * b;
+      for (int m = 0; m < 4; ++m) {
+        yb[2 * m] = yr[m] - w * xb[2 * m + 1];
+        yb[2 * m + 1] = yi[m] + w * xb[2 * m];
+      }
     }
   }
 }
@@ -72,14 +114,32 @@ PetscErrorCode ShiftedOperator::setup(MPI_Comm comm, BlockCsr J, const std::vect
   PetscCheck(J.rows() == volume.size(), comm, PETSC_ERR_ARG_SIZ, "operator with %zu block rows for %zu cells",
              J.rows(), volume.size());
   J_ = std::move(J);
-  volume_ = volume;
-  const PetscInt n = PetscInt(volume_.size()) * J_.nv;
-  for (Mat *M : {&shifted_, &jacobian_}) {
-    auto *ctx = new ShellContext{this, M == &shifted_};
-    PetscCall(MatCreateShell(comm, n, n, PETSC_DETERMINE, PETSC_DETERMINE, ctx, M));
-    PetscCall(MatShellSetOperation(*M, MATOP_MULT, (void (*)(void))shell_mult));
-    PetscCall(MatShellSetOperation(*M, MATOP_DESTROY, (void (*)(void))shell_destroy));
+  if (J_.nv == 4) { // the blocks column-major for the vector kernel
+    colmajor_.resize(J_.val.size());
+    for (std::size_t k = 0; k < J_.col.size(); ++k)
+      for (int m = 0; m < 4; ++m)
+        for (int n = 0; n < 4; ++n) colmajor_[16 * k + 4 * n + m] = J_.val[16 * k + 4 * m + n];
   }
+  volume_ = volume;
+  PetscCall(create_shell(comm, 1, true, &shifted_));
+  PetscCall(create_shell(comm, 1, false, &jacobian_));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode ShiftedOperator::create_shell(MPI_Comm comm, int m, bool shifted, Mat *A) const {
+  PetscFunctionBeginUser;
+  const PetscInt n = PetscInt(m) * PetscInt(volume_.size()) * J_.nv;
+  auto *ctx = new ShellContext{this, shifted};
+  PetscCall(MatCreateShell(comm, n, n, PETSC_DETERMINE, PETSC_DETERMINE, ctx, A));
+  PetscCall(MatShellSetOperation(*A, MATOP_MULT, (void (*)(void))shell_mult));
+  PetscCall(MatShellSetOperation(*A, MATOP_DESTROY, (void (*)(void))shell_destroy));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode ShiftedOperator::create_stacked(int m, Mat *A) const {
+  PetscFunctionBeginUser;
+  PetscCheck(m >= 1, PetscObjectComm((PetscObject)shifted_), PETSC_ERR_ARG_OUTOFRANGE, "%d stacked vectors", m);
+  PetscCall(create_shell(PetscObjectComm((PetscObject)shifted_), m, true, A));
   PetscFunctionReturn(0);
 }
 
@@ -93,18 +153,22 @@ PetscErrorCode ShiftedOperator::apply(double sigma, Vec x, Vec y) const {
   const double *xd = reinterpret_cast<const double *>(xx);
   double *yd = reinterpret_cast<double *>(yy);
   const std::size_t nb = volume_.size();
+  PetscInt len;
+  PetscCall(VecGetLocalSize(x, &len));
+  const int m = int(len / (PetscInt(nb) * J_.nv)); // stacked vectors
+  const std::size_t stride = 2 * nb * J_.nv;      // doubles per vector
   const int *row = J_.row.data(), *col = J_.col.data();
   const double *val = J_.val.data(), *vol = volume_.data();
   switch (J_.nv) {
-  case 4: mult_blocks<4>(nb, row, col, val, vol, sigma, xd, yd); break;
-  case 5: mult_blocks<5>(nb, row, col, val, vol, sigma, xd, yd); break;
-  default: mult_blocks<0>(nb, row, col, val, vol, sigma, xd, yd, J_.nv);
+  case 4: mult_blocks4(nb, row, col, colmajor_.data(), vol, sigma, xd, yd, m, stride); break;
+  case 5: mult_blocks<5>(nb, row, col, val, vol, sigma, xd, yd, m, stride); break;
+  default: mult_blocks<0>(nb, row, col, val, vol, sigma, xd, yd, m, stride, J_.nv);
   }
   PetscCall(VecRestoreArrayRead(x, &xx));
   PetscCall(VecRestoreArrayWrite(y, &yy));
   // 4 real flops per real block entry (re and im); PETSc counts complex
   // operations and multiplies by 4 in the complex build
-  PetscCall(PetscLogFlops(double(J_.val.size()) + double(volume_.size() * J_.nv)));
+  PetscCall(PetscLogFlops(m * (double(J_.val.size()) + double(volume_.size() * J_.nv))));
   PetscFunctionReturn(0);
 }
 

@@ -39,14 +39,20 @@ public:
   Mat jacobian() const { return jacobian_; }
   const BlockCsr &matrix() const { return J_; }
 
-  // y = (J + iσV) x
+  // A(ω) on m vectors stacked one after another (every mode of a frequency,
+  // solved together): an m·n shell matrix, destroyed by the caller.
+  PetscErrorCode create_stacked(int m, Mat *A) const;
+
+  // y = (J + iσV) x, for x and y of 1 or m stacked vectors
   PetscErrorCode apply(double sigma, Vec x, Vec y) const;
 
 private:
   BlockCsr J_;
+  std::vector<double> colmajor_; // J_'s blocks column-major (2D: the vector kernel)
   std::vector<double> volume_;
   double omega_ = 0.0;
   Mat shifted_ = nullptr, jacobian_ = nullptr;
+  PetscErrorCode create_shell(MPI_Comm comm, int m, bool shifted, Mat *A) const;
 };
 
 } // namespace sdeu

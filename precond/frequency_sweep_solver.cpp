@@ -3,6 +3,7 @@
 #include "jacobian/jacobian_assembly.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 
@@ -35,6 +36,10 @@ const char *reuse_policy_name(ReusePolicy p) {
 
 FrequencySweepSolver::~FrequencySweepSolver() {
   KSPDestroy(&ksp_);
+  KSPDestroy(&stacked_ksp_);
+  MatDestroy(&stacked_op_);
+  VecDestroy(&stacked_b_);
+  VecDestroy(&stacked_x_);
   MatDestroy(&pc_mat_);
   VecDestroy(&iV_);
   VecDestroy(&r_);
@@ -99,13 +104,20 @@ PetscErrorCode FrequencySweepSolver::apply_block_ilu(Vec x, Vec y) const {
   const PetscScalar *xx;
   PetscScalar *yy;
   PetscFunctionBeginUser;
+  PetscInt len;
+  PetscCall(VecGetLocalSize(x, &len));
+  const std::size_t n = pc_csr().rows() * pc_csr().nv;
+  const int m = int(std::size_t(len) / n); // 1, or the stacked modes
   PetscCall(VecGetArrayRead(x, &xx));
   PetscCall(VecGetArrayWrite(y, &yy));
-  bilu_.solve(xx, yy);
+  std::vector<const PetscScalar *> bs(m);
+  std::vector<PetscScalar *> xs(m);
+  for (int r = 0; r < m; ++r) bs[r] = xx + r * n, xs[r] = yy + r * n;
+  bilu_.solve(bs.data(), xs.data(), m);
   PetscCall(VecRestoreArrayRead(x, &xx));
   PetscCall(VecRestoreArrayWrite(y, &yy));
   // a complex multiply and add per stored factor entry (PETSc counts complex operations)
-  PetscCall(PetscLogFlops(2.0 * double(bilu_.blocks()) * pc_csr().nv * pc_csr().nv));
+  PetscCall(PetscLogFlops(2.0 * m * double(bilu_.blocks()) * pc_csr().nv * pc_csr().nv));
   PetscFunctionReturn(0);
 }
 
@@ -181,6 +193,7 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
     PetscCall(PCShellSetApply(pc, bilu_apply));
     pc_name = "sdeu block ILU(" + std::to_string(levels) + "), " + (o.bilu_single ? "single" : "double") +
               "-precision factors, " + ordering + " ordering";
+    pc_name_ = pc_name;
     PetscCall(PCShellSetName(pc, pc_name.c_str()));
   } else {
     PetscCall(PCSetType(pc, PCILU));
@@ -241,8 +254,11 @@ PetscErrorCode FrequencySweepSolver::set_frequency(double omega, int frequencies
   op_.set_frequency(omega);
   // the shell operator's values changed: assembling it gives it a new state,
   // which makes PCSetUp refactor (the block ILU's P(ω) is that operator's)
-  PetscCall(MatAssemblyBegin(op_.shifted(), MAT_FINAL_ASSEMBLY));
-  PetscCall(MatAssemblyEnd(op_.shifted(), MAT_FINAL_ASSEMBLY));
+  for (Mat A : {op_.shifted(), stacked_op_})
+    if (A) {
+      PetscCall(MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY));
+      PetscCall(MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY));
+    }
   // the imaginary diagonal moves from ω_old V to ω V; the real part is untouched
   if (pc_mat_) {
     PetscCall(VecCopy(iV_, r_));
@@ -268,29 +284,149 @@ PetscInt FrequencySweepSolver::reuse_limit() const {
 }
 
 PetscErrorCode FrequencySweepSolver::solve(Vec b, Vec x, SolveStats *s) {
-  PC pc;
-  PetscReal rtol, abstol, dtol, nb;
+  PetscReal nb;
   PetscFunctionBeginUser;
   *s = SolveStats{};
-  if (opt_.policy == ReusePolicy::None) stale_ = true;
-  PetscCall(KSPGetPC(ksp_, &pc));
-  PetscCall(KSPGetTolerances(ksp_, &rtol, &abstol, &dtol, nullptr));
   PetscCall(VecNorm(b, NORM_2, &nb));
-
   PetscCall(PetscLogEventBegin(ev_guess_, 0, 0, 0, 0));
   PetscCall(guess_.guess(omega_, b, x, &s->guess_residual));
   PetscCall(PetscLogEventEnd(ev_guess_, 0, 0, 0, 0));
-  bool nonzero = guess_.size() > 0;
+  auto true_residual = [&](double *res) -> PetscErrorCode {
+    PetscReal nr;
+    PetscFunctionBeginUser;
+    PetscCall(MatMult(op_.shifted(), x, r_));
+    PetscCall(VecAYPX(r_, -1.0, b));
+    PetscCall(VecNorm(r_, NORM_2, &nr));
+    *res = nb > 0 ? nr / nb : nr;
+    PetscFunctionReturn(0);
+  };
+  PetscCall(iterate(ksp_, op_.shifted(), pc_matrix(), b, x, guess_.size() > 0, true_residual, s));
+  PetscCall(guess_.add(x));
+  PetscFunctionReturn(0);
+}
 
+PetscErrorCode FrequencySweepSolver::solve_modes(int m, const Vec *b, Vec *x, SolveStats *s) {
+  PetscFunctionBeginUser;
+  if (m == 1 || !use_bilu_ || !opt_.stack_modes) {
+    for (int r = 0; r < m; ++r) PetscCall(solve(b[r], x[r], &s[r]));
+    PetscFunctionReturn(0);
+  }
+  PetscCall(solve_stacked(m, b, x, s));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FrequencySweepSolver::create_stacked(int m) {
+  PC pc;
+  PetscReal rtol, abstol, dtol;
+  PetscFunctionBeginUser;
+  stacked_m_ = m;
+  PetscCall(op_.create_stacked(m, &stacked_op_));
+  PetscCall(MatCreateVecs(stacked_op_, &stacked_x_, &stacked_b_));
+  PetscCall(KSPCreate(comm_, &stacked_ksp_));
+  PetscCall(KSPSetOptionsPrefix(stacked_ksp_, "lfd_"));
+  PetscCall(KSPSetType(stacked_ksp_, KSPGMRES));
+  PetscCall(KSPGMRESSetRestart(stacked_ksp_, 100));
+  PetscCall(KSPSetPCSide(stacked_ksp_, PC_RIGHT));
+  PetscCall(KSPGetPC(stacked_ksp_, &pc));
+  PetscCall(PCSetType(pc, PCSHELL));
+  PetscCall(PCShellSetContext(pc, this));
+  PetscCall(PCShellSetSetUp(pc, bilu_setup));
+  PetscCall(PCShellSetApply(pc, bilu_apply));
+  PetscCall(PCShellSetName(pc, pc_name_.c_str()));
+  PetscCall(KSPSetTolerances(stacked_ksp_, opt_.rtol, 1e-300, PETSC_DEFAULT, 2000));
+  PetscCall(KSPSetOperators(stacked_ksp_, stacked_op_, stacked_op_));
+  PetscCall(KSPSetFromOptions(stacked_ksp_));
+  // each mode's right-hand side is scaled to norm 1, so ‖R‖ ≤ (rtol/√m)·‖B‖
+  // = rtol bounds every mode's ‖r‖/‖b‖ by rtol
+  PetscCall(KSPGetTolerances(stacked_ksp_, &rtol, &abstol, &dtol, nullptr));
+  PetscCall(KSPSetTolerances(stacked_ksp_, rtol / std::sqrt(double(m)), abstol, dtol, max_its_));
+  new_frequency_ = true; // the stacked KSP sees the operators for the first time
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FrequencySweepSolver::solve_stacked(int m, const Vec *b, Vec *x, SolveStats *s) {
+  PetscFunctionBeginUser;
+  if (!stacked_ksp_) PetscCall(create_stacked(m));
+  PetscCheck(m == stacked_m_, comm_, PETSC_ERR_ARG_WRONG, "%d modes at this frequency, %d at the first", m, stacked_m_);
+  PetscInt n;
+  PetscCall(VecGetLocalSize(b[0], &n));
+  std::vector<PetscReal> nb(m);
+  PetscScalar *B, *X;
+  PetscCall(VecGetArrayWrite(stacked_b_, &B));
+  PetscCall(VecGetArrayWrite(stacked_x_, &X));
+  for (int r = 0; r < m; ++r) {
+    s[r] = SolveStats{};
+    PetscCall(VecNorm(b[r], NORM_2, &nb[r]));
+    PetscCall(PetscLogEventBegin(ev_guess_, 0, 0, 0, 0));
+    PetscCall(guess_.guess(omega_, b[r], x[r], &s[r].guess_residual));
+    PetscCall(PetscLogEventEnd(ev_guess_, 0, 0, 0, 0));
+    const PetscReal scale = nb[r] > 0 ? 1.0 / nb[r] : 1.0;
+    const PetscScalar *bb, *xx;
+    PetscCall(VecGetArrayRead(b[r], &bb));
+    PetscCall(VecGetArrayRead(x[r], &xx));
+    for (PetscInt i = 0; i < n; ++i) B[r * n + i] = scale * bb[i], X[r * n + i] = scale * xx[i];
+    PetscCall(VecRestoreArrayRead(b[r], &bb));
+    PetscCall(VecRestoreArrayRead(x[r], &xx));
+  }
+  PetscCall(VecRestoreArrayWrite(stacked_b_, &B));
+  PetscCall(VecRestoreArrayWrite(stacked_x_, &X));
+  // unscale into x[r]; every mode's own true residual, the worst decides
+  auto true_residual = [&](double *res) -> PetscErrorCode {
+    const PetscScalar *XX;
+    PetscFunctionBeginUser;
+    *res = 0.0;
+    PetscCall(VecGetArrayRead(stacked_x_, &XX));
+    for (int r = 0; r < m; ++r) {
+      PetscScalar *xx;
+      PetscReal nr;
+      const PetscReal scale = nb[r] > 0 ? nb[r] : 1.0;
+      PetscCall(VecGetArrayWrite(x[r], &xx));
+      for (PetscInt i = 0; i < n; ++i) xx[i] = scale * XX[r * n + i];
+      PetscCall(VecRestoreArrayWrite(x[r], &xx));
+      PetscCall(MatMult(op_.shifted(), x[r], r_));
+      PetscCall(VecAYPX(r_, -1.0, b[r]));
+      PetscCall(VecNorm(r_, NORM_2, &nr));
+      s[r].true_residual = nb[r] > 0 ? nr / nb[r] : nr;
+      *res = std::max(*res, s[r].true_residual);
+    }
+    PetscCall(VecRestoreArrayRead(stacked_x_, &XX));
+    PetscFunctionReturn(0);
+  };
+  SolveStats all;
+  PetscCall(iterate(stacked_ksp_, stacked_op_, stacked_op_, stacked_b_, stacked_x_, guess_.size() > 0, true_residual, &all));
+  for (int r = 0; r < m; ++r) {
+    const double res = s[r].true_residual, guess = s[r].guess_residual;
+    s[r] = all;
+    s[r].true_residual = res, s[r].guess_residual = guess;
+    s[r].preconditioner_built = all.preconditioner_built && r == 0; // one PC for the stacked modes
+    s[r].seconds_pc /= m, s[r].seconds_ksp /= m;
+    PetscCall(guess_.add(x[r]));
+  }
+  PetscFunctionReturn(0);
+}
+
+// One Krylov solve of A x = b (one mode, or the stacked modes) under the
+// reuse policy: the PC kept or rebuilt, a reused one given a bounded number of
+// iterations and rebuilt at this frequency when they do not suffice (the
+// solve then continues from the current iterate); the true residual checked.
+PetscErrorCode FrequencySweepSolver::iterate(KSP ksp, Mat A, Mat P, Vec b, Vec x, bool nonzero,
+                                             const std::function<PetscErrorCode(double *)> &true_residual,
+                                             SolveStats *s) {
+  PC pc;
+  PetscReal rtol, abstol, dtol;
+  PetscFunctionBeginUser;
+  if (opt_.policy == ReusePolicy::None) stale_ = true;
+  PetscCall(KSPGetPC(ksp, &pc));
+  PetscCall(KSPGetTolerances(ksp, &rtol, &abstol, &dtol, nullptr));
   for (int attempt = 0; attempt < 2; ++attempt) {
     // operators changed in place (new frequency): tell KSP, keep or rebuild the PC
-    PetscCall(KSPSetReusePreconditioner(ksp_, stale_ ? PETSC_FALSE : PETSC_TRUE));
-    if (new_frequency_ || stale_) PetscCall(KSPSetOperators(ksp_, op_.shifted(), pc_matrix()));
+    PetscCall(KSPSetReusePreconditioner(ksp, stale_ ? PETSC_FALSE : PETSC_TRUE));
+    if (new_frequency_ || stale_) PetscCall(KSPSetOperators(ksp, A, P));
     new_frequency_ = false;
     if (stale_) {
       double t0 = MPI_Wtime();
       PetscCall(PetscLogEventBegin(ev_pc_, 0, 0, 0, 0));
-      PetscCall(KSPSetUp(ksp_));
+      PetscCall(KSPSetUp(ksp));
       PetscCall(PCSetUp(pc));
       PetscCall(PetscLogEventEnd(ev_pc_, 0, 0, 0, 0));
       seconds_setup_ = MPI_Wtime() - t0;
@@ -303,38 +439,32 @@ PetscErrorCode FrequencySweepSolver::solve(Vec b, Vec x, SolveStats *s) {
     }
     // a PC from another frequency gets a bounded number of iterations
     const bool reused = pc_omega_ != omega_;
-    PetscCall(KSPSetTolerances(ksp_, rtol, abstol, dtol, reused ? reuse_limit() : max_its_));
-    PetscCall(KSPSetInitialGuessNonzero(ksp_, nonzero ? PETSC_TRUE : PETSC_FALSE));
+    PetscCall(KSPSetTolerances(ksp, rtol, abstol, dtol, reused ? reuse_limit() : max_its_));
+    PetscCall(KSPSetInitialGuessNonzero(ksp, nonzero ? PETSC_TRUE : PETSC_FALSE));
     double t0 = MPI_Wtime();
     PetscCall(PetscLogEventBegin(ev_solve_, 0, 0, 0, 0));
-    PetscCall(KSPSolve(ksp_, b, x));
+    PetscCall(KSPSolve(ksp, b, x));
     PetscCall(PetscLogEventEnd(ev_solve_, 0, 0, 0, 0));
     const double t_ksp = MPI_Wtime() - t0;
     s->seconds_ksp += t_ksp;
     PetscInt its;
     KSPConvergedReason reason;
-    PetscCall(KSPGetIterationNumber(ksp_, &its));
-    PetscCall(KSPGetConvergedReason(ksp_, &reason));
+    PetscCall(KSPGetIterationNumber(ksp, &its));
+    PetscCall(KSPGetConvergedReason(ksp, &reason));
     s->iterations += int(its);
-    // true residual
-    PetscReal nr;
-    PetscCall(MatMult(op_.shifted(), x, r_));
-    PetscCall(VecAYPX(r_, -1.0, b));
-    PetscCall(VecNorm(r_, NORM_2, &nr));
-    s->true_residual = nb > 0 ? nr / nb : nr;
+    PetscCall(true_residual(&s->true_residual));
     const bool ok = reason > 0 && s->true_residual <= 10.0 * opt_.rtol;
     if (ok && !reused && attempt == 0 && its > 0) fresh_its_ = int(its), seconds_per_it_ = t_ksp / double(its);
     if (ok) break;
     // a reused preconditioner that was not good enough: rebuild it at this
     // frequency and go on from the current iterate
-    PetscCheck(reused && !PetscIsNanReal(nr), comm_, PETSC_ERR_NOT_CONVERGED,
+    PetscCheck(reused && !PetscIsNanReal(s->true_residual), comm_, PETSC_ERR_NOT_CONVERGED,
                "frequency-domain linear solve did not converge (%s after %d iterations, true residual %.3e)",
                KSPConvergedReasons[reason], int(its), s->true_residual);
     stale_ = true;
     nonzero = true;
   }
   freq_its_ += s->iterations;
-  PetscCall(guess_.add(x));
   PetscFunctionReturn(0);
 }
 

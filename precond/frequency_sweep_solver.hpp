@@ -10,7 +10,8 @@
 // iωV on its diagonal in place at each frequency.
 //
 // Reuse of the preconditioner (-lfd_reuse):
-//   none      : rebuilt for every solve (every mode, every frequency)
+//   none      : rebuilt for every solve (every mode, every frequency; with
+//               -lfd_stack_modes the modes of a frequency are one solve)
 //   frequency : built once per frequency, shared by all modes there
 //   sweep     : built at the first frequency and kept across frequencies as
 //               long as it pays: a factor from a nearby ω is a good
@@ -49,6 +50,7 @@
 #include "precond/block_ilu.hpp"
 #include "precond/solution_space_guess.hpp"
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -73,6 +75,11 @@ struct SweepSolverOptions {
   int bilu_levels = 2;
   std::string bilu_ordering = "natural"; // a PETSc MatOrderingType
   bool bilu_single = true;               // factors stored in single precision
+  // the modes of a frequency in one stacked system (solve_modes); off, each
+  // mode starts from the solutions of the modes before it, which on the
+  // C-grids saves more than stacking does (bench/run_bench.py, table
+  // "Modes stacked or one by one")
+  bool stack_modes = false;
 };
 
 struct SolveStats {
@@ -103,6 +110,14 @@ public:
   // included (0: unknown, no look-ahead)
   PetscErrorCode set_frequency(double omega, int frequencies_left = 0);
   PetscErrorCode solve(Vec b, Vec x, SolveStats *stats);
+  // The m modes of the frequency, A(ω) x_r = b_r. With sdeu's block ILU they
+  // are stacked into one system of m·n unknowns (each right-hand side scaled
+  // to norm 1) and solved by one Krylov iteration, so every iteration streams
+  // the ILU factors once for all modes (the triangular solves are bound by
+  // memory bandwidth). Every mode's own true residual is
+  // checked; stats[r].iterations are the stacked solve's. Otherwise (a PETSc
+  // PC, the pseudo-time marching) the modes are solved one after another.
+  PetscErrorCode solve_modes(int m, const Vec *b, Vec *x, SolveStats *stats);
   PetscErrorCode create_vectors(Vec *x, Vec *b) const;
   std::string description() const { return description_; }
 
@@ -136,6 +151,15 @@ private:
   bool freq_built_ = false, freq_rebuilt_ = false; // PC built at the start of / during this frequency
   double seconds_per_it_ = 0.0, seconds_setup_ = 0.0;
   PetscInt reuse_limit() const;
+  PetscErrorCode iterate(KSP ksp, Mat A, Mat P, Vec b, Vec x, bool nonzero,
+                         const std::function<PetscErrorCode(double *)> &true_residual, SolveStats *s);
+  PetscErrorCode create_stacked(int m);
+  PetscErrorCode solve_stacked(int m, const Vec *b, Vec *x, SolveStats *s);
+  int stacked_m_ = 0;                // modes stacked (0: not yet)
+  Mat stacked_op_ = nullptr;         // A(ω) on m stacked vectors
+  KSP stacked_ksp_ = nullptr;
+  Vec stacked_b_ = nullptr, stacked_x_ = nullptr;
+  std::string pc_name_;
   SolutionSpaceGuess guess_;
   PetscLogEvent ev_pc_ = 0, ev_solve_ = 0, ev_guess_ = 0;
   std::string description_;

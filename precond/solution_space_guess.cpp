@@ -92,6 +92,19 @@ PetscErrorCode SolutionSpaceGuess::guess(double omega, Vec b, Vec x, double *rel
   double cc = 0.0;
   for (int i = 0; i < k; ++i) cc += PetscRealPart(c[i] * PetscConj(c[i]));
   *relative_residual = nb > 0.0 ? std::sqrt(std::max(0.0, double(nb) * nb - cc)) / nb : 0.0;
+  // below 1e-6 that difference has lost its digits (round-off of ‖b‖² is
+  // 1e-16 of it): then b − Q Qᴴ b itself, one more pass over the columns
+  if (nb > 0.0 && *relative_residual < 1e-6) {
+    Vec w;
+    PetscCall(VecDuplicate(b, &w));
+    PetscCall(VecCopy(b, w));
+    for (int i = 0; i < k; ++i) c[i] = -c[i];
+    PetscCall(VecMAXPY(w, k, c.data(), Q.data()));
+    PetscReal nr;
+    PetscCall(VecNorm(w, NORM_2, &nr));
+    PetscCall(VecDestroy(&w));
+    *relative_residual = nr / nb;
+  }
   PetscFunctionReturn(0);
 }
 

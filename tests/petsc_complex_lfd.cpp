@@ -306,25 +306,32 @@ TEST(Lfd, InitialGuessFromEarlierSolutions) {
 // double precision the two are the same preconditioner, so the Krylov
 // iterations match (up to round-off in the last one) and so do the answers;
 // with single-precision factors only the iteration may differ a little.
+// With two modes stacked (-lfd_stack_modes, one Krylov iteration for both):
+// the same answers, each mode to its own tolerance, in about as many
+// iterations as the harder mode alone.
 TEST(Lfd, BlockIluIsPetscIlu) {
   const Case c = parabolic_case();
   LfdOptions o = tight_options();
   o.k_red = {0.3, 1.2};
-  o.modes = {"pitch", "plunge"};
   o.solver.policy = ReusePolicy::Frequency;
   PetscOptionsSetValue(nullptr, "-lfd_pc_factor_levels", "1");
   PetscOptionsSetValue(nullptr, "-lfd_pc_factor_mat_ordering_type", "rcm");
-  o.solver.bilu_single = false;
-  const auto ours = run(c, o);
-  o.solver.bilu_single = true;
-  const auto single = run(c, o);
-  PetscOptionsSetValue(nullptr, "-lfd_pc_type", "ilu");
-  const auto petsc = run(c, o);
-  PetscOptionsClearValue(nullptr, "-lfd_pc_type");
+  auto runs = [&](bool petsc, bool single, std::vector<std::string> modes) {
+    o.modes = modes;
+    o.solver.bilu_single = single;
+    o.solver.stack_modes = modes.size() > 1 && !petsc;
+    if (petsc) PetscOptionsSetValue(nullptr, "-lfd_pc_type", "ilu");
+    const auto r = run(c, o);
+    PetscOptionsClearValue(nullptr, "-lfd_pc_type");
+    return r;
+  };
+  const auto ours = runs(false, false, {"pitch"}), single = runs(false, true, {"pitch"});
+  const auto petsc = runs(true, false, {"pitch"});
+  const auto stacked = runs(false, true, {"pitch", "plunge"}), one_by_one = runs(true, false, {"pitch", "plunge"});
   PetscOptionsClearValue(nullptr, "-lfd_pc_factor_levels");
   PetscOptionsClearValue(nullptr, "-lfd_pc_factor_mat_ordering_type");
-  ASSERT_EQ(ours.size(), 4u);
-  ASSERT_EQ(petsc.size(), 4u);
+  ASSERT_EQ(ours.size(), 2u);
+  ASSERT_EQ(petsc.size(), 2u);
   for (std::size_t k = 0; k < ours.size(); ++k) {
     EXPECT_NEAR(ours[k].linear_iterations, petsc[k].linear_iterations, 1) << "solve " << k;
     EXPECT_NEAR(single[k].linear_iterations, petsc[k].linear_iterations, 3) << "solve " << k;
@@ -334,5 +341,16 @@ TEST(Lfd, BlockIluIsPetscIlu) {
       EXPECT_LT(rel((*r)[k].CM, petsc[k].CM), 1e-8);
       EXPECT_LT((*r)[k].true_residual, 10 * o.solver.rtol);
     }
+  }
+  ASSERT_EQ(stacked.size(), 4u);
+  ASSERT_EQ(one_by_one.size(), 4u);
+  for (std::size_t k = 0; k < stacked.size(); ++k) {
+    EXPECT_LT(rel(stacked[k].CL, one_by_one[k].CL), 1e-8);
+    EXPECT_LT(rel(stacked[k].CM, one_by_one[k].CM), 1e-8);
+    EXPECT_LT(stacked[k].true_residual, 10 * o.solver.rtol);
+    const std::size_t f = k - k % 2; // the frequency's first mode
+    EXPECT_EQ(stacked[k].linear_iterations, stacked[f].linear_iterations); // one iteration for both
+    EXPECT_LE(stacked[k].linear_iterations,
+              std::max(one_by_one[f].linear_iterations, one_by_one[f + 1].linear_iterations) + 3);
   }
 }

@@ -40,6 +40,7 @@ PetscErrorCode read_lfd_options(LfdOptions *o, bool quiet) {
   PetscCall(opt::get_int("-lfd_guess_basis", &o->solver.guess_basis, 0, 1000));
   std::string precision = o->solver.bilu_single ? "single" : "double";
   PetscCall(opt::get_choice("-lfd_ilu_precision", {"single", "double"}, &precision));
+  PetscCall(opt::get_bool("-lfd_stack_modes", &o->solver.stack_modes));
   o->solver.bilu_single = precision == "single";
   PetscCall(opt::get_bool("-lfd_pseudo_time", &o->pseudo_time));
   std::string pcm = o->first_order_pc ? "first_order" : "exact";

@@ -95,35 +95,41 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
   PetscCall(PetscLogEventEnd(ev_setup, 0, 0, 0, 0));
   summary->solver = solver.description();
   if (after_setup) PetscCall(after_setup());
-  Vec x, b;
-  PetscCall(solver.create_vectors(&x, &b));
+  const std::size_t nm = modes.size();
+  std::vector<Vec> x(nm), b(nm);
+  for (std::size_t j = 0; j < nm; ++j) PetscCall(solver.create_vectors(&x[j], &b[j]));
 
   if (!o.quiet)
     PetscCall(PetscPrintf(comm, "  %8s %-10s %24s %24s %6s %8s %9s %7s %7s\n", "k_red", "mode", "CL (re, im)",
                           "CM (re, im)", "its", "guess", "residual", "sec", "left"));
-  const std::size_t total_solves = o.k_red.size() * modes.size();
+  const std::size_t total_solves = o.k_red.size() * nm;
   const double t_solves = MPI_Wtime();
   std::vector<double> re(qbar.size()), im(qbar.size()), wx(p.X.size());
+  std::vector<SolveStats> st(nm);
   for (std::size_t ik = 0; ik < o.k_red.size(); ++ik) {
     const double k = o.k_red[ik];
     const double omega = k * p.flow.mach; // ω c/a∞ with U∞ = M∞ a∞, c = 1
     PetscCall(solver.set_frequency(omega, int(o.k_red.size() - ik)));
-    for (std::size_t j = 0; j < modes.size(); ++j) {
-      const double tj = MPI_Wtime();
+    // the motion sources of all modes, solved together (one factorization)
+    const double t_freq = MPI_Wtime();
+    for (std::size_t j = 0; j < nm; ++j) {
       const MotionSource &S = source[j];
       PetscScalar *bb;
-      PetscCall(VecGetArray(b, &bb));
+      PetscCall(VecGetArray(b[j], &bb));
       for (std::size_t i = 0; i < qbar.size(); ++i)
         bb[i] = -PetscScalar(S.dR_dx[i], omega * (S.dR_dxdot[i] + S.dV_q[i]));
-      PetscCall(VecRestoreArray(b, &bb));
-      SolveStats st;
-      PetscCall(solver.solve(b, x, &st));
+      PetscCall(VecRestoreArray(b[j], &bb));
+    }
+    PetscCall(solver.solve_modes(int(nm), b.data(), x.data(), st.data()));
+    const double solve_share = (MPI_Wtime() - t_freq) / double(nm);
+    for (std::size_t j = 0; j < nm; ++j) {
+      const double tj = MPI_Wtime();
       const PetscScalar *xx;
-      PetscCall(VecGetArrayRead(x, &xx));
+      PetscCall(VecGetArrayRead(x[j], &xx));
       for (std::size_t i = 0; i < qbar.size(); ++i) re[i] = PetscRealPart(xx[i]), im[i] = PetscImaginaryPart(xx[i]);
       LfdEntry e;
       if (keep_fields) e.field.assign(xx, xx + qbar.size());
-      PetscCall(VecRestoreArrayRead(x, &xx));
+      PetscCall(VecRestoreArrayRead(x[j], &xx));
 
       // L̃ = [∂L/∂q Re q̃ + ∂L/∂x x̃] + i[∂L/∂q Im q̃ + ω ∂L/∂ẋ x̃]
       PetscCall(PetscLogEventBegin(ev_loads, 0, 0, 0, 0));
@@ -137,13 +143,13 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
       e.CD = cplx(t_re.CD, t_im.CD);
       e.CM = cplx(t_re.CM, t_im.CM);
       for (std::size_t f = 0; f < t_re.cp.size(); ++f) e.cp.push_back(cplx(t_re.cp[f], t_im.cp[f]));
-      for (std::size_t i = 0; i < modes.size(); ++i)
+      for (std::size_t i = 0; i < nm; ++i)
         e.generalized_force.push_back(cplx(t_re.generalized_force[i], t_im.generalized_force[i]));
-      e.linear_iterations = st.iterations;
-      e.true_residual = st.true_residual;
-      e.guess_residual = st.guess_residual;
-      e.preconditioner_built = st.preconditioner_built;
-      e.wall_seconds = MPI_Wtime() - tj;
+      e.linear_iterations = st[j].iterations;
+      e.true_residual = st[j].true_residual;
+      e.guess_residual = st[j].guess_residual;
+      e.preconditioner_built = st[j].preconditioner_built;
+      e.wall_seconds = solve_share + (MPI_Wtime() - tj);
       if (!o.quiet)
         PetscCall(PetscPrintf(comm, "  %8.4f %-10s (%10.5f, %10.5f) (%10.5f, %10.5f) %6d %8.1e %9.2e %7.3f %6.0fs%s\n", k,
                               e.mode.c_str(), e.CL.real(), e.CL.imag(), e.CM.real(), e.CM.imag(),
@@ -153,8 +159,10 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
       out->push_back(std::move(e));
     }
   }
-  PetscCall(VecDestroy(&x));
-  PetscCall(VecDestroy(&b));
+  for (std::size_t j = 0; j < nm; ++j) {
+    PetscCall(VecDestroy(&x[j]));
+    PetscCall(VecDestroy(&b[j]));
+  }
   summary->seconds_total = MPI_Wtime() - t_start;
   PetscFunctionReturn(0);
 }
