@@ -163,6 +163,16 @@ def section_steady(r, md, raw):
 REPEATS = 3
 
 
+def case_option(path, name, default):
+    """The value of option `name` in a case file (the last one given), or `default`."""
+    value = default
+    for line in open(os.path.join(ROOT, path)):
+        words = line.split("#", 1)[0].split()
+        if len(words) >= 2 and words[0] == name:
+            value = words[1]
+    return value
+
+
 def best_of(run, seconds, stale=None):
     """The run (json, peak RSS) with the least seconds(json) out of REPEATS; runs of a second vary
     by +-30 % on this machine. With `stale` (the result file), the file is removed before each run,
@@ -182,14 +192,15 @@ def best_of(run, seconds, stale=None):
 def section_lfd(r, md, raw):
     md.append("## Frequency domain on the paper grids\n")
     md.append("One frequency = both modes (pitch, plunge) at one k_red; the sweep = 10 frequencies x 2 modes, "
-              "the Krylov method and preconditioner of the case file (BiCGStab + ILU(3) of the first-order "
-              "Jacobian in RCM order on the C-grids, GMRES + ILU(1) of the exact Jacobian in RCM order on the "
-              "H-grid), the preconditioner reused across "
+              "the Krylov method and preconditioner of the case file (BiCGStab + sdeu's block ILU(2) of the "
+              "first-order Jacobian in RCM order on the C-grids, GMRES + its ILU(1) of the exact Jacobian in RCM "
+              "order on the H-grid; single-precision factors), the preconditioner reused across "
               "the sweep, each solve started from the best combination of the earlier solutions, the operator "
               "J + i omega V applied with J in real arithmetic, to the default "
               "relative residual 1e-5 (loads to about 1e-5). Ratios to the steady solve "
               "of the same case, measured in this run; every time is the best of %d runs.\n" % REPEATS)
     rows, its_rows, reuse_rows, ksp_rows, out = [], [], [], [], {}
+    pc_rows, fill_rows, stack_rows = [], [], []
     for name, c in CASES.items():
         steady, rss_s = best_of(lambda: r.run("steady", c["file"], "lfd_" + name, "-steady_write_vtk", "0"),
                                 lambda d: d["wall_seconds"])
@@ -220,6 +231,32 @@ def section_lfd(r, md, raw):
             d, _ = best_of(lambda: r.run("lfd", c["file"], "lfd_" + name, "-lfd_k_red", ks, "-lfd_write_vtk", "0",
                                          "-lfd_ksp_type", ksp), lambda d: d["wall_seconds"])
             ksp_rows.append([name, ksp, sum(e["linear_iterations"] for e in d["results"]), "%.2f" % d["wall_seconds"]])
+        # the preconditioner's implementation: sdeu's block ILU (single, double factors) against
+        # PETSc's ILU of the assembled complex matrix, same fill level and ordering
+        base = ["-lfd_write_vtk", "0"]
+        for label, opts in (("sdeu block ILU, single-precision factors (default)", []),
+                            ("sdeu block ILU, double-precision factors", ["-lfd_ilu_precision", "double"]),
+                            ("PETSc ILU (-lfd_pc_type ilu)", ["-lfd_pc_type", "ilu"])):
+            d1, _ = best_of(lambda: r.run("lfd", c["file"], "lfd_" + name, "-lfd_k_red", c["k_td"][0], *base, *opts),
+                            lambda d: d["wall_seconds"])
+            dn, _ = best_of(lambda: r.run("lfd", c["file"], "lfd_" + name, "-lfd_k_red", ks, *base, *opts),
+                            lambda d: d["wall_seconds"])
+            pc_rows.append([name, label, "%.3f" % d1["wall_seconds"], "%.2f" % dn["wall_seconds"],
+                            sum(e["linear_iterations"] for e in dn["results"])])
+        # the fill level around the case file's, and the modes stacked or one by one
+        level = int(case_option(c["file"], "-lfd_pc_factor_levels", "2"))
+        for lev in sorted({max(0, level - 1), level, level + 1}):
+            d, _ = best_of(lambda: r.run("lfd", c["file"], "lfd_" + name, "-lfd_k_red", ks, *base,
+                                         "-lfd_pc_factor_levels", lev), lambda d: d["wall_seconds"])
+            fill_rows.append([name, "ILU(%d)%s" % (lev, " (case file)" if lev == level else ""),
+                              sum(e["linear_iterations"] for e in d["results"]), "%.2f" % d["wall_seconds"]])
+        stacked = case_option(c["file"], "-lfd_stack_modes", "false")
+        for st in ("false", "true"):
+            d, _ = best_of(lambda: r.run("lfd", c["file"], "lfd_" + name, "-lfd_k_red", ks, *base,
+                                         "-lfd_stack_modes", st), lambda d: d["wall_seconds"])
+            stack_rows.append([name, ("stacked" if st == "true" else "one by one") + (" (case file)" if st == stacked else ""),
+                               sum(e["linear_iterations"] for e in d["results"]) // (2 if st == "true" else 1),
+                               "%.2f" % d["wall_seconds"]])
         out[name] = dict(steady=steady, one=one, sweep=sweep)
     md.append(table(["case", "cells", "Newton its", "steady s", "1 frequency s", "of which Jacobian + sources s",
                      "1 freq / steady", "10-freq sweep s", "sweep / steady", "each further freq / steady",
@@ -234,6 +271,18 @@ def section_lfd(r, md, raw):
     md.append("\n### Krylov method (10 frequencies x 2 modes, sweep reuse; best of %d runs)\n" % REPEATS)
     md.append("BiCGStab counts an iteration per two operator and two preconditioner applications, GMRES per one.\n")
     md.append(table(["case", "-lfd_ksp_type", "Krylov its (total)", "seconds"], ksp_rows) + "\n")
+    md.append("\n### Preconditioner implementation (same fill level and ordering; best of %d runs)\n" % REPEATS)
+    md.append("One frequency (2 modes) and the 10 x 2 sweep. sdeu's block ILU keeps its factors planar (re, im) and "
+              "applies them with vector kernels; in double precision it is the same preconditioner as PETSc's "
+              "(tests: Lfd.BlockIluIsPetscIlu).\n")
+    md.append(table(["case", "preconditioner", "1 frequency s", "sweep s", "Krylov its (sweep)"], pc_rows) + "\n")
+    md.append("\n### ILU fill level (10 frequencies x 2 modes; best of %d runs)\n" % REPEATS)
+    md.append(table(["case", "preconditioner", "Krylov its (total)", "seconds"], fill_rows) + "\n")
+    md.append("\n### Modes stacked or one by one (-lfd_stack_modes; 10 frequencies x 2 modes; best of %d runs)\n" % REPEATS)
+    md.append("Stacked: both modes of a frequency in one Krylov iteration (the factors streamed once per application "
+              "for both; iterations counted once). One by one: each mode starts from the best combination of the "
+              "solutions so far, the other mode's at the same frequency included.\n")
+    md.append(table(["case", "modes", "Krylov its", "seconds"], stack_rows) + "\n")
     raw["lfd"] = out
 
 
