@@ -71,13 +71,11 @@ PetscErrorCode block_ordering(const BlockCsr &P, const char *type, std::vector<i
   PetscFunctionBeginUser;
   perm->clear();
   if (!std::strcmp(type, MATORDERINGNATURAL)) PetscFunctionReturn(0);
-  std::vector<PetscInt> nnz(n);
-  for (PetscInt r = 0; r < n; ++r) nnz[r] = P.row[r + 1] - P.row[r];
-  PetscCall(MatCreateSeqAIJ(PETSC_COMM_SELF, n, n, 0, nnz.data(), &G));
-  for (PetscInt r = 0; r < n; ++r)
-    for (int k = P.row[r]; k < P.row[r + 1]; ++k) PetscCall(MatSetValue(G, r, P.col[k], 1.0, INSERT_VALUES));
-  PetscCall(MatAssemblyBegin(G, MAT_FINAL_ASSEMBLY));
-  PetscCall(MatAssemblyEnd(G, MAT_FINAL_ASSEMBLY));
+  // the block pattern as a scalar AIJ matrix on our own index arrays (no
+  // insertion one entry at a time)
+  std::vector<PetscInt> ia(P.row.begin(), P.row.end()), ja(P.col.begin(), P.col.end());
+  std::vector<PetscScalar> one(ja.size(), 1.0);
+  PetscCall(MatCreateSeqAIJWithArrays(PETSC_COMM_SELF, n, n, ia.data(), ja.data(), one.data(), &G));
   PetscCall(MatGetOrdering(G, type, &rperm, &cperm));
   const PetscInt *idx;
   PetscCall(ISGetIndices(rperm, &idx));
