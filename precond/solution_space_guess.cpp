@@ -1,5 +1,6 @@
 #include "precond/solution_space_guess.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace sdeu {
@@ -23,10 +24,10 @@ PetscErrorCode SolutionSpaceGuess::add(Vec x) {
   PetscFunctionBeginUser;
   if (capacity_ == 0) PetscFunctionReturn(0);
   Vec keep, jx;
-  if (int(X_.size()) == capacity_) { // recycle the oldest pair
+  if (int(X_.size()) >= capacity_ && !qr_valid_) { // recycle the oldest pair
     keep = X_.front(), jx = JX_.front();
     X_.erase(X_.begin()), JX_.erase(JX_.begin());
-  } else {
+  } else { // a new column (beyond capacity only while the QR of this frequency is kept)
     PetscCall(VecDuplicate(x, &keep));
     PetscCall(VecDuplicate(x, &jx));
     Vec w;
@@ -37,6 +38,51 @@ PetscErrorCode SolutionSpaceGuess::add(Vec x) {
   PetscCall(MatMult(J_, keep, jx));
   X_.push_back(keep);
   JX_.push_back(jx);
+  if (qr_valid_) PetscCall(append_column(X_.size() - 1));
+  PetscFunctionReturn(0);
+}
+
+// Column j: w = A(ω) x_j = J x_j + iω V x_j, orthogonalized against Q by
+// classical Gram–Schmidt with one reorthogonalization; a column (nearly) in
+// the span of the earlier ones is dropped.
+PetscErrorCode SolutionSpaceGuess::append_column(std::size_t j) {
+  PetscFunctionBeginUser;
+  Vec w = W_[j];
+  PetscCall(VecPointwiseMult(w, iV_, X_[j]));
+  PetscCall(VecAYPX(w, PetscScalar(qr_omega_), JX_[j]));
+  PetscReal n0, nj;
+  PetscCall(VecNorm(w, NORM_2, &n0));
+  const int k = int(Q_.size());
+  std::vector<PetscScalar> r(k + 1, 0.0), h(k);
+  for (int pass = 0; pass < 2 && k > 0; ++pass) {
+    PetscCall(VecMDot(w, k, Q_.data(), h.data()));
+    for (int i = 0; i < k; ++i) r[i] += h[i], h[i] = -h[i];
+    PetscCall(VecMAXPY(w, k, h.data(), Q_.data()));
+  }
+  PetscCall(VecNorm(w, NORM_2, &nj));
+  if (!(n0 > 0.0) || nj < 1e-10 * n0) PetscFunctionReturn(0);
+  PetscCall(VecScale(w, 1.0 / nj));
+  r[k] = nj;
+  Q_.push_back(w);
+  Xq_.push_back(X_[j]);
+  R_.push_back(std::move(r));
+  PetscFunctionReturn(0);
+}
+
+// The QR of A(ω)X afresh, the basis first trimmed to `capacity` (the oldest
+// solutions dropped).
+PetscErrorCode SolutionSpaceGuess::factor(double omega) {
+  PetscFunctionBeginUser;
+  while (int(X_.size()) > capacity_) {
+    PetscCall(VecDestroy(&X_.front()));
+    PetscCall(VecDestroy(&JX_.front()));
+    PetscCall(VecDestroy(&W_.back()));
+    X_.erase(X_.begin()), JX_.erase(JX_.begin()), W_.pop_back();
+  }
+  Q_.clear(), Xq_.clear(), R_.clear();
+  qr_omega_ = omega;
+  for (std::size_t j = 0; j < X_.size(); ++j) PetscCall(append_column(j));
+  qr_valid_ = true;
   PetscFunctionReturn(0);
 }
 
@@ -44,47 +90,20 @@ PetscErrorCode SolutionSpaceGuess::guess(double omega, Vec b, Vec x, double *rel
   PetscFunctionBeginUser;
   PetscCall(VecSet(x, 0.0));
   *relative_residual = 1.0;
-  const int m = int(X_.size());
-  if (m == 0) PetscFunctionReturn(0);
-
-  // QR of A(ω)X by classical Gram–Schmidt with one reorthogonalization;
-  // a column (nearly) in the span of the earlier ones is dropped.
-  std::vector<Vec> Q, Xq;                         // kept orthonormal columns, their solutions
-  std::vector<PetscScalar> R(std::size_t(m) * m); // R(i, j) = R[i*m + j], over kept columns
-  std::vector<PetscScalar> h(m);
-  for (int j = 0; j < m; ++j) {
-    Vec w = W_[j];
-    PetscCall(VecPointwiseMult(w, iV_, X_[j]));
-    PetscCall(VecAYPX(w, PetscScalar(omega), JX_[j])); // w = J x_j + iω V x_j
-    PetscReal n0, nj;
-    PetscCall(VecNorm(w, NORM_2, &n0));
-    const int k = int(Q.size());
-    const int col = k;
-    for (int i = 0; i < k; ++i) R[std::size_t(i) * m + col] = 0.0;
-    for (int pass = 0; pass < 2 && k > 0; ++pass) {
-      PetscCall(VecMDot(w, k, Q.data(), h.data()));
-      for (int i = 0; i < k; ++i) R[std::size_t(i) * m + col] += h[i], h[i] = -h[i];
-      PetscCall(VecMAXPY(w, k, h.data(), Q.data()));
-    }
-    PetscCall(VecNorm(w, NORM_2, &nj));
-    if (!(n0 > 0.0) || nj < 1e-10 * n0) continue;
-    PetscCall(VecScale(w, 1.0 / nj));
-    R[std::size_t(col) * m + col] = nj;
-    Q.push_back(w);
-    Xq.push_back(X_[j]);
-  }
-  const int k = int(Q.size());
+  if (X_.empty()) PetscFunctionReturn(0);
+  if (!qr_valid_ || omega != qr_omega_) PetscCall(factor(omega));
+  const int k = int(Q_.size());
   if (k == 0) PetscFunctionReturn(0);
 
   // y = R⁻¹ Qᴴ b
   std::vector<PetscScalar> c(k), y(k);
-  PetscCall(VecMDot(b, k, Q.data(), c.data()));
+  PetscCall(VecMDot(b, k, Q_.data(), c.data()));
   for (int i = k - 1; i >= 0; --i) {
     PetscScalar s = c[i];
-    for (int l = i + 1; l < k; ++l) s -= R[std::size_t(i) * m + l] * y[l];
-    y[i] = s / R[std::size_t(i) * m + i];
+    for (int l = i + 1; l < k; ++l) s -= R_[l][i] * y[l];
+    y[i] = s / R_[i][i];
   }
-  PetscCall(VecMAXPY(x, k, y.data(), Xq.data()));
+  PetscCall(VecMAXPY(x, k, y.data(), Xq_.data()));
 
   // ‖b − A x0‖² = ‖b‖² − ‖Qᴴ b‖² (the part of b outside the span)
   PetscReal nb;
@@ -99,7 +118,7 @@ PetscErrorCode SolutionSpaceGuess::guess(double omega, Vec b, Vec x, double *rel
     PetscCall(VecDuplicate(b, &w));
     PetscCall(VecCopy(b, w));
     for (int i = 0; i < k; ++i) c[i] = -c[i];
-    PetscCall(VecMAXPY(w, k, c.data(), Q.data()));
+    PetscCall(VecMAXPY(w, k, c.data(), Q_.data()));
     PetscReal nr;
     PetscCall(VecNorm(w, NORM_2, &nr));
     PetscCall(VecDestroy(&w));

@@ -16,6 +16,11 @@
 // share its slowly converging global components (the acoustic and wake
 // modes that ILU does not capture), so GMRES starts well below ‖b‖.
 //
+// The QR is kept while the frequency stays: the next mode at the same ω
+// appends the solution just found as one more column (one Gram–Schmidt
+// step) instead of factoring again; the basis may then hold a few more than
+// `capacity` solutions until the frequency changes.
+//
 // The guess changes only the starting point: the solve still ends at the
 // same true-residual tolerance, so the results do not depend on it beyond
 // that tolerance.
@@ -51,6 +56,14 @@ private:
   Vec iV_ = nullptr;
   int capacity_ = 0;
   std::vector<Vec> X_, JX_, W_; // solutions, J times them, work columns of A(ω)X
+  // the QR of A(ω)X at qr_omega_: orthonormal columns Q (some of W_), their
+  // solutions, R column by column
+  bool qr_valid_ = false;
+  double qr_omega_ = 0.0;
+  std::vector<Vec> Q_, Xq_;
+  std::vector<std::vector<PetscScalar>> R_;
+  PetscErrorCode factor(double omega);
+  PetscErrorCode append_column(std::size_t j); // column j of X_ onto the QR
 };
 
 } // namespace sdeu
