@@ -193,14 +193,14 @@ def section_lfd(r, md, raw):
     md.append("## Frequency domain on the paper grids\n")
     md.append("One frequency = both modes (pitch, plunge) at one k_red; the sweep = 10 frequencies x 2 modes, "
               "the Krylov method and preconditioner of the case file (BiCGStab + sdeu's block ILU(2) of the "
-              "first-order Jacobian in RCM order on the C-grids, GMRES + its ILU(1) of the exact Jacobian in RCM "
+              "compact exact Jacobian in RCM order on the C-grids, GMRES + its ILU(1) of the exact Jacobian in RCM "
               "order on the H-grid; single-precision factors), the preconditioner reused across "
               "the sweep, each solve started from the best combination of the earlier solutions, the operator "
               "J + i omega V applied with J in real arithmetic, to the default "
               "relative residual 1e-5 (loads to about 1e-5). Ratios to the steady solve "
               "of the same case, measured in this run; every time is the best of %d runs.\n" % REPEATS)
     rows, its_rows, reuse_rows, ksp_rows, out = [], [], [], [], {}
-    pc_rows, fill_rows, stack_rows = [], [], []
+    pc_rows, fill_rows, stack_rows, pcm_rows = [], [], [], []
     for name, c in CASES.items():
         steady, rss_s = best_of(lambda: r.run("steady", c["file"], "lfd_" + name, "-steady_write_vtk", "0"),
                                 lambda d: d["wall_seconds"])
@@ -243,6 +243,22 @@ def section_lfd(r, md, raw):
                             lambda d: d["wall_seconds"])
             pc_rows.append([name, label, "%.3f" % d1["wall_seconds"], "%.2f" % dn["wall_seconds"],
                             sum(e["linear_iterations"] for e in dn["results"])])
+        # the preconditioning matrix: the exact Jacobian, the first-order one, the compact compression
+        pcm_case = case_option(c["file"], "-lfd_jacobian", "exact")
+        for pcm in ("exact", "first_order", "compact"):
+            sub = "lfd_%s_%s" % (name, pcm)
+            res = []
+            for k in (c["k_td"][0], ks):
+                d, _ = best_of(lambda: r.run("lfd", c["file"], sub, "-lfd_k_red", k, *base, "-lfd_jacobian", pcm,
+                                             check=False), lambda d: d["wall_seconds"],
+                               stale=os.path.join(r.scratch, sub, "lfd.json"))
+                res.append(d)
+            label = pcm + (" (case file)" if pcm == pcm_case else "")
+            if res[0] is None or res[1] is None:
+                pcm_rows.append([name, label, "does not converge", "", ""])
+            else:
+                pcm_rows.append([name, label, "%.3f" % res[0]["wall_seconds"], "%.2f" % res[1]["wall_seconds"],
+                                 sum(e["linear_iterations"] for e in res[1]["results"])])
         # the fill level around the case file's, and the modes stacked or one by one
         level = int(case_option(c["file"], "-lfd_pc_factor_levels", "2"))
         for lev in sorted({max(0, level - 1), level, level + 1}):
@@ -276,6 +292,11 @@ def section_lfd(r, md, raw):
               "applies them with vector kernels; in double precision it is the same preconditioner as PETSc's "
               "(tests: Lfd.BlockIluIsPetscIlu).\n")
     md.append(table(["case", "preconditioner", "1 frequency s", "sweep s", "Krylov its (sweep)"], pc_rows) + "\n")
+    md.append("\n### Preconditioning matrix (-lfd_jacobian; same ILU; best of %d runs)\n" % REPEATS)
+    md.append("exact: the Jacobian itself; first_order: the first-order scheme's Jacobian (a second Jacobian "
+              "pass); compact: the exact Jacobian with each coupling to a next-but-one cell added to the face "
+              "neighbour in between (block row sums kept, no second pass).\n")
+    md.append(table(["case", "-lfd_jacobian", "1 frequency s", "sweep s", "Krylov its (sweep)"], pcm_rows) + "\n")
     md.append("\n### ILU fill level (10 frequencies x 2 modes; best of %d runs)\n" % REPEATS)
     md.append(table(["case", "preconditioner", "Krylov its (total)", "seconds"], fill_rows) + "\n")
     md.append("\n### Modes stacked or one by one (-lfd_stack_modes; 10 frequencies x 2 modes; best of %d runs)\n" % REPEATS)

@@ -64,4 +64,26 @@ template void assemble_flow_jacobian<2>(const Connectivity &, const Scheme<2> &,
 template void assemble_flow_jacobian<3>(const Connectivity &, const Scheme<3> &, const Geometry<double> &,
                                         const double *, BlockCsr &);
 
+BlockCsr compact_jacobian(const BlockCsr &J, BlockCsr P) {
+  if (J.nv != P.nv || J.rows() != P.rows())
+    throw std::invalid_argument("compact_jacobian: the compact pattern is not that of the Jacobian's grid");
+  const std::size_t nb = std::size_t(J.nv) * J.nv;
+  std::fill(P.val.begin(), P.val.end(), 0.0);
+  P.val.resize(P.col.size() * nb, 0.0);
+  for (std::size_t r = 0; r < J.rows(); ++r) {
+    const int diag = P.find(int(r), int(r));
+    for (int k = J.row[r]; k < J.row[r + 1]; ++k) {
+      const int c = J.col[k];
+      int to = P.find(int(r), c);
+      for (int q = P.row[r]; to < 0 && q < P.row[r + 1]; ++q) // the face neighbour between r and c
+        if (P.col[q] != int(r) && P.find(P.col[q], c) >= 0) to = q;
+      if (to < 0) to = diag;
+      const double *a = J.block(k);
+      double *d = P.val.data() + std::size_t(to) * nb;
+      for (std::size_t e = 0; e < nb; ++e) d[e] += a[e];
+    }
+  }
+  return P;
+}
+
 } // namespace sdeu

@@ -36,4 +36,14 @@ template <int D>
 void assemble_flow_jacobian(const Connectivity &conn, const Scheme<D> &s, const Geometry<double> &g, const double *q,
                             BlockCsr &J);
 
+// The exact Jacobian J compressed onto the compact pattern P (that of
+// flow_matrix_pattern(conn, nv, true): each cell and its face neighbours), a
+// preconditioning matrix: the coupling of row r to a cell c two cells away
+// along a grid line (the MUSCL stencil's LL or RR) is added to the cell m in
+// between, the face neighbour that r and c share. Each block row keeps its
+// sum (exact for a constant perturbation), and no second Jacobian pass is
+// needed, unlike the first-order Jacobian. A coupling with no such m (none on
+// structured grids) goes to the diagonal. Returns P with those values.
+BlockCsr compact_jacobian(const BlockCsr &J, BlockCsr P);
+
 } // namespace sdeu

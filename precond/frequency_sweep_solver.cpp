@@ -135,7 +135,7 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
   PetscCall(PetscLogEventRegister("LfdGuess", id, &ev_guess_));
   const int nv = J.nv;
   PetscCall(op_.setup(comm, std::move(J), volume));
-  first_order_ = P1.rows() > 0;
+  own_pc_matrix_ = P1.rows() > 0;
   P1_ = std::move(P1);
   pc_mat_omega_ = 0.0;
   PetscCall(MatCreateVecs(op_.shifted(), &iV_, &r_));
@@ -229,7 +229,7 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
   PetscCall(KSPGetType(ksp_, &kt));
   PetscCall(PCGetType(pc, &pt));
   if (!use_bilu_) pc_name = pt ? pt : "none";
-  description_ = std::string(pseudo_time ? "pseudo-time: " : first_order_ ? "first-order preconditioning matrix: " : "") +
+  description_ = std::string(pseudo_time ? "pseudo-time: " : "") +
                  kt + " + " + pc_name + ", reuse " + reuse_policy_name(o.policy);
   PetscFunctionReturn(0);
 }

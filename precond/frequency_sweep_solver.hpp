@@ -97,8 +97,9 @@ public:
   FrequencySweepSolver &operator=(const FrequencySweepSolver &) = delete;
   ~FrequencySweepSolver();
 
-  // J: ∂R/∂q in real blocks (the operator); P1: the first-order Jacobian
-  // when it is the preconditioning matrix (empty: J is); p_diag: a real
+  // J: ∂R/∂q in real blocks (the operator); P1: the real part of the
+  // preconditioning matrix when it is not J (the first-order Jacobian, or J
+  // compressed onto the compact stencil; empty: J itself); p_diag: a real
   // per-cell diagonal added to the preconditioning matrix (V/Δτ of the
   // pseudo-time marching; empty: none); volume: V per cell. With
   // `pseudo_time` the solver is the pseudo-time Richardson iteration
@@ -128,8 +129,8 @@ public:
 private:
   MPI_Comm comm_ = MPI_COMM_NULL;
   ShiftedOperator op_;             // A(ω), the Krylov operator
-  BlockCsr P1_;                    // first-order Jacobian (if it preconditions)
-  const BlockCsr &pc_csr() const { return first_order_ ? P1_ : op_.matrix(); }
+  BlockCsr P1_;                    // the preconditioning matrix if not J (first-order or compact Jacobian)
+  const BlockCsr &pc_csr() const { return own_pc_matrix_ ? P1_ : op_.matrix(); }
   std::vector<double> volume_;
   bool use_bilu_ = false;
   BlockIlu bilu_;
@@ -163,7 +164,7 @@ private:
   SolutionSpaceGuess guess_;
   PetscLogEvent ev_pc_ = 0, ev_solve_ = 0, ev_guess_ = 0;
   std::string description_;
-  bool first_order_ = false;
+  bool own_pc_matrix_ = false;
 };
 
 } // namespace sdeu

@@ -354,3 +354,25 @@ TEST(Lfd, BlockIluIsPetscIlu) {
               std::max(one_by_one[f].linear_iterations, one_by_one[f + 1].linear_iterations) + 3);
   }
 }
+
+// The preconditioning matrix changes the iterations, never the answer: the
+// exact Jacobian, the first-order one and the compact compression of the
+// exact one give the same loads to the solve tolerance.
+TEST(Lfd, PreconditioningMatricesGiveTheSameAnswers) {
+  const Case c = parabolic_case();
+  LfdOptions o = tight_options();
+  o.k_red = {0.4, 1.5};
+  o.modes = {"pitch", "plunge"};
+  std::vector<std::vector<LfdEntry>> all;
+  for (auto m : {LfdOptions::PcMatrix::Exact, LfdOptions::PcMatrix::FirstOrder, LfdOptions::PcMatrix::Compact}) {
+    o.pc_matrix = m;
+    all.push_back(run(c, o));
+    ASSERT_EQ(all.back().size(), 4u);
+  }
+  for (std::size_t k = 0; k < 4; ++k)
+    for (int p = 1; p < 3; ++p) {
+      EXPECT_LT(rel(all[p][k].CL, all[0][k].CL), 1e-8) << "matrix " << p << " solve " << k;
+      EXPECT_LT(rel(all[p][k].CM, all[0][k].CM), 1e-8) << "matrix " << p << " solve " << k;
+      EXPECT_LT(all[p][k].true_residual, 10 * o.solver.rtol);
+    }
+}

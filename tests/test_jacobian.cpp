@@ -160,3 +160,49 @@ TEST(JacobianCsr, MatchesTheMatrixFreeProduct) {
   check_csr<2>(c);
   check_csr<3>(make_case<3>(test_grids::extrude(box_with_wall(8), 0.5), 0.8, false, 8));
 }
+
+// The exact Jacobian compressed onto the compact stencil (the preconditioning
+// matrix of -lfd_jacobian compact): the compact pattern; every block row keeps
+// its sum; each next-but-one coupling lands on the face neighbour in between
+// (none on the diagonal, also across a block interface); and a Jacobian
+// without such couplings (first order) comes back unchanged.
+template <int D> void check_compact(const Case<D> &c) {
+  constexpr int NV = D + 2, NB = NV * NV;
+  const auto g = compute_geometry(c.conn, c.X.data(), c.Xdot.data());
+  BlockCsr J = flow_matrix_pattern(c.conn, NV);
+  assemble_flow_jacobian<D>(c.conn, c.s, g, c.q.data(), J);
+  const BlockCsr pattern = flow_matrix_pattern(c.conn, NV, true);
+  const BlockCsr P = compact_jacobian(J, pattern);
+  ASSERT_EQ(P.col, pattern.col);
+  double scale = 0.0;
+  for (double a : J.val) scale = std::max(scale, std::abs(a));
+  int lumped = 0;
+  for (std::size_t r = 0; r < J.rows(); ++r) {
+    double sum_j[NB] = {}, sum_p[NB] = {};
+    for (int k = J.row[r]; k < J.row[r + 1]; ++k) {
+      for (int e = 0; e < NB; ++e) sum_j[e] += J.block(k)[e];
+      lumped += P.find(int(r), J.col[k]) < 0;
+    }
+    for (int k = P.row[r]; k < P.row[r + 1]; ++k)
+      for (int e = 0; e < NB; ++e) sum_p[e] += P.block(k)[e];
+    for (int e = 0; e < NB; ++e) ASSERT_NEAR(sum_p[e], sum_j[e], 1e-13 * scale) << "row " << r;
+    const double *pd = P.block(P.find(int(r), int(r))), *jd = J.block(J.find(int(r), int(r)));
+    for (int e = 0; e < NB; ++e) ASSERT_EQ(pd[e], jd[e]) << "row " << r << ": a coupling went to the diagonal";
+  }
+  EXPECT_GT(lumped, int(J.rows())); // MUSCL: most rows have next-but-one couplings
+
+  auto first = c.s;
+  first.muscl.order = Reconstruction::FirstOrder;
+  BlockCsr J1full = flow_matrix_pattern(c.conn, NV), J1 = pattern;
+  assemble_flow_jacobian<D>(c.conn, first, g, c.q.data(), J1full);
+  assemble_flow_jacobian<D>(c.conn, first, g, c.q.data(), J1);
+  const BlockCsr P1 = compact_jacobian(J1full, pattern);
+  ASSERT_EQ(P1.val.size(), J1.val.size());
+  for (std::size_t e = 0; e < J1.val.size(); ++e) ASSERT_NEAR(P1.val[e], J1.val[e], 1e-15 * scale);
+}
+
+TEST(JacobianCsr, CompactJacobianKeepsRowSumsOnTheCompactStencil) {
+  check_compact<2>(make_case<2>(box_with_wall(12), 0.8, false, 9));
+  check_compact<2>(make_case<2>(test_grids::curved_box_two_blocks(8), 0.6, true, 10));
+  check_compact<3>(make_case<3>(test_grids::extrude(box_with_wall(8), 0.5), 0.8, false, 11));
+}

@@ -43,9 +43,11 @@ PetscErrorCode read_lfd_options(LfdOptions *o, bool quiet) {
   PetscCall(opt::get_bool("-lfd_stack_modes", &o->solver.stack_modes));
   o->solver.bilu_single = precision == "single";
   PetscCall(opt::get_bool("-lfd_pseudo_time", &o->pseudo_time));
-  std::string pcm = o->first_order_pc ? "first_order" : "exact";
-  PetscCall(opt::get_choice("-lfd_jacobian", {"exact", "first_order"}, &pcm));
-  o->first_order_pc = pcm == "first_order";
+  using PcMatrix = LfdOptions::PcMatrix;
+  std::string pcm = o->pc_matrix == PcMatrix::FirstOrder ? "first_order"
+                    : o->pc_matrix == PcMatrix::Compact ? "compact" : "exact";
+  PetscCall(opt::get_choice("-lfd_jacobian", {"exact", "first_order", "compact"}, &pcm));
+  o->pc_matrix = pcm == "first_order" ? PcMatrix::FirstOrder : pcm == "compact" ? PcMatrix::Compact : PcMatrix::Exact;
   PetscCall(opt::get_real("-lfd_pseudo_cfl", &o->pseudo_cfl, 0.0, 1e6, true));
   o->deformation.kind = deformation == "rigid" ? Deformation::Rigid : Deformation::Blend;
   o->frozen_limiter = limiter == "frozen";

@@ -60,7 +60,7 @@ const std::vector<OptionInfo> &option_table() {
       {"-lfd_guess_basis", "N", "10", "start each solve from the best combination of the last N solutions", kCmdLfd | kCmdRun},
       {"-lfd_stack_modes", "true|false", "false", "solve the modes of a frequency as one stacked system (sdeu's ILU)", kCmdLfd | kCmdRun},
       {"-lfd_ilu_precision", "single|double", "single", "storage of the factors of sdeu's block ILU (the default PC)", kCmdLfd | kCmdRun},
-      {"-lfd_jacobian", "exact|first_order", "exact", "matrix the ILU preconditioner is built from (+ i omega V)", kCmdLfd | kCmdRun},
+      {"-lfd_jacobian", "exact|first_order|compact", "exact", "matrix the ILU preconditioner is built from (+ i omega V); compact: the exact one on the face-neighbour stencil", kCmdLfd | kCmdRun},
       {"-lfd_pseudo_time", "", "false", "march the SDEu in pseudo time (LU-SSOR), the paper's method", kCmdLfd | kCmdRun},
       {"-lfd_pseudo_cfl", "C", "5", "pseudo-time CFL of -lfd_pseudo_time", kCmdLfd | kCmdRun},
       {"-lfd_decay_radius", "R", "10", "blend deformation: wall distance where the grid stops moving", kCmdLfd | kCmdUnsteady | kCmdRun},

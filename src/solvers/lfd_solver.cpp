@@ -77,11 +77,13 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
   // for the pseudo-time marching, Δτ the local step at CFL pseudo_cfl)
   BlockCsr J1;
   std::vector<double> diag;
-  if (o.pseudo_time || o.first_order_pc) {
+  if (o.pseudo_time || o.pc_matrix == LfdOptions::PcMatrix::FirstOrder) {
     Scheme<D> first = scheme;
     first.muscl.order = Reconstruction::FirstOrder;
     J1 = flow_matrix_pattern(p.conn, NV, true);
     assemble_flow_jacobian<D>(p.conn, first, p.geom, qbar.data(), J1);
+  } else if (o.pc_matrix == LfdOptions::PcMatrix::Compact) {
+    J1 = compact_jacobian(J, flow_matrix_pattern(p.conn, NV, true));
   }
   if (o.pseudo_time) {
     const std::vector<double> rad = spectral_radius<D>(p, qbar.data());
@@ -93,7 +95,10 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
   PetscCall(PetscLogEventBegin(ev_setup, 0, 0, 0, 0));
   PetscCall(solver.setup(comm, std::move(J), std::move(J1), diag, p.geom.volume, o.solver, o.pseudo_time));
   PetscCall(PetscLogEventEnd(ev_setup, 0, 0, 0, 0));
-  summary->solver = solver.description();
+  summary->solver = std::string(o.pc_matrix == LfdOptions::PcMatrix::FirstOrder ? "first-order Jacobian: "
+                                : o.pc_matrix == LfdOptions::PcMatrix::Compact  ? "compact Jacobian: "
+                                                                                : "") +
+                    solver.description();
   if (after_setup) PetscCall(after_setup());
   const std::size_t nm = modes.size();
   std::vector<Vec> x(nm), b(nm);

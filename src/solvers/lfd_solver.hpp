@@ -27,7 +27,10 @@ struct LfdOptions {
   bool frozen_limiter = false;
   SweepSolverOptions solver;
   bool pseudo_time = false;  // the paper's pseudo-time marching instead (baseline)
-  bool first_order_pc = false; // ILU of the first-order Jacobian + iωV preconditions GMRES
+  // the matrix whose ILU (+ iωV) preconditions the Krylov solve: the exact
+  // Jacobian, the first-order scheme's, or the exact one compressed onto the
+  // compact stencil (compact_jacobian in jacobian/jacobian_csr.hpp)
+  enum class PcMatrix { Exact, FirstOrder, Compact } pc_matrix = PcMatrix::Exact;
   double pseudo_cfl = 5.0;
   bool quiet = false;
 };
