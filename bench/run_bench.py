@@ -193,8 +193,8 @@ def section_lfd(r, md, raw):
     md.append("## Frequency domain on the paper grids\n")
     md.append("One frequency = both modes (pitch, plunge) at one k_red; the sweep = 10 frequencies x 2 modes, "
               "the Krylov method and preconditioner of the case file (BiCGStab + sdeu's block ILU(2) of the "
-              "compact exact Jacobian in RCM order on the C-grids, GMRES + its ILU(1) of the exact Jacobian in RCM "
-              "order on the H-grid; single-precision factors), the preconditioner reused across "
+              "compact exact Jacobian in RCM order, single-precision factors, on the C-grids; GMRES + its ILU(1) of "
+              "the exact Jacobian in RCM order, bfloat16 factors, on the H-grid), the preconditioner reused across "
               "the sweep, each solve started from the best combination of the earlier solutions, the operator "
               "J + i omega V applied with J in real arithmetic, to the default "
               "relative residual 1e-5 (loads to about 1e-5). Ratios to the steady solve "
@@ -234,13 +234,17 @@ def section_lfd(r, md, raw):
         # the preconditioner's implementation: sdeu's block ILU (single, double factors) against
         # PETSc's ILU of the assembled complex matrix, same fill level and ordering
         base = ["-lfd_write_vtk", "0"]
-        for label, opts in (("sdeu block ILU, single-precision factors (default)", []),
+        storage = case_option(c["file"], "-lfd_ilu_precision", "single")
+        for label, opts in (("sdeu block ILU, single-precision factors", ["-lfd_ilu_precision", "single"]),
+                            ("sdeu block ILU, bfloat16 factors", ["-lfd_ilu_precision", "half"]),
                             ("sdeu block ILU, double-precision factors", ["-lfd_ilu_precision", "double"]),
                             ("PETSc ILU (-lfd_pc_type ilu)", ["-lfd_pc_type", "ilu"])):
             d1, _ = best_of(lambda: r.run("lfd", c["file"], "lfd_" + name, "-lfd_k_red", c["k_td"][0], *base, *opts),
                             lambda d: d["wall_seconds"])
             dn, _ = best_of(lambda: r.run("lfd", c["file"], "lfd_" + name, "-lfd_k_red", ks, *base, *opts),
                             lambda d: d["wall_seconds"])
+            if opts and opts[-1] == storage:
+                label += " (case file)"
             pc_rows.append([name, label, "%.3f" % d1["wall_seconds"], "%.2f" % dn["wall_seconds"],
                             sum(e["linear_iterations"] for e in dn["results"])])
         # the preconditioning matrix: the exact Jacobian, the first-order one, the compact compression

@@ -87,6 +87,16 @@ SDEU_INLINE v4d load4(const float *p) {
   std::memcpy(&v, p, sizeof v);
   return __builtin_convertvector(v, v4d);
 }
+SDEU_INLINE v4d load4(const Bf16 *p) { // widen to float (a shift), then to double
+  typedef unsigned short v4us __attribute__((vector_size(8)));
+  typedef unsigned int v4ui __attribute__((vector_size(16)));
+  v4us h;
+  std::memcpy(&h, p, sizeof h);
+  const v4ui w = __builtin_convertvector(h, v4ui) << 16;
+  v4f f;
+  std::memcpy(&f, &w, sizeof f);
+  return __builtin_convertvector(f, v4d);
+}
 SDEU_INLINE void store4(double *p, v4d v) { std::memcpy(p, &v, sizeof v); }
 
 template <class S> SDEU_INLINE void sub4(const S *a, const double *x, double *y, int nrhs, std::size_t stride) {
@@ -124,7 +134,7 @@ template <class S> SDEU_INLINE void sub_n(int nv, const S *a, const double *x, d
     for (int n = 0; n < nv; ++n) {
       const double xr = x[n], xi = x[nv + n];
       for (int m = 0; m < nv; ++m) {
-        const double are = a[n * nv + m], aim = a[nb2 + n * nv + m];
+        const double are = double(a[n * nv + m]), aim = double(a[nb2 + n * nv + m]);
         y[m] -= are * xr - aim * xi;
         y[nv + m] -= are * xi + aim * xr;
       }
@@ -139,7 +149,7 @@ template <class S> SDEU_INLINE void diag_n(int nv, const S *a, double *y, int nr
     for (int n = 0; n < nv; ++n) {
       const double xr = y[n], xi = y[nv + n];
       for (int m = 0; m < nv; ++m) {
-        const double are = a[n * nv + m], aim = a[nb2 + n * nv + m];
+        const double are = double(a[n * nv + m]), aim = double(a[nb2 + n * nv + m]);
         t[m] += are * xr - aim * xi;
         t[nv + m] += are * xi + aim * xr;
       }
@@ -262,13 +272,13 @@ SDEU_MULTIVERSION void solve_rows(int nvr, std::size_t n, const std::vector<int>
 
 } // namespace
 
-void BlockIlu::analyse(const BlockCsr &Jp, int levels, const std::vector<int> &perm, bool single_precision) {
+void BlockIlu::analyse(const BlockCsr &Jp, int levels, const std::vector<int> &perm, IluStorage storage) {
   if (levels < 0) throw std::runtime_error("block ILU: negative fill level " + std::to_string(levels));
   if (Jp.nv < 1 || Jp.nv > 8) throw std::runtime_error("block ILU: block size " + std::to_string(Jp.nv) + " not in 1..8");
   nv_ = Jp.nv;
   n_ = Jp.rows();
   levels_ = levels;
-  single_ = single_precision;
+  storage_ = storage;
   perm_ = perm;
   if (perm_.empty()) {
     perm_.resize(n_);
@@ -338,8 +348,12 @@ void BlockIlu::analyse(const BlockCsr &Jp, int levels, const std::vector<int> &p
   const std::size_t values = 2 * std::size_t(nv_) * nv_ * col_.size(); // planar: re and im
   f32_.clear();
   f64_.clear();
-  if (single_) f32_.assign(values, 0.0f);
-  else f64_.assign(values, 0.0);
+  f16_.clear();
+  switch (storage_) {
+  case IluStorage::Double: f64_.assign(values, 0.0); break;
+  case IluStorage::Single: f32_.assign(values, 0.0f); break;
+  case IluStorage::Half: f16_.assign(values, Bf16(0.0)); break;
+  }
 }
 
 void BlockIlu::factor(const BlockCsr &Jp, const std::vector<double> &volume, double sigma) {
@@ -352,7 +366,9 @@ void BlockIlu::factor(const BlockCsr &Jp, const std::vector<double> &volume, dou
     default: return factor_rows<0, S>(nv_, n_, row_, col_, diag_, src_, perm_, Jp, volume, sigma, F);
     }
   };
-  const int bad = single_ ? run(f32_.data()) : run(f64_.data());
+  const int bad = storage_ == IluStorage::Single ? run(f32_.data())
+                  : storage_ == IluStorage::Half ? run(f16_.data())
+                                                 : run(f64_.data());
   if (bad >= 0)
     throw std::runtime_error("block ILU: singular pivot block at row " + std::to_string(bad) +
                              " (a zero or non-finite diagonal of the preconditioning matrix)");
@@ -371,12 +387,15 @@ void BlockIlu::solve(const std::complex<double> *const *b, std::complex<double> 
     default: solve_rows<0, S>(nv_, n_, row_, col_, diag_, perm_, F, b, nrhs, work_.data(), x);
     }
   };
-  if (single_) run(static_cast<const float *>(f32_.data()));
-  else run(static_cast<const double *>(f64_.data()));
+  switch (storage_) {
+  case IluStorage::Double: run(static_cast<const double *>(f64_.data())); break;
+  case IluStorage::Single: run(static_cast<const float *>(f32_.data())); break;
+  case IluStorage::Half: run(static_cast<const Bf16 *>(f16_.data())); break;
+  }
 }
 
 std::size_t BlockIlu::bytes() const {
-  return f32_.size() * sizeof(float) + f64_.size() * sizeof(double) +
+  return f32_.size() * sizeof(float) + f64_.size() * sizeof(double) + f16_.size() * sizeof(Bf16) +
          (col_.size() + src_.size() + row_.size() + diag_.size()) * sizeof(int);
 }
 

@@ -19,17 +19,45 @@
 #pragma once
 
 #include <complex>
+#include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "jacobian/jacobian_csr.hpp"
 
 namespace sdeu {
 
+// How the factors are stored (they are computed in double either way):
+// double; single (float); or half, bfloat16 (float's exponent range, 8
+// significant bits: 4e-3 relative, a preconditioner's perturbation well
+// below ILU's own dropping, half the bytes of single where the triangular
+// solves are bound by memory bandwidth).
+enum class IluStorage { Double, Single, Half };
+
+// bfloat16: the upper half of a float, rounded to nearest even
+struct Bf16 {
+  std::uint16_t bits = 0;
+  Bf16() = default;
+  explicit Bf16(double d) {
+    const float f = float(d);
+    std::uint32_t u;
+    std::memcpy(&u, &f, 4);
+    u += 0x7FFFu + ((u >> 16) & 1u);
+    bits = std::uint16_t(u >> 16);
+  }
+  explicit operator double() const {
+    const std::uint32_t u = std::uint32_t(bits) << 16;
+    float f;
+    std::memcpy(&f, &u, 4);
+    return double(f);
+  }
+};
+
 class BlockIlu {
 public:
   // Symbolic phase: fill pattern of ILU(levels) of the pattern of Jp in the
   // ordering `perm` (perm[new] = old block row; empty: natural order).
-  void analyse(const BlockCsr &Jp, int levels, const std::vector<int> &perm, bool single_precision = true);
+  void analyse(const BlockCsr &Jp, int levels, const std::vector<int> &perm, IluStorage storage = IluStorage::Single);
 
   // Numeric phase: factors of Jp + iσ diag(V) (Jp on the analysed pattern).
   // Throws std::runtime_error naming the block row when a pivot block is
@@ -46,16 +74,17 @@ public:
   std::size_t blocks() const { return col_.size(); }      // stored blocks of L + U (diagonal included)
   std::size_t bytes() const;                              // of the stored factors
   int levels() const { return levels_; }
-  bool single_precision() const { return single_; }
+  IluStorage storage() const { return storage_; }
 
 private:
   int nv_ = 0, levels_ = 0;
-  bool single_ = true;
+  IluStorage storage_ = IluStorage::Single;
   std::size_t n_ = 0;
   std::vector<int> perm_, iperm_;       // new → old, old → new
   std::vector<int> row_, col_, diag_;   // factor pattern in the new ordering; diag_[i] = position of (i, i)
   std::vector<int> src_;                // per position: index of the Jp block (−1: fill)
   std::vector<float> f32_;  // factor blocks, planar (re, im), single
+  std::vector<Bf16> f16_;   // factor blocks, planar, bfloat16
   std::vector<double> f64_; // factor blocks, planar, double
   mutable std::vector<double> work_; // planar work vector of the solves
 };

@@ -181,7 +181,7 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
     std::vector<int> perm;
     PetscCall(block_ordering(pc_csr(), ordering, &perm));
     try {
-      bilu_.analyse(pc_csr(), int(levels), perm, o.bilu_single);
+      bilu_.analyse(pc_csr(), int(levels), perm, o.bilu_storage);
     } catch (const std::exception &e) {
       SETERRQ(comm, PETSC_ERR_ARG_WRONG, "%s", e.what());
     }
@@ -189,7 +189,9 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
     PetscCall(PCShellSetContext(pc, this));
     PetscCall(PCShellSetSetUp(pc, bilu_setup));
     PetscCall(PCShellSetApply(pc, bilu_apply));
-    pc_name = "sdeu block ILU(" + std::to_string(levels) + "), " + (o.bilu_single ? "single" : "double") +
+    pc_name = "sdeu block ILU(" + std::to_string(levels) + "), " + (o.bilu_storage == IluStorage::Single ? "single"
+                                                                    : o.bilu_storage == IluStorage::Half ? "bfloat16"
+                                                                                                          : "double") +
               "-precision factors, " + ordering + " ordering";
     pc_name_ = pc_name;
     PetscCall(PCShellSetName(pc, pc_name.c_str()));

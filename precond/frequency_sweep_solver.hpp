@@ -74,7 +74,7 @@ struct SweepSolverOptions {
   // (the options of PETSc's ILU, which -lfd_pc_type ilu selects instead)
   int bilu_levels = 2;
   std::string bilu_ordering = "natural"; // a PETSc MatOrderingType
-  bool bilu_single = true;               // factors stored in single precision
+  IluStorage bilu_storage = IluStorage::Single; // how the factors are stored (block_ilu.hpp)
   // the modes of a frequency in one stacked system (solve_modes); off, each
   // mode starts from the solutions of the modes before it, which on the
   // C-grids saves more than stacking does (bench/run_bench.py, table

@@ -305,7 +305,7 @@ TEST(Lfd, InitialGuessFromEarlierSolutions) {
 // assembled complex matrix, same fill level and RCM ordering: with factors in
 // double precision the two are the same preconditioner, so the Krylov
 // iterations match (up to round-off in the last one) and so do the answers;
-// with single-precision factors only the iteration may differ a little.
+// with single-precision or bfloat16 factors the iterations differ a little.
 // With two modes stacked (-lfd_stack_modes, one Krylov iteration for both):
 // the same answers, each mode to its own tolerance, in about as many
 // iterations as the harder mode alone.
@@ -316,18 +316,20 @@ TEST(Lfd, BlockIluIsPetscIlu) {
   o.solver.policy = ReusePolicy::Frequency;
   PetscOptionsSetValue(nullptr, "-lfd_pc_factor_levels", "1");
   PetscOptionsSetValue(nullptr, "-lfd_pc_factor_mat_ordering_type", "rcm");
-  auto runs = [&](bool petsc, bool single, std::vector<std::string> modes) {
+  auto runs = [&](bool petsc, IluStorage storage, std::vector<std::string> modes) {
     o.modes = modes;
-    o.solver.bilu_single = single;
+    o.solver.bilu_storage = storage;
     o.solver.stack_modes = modes.size() > 1 && !petsc;
     if (petsc) PetscOptionsSetValue(nullptr, "-lfd_pc_type", "ilu");
     const auto r = run(c, o);
     PetscOptionsClearValue(nullptr, "-lfd_pc_type");
     return r;
   };
-  const auto ours = runs(false, false, {"pitch"}), single = runs(false, true, {"pitch"});
-  const auto petsc = runs(true, false, {"pitch"});
-  const auto stacked = runs(false, true, {"pitch", "plunge"}), one_by_one = runs(true, false, {"pitch", "plunge"});
+  const auto ours = runs(false, IluStorage::Double, {"pitch"}), single = runs(false, IluStorage::Single, {"pitch"});
+  const auto half = runs(false, IluStorage::Half, {"pitch"});
+  const auto petsc = runs(true, IluStorage::Double, {"pitch"});
+  const auto stacked = runs(false, IluStorage::Single, {"pitch", "plunge"});
+  const auto one_by_one = runs(true, IluStorage::Double, {"pitch", "plunge"});
   PetscOptionsClearValue(nullptr, "-lfd_pc_factor_levels");
   PetscOptionsClearValue(nullptr, "-lfd_pc_factor_mat_ordering_type");
   ASSERT_EQ(ours.size(), 2u);
@@ -335,8 +337,9 @@ TEST(Lfd, BlockIluIsPetscIlu) {
   for (std::size_t k = 0; k < ours.size(); ++k) {
     EXPECT_NEAR(ours[k].linear_iterations, petsc[k].linear_iterations, 1) << "solve " << k;
     EXPECT_NEAR(single[k].linear_iterations, petsc[k].linear_iterations, 3) << "solve " << k;
+    EXPECT_NEAR(half[k].linear_iterations, petsc[k].linear_iterations, 3) << "solve " << k;
     EXPECT_GT(petsc[k].linear_iterations, 3); // an incomplete factorization, not a direct solve
-    for (const auto *r : {&ours, &single}) {
+    for (const auto *r : {&ours, &single, &half}) {
       EXPECT_LT(rel((*r)[k].CL, petsc[k].CL), 1e-8);
       EXPECT_LT(rel((*r)[k].CM, petsc[k].CM), 1e-8);
       EXPECT_LT((*r)[k].true_residual, 10 * o.solver.rtol);

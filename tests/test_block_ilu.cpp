@@ -70,16 +70,22 @@ TEST(BlockIlu, FullFillIsTheExactLuInAnyOrdering) {
   for (std::size_t i = 0; i < shuffled.size(); ++i) shuffled[i] = int((i * 11) % shuffled.size()); // 11 ⟂ 35
   for (const auto &perm : {std::vector<int>{}, shuffled}) {
     BlockIlu lu;
-    lu.analyse(J, 1000, perm, false);
+    lu.analyse(J, 1000, perm, IluStorage::Double);
     lu.factor(J, V, 2.5);
     EXPECT_LT(residual_of_solve(lu, J, V, 2.5), 1e-12);
-    // single-precision storage: exact to float round-off, and not better
-    BlockIlu lu32;
-    lu32.analyse(J, 1000, perm, true);
+    // single-precision storage: exact to float round-off, and not better;
+    // bfloat16 (8 significant bits) likewise to its round-off
+    BlockIlu lu32, lu16;
+    lu32.analyse(J, 1000, perm, IluStorage::Single);
     lu32.factor(J, V, 2.5);
     const double r32 = residual_of_solve(lu32, J, V, 2.5);
     EXPECT_LT(r32, 1e-5);
     EXPECT_GT(r32, 1e-10);
+    lu16.analyse(J, 1000, perm, IluStorage::Half);
+    lu16.factor(J, V, 2.5);
+    const double r16 = residual_of_solve(lu16, J, V, 2.5);
+    EXPECT_LT(r16, 5e-2);
+    EXPECT_GT(r16, 1e-5);
   }
 }
 
@@ -125,10 +131,10 @@ TEST(BlockIlu, BadInputIsNamed) {
 }
 
 // Several right-hand sides at once (every mode of a frequency) give exactly
-// what each gives alone, in single and double storage, 2D and 3D block sizes.
+// what each gives alone, in every storage, 2D and 3D block sizes.
 TEST(BlockIlu, ManyRightHandSidesEqualOneAtATime) {
   for (int nv : {4, 5})
-    for (bool single : {false, true}) {
+    for (IluStorage single : {IluStorage::Double, IluStorage::Single, IluStorage::Half}) {
       const BlockCsr J = grid_matrix(8, 5, nv, 4);
       const std::vector<double> V(J.rows(), 0.7);
       BlockIlu ilu;

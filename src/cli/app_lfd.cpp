@@ -38,10 +38,11 @@ PetscErrorCode read_lfd_options(LfdOptions *o, bool quiet) {
   PetscCall(opt::get_int("-lfd_reuse_max_its", &o->solver.rebuild_iterations, 0, 100000));
   PetscCall(opt::get_real("-lfd_rtol", &o->solver.rtol, 1e-15, 1e-1));
   PetscCall(opt::get_int("-lfd_guess_basis", &o->solver.guess_basis, 0, 1000));
-  std::string precision = o->solver.bilu_single ? "single" : "double";
-  PetscCall(opt::get_choice("-lfd_ilu_precision", {"single", "double"}, &precision));
+  const IluStorage st = o->solver.bilu_storage;
+  std::string precision = st == IluStorage::Single ? "single" : st == IluStorage::Half ? "half" : "double";
+  PetscCall(opt::get_choice("-lfd_ilu_precision", {"single", "double", "half"}, &precision));
   PetscCall(opt::get_bool("-lfd_stack_modes", &o->solver.stack_modes));
-  o->solver.bilu_single = precision == "single";
+  o->solver.bilu_storage = precision == "single" ? IluStorage::Single : precision == "half" ? IluStorage::Half : IluStorage::Double;
   PetscCall(opt::get_bool("-lfd_pseudo_time", &o->pseudo_time));
   using PcMatrix = LfdOptions::PcMatrix;
   std::string pcm = o->pc_matrix == PcMatrix::FirstOrder ? "first_order"
