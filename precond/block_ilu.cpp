@@ -16,8 +16,8 @@ using cd = std::complex<double>;
 
 // The factorization and the solves are compiled twice, for x86-64-v3
 // (AVX2, FMA) and the baseline, and the loader picks what the CPU runs
-// (GCC function multiversioning): twice as fast where AVX2 exists, and
-// still correct where not.
+// (GCC function multiversioning): vector code where AVX2 exists, still
+// correct where not.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define SDEU_MULTIVERSION __attribute__((target_clones("arch=x86-64-v3", "default")))
 #else
@@ -27,7 +27,8 @@ using cd = std::complex<double>;
 #define SDEU_INLINE inline __attribute__((always_inline))
 
 // A factor block is stored planar: its nv² real parts, then its nv² imaginary
-// parts, each column-major (a(m, n) at [n·nv + m]), as S (float or double).
+// parts, each column-major (a(m, n) at [n·nv + m]), as S (double, float or
+// bfloat16).
 // The triangular solves keep their work vector planar as well (per cell and
 // right-hand side: nv real parts, then nv imaginary parts), so a block column
 // times a scalar is one short SIMD vector operation with no shuffles: the

@@ -33,6 +33,10 @@ namespace sdeu {
 // below ILU's own dropping, half the bytes of single where the triangular
 // solves are bound by memory bandwidth).
 enum class IluStorage { Double, Single, Half };
+// "double", "single", "half": the values of -lfd_ilu_precision
+inline const char *ilu_storage_name(IluStorage s) {
+  return s == IluStorage::Single ? "single" : s == IluStorage::Half ? "half" : "double";
+}
 
 // bfloat16: the upper half of a float, rounded to nearest even
 struct Bf16 {

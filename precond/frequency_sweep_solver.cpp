@@ -62,6 +62,20 @@ PetscErrorCode bilu_apply(PC pc, Vec x, Vec y) {
   PetscFunctionReturn(0);
 }
 
+// A KSP with sdeu's frequency-domain defaults, before the options: prefix
+// -lfd_, GMRES(100), right preconditioning (the Krylov residual is then the
+// true residual), the solve tolerance.
+PetscErrorCode create_lfd_ksp(MPI_Comm comm, double rtol, KSP *ksp) {
+  PetscFunctionBeginUser;
+  PetscCall(KSPCreate(comm, ksp));
+  PetscCall(KSPSetOptionsPrefix(*ksp, "lfd_"));
+  PetscCall(KSPSetType(*ksp, KSPGMRES));
+  PetscCall(KSPGMRESSetRestart(*ksp, 100));
+  PetscCall(KSPSetPCSide(*ksp, PC_RIGHT));
+  PetscCall(KSPSetTolerances(*ksp, rtol, 1e-300, PETSC_DEFAULT, 2000));
+  PetscFunctionReturn(0);
+}
+
 // the ordering of the block graph by PETSc (MatGetOrdering on the block
 // pattern as a scalar matrix): perm[new] = old block row
 PetscErrorCode block_ordering(const BlockCsr &P, const char *type, std::vector<int> *perm) {
@@ -87,6 +101,19 @@ PetscErrorCode block_ordering(const BlockCsr &P, const char *type, std::vector<i
   PetscFunctionReturn(0);
 }
 } // namespace
+
+// sdeu's block ILU as the KSP's preconditioner (a PCSHELL on this solver)
+PetscErrorCode FrequencySweepSolver::use_block_ilu(KSP ksp) {
+  PC pc;
+  PetscFunctionBeginUser;
+  PetscCall(KSPGetPC(ksp, &pc));
+  PetscCall(PCSetType(pc, PCSHELL));
+  PetscCall(PCShellSetContext(pc, this));
+  PetscCall(PCShellSetSetUp(pc, bilu_setup));
+  PetscCall(PCShellSetApply(pc, bilu_apply));
+  PetscCall(PCShellSetName(pc, pc_name_.c_str()));
+  PetscFunctionReturn(0);
+}
 
 PetscErrorCode FrequencySweepSolver::factor_block_ilu() {
   PetscFunctionBeginUser;
@@ -156,13 +183,8 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
                                    pseudo_time ? MATAIJ : nullptr)); // PETSc's SOR needs AIJ
   }
 
-  PetscCall(KSPCreate(comm, &ksp_));
-  PetscCall(KSPSetOptionsPrefix(ksp_, "lfd_"));
-  PetscCall(KSPSetType(ksp_, KSPGMRES));
-  PetscCall(KSPGMRESSetRestart(ksp_, 100));
-  PetscCall(KSPSetPCSide(ksp_, PC_RIGHT)); // the Krylov residual is then the true residual
+  PetscCall(create_lfd_ksp(comm, o.rtol, &ksp_));
   PetscCall(KSPGetPC(ksp_, &pc));
-  PetscCall(KSPSetTolerances(ksp_, o.rtol, 1e-300, PETSC_DEFAULT, 2000));
   std::string pc_name;
   if (use_bilu_) {
     // the fill level and ordering through PETSc's own ILU option names
@@ -185,16 +207,11 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
     } catch (const std::exception &e) {
       SETERRQ(comm, PETSC_ERR_ARG_WRONG, "%s", e.what());
     }
-    PetscCall(PCSetType(pc, PCSHELL));
-    PetscCall(PCShellSetContext(pc, this));
-    PetscCall(PCShellSetSetUp(pc, bilu_setup));
-    PetscCall(PCShellSetApply(pc, bilu_apply));
-    pc_name = "sdeu block ILU(" + std::to_string(levels) + "), " + (o.bilu_storage == IluStorage::Single ? "single"
-                                                                    : o.bilu_storage == IluStorage::Half ? "bfloat16"
-                                                                                                          : "double") +
+    pc_name = "sdeu block ILU(" + std::to_string(levels) + "), " +
+              (o.bilu_storage == IluStorage::Half ? "bfloat16" : ilu_storage_name(o.bilu_storage)) +
               "-precision factors, " + ordering + " ordering";
     pc_name_ = pc_name;
-    PetscCall(PCShellSetName(pc, pc_name.c_str()));
+    PetscCall(use_block_ilu(ksp_));
   } else {
     PetscCall(PCSetType(pc, PCILU));
     PetscCall(PCFactorSetLevels(pc, 2));
@@ -232,7 +249,7 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
   PetscCall(PCGetType(pc, &pt));
   if (!use_bilu_) pc_name = pt ? pt : "none";
   description_ = std::string(pseudo_time ? "pseudo-time: " : "") +
-                 kt + " + " + pc_name + ", reuse " + reuse_policy_name(o.policy);
+                 kt + " + " + pc_name + ", reuse " + reuse_policy_name(opt_.policy);
   PetscFunctionReturn(0);
 }
 
@@ -316,24 +333,13 @@ PetscErrorCode FrequencySweepSolver::solve_modes(int m, const Vec *b, Vec *x, So
 }
 
 PetscErrorCode FrequencySweepSolver::create_stacked(int m) {
-  PC pc;
   PetscReal rtol, abstol, dtol;
   PetscFunctionBeginUser;
   stacked_m_ = m;
   PetscCall(op_.create_stacked(m, &stacked_op_));
   PetscCall(MatCreateVecs(stacked_op_, &stacked_x_, &stacked_b_));
-  PetscCall(KSPCreate(comm_, &stacked_ksp_));
-  PetscCall(KSPSetOptionsPrefix(stacked_ksp_, "lfd_"));
-  PetscCall(KSPSetType(stacked_ksp_, KSPGMRES));
-  PetscCall(KSPGMRESSetRestart(stacked_ksp_, 100));
-  PetscCall(KSPSetPCSide(stacked_ksp_, PC_RIGHT));
-  PetscCall(KSPGetPC(stacked_ksp_, &pc));
-  PetscCall(PCSetType(pc, PCSHELL));
-  PetscCall(PCShellSetContext(pc, this));
-  PetscCall(PCShellSetSetUp(pc, bilu_setup));
-  PetscCall(PCShellSetApply(pc, bilu_apply));
-  PetscCall(PCShellSetName(pc, pc_name_.c_str()));
-  PetscCall(KSPSetTolerances(stacked_ksp_, opt_.rtol, 1e-300, PETSC_DEFAULT, 2000));
+  PetscCall(create_lfd_ksp(comm_, opt_.rtol, &stacked_ksp_));
+  PetscCall(use_block_ilu(stacked_ksp_));
   PetscCall(KSPSetOperators(stacked_ksp_, stacked_op_, stacked_op_));
   PetscCall(KSPSetFromOptions(stacked_ksp_));
   // each mode's right-hand side is scaled to norm 1, so ‖R‖ ≤ (rtol/√m)·‖B‖

@@ -155,6 +155,7 @@ private:
   PetscErrorCode iterate(KSP ksp, Mat A, Mat P, Vec b, Vec x, bool nonzero,
                          const std::function<PetscErrorCode(double *)> &true_residual, SolveStats *s);
   PetscErrorCode create_stacked(int m);
+  PetscErrorCode use_block_ilu(KSP ksp);
   PetscErrorCode solve_stacked(int m, const Vec *b, Vec *x, SolveStats *s);
   int stacked_m_ = 0;                // modes stacked (0: not yet)
   Mat stacked_op_ = nullptr;         // A(ω) on m stacked vectors

@@ -38,8 +38,7 @@ PetscErrorCode read_lfd_options(LfdOptions *o, bool quiet) {
   PetscCall(opt::get_int("-lfd_reuse_max_its", &o->solver.rebuild_iterations, 0, 100000));
   PetscCall(opt::get_real("-lfd_rtol", &o->solver.rtol, 1e-15, 1e-1));
   PetscCall(opt::get_int("-lfd_guess_basis", &o->solver.guess_basis, 0, 1000));
-  const IluStorage st = o->solver.bilu_storage;
-  std::string precision = st == IluStorage::Single ? "single" : st == IluStorage::Half ? "half" : "double";
+  std::string precision = ilu_storage_name(o->solver.bilu_storage);
   PetscCall(opt::get_choice("-lfd_ilu_precision", {"single", "double", "half"}, &precision));
   PetscCall(opt::get_bool("-lfd_stack_modes", &o->solver.stack_modes));
   o->solver.bilu_storage = precision == "single" ? IluStorage::Single : precision == "half" ? IluStorage::Half : IluStorage::Double;

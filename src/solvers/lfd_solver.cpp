@@ -73,16 +73,20 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
   BlockCsr J = flow_matrix_pattern(p.conn, NV);
   assemble_flow_jacobian<D>(p.conn, scheme, p.geom, qbar.data(), J);
 
-  // the preconditioning matrix: J itself, or the first-order Jacobian (+ V/Δτ
-  // for the pseudo-time marching, Δτ the local step at CFL pseudo_cfl)
+  // the preconditioning matrix: J itself, the first-order Jacobian (always
+  // for the pseudo-time marching, + V/Δτ, Δτ the local step at CFL
+  // pseudo_cfl), or J compressed onto the compact stencil
   BlockCsr J1;
   std::vector<double> diag;
+  const char *pc_label = "";
   if (o.pseudo_time || o.pc_matrix == LfdOptions::PcMatrix::FirstOrder) {
+    pc_label = "first-order Jacobian: ";
     Scheme<D> first = scheme;
     first.muscl.order = Reconstruction::FirstOrder;
     J1 = flow_matrix_pattern(p.conn, NV, true);
     assemble_flow_jacobian<D>(p.conn, first, p.geom, qbar.data(), J1);
   } else if (o.pc_matrix == LfdOptions::PcMatrix::Compact) {
+    pc_label = "compact Jacobian: ";
     J1 = compact_jacobian(J, flow_matrix_pattern(p.conn, NV, true));
   }
   if (o.pseudo_time) {
@@ -95,10 +99,7 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
   PetscCall(PetscLogEventBegin(ev_setup, 0, 0, 0, 0));
   PetscCall(solver.setup(comm, std::move(J), std::move(J1), diag, p.geom.volume, o.solver, o.pseudo_time));
   PetscCall(PetscLogEventEnd(ev_setup, 0, 0, 0, 0));
-  summary->solver = std::string(o.pc_matrix == LfdOptions::PcMatrix::FirstOrder ? "first-order Jacobian: "
-                                : o.pc_matrix == LfdOptions::PcMatrix::Compact  ? "compact Jacobian: "
-                                                                                : "") +
-                    solver.description();
+  summary->solver = pc_label + solver.description();
   if (after_setup) PetscCall(after_setup());
   const std::size_t nm = modes.size();
   std::vector<Vec> x(nm), b(nm);
@@ -115,7 +116,7 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
     const double k = o.k_red[ik];
     const double omega = k * p.flow.mach; // ω c/a∞ with U∞ = M∞ a∞, c = 1
     PetscCall(solver.set_frequency(omega, int(o.k_red.size() - ik)));
-    // the motion sources of all modes, solved together (one factorization)
+    // the right-hand sides of all modes, then their solves (one preconditioner)
     const double t_freq = MPI_Wtime();
     for (std::size_t j = 0; j < nm; ++j) {
       const MotionSource &S = source[j];
