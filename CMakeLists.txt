@@ -33,7 +33,7 @@ add_library(sdeu_core STATIC ${SDEU_CORE_SOURCES})
 # the block ILU's triangular solves are the hottest loops of a frequency
 # sweep: vectorized, and complex products without the C99 Annex G inf/nan
 # recovery calls (-fcx-limited-range; the factors are finite)
-set_source_files_properties(precond/block_ilu.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fcx-limited-range")
+set_source_files_properties(precond/block_ilu.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fcx-limited-range;-Wno-psabi")
 target_include_directories(sdeu_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sdeu_core PUBLIC Eigen3::Eigen)
 target_compile_definitions(sdeu_core PUBLIC SDEU_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

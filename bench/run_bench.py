@@ -227,7 +227,7 @@ def section_lfd(r, md, raw):
             built = sum(1 for e in d["results"] if e["preconditioner_built"])
             reuse_rows.append([name, pol, built, its, "%.2f" % d["wall_seconds"]])
         # the Krylov method: the case files' choice against the other one, same sweep
-        for ksp in ("gmres", "bcgs"):
+        for ksp in ("fgmres", "fbcgs"):
             d, _ = best_of(lambda: r.run("lfd", c["file"], "lfd_" + name, "-lfd_k_red", ks, "-lfd_write_vtk", "0",
                                          "-lfd_ksp_type", ksp), lambda d: d["wall_seconds"])
             ksp_rows.append([name, ksp, sum(e["linear_iterations"] for e in d["results"]), "%.2f" % d["wall_seconds"]])

@@ -63,7 +63,7 @@ PetscErrorCode flow_matrix_from_csr(MPI_Comm comm, const BlockCsr &J, const Pets
     for (int c = 0; c < nc; ++c) { // row-oriented nv × (nc·nv) for MatSetValuesBlocked
       const double *b = J.block(k0 + c);
       for (int m = 0; m < nv; ++m)
-        for (int n = 0; n < nv; ++n) v[std::size_t(m) * nc * nv + c * nv + n] = b[m * nv + n];
+        for (int n = 0; n < nv; ++n) v[std::size_t(m) * nc * nv + c * nv + n] = b[n * nv + m];
       if (diag && cols[c] == PetscInt(r))
         for (int m = 0; m < nv; ++m) v[std::size_t(m) * nc * nv + c * nv + m] += diag[r];
     }

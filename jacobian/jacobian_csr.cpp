@@ -53,7 +53,7 @@ void assemble_flow_jacobian(const Connectivity &conn, const Scheme<D> &s, const 
         if (pos < 0) throw std::logic_error("assemble_flow_jacobian: stencil cell outside the pattern");
         double *b = J.val.data() + std::size_t(pos) * NV * NV;
         for (int m = 0; m < NV; ++m)
-          for (int n = 0; n < NV; ++n) b[m * NV + n] += sign * F.dF[k](m, n);
+          for (int n = 0; n < NV; ++n) b[n * NV + m] += sign * F.dF[k](m, n);
       }
     }
   });

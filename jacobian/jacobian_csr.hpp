@@ -16,12 +16,16 @@ struct BlockCsr {
   int nv = 0;
   std::vector<int> row; // cells + 1 offsets into col
   std::vector<int> col; // block columns of each row, ascending
-  std::vector<double> val; // nv×nv row-major block per entry of col
+  // nv×nv block per entry of col, column-major: entry (m, n) at [n·nv + m],
+  // so that a block column times one component is a short vector operation
+  // (the operator's product and the ILU's solves are written that way)
+  std::vector<double> val;
 
   std::size_t rows() const { return row.empty() ? 0 : row.size() - 1; }
   // position of block (r, c) in col/val; −1 when (r, c) is not in the pattern
   int find(int r, int c) const;
   const double *block(int k) const { return val.data() + std::size_t(k) * nv * nv; }
+  double entry(int k, int m, int n) const { return val[std::size_t(k) * nv * nv + std::size_t(n) * nv + m]; }
 };
 
 // The pattern of ∂R/∂q (every stencil cell of every face touching a row,

@@ -45,8 +45,8 @@ void mult_blocks(std::size_t nb, const int *row, const int *col, const double *v
         const double *xc = xr_ + 2 * std::size_t(col[k]) * nv;
         for (int q = 0; q < nv; ++q)
           for (int n = 0; n < nv; ++n) {
-            yr[q] += a[q * nv + n] * xc[2 * n];
-            yi[q] += a[q * nv + n] * xc[2 * n + 1];
+            yr[q] += a[n * nv + q] * xc[2 * n];
+            yi[q] += a[n * nv + q] * xc[2 * n + 1];
           }
       }
       const double w = sigma * vol[b];
@@ -60,14 +60,14 @@ void mult_blocks(std::size_t nb, const int *row, const int *col, const double *v
 }
 
 // The 4×4 (2D) case with four-wide vectors over the rows of a block: the
-// blocks are kept column-major (`colmajor`, a transposed copy), so column n
+// blocks are column-major (jacobian_csr.hpp), so column n
 // of a block times the scalar x_n (re, im broadcast) is one vector product
 // each; per block row the real and imaginary sums are interleaved into y once.
 // Compiled for x86-64-v3 (AVX2, FMA) and the baseline; the loader picks.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 __attribute__((target_clones("arch=x86-64-v3", "default")))
 #endif
-void mult_blocks4(std::size_t nb, const int *row, const int *col, const double *colmajor, const double *vol,
+void mult_blocks4(std::size_t nb, const int *row, const int *col, const double *val, const double *vol,
                   double sigma, const double *x, double *y, int nrhs, std::size_t stride) {
   typedef double v4d __attribute__((vector_size(32)));
   for (int r = 0; r < nrhs; ++r) {
@@ -76,7 +76,7 @@ void mult_blocks4(std::size_t nb, const int *row, const int *col, const double *
     for (std::size_t b = 0; b < nb; ++b) {
       v4d yr = {0.0, 0.0, 0.0, 0.0}, yi = yr;
       for (int k = row[b]; k < row[b + 1]; ++k) {
-        const double *a = colmajor + std::size_t(k) * 16;
+        const double *a = val + std::size_t(k) * 16;
         const double *xc = xs + 8 * std::size_t(col[k]);
         for (int n = 0; n < 4; ++n) {
           v4d an;
@@ -114,12 +114,6 @@ PetscErrorCode ShiftedOperator::setup(MPI_Comm comm, BlockCsr J, const std::vect
   PetscCheck(J.rows() == volume.size(), comm, PETSC_ERR_ARG_SIZ, "operator with %zu block rows for %zu cells",
              J.rows(), volume.size());
   J_ = std::move(J);
-  if (J_.nv == 4) { // the blocks column-major for the vector kernel
-    colmajor_.resize(J_.val.size());
-    for (std::size_t k = 0; k < J_.col.size(); ++k)
-      for (int m = 0; m < 4; ++m)
-        for (int n = 0; n < 4; ++n) colmajor_[16 * k + 4 * n + m] = J_.val[16 * k + 4 * m + n];
-  }
   volume_ = volume;
   PetscCall(create_shell(comm, 1, true, &shifted_));
   PetscCall(create_shell(comm, 1, false, &jacobian_));
@@ -160,7 +154,7 @@ PetscErrorCode ShiftedOperator::apply(double sigma, Vec x, Vec y) const {
   const int *row = J_.row.data(), *col = J_.col.data();
   const double *val = J_.val.data(), *vol = volume_.data();
   switch (J_.nv) {
-  case 4: mult_blocks4(nb, row, col, colmajor_.data(), vol, sigma, xd, yd, m, stride); break;
+  case 4: mult_blocks4(nb, row, col, val, vol, sigma, xd, yd, m, stride); break;
   case 5: mult_blocks<5>(nb, row, col, val, vol, sigma, xd, yd, m, stride); break;
   default: mult_blocks<0>(nb, row, col, val, vol, sigma, xd, yd, m, stride, J_.nv);
   }

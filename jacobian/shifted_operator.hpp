@@ -48,7 +48,6 @@ public:
 
 private:
   BlockCsr J_;
-  std::vector<double> colmajor_; // J_'s blocks column-major (2D: the vector kernel)
   std::vector<double> volume_;
   double omega_ = 0.0;
   Mat shifted_ = nullptr, jacobian_ = nullptr;

@@ -26,9 +26,9 @@ using cd = std::complex<double>;
 // the kernels are inlined into each clone, so they get its instruction set
 #define SDEU_INLINE inline __attribute__((always_inline))
 
-// A factor block is stored planar: its nv² real parts, then its nv² imaginary
-// parts, each column-major (a(m, n) at [n·nv + m]), as S (double, float or
-// bfloat16).
+// A factor block is stored planar by columns: for each column n, its nv
+// real parts, then its nv imaginary parts (a(m, n) at [2·nv·n + m] and
+// [2·nv·n + nv + m]), as S (double, float or bfloat16).
 // The triangular solves keep their work vector planar as well (per cell and
 // right-hand side: nv real parts, then nv imaginary parts), so a block column
 // times a scalar is one short SIMD vector operation with no shuffles: the
@@ -38,20 +38,20 @@ using cd = std::complex<double>;
 // plain formula, without the C99 Annex G inf/nan recovery (a library call per
 // product), which the finite factors never need.
 
-// entry e of the factor block at position p
-template <class S> inline cd entry(const S *F, std::size_t p, int e, int nb2) {
-  const S *a = F + 2 * std::size_t(nb2) * p;
-  return cd(double(a[e]), double(a[nb2 + e]));
+// entry (m, n) of the factor block at position p
+template <class S> inline cd entry(const S *F, std::size_t p, int m, int n, int nv) {
+  const S *a = F + 2 * std::size_t(nv) * nv * p + 2 * nv * n;
+  return cd(double(a[m]), double(a[nv + m]));
 }
 
 // C = A B (C, A interleaved double, column-major; B the factor block at q)
 template <int NV, class S> inline void block_times(int nvr, const cd *A, const S *F, std::size_t q, cd *C) {
-  const int nv = NV ? NV : nvr, nb2 = nv * nv;
+  const int nv = NV ? NV : nvr;
   for (int n = 0; n < nv; ++n) {
     cd *c = C + n * nv;
     for (int m = 0; m < nv; ++m) c[m] = 0.0;
     for (int k = 0; k < nv; ++k) {
-      const cd b = entry(F, q, n * nv + k, nb2);
+      const cd b = entry(F, q, k, n, nv);
       const cd *a = A + k * nv;
       for (int m = 0; m < nv; ++m) c[m] += a[m] * b;
     }
@@ -60,11 +60,11 @@ template <int NV, class S> inline void block_times(int nvr, const cd *A, const S
 
 // C −= A B (as block_times)
 template <int NV, class S> inline void block_times_sub(int nvr, const cd *A, const S *F, std::size_t q, cd *C) {
-  const int nv = NV ? NV : nvr, nb2 = nv * nv;
+  const int nv = NV ? NV : nvr;
   for (int n = 0; n < nv; ++n) {
     cd *c = C + n * nv;
     for (int k = 0; k < nv; ++k) {
-      const cd b = entry(F, q, n * nv + k, nb2);
+      const cd b = entry(F, q, k, n, nv);
       const cd *a = A + k * nv;
       for (int m = 0; m < nv; ++m) c[m] -= a[m] * b;
     }
@@ -73,36 +73,74 @@ template <int NV, class S> inline void block_times_sub(int nvr, const cd *A, con
 
 // --- the planar solve kernels ----------------------------------------------
 // y_r −= A x_r (or y_r = A y_r for the inverted diagonal) for every
-// right-hand side r; x, y planar (2·nv doubles per right-hand side, `stride`
-// apart). The 4×4 case (2D) uses four-wide vectors (AVX2 in the x86-64-v3
-// clone); the block is loaded once for all right-hand sides.
+// right-hand side r; x, y planar (2·nv values per right-hand side, `stride`
+// apart), in the solve's arithmetic W: double for double factors, float for
+// single and bfloat16 ones. A preconditioner only has to be close to P⁻¹,
+// so its application may round to float (relative 6e-8, far below what ILU
+// drops) while the Krylov iteration, the operator and every vector stay in
+// double and the solution meets the requested residual (checked as the true
+// residual). Float arithmetic does twice the work per vector instruction.
+//
+// The 4×4 complex block (2D) in float is one eight-wide vector per column,
+// c_n = [Re a(·,n); Im a(·,n)], and so is a cell's [Re y; Im y]:
+//   A x = Σ_n c_n Re x_n + J Σ_n c_n Im x_n,   J [u; v] = [−v; u],
+// which is eight multiply-adds and one swap of halves per block. In double
+// it is four-wide vectors on the real and imaginary parts apart. AVX2 in the
+// x86-64-v3 clone; the block is loaded once for all right-hand sides.
 typedef double v4d __attribute__((vector_size(32)));
 typedef float v4f __attribute__((vector_size(16)));
+typedef float v8f __attribute__((vector_size(32)));
+typedef int v8i __attribute__((vector_size(32)));
 SDEU_INLINE v4d load4(const double *p) {
   v4d v;
   std::memcpy(&v, p, sizeof v);
   return v;
 }
-SDEU_INLINE v4d load4(const float *p) {
-  v4f v;
-  std::memcpy(&v, p, sizeof v);
-  return __builtin_convertvector(v, v4d);
-}
-SDEU_INLINE v4d load4(const Bf16 *p) { // widen to float (a shift), then to double
-  typedef unsigned short v4us __attribute__((vector_size(8)));
-  typedef unsigned int v4ui __attribute__((vector_size(16)));
-  v4us h;
-  std::memcpy(&h, p, sizeof h);
-  const v4ui w = __builtin_convertvector(h, v4ui) << 16;
-  v4f f;
-  std::memcpy(&f, &w, sizeof f);
-  return __builtin_convertvector(f, v4d);
-}
 SDEU_INLINE void store4(double *p, v4d v) { std::memcpy(p, &v, sizeof v); }
+SDEU_INLINE v8f load8(const float *p) {
+  v8f v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+SDEU_INLINE v8f load8(const Bf16 *p) { // widen to float: a shift
+  typedef unsigned short v8us __attribute__((vector_size(16)));
+  typedef unsigned int v8ui __attribute__((vector_size(32)));
+  v8us h;
+  std::memcpy(&h, p, sizeof h);
+  const v8ui w = __builtin_convertvector(h, v8ui) << 16;
+  v8f f;
+  std::memcpy(&f, &w, sizeof f);
+  return f;
+}
+SDEU_INLINE void store8(float *p, v8f v) { std::memcpy(p, &v, sizeof v); }
+// J [u; v] = [−v; u] for the halves u, v of a column
+SDEU_INLINE v8f rotate_j(v8f t) {
+  const v8f sign = {-1.0f, -1.0f, -1.0f, -1.0f, 1.0f, 1.0f, 1.0f, 1.0f};
+  return __builtin_shuffle(t, v8i{4, 5, 6, 7, 0, 1, 2, 3}) * sign;
+}
 
-template <class S> SDEU_INLINE void sub4(const S *a, const double *x, double *y, int nrhs, std::size_t stride) {
+// A x for one cell of one right-hand side (float, 4×4)
+SDEU_INLINE v8f times4(const v8f c[4], const float *x) {
+  v8f tr = c[0] * x[0], ti = c[0] * x[4];
+  for (int n = 1; n < 4; ++n) tr += c[n] * x[n], ti += c[n] * x[4 + n];
+  return tr + rotate_j(ti);
+}
+
+template <class S> SDEU_INLINE void sub4(const S *a, const float *x, float *y, int nrhs, std::size_t stride) {
+  v8f c[4];
+  for (int n = 0; n < 4; ++n) c[n] = load8(a + 8 * n);
+  for (int r = 0; r < nrhs; ++r, x += stride, y += stride) store8(y, load8(y) - times4(c, x));
+}
+
+template <class S> SDEU_INLINE void diag4(const S *a, float *y, int nrhs, std::size_t stride) {
+  v8f c[4];
+  for (int n = 0; n < 4; ++n) c[n] = load8(a + 8 * n);
+  for (int r = 0; r < nrhs; ++r, y += stride) store8(y, times4(c, y));
+}
+
+SDEU_INLINE void sub4(const double *a, const double *x, double *y, int nrhs, std::size_t stride) {
   v4d ar[4], ai[4];
-  for (int n = 0; n < 4; ++n) ar[n] = load4(a + 4 * n), ai[n] = load4(a + 16 + 4 * n);
+  for (int n = 0; n < 4; ++n) ar[n] = load4(a + 8 * n), ai[n] = load4(a + 8 * n + 4);
   for (int r = 0; r < nrhs; ++r, x += stride, y += stride) {
     v4d yr = load4(y), yi = load4(y + 4);
     for (int n = 0; n < 4; ++n) {
@@ -114,9 +152,9 @@ template <class S> SDEU_INLINE void sub4(const S *a, const double *x, double *y,
   }
 }
 
-template <class S> SDEU_INLINE void diag4(const S *a, double *y, int nrhs, std::size_t stride) {
+SDEU_INLINE void diag4(const double *a, double *y, int nrhs, std::size_t stride) {
   v4d ar[4], ai[4];
-  for (int n = 0; n < 4; ++n) ar[n] = load4(a + 4 * n), ai[n] = load4(a + 16 + 4 * n);
+  for (int n = 0; n < 4; ++n) ar[n] = load4(a + 8 * n), ai[n] = load4(a + 8 * n + 4);
   for (int r = 0; r < nrhs; ++r, y += stride) {
     v4d tr = {0.0, 0.0, 0.0, 0.0}, ti = tr;
     for (int n = 0; n < 4; ++n) {
@@ -128,29 +166,30 @@ template <class S> SDEU_INLINE void diag4(const S *a, double *y, int nrhs, std::
   }
 }
 
-// any block size (3D: 5×5)
-template <class S> SDEU_INLINE void sub_n(int nv, const S *a, const double *x, double *y, int nrhs, std::size_t stride) {
-  const int nb2 = nv * nv;
+// any block size (3D: 5×5), in W arithmetic
+template <class S, class W>
+SDEU_INLINE void sub_n(int nv, const S *a, const W *x, W *y, int nrhs, std::size_t stride) {
   for (int r = 0; r < nrhs; ++r, x += stride, y += stride)
     for (int n = 0; n < nv; ++n) {
-      const double xr = x[n], xi = x[nv + n];
+      const W xr = x[n], xi = x[nv + n];
+      const S *c = a + 2 * nv * n;
       for (int m = 0; m < nv; ++m) {
-        const double are = double(a[n * nv + m]), aim = double(a[nb2 + n * nv + m]);
+        const W are = W(double(c[m])), aim = W(double(c[nv + m]));
         y[m] -= are * xr - aim * xi;
         y[nv + m] -= are * xi + aim * xr;
       }
     }
 }
 
-template <class S> SDEU_INLINE void diag_n(int nv, const S *a, double *y, int nrhs, std::size_t stride) {
-  const int nb2 = nv * nv;
-  double t[16];
+template <class S, class W> SDEU_INLINE void diag_n(int nv, const S *a, W *y, int nrhs, std::size_t stride) {
+  W t[16];
   for (int r = 0; r < nrhs; ++r, y += stride) {
     for (int m = 0; m < 2 * nv; ++m) t[m] = 0.0;
     for (int n = 0; n < nv; ++n) {
-      const double xr = y[n], xi = y[nv + n];
+      const W xr = y[n], xi = y[nv + n];
+      const S *c = a + 2 * nv * n;
       for (int m = 0; m < nv; ++m) {
-        const double are = double(a[n * nv + m]), aim = double(a[nb2 + n * nv + m]);
+        const W are = W(double(c[m])), aim = W(double(c[nv + m]));
         t[m] += are * xr - aim * xi;
         t[nv + m] += are * xi + aim * xr;
       }
@@ -202,10 +241,9 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
     for (int p = p0; p < p1; ++p) {
       pos[col[p]] = p - p0;
       if (src[p] >= 0) {
-        const double *a = Jp.block(src[p]); // row-major real
+        const double *a = Jp.block(src[p]); // column-major real, as W
         cd *w = W.data() + std::size_t(nb2) * (p - p0);
-        for (int m = 0; m < nv; ++m)
-          for (int k = 0; k < nv; ++k) w[k * nv + m] = a[m * nv + k];
+        for (int e = 0; e < nb2; ++e) w[e] = a[e];
       }
     }
     cd *Wd = W.data() + std::size_t(nb2) * (diag[i] - p0);
@@ -225,29 +263,33 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
     if (!invert_block(nv, D.data())) return perm[i];
     for (int m = 0; m < nv; ++m)
       for (int k = 0; k < nv; ++k) Wd[k * nv + m] = D[m * nv + k];
-    for (int p = p0; p < p1; ++p) { // planar storage
+    for (int p = p0; p < p1; ++p) { // planar storage, by columns
       S *out = F + 2 * std::size_t(nb2) * p;
       const cd *w = W.data() + std::size_t(nb2) * (p - p0);
-      for (int e = 0; e < nb2; ++e) out[e] = S(w[e].real()), out[nb2 + e] = S(w[e].imag());
+      for (int n = 0; n < nv; ++n)
+        for (int m = 0; m < nv; ++m) out[2 * nv * n + m] = S(w[n * nv + m].real()), out[2 * nv * n + nv + m] = S(w[n * nv + m].imag());
     }
     for (int p = p0; p < p1; ++p) pos[col[p]] = -1;
   }
   return -1;
 }
 
+// the solves' arithmetic: double for double factors, float otherwise
+template <class S> using SolveReal = std::conditional_t<std::is_same_v<S, double>, double, float>;
+
 // (LU)⁻¹ for nrhs right-hand sides at once: y is the planar work vector,
 // [cell][rhs][re nv, im nv]
-template <int NV, class S>
+template <int NV, class S, class W = SolveReal<S>>
 SDEU_MULTIVERSION void solve_rows(int nvr, std::size_t n, const std::vector<int> &row, const std::vector<int> &col,
                                   const std::vector<int> &diag, const std::vector<int> &perm, const S *F,
-                                  const cd *const *b, int nrhs, double *y, cd *const *x) {
+                                  const cd *const *b, int nrhs, W *y, cd *const *x) {
   const int nv = NV ? NV : nvr, nb2 = nv * nv;
   const std::size_t stride = 2 * std::size_t(nv), cell = stride * nrhs;
   for (std::size_t i = 0; i < n; ++i) { // L y = P b (unit lower)
-    double *yi = y + cell * i;
+    W *yi = y + cell * i;
     for (int r = 0; r < nrhs; ++r) {
       const cd *bi = b[r] + std::size_t(nv) * perm[i];
-      for (int m = 0; m < nv; ++m) yi[stride * r + m] = bi[m].real(), yi[stride * r + nv + m] = bi[m].imag();
+      for (int m = 0; m < nv; ++m) yi[stride * r + m] = W(bi[m].real()), yi[stride * r + nv + m] = W(bi[m].imag());
     }
     for (int p = row[i]; p < diag[i]; ++p) {
       if constexpr (NV == 4) sub4(F + 2 * std::size_t(nb2) * p, y + cell * col[p], yi, nrhs, stride);
@@ -255,7 +297,7 @@ SDEU_MULTIVERSION void solve_rows(int nvr, std::size_t n, const std::vector<int>
     }
   }
   for (std::size_t i = n; i-- > 0;) { // U x = y, the diagonal blocks stored inverted
-    double *yi = y + cell * i;
+    W *yi = y + cell * i;
     for (int p = diag[i] + 1; p < row[i + 1]; ++p) {
       if constexpr (NV == 4) sub4(F + 2 * std::size_t(nb2) * p, y + cell * col[p], yi, nrhs, stride);
       else sub_n(nv, F + 2 * std::size_t(nb2) * p, y + cell * col[p], yi, nrhs, stride);
@@ -266,7 +308,7 @@ SDEU_MULTIVERSION void solve_rows(int nvr, std::size_t n, const std::vector<int>
   for (std::size_t i = 0; i < n; ++i)
     for (int r = 0; r < nrhs; ++r) {
       cd *xi = x[r] + std::size_t(nv) * perm[i];
-      const double *yi = y + cell * i + stride * r;
+      const W *yi = y + cell * i + stride * r;
       for (int m = 0; m < nv; ++m) xi[m] = cd(yi[m], yi[nv + m]);
     }
 }
@@ -380,12 +422,17 @@ void BlockIlu::solve(const std::complex<double> *b, std::complex<double> *x) con
 void BlockIlu::solve(const std::complex<double> *const *b, std::complex<double> *const *x, int nrhs) const {
   if (nrhs < 1) return;
   const std::size_t need = n_ * nv_ * 2 * std::size_t(nrhs);
-  if (work_.size() < need) work_.resize(need);
   auto run = [&](const auto *F) {
     using S = std::remove_const_t<std::remove_pointer_t<decltype(F)>>;
+    using W = SolveReal<S>;
+    auto &work = [this]() -> std::vector<W> & {
+      if constexpr (std::is_same_v<W, double>) return work_;
+      else return work32_;
+    }();
+    if (work.size() < need) work.resize(need);
     switch (nv_) {
-    case 4: solve_rows<4, S>(nv_, n_, row_, col_, diag_, perm_, F, b, nrhs, work_.data(), x); break;
-    default: solve_rows<0, S>(nv_, n_, row_, col_, diag_, perm_, F, b, nrhs, work_.data(), x);
+    case 4: solve_rows<4, S>(nv_, n_, row_, col_, diag_, perm_, F, b, nrhs, work.data(), x); break;
+    default: solve_rows<0, S>(nv_, n_, row_, col_, diag_, perm_, F, b, nrhs, work.data(), x);
     }
   };
   switch (storage_) {

@@ -90,7 +90,8 @@ private:
   std::vector<float> f32_;  // factor blocks, planar (re, im), single
   std::vector<Bf16> f16_;   // factor blocks, planar, bfloat16
   std::vector<double> f64_; // factor blocks, planar, double
-  mutable std::vector<double> work_; // planar work vector of the solves
+  mutable std::vector<double> work_;  // planar work vector of the solves with double factors
+  mutable std::vector<float> work32_; // ... with single or bfloat16 factors (float arithmetic)
 };
 
 } // namespace sdeu

@@ -63,13 +63,18 @@ PetscErrorCode bilu_apply(PC pc, Vec x, Vec y) {
 }
 
 // A KSP with sdeu's frequency-domain defaults, before the options: prefix
-// -lfd_, GMRES(100), right preconditioning (the Krylov residual is then the
-// true residual), the solve tolerance.
+// -lfd_, FGMRES(100), right preconditioning (the Krylov residual is then the
+// true residual), the solve tolerance. Flexible GMRES because the default
+// preconditioner, the block ILU with single-precision factors, is applied in
+// float arithmetic: its rounding makes it a (slightly) different operator at
+// every application, which a flexible method absorbs (it keeps the
+// preconditioned vectors), while GMRES or BiCGStab stall near 1e-6 (measured:
+// the true residual stops at 6e-6 with gmres or bcgs at -lfd_rtol 1e-11).
 PetscErrorCode create_lfd_ksp(MPI_Comm comm, double rtol, KSP *ksp) {
   PetscFunctionBeginUser;
   PetscCall(KSPCreate(comm, ksp));
   PetscCall(KSPSetOptionsPrefix(*ksp, "lfd_"));
-  PetscCall(KSPSetType(*ksp, KSPGMRES));
+  PetscCall(KSPSetType(*ksp, KSPFGMRES));
   PetscCall(KSPGMRESSetRestart(*ksp, 100));
   PetscCall(KSPSetPCSide(*ksp, PC_RIGHT));
   PetscCall(KSPSetTolerances(*ksp, rtol, 1e-300, PETSC_DEFAULT, 2000));
@@ -464,9 +469,22 @@ PetscErrorCode FrequencySweepSolver::iterate(KSP ksp, Mat A, Mat P, Vec b, Vec x
     if (ok) break;
     // a reused preconditioner that was not good enough: rebuild it at this
     // frequency and go on from the current iterate
-    PetscCheck(reused && !PetscIsNanReal(s->true_residual), comm_, PETSC_ERR_NOT_CONVERGED,
-               "frequency-domain linear solve did not converge (%s after %d iterations, true residual %.3e)",
-               KSPConvergedReasons[reason], int(its), s->true_residual);
+    if (!reused || PetscIsNanReal(s->true_residual)) {
+      // a Krylov method that is not flexible, with the block ILU applied in
+      // float, stops near 1e-6 although its own residual estimate converged
+      KSPType type;
+      PetscBool flexible = PETSC_FALSE;
+      PetscCall(KSPGetType(ksp, &type));
+      PetscCall(PetscStrInList(type, "fgmres,fbcgs,fbcgsr,gcr,fcg,pipefgmres,pipegcr,pipefcg", ',', &flexible));
+      const bool float_pc = use_bilu_ && opt_.bilu_storage != IluStorage::Double;
+      SETERRQ(comm_, PETSC_ERR_NOT_CONVERGED,
+              "frequency-domain linear solve did not converge (%s after %d iterations, true residual %.3e)%s",
+              KSPConvergedReasons[reason], int(its), s->true_residual,
+              reason > 0 && float_pc && !flexible
+                  ? ": with the block ILU in single or half precision (float arithmetic), use a flexible Krylov "
+                    "method (-lfd_ksp_type fgmres or fbcgs) or -lfd_ilu_precision double"
+                  : "");
+    }
     stale_ = true;
     nonzero = true;
   }

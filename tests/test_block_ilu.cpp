@@ -38,7 +38,7 @@ BlockCsr grid_matrix(int ni, int nj, int nv, unsigned seed) {
     for (int k = J.row[r]; k < J.row[r + 1]; ++k)
       for (int m = 0; m < nv; ++m)
         for (int n = 0; n < nv; ++n)
-          J.val[(std::size_t(k) * nv + m) * nv + n] = u(rng) + (J.col[k] == int(r) && m == n ? 6.0 : 0.0);
+          J.val[(std::size_t(k) * nv + n) * nv + m] = u(rng) + (J.col[k] == int(r) && m == n ? 6.0 : 0.0);
   return J;
 }
 
@@ -54,7 +54,7 @@ double residual_of_solve(const BlockIlu &ilu, const BlockCsr &J, const std::vect
     for (int m = 0; m < nv; ++m) {
       cplx y = cplx(0.0, sigma * V[r]) * x[nv * r + m];
       for (int k = J.row[r]; k < J.row[r + 1]; ++k)
-        for (int c = 0; c < nv; ++c) y += J.block(k)[m * nv + c] * x[nv * J.col[k] + c];
+        for (int c = 0; c < nv; ++c) y += J.entry(k, m, c) * x[nv * J.col[k] + c];
       num += std::norm(y - b[nv * r + m]);
       den += std::norm(b[nv * r + m]);
     }

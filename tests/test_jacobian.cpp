@@ -115,7 +115,7 @@ template <int D> void check_csr(const Case<D> &c) {
     for (int m = 0; m < NV; ++m) {
       double y = 0.0;
       for (int k = J.row[r]; k < J.row[r + 1]; ++k)
-        for (int n = 0; n < NV; ++n) y += J.block(k)[m * NV + n] * v[NV * J.col[k] + n];
+        for (int n = 0; n < NV; ++n) y += J.entry(k, m, n) * v[NV * J.col[k] + n];
       n_err += std::pow(y - ref[NV * r + m], 2);
       n_ref += std::pow(ref[NV * r + m], 2);
     }
