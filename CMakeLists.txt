@@ -17,7 +17,9 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
-add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# -Wno-psabi: the SIMD kernels (src/simd) pass AVX vectors between always-inlined
+# functions, which GCC notes as an ABI change for the baseline clone
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-psabi)
 
 find_package(MPI REQUIRED COMPONENTS C CXX)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -33,7 +35,7 @@ add_library(sdeu_core STATIC ${SDEU_CORE_SOURCES})
 # the block ILU's triangular solves are the hottest loops of a frequency
 # sweep: vectorized, and complex products without the C99 Annex G inf/nan
 # recovery calls (-fcx-limited-range; the factors are finite)
-set_source_files_properties(precond/block_ilu.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fcx-limited-range;-Wno-psabi")
+set_source_files_properties(precond/block_ilu.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fcx-limited-range")
 target_include_directories(sdeu_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sdeu_core PUBLIC Eigen3::Eigen)
 target_compile_definitions(sdeu_core PUBLIC SDEU_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

@@ -12,26 +12,34 @@ int BlockCsr::find(int r, int c) const {
 }
 
 BlockCsr flow_matrix_pattern(const Connectivity &conn, int nv, bool first_order) {
-  // at most 1 + 4 faces × 4 stencil cells per row in 2D; collect, sort, unique
-  std::vector<std::vector<int>> cols(conn.cells);
-  for (std::size_t c = 0; c < conn.cells; ++c) cols[c].push_back(int(c));
+  // every row collects its own cell and the stencil cells of the faces it
+  // touches (at most 1 + 2·dim faces × 4 cells), in one flat array with
+  // room counted first; then each row is sorted and its duplicates dropped
+  const int k0 = first_order ? 1 : 0, k1 = first_order ? 3 : 4;
+  std::vector<int> start(conn.cells + 1, 0);
+  for (std::size_t c = 0; c < conn.cells; ++c) start[c + 1] = 1;
   for (const Face &f : conn.faces)
-    for (int r : {f.cell[1], f.cell[2]}) {
-      if (r == kNoCell) continue;
-      for (int k = first_order ? 1 : 0; k < (first_order ? 3 : 4); ++k)
-        if (f.cell[k] != kNoCell) cols[r].push_back(f.cell[k]);
-    }
+    for (int r : {f.cell[1], f.cell[2]})
+      if (r != kNoCell)
+        for (int k = k0; k < k1; ++k) start[r + 1] += f.cell[k] != kNoCell;
+  for (std::size_t c = 0; c < conn.cells; ++c) start[c + 1] += start[c];
+  std::vector<int> buf(start.back()), fill(start.begin(), start.end() - 1);
+  for (std::size_t c = 0; c < conn.cells; ++c) buf[fill[c]++] = int(c);
+  for (const Face &f : conn.faces)
+    for (int r : {f.cell[1], f.cell[2]})
+      if (r != kNoCell)
+        for (int k = k0; k < k1; ++k)
+          if (f.cell[k] != kNoCell) buf[fill[r]++] = f.cell[k];
   BlockCsr J;
   J.nv = nv;
   J.row.assign(conn.cells + 1, 0);
+  J.col.reserve(buf.size());
   for (std::size_t c = 0; c < conn.cells; ++c) {
-    auto &v = cols[c];
-    std::sort(v.begin(), v.end());
-    v.erase(std::unique(v.begin(), v.end()), v.end());
-    J.row[c + 1] = J.row[c] + int(v.size());
+    const auto first = buf.begin() + start[c], last = buf.begin() + start[c + 1];
+    std::sort(first, last);
+    J.col.insert(J.col.end(), first, std::unique(first, last));
+    J.row[c + 1] = int(J.col.size());
   }
-  J.col.reserve(J.row.back());
-  for (const auto &v : cols) J.col.insert(J.col.end(), v.begin(), v.end());
   J.val.assign(std::size_t(J.row.back()) * nv * nv, 0.0);
   return J;
 }

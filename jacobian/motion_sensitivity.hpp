@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
+#include <stdexcept>
 #include <vector>
 
 #include "physics/loads.hpp"
@@ -36,34 +37,86 @@ struct MotionSource {
   std::vector<double> dR_dx, dR_dxdot, dV_q;
 };
 
-// One forward-AD pass with two directions: slot 0 moves the nodes by x̃
-// (metrics and volumes), slot 1 gives them the velocity x̃ (face velocities,
-// grid fluxes); the face velocities are zero on the mean grid, so slot 0
-// sees no grid flux, as ∂R/∂x at ẋ = 0 should.
+// The motion sources of all modes from one pass over the faces. The grid
+// enters a face flux only through its area vector S_f and its grid flux
+// g_f = ẋ_f·S_f (physics/residual.hpp: the MUSCL stencil is by index, the
+// limiter's ε fixed per face), so by the chain rule
+//   ∂R/∂x·x̃ = Σ_f ±(∂F_f/∂S_f · S̃_f + ∂F_f/∂g_f · g̃_f),
+// with S̃_f, g̃_f the perturbation metrics of the mode (Eq. 8). One forward-AD
+// pass with D + 1 directions gives ∂F_f/∂(S_f, g_f) at the mean state; each
+// mode then costs only its perturbation metrics, by forward AD of the
+// geometry with two directions: slot 0 moves the nodes by x̃ (metrics and
+// volumes), slot 1 gives them the velocity x̃ (face velocities, grid
+// fluxes). The face velocities are zero on the mean grid, so slot 0 sees no
+// grid flux, as ∂R/∂x at ẋ = 0 should.
+template <int D>
+std::vector<MotionSource> motion_sources(const Connectivity &conn, const Scheme<D> &s, const std::vector<double> &X,
+                                         const std::vector<double> &q,
+                                         const std::vector<std::vector<double>> &dX) {
+  constexpr int NV = D + 2, NG = D + 1; // NG: S_0..S_{D-1}, g
+  using ADg = Eigen::AutoDiffScalar<Eigen::Matrix<double, NG, 1>>;
+  using Dual2 = Eigen::AutoDiffScalar<Eigen::Matrix<double, 2, 1>>;
+  const std::size_t nf = conn.faces.size();
+  // ∂F_f/∂(S_f, g_f), NV × NG per face, column-major
+  std::vector<double> dF(nf * NV * NG);
+  {
+    const Geometry<double> g = compute_geometry<double>(conn, X.data());
+    State<double, D> st[4];
+    for (std::size_t fi = 0; fi < nf; ++fi) {
+      const Face &f = conn.faces[fi];
+      for (int k = 0; k < 4; ++k)
+        if (f.cell[k] != kNoCell) st[k] = load_state<D>(q.data(), f.cell[k]);
+      Point<ADg> S{{ADg(g.area[fi][0]), ADg(g.area[fi][1]), ADg(g.area[fi][2])}};
+      for (int d = 0; d < D; ++d) S[d] = ADg(g.area[fi][d], NG, d);
+      const ADg gf(g.grid_flux[fi], NG, D);
+      const State<ADg, D> F = face_flux<D, ADg, double>(s, f.boundary, f.cell[0] != kNoCell ? &st[0] : nullptr, st[1],
+                                                f.cell[2] != kNoCell ? &st[2] : nullptr,
+                                                f.cell[3] != kNoCell ? &st[3] : nullptr, S, gf, s.limiter_eps[fi]);
+      for (int m = 0; m < NV; ++m)
+        for (int c = 0; c < NG; ++c)
+          dF[(fi * NG + c) * NV + m] = F[m].derivatives().size() ? F[m].derivatives()[c] : 0.0;
+    }
+  }
+  std::vector<MotionSource> out;
+  std::vector<Dual2> Xd(X.size()), Xdot(X.size());
+  for (const auto &dx : dX) {
+    if (dx.size() != X.size()) throw std::runtime_error("motion_sources: a grid perturbation of the wrong size");
+    for (std::size_t i = 0; i < X.size(); ++i) {
+      Xd[i] = Dual2(X[i], Eigen::Vector2d(dx[i], 0.0));
+      Xdot[i] = Dual2(0.0, Eigen::Vector2d(0.0, dx[i]));
+    }
+    const Geometry<Dual2> g = compute_geometry<Dual2>(conn, Xd.data(), Xdot.data());
+    MotionSource m;
+    m.dR_dx.assign(q.size(), 0.0);
+    m.dR_dxdot.assign(q.size(), 0.0);
+    m.dV_q.resize(q.size());
+    auto slot = [](const Dual2 &v, int k) { return v.derivatives().size() ? v.derivatives()[k] : 0.0; };
+    for (std::size_t fi = 0; fi < nf; ++fi) {
+      const Face &f = conn.faces[fi];
+      double pert[2][NG]; // (S̃, g̃) of slot 0 (x̃) and slot 1 (ẋ = x̃)
+      for (int k = 0; k < 2; ++k) {
+        for (int d = 0; d < D; ++d) pert[k][d] = slot(g.area[fi][d], k);
+        pert[k][D] = slot(g.grid_flux[fi], k);
+      }
+      const double *J = dF.data() + fi * NV * NG;
+      for (int r = 0; r < NV; ++r) {
+        double t0 = 0.0, t1 = 0.0;
+        for (int c = 0; c < NG; ++c) t0 += J[c * NV + r] * pert[0][c], t1 += J[c * NV + r] * pert[1][c];
+        m.dR_dx[NV * f.cell[1] + r] += t0, m.dR_dxdot[NV * f.cell[1] + r] += t1;
+        if (f.cell[2] != kNoCell) m.dR_dx[NV * f.cell[2] + r] -= t0, m.dR_dxdot[NV * f.cell[2] + r] -= t1;
+      }
+    }
+    for (std::size_t c = 0; c < conn.cells; ++c)
+      for (int k = 0; k < NV; ++k) m.dV_q[NV * c + k] = slot(g.volume[c], 0) * q[NV * c + k];
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
 template <int D>
 MotionSource motion_source(const Connectivity &conn, const Scheme<D> &s, const std::vector<double> &X,
                            const std::vector<double> &q, const std::vector<double> &dX) {
-  constexpr int NV = D + 2;
-  using Dual2 = Eigen::AutoDiffScalar<Eigen::Matrix<double, 2, 1>>;
-  std::vector<Dual2> Xd(X.size()), Xdot(X.size()), qd(q.size()), R(q.size());
-  for (std::size_t i = 0; i < X.size(); ++i) {
-    Xd[i] = Dual2(X[i], Eigen::Vector2d(dX[i], 0.0));
-    Xdot[i] = Dual2(0.0, Eigen::Vector2d(0.0, dX[i]));
-  }
-  for (std::size_t i = 0; i < q.size(); ++i) qd[i] = Dual2(q[i], Eigen::Vector2d::Zero());
-  const Geometry<Dual2> g = compute_geometry<Dual2>(conn, Xd.data(), Xdot.data());
-  residual<D, Dual2>(conn, s, g, qd.data(), R.data());
-  MotionSource m;
-  m.dR_dx.resize(q.size());
-  m.dR_dxdot.resize(q.size());
-  m.dV_q.resize(q.size());
-  for (std::size_t i = 0; i < q.size(); ++i) {
-    m.dR_dx[i] = R[i].derivatives()[0];
-    m.dR_dxdot[i] = R[i].derivatives()[1];
-  }
-  for (std::size_t c = 0; c < conn.cells; ++c)
-    for (int k = 0; k < NV; ++k) m.dV_q[NV * c + k] = g.volume[c].derivatives()[0] * q[NV * c + k];
-  return m;
+  return motion_sources<D>(conn, s, X, q, {dX})[0];
 }
 
 // Directional derivative of the loads (and surface pressure) along

@@ -1,5 +1,7 @@
 #include "jacobian/shifted_operator.hpp"
 
+#include "simd/simd.hpp"
+
 #include <algorithm>
 #include <cstring>
 
@@ -64,12 +66,9 @@ void mult_blocks(std::size_t nb, const int *row, const int *col, const double *v
 // of a block times the scalar x_n (re, im broadcast) is one vector product
 // each; per block row the real and imaginary sums are interleaved into y once.
 // Compiled for x86-64-v3 (AVX2, FMA) and the baseline; the loader picks.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-__attribute__((target_clones("arch=x86-64-v3", "default")))
-#endif
-void mult_blocks4(std::size_t nb, const int *row, const int *col, const double *val, const double *vol,
+SDEU_MULTIVERSION void mult_blocks4(std::size_t nb, const int *row, const int *col, const double *val, const double *vol,
                   double sigma, const double *x, double *y, int nrhs, std::size_t stride) {
-  typedef double v4d __attribute__((vector_size(32)));
+  using simd::v4d;
   for (int r = 0; r < nrhs; ++r) {
     const double *xs = x + r * stride;
     double *ys = y + r * stride;
@@ -79,8 +78,7 @@ void mult_blocks4(std::size_t nb, const int *row, const int *col, const double *
         const double *a = val + std::size_t(k) * 16;
         const double *xc = xs + 8 * std::size_t(col[k]);
         for (int n = 0; n < 4; ++n) {
-          v4d an;
-          std::memcpy(&an, a + 4 * n, 32);
+          const v4d an = simd::load4(a + 4 * n);
           yr += an * xc[2 * n];
           yi += an * xc[2 * n + 1];
         }

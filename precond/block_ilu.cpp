@@ -1,5 +1,7 @@
 #include "precond/block_ilu.hpp"
 
+#include "simd/simd.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -14,17 +16,13 @@ namespace {
 
 using cd = std::complex<double>;
 
-// The factorization and the solves are compiled twice, for x86-64-v3
-// (AVX2, FMA) and the baseline, and the loader picks what the CPU runs
-// (GCC function multiversioning): vector code where AVX2 exists, still
-// correct where not.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define SDEU_MULTIVERSION __attribute__((target_clones("arch=x86-64-v3", "default")))
-#else
-#define SDEU_MULTIVERSION
-#endif
-// the kernels are inlined into each clone, so they get its instruction set
-#define SDEU_INLINE inline __attribute__((always_inline))
+using simd::load4;
+using simd::load8;
+using simd::store4;
+using simd::store8;
+using simd::v4d;
+using simd::v8f;
+using simd::v8i;
 
 // A factor block is stored planar by columns: for each column n, its nv
 // real parts, then its nv imaginary parts (a(m, n) at [2·nv·n + m] and
@@ -37,39 +35,6 @@ using cd = std::complex<double>;
 // This file is compiled with -fcx-limited-range: complex products are the
 // plain formula, without the C99 Annex G inf/nan recovery (a library call per
 // product), which the finite factors never need.
-
-// entry (m, n) of the factor block at position p
-template <class S> inline cd entry(const S *F, std::size_t p, int m, int n, int nv) {
-  const S *a = F + 2 * std::size_t(nv) * nv * p + 2 * nv * n;
-  return cd(double(a[m]), double(a[nv + m]));
-}
-
-// C = A B (C, A interleaved double, column-major; B the factor block at q)
-template <int NV, class S> inline void block_times(int nvr, const cd *A, const S *F, std::size_t q, cd *C) {
-  const int nv = NV ? NV : nvr;
-  for (int n = 0; n < nv; ++n) {
-    cd *c = C + n * nv;
-    for (int m = 0; m < nv; ++m) c[m] = 0.0;
-    for (int k = 0; k < nv; ++k) {
-      const cd b = entry(F, q, k, n, nv);
-      const cd *a = A + k * nv;
-      for (int m = 0; m < nv; ++m) c[m] += a[m] * b;
-    }
-  }
-}
-
-// C −= A B (as block_times)
-template <int NV, class S> inline void block_times_sub(int nvr, const cd *A, const S *F, std::size_t q, cd *C) {
-  const int nv = NV ? NV : nvr;
-  for (int n = 0; n < nv; ++n) {
-    cd *c = C + n * nv;
-    for (int k = 0; k < nv; ++k) {
-      const cd b = entry(F, q, k, n, nv);
-      const cd *a = A + k * nv;
-      for (int m = 0; m < nv; ++m) c[m] -= a[m] * b;
-    }
-  }
-}
 
 // --- the planar solve kernels ----------------------------------------------
 // y_r −= A x_r (or y_r = A y_r for the inverted diagonal) for every
@@ -87,21 +52,6 @@ template <int NV, class S> inline void block_times_sub(int nvr, const cd *A, con
 // which is eight multiply-adds and one swap of halves per block. In double
 // it is four-wide vectors on the real and imaginary parts apart. AVX2 in the
 // x86-64-v3 clone; the block is loaded once for all right-hand sides.
-typedef double v4d __attribute__((vector_size(32)));
-typedef float v4f __attribute__((vector_size(16)));
-typedef float v8f __attribute__((vector_size(32)));
-typedef int v8i __attribute__((vector_size(32)));
-SDEU_INLINE v4d load4(const double *p) {
-  v4d v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-SDEU_INLINE void store4(double *p, v4d v) { std::memcpy(p, &v, sizeof v); }
-SDEU_INLINE v8f load8(const float *p) {
-  v8f v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
 SDEU_INLINE v8f load8(const Bf16 *p) { // widen to float: a shift
   typedef unsigned short v8us __attribute__((vector_size(16)));
   typedef unsigned int v8ui __attribute__((vector_size(32)));
@@ -112,7 +62,6 @@ SDEU_INLINE v8f load8(const Bf16 *p) { // widen to float: a shift
   std::memcpy(&f, &w, sizeof f);
   return f;
 }
-SDEU_INLINE void store8(float *p, v8f v) { std::memcpy(p, &v, sizeof v); }
 // J [u; v] = [−v; u] for the halves u, v of a column
 SDEU_INLINE v8f rotate_j(v8f t) {
   const v8f sign = {-1.0f, -1.0f, -1.0f, -1.0f, 1.0f, 1.0f, 1.0f, 1.0f};
@@ -226,49 +175,88 @@ bool invert_block(int nv, std::complex<double> *A) {
   return true;
 }
 
-// returns the (original) block row of a singular pivot, or −1; no exception
-// leaves a multiversioned function (with GCC 12, one thrown through a target_clones function ended the program)
+// --- the factorization ------------------------------------------------------
+// C = A B (Sub false) or C −= A B (Sub true), for A and C planar double
+// blocks of the work row and B the stored factor block at B (planar, S):
+// column n of C is Σ_k (column k of A) b(k, n), four-wide vectors on the real
+// and imaginary parts in 2D.
+template <int NV, bool Sub, class S> SDEU_INLINE void planar_times(int nvr, const double *A, const S *B, double *C) {
+  if constexpr (NV == 4) {
+    v4d ar[4], ai[4];
+    for (int k = 0; k < 4; ++k) ar[k] = load4(A + 8 * k), ai[k] = load4(A + 8 * k + 4);
+    for (int n = 0; n < 4; ++n) {
+      v4d cr = {0.0, 0.0, 0.0, 0.0}, ci = cr;
+      for (int k = 0; k < 4; ++k) {
+        const double br = double(B[8 * n + k]), bi = double(B[8 * n + 4 + k]);
+        cr += ar[k] * br - ai[k] * bi;
+        ci += ar[k] * bi + ai[k] * br;
+      }
+      if constexpr (Sub) store4(C + 8 * n, load4(C + 8 * n) - cr), store4(C + 8 * n + 4, load4(C + 8 * n + 4) - ci);
+      else store4(C + 8 * n, cr), store4(C + 8 * n + 4, ci);
+    }
+  } else {
+    const int nv = nvr;
+    for (int n = 0; n < nv; ++n) {
+      double cr[8] = {}, ci[8] = {};
+      for (int k = 0; k < nv; ++k) {
+        const double br = double(B[2 * nv * n + k]), bi = double(B[2 * nv * n + nv + k]);
+        const double *a = A + 2 * nv * k;
+        for (int m = 0; m < nv; ++m) cr[m] += a[m] * br - a[nv + m] * bi, ci[m] += a[m] * bi + a[nv + m] * br;
+      }
+      double *c = C + 2 * nv * n;
+      for (int m = 0; m < nv; ++m) {
+        if constexpr (Sub) c[m] -= cr[m], c[nv + m] -= ci[m];
+        else c[m] = cr[m], c[nv + m] = ci[m];
+      }
+    }
+  }
+}
+
+// Row by row (IKJ), the work row W planar in double like the stored blocks:
+// W_ik ← W_ik U_kk⁻¹ for the columns k < i of the row, W_ij −= W_ik U_kj
+// for the columns j > k that the pattern of row i has; then the diagonal
+// block is inverted and the row rounded into storage.
+// Returns the (original) block row of a singular pivot, or −1; no exception
+// leaves a multiversioned function (with GCC 12, one thrown through a target_clones function ended the program).
 template <int NV, class S>
 SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int> &row, const std::vector<int> &col,
                  const std::vector<int> &diag, const std::vector<int> &src, const std::vector<int> &perm,
                  const BlockCsr &Jp, const std::vector<double> &volume, double sigma, S *F) {
-  const int nv = NV ? NV : nvr, nb2 = nv * nv;
+  const int nv = NV ? NV : nvr, nb2 = nv * nv, pb = 2 * nb2; // doubles per planar block
   std::vector<int> pos(n, -1);
-  std::vector<cd> W, L(nb2), D(nb2);
+  std::vector<double> W, L(pb);
+  std::vector<cd> D(nb2);
   for (std::size_t i = 0; i < n; ++i) {
     const int p0 = row[i], p1 = row[i + 1], len = p1 - p0;
-    W.assign(std::size_t(nb2) * len, 0.0);
+    W.assign(std::size_t(pb) * len, 0.0);
     for (int p = p0; p < p1; ++p) {
       pos[col[p]] = p - p0;
       if (src[p] >= 0) {
-        const double *a = Jp.block(src[p]); // column-major real, as W
-        cd *w = W.data() + std::size_t(nb2) * (p - p0);
-        for (int e = 0; e < nb2; ++e) w[e] = a[e];
+        const double *a = Jp.block(src[p]); // column-major real
+        double *w = W.data() + std::size_t(pb) * (p - p0);
+        for (int c = 0; c < nv; ++c)
+          for (int m = 0; m < nv; ++m) w[2 * nv * c + m] = a[c * nv + m];
       }
     }
-    cd *Wd = W.data() + std::size_t(nb2) * (diag[i] - p0);
-    for (int m = 0; m < nv; ++m) Wd[m * nv + m] += cd(0.0, sigma * volume[perm[i]]);
+    double *Wd = W.data() + std::size_t(pb) * (diag[i] - p0);
+    for (int m = 0; m < nv; ++m) Wd[2 * nv * m + nv + m] += sigma * volume[perm[i]];
     for (int p = p0; p < diag[i]; ++p) { // L part, ascending columns k < i
       const int k = col[p];
-      cd *Wp = W.data() + std::size_t(nb2) * (p - p0);
-      block_times<NV, S>(nv, Wp, F, diag[k], L.data()); // L_ik = W_ik U_kk⁻¹
+      double *Wp = W.data() + std::size_t(pb) * (p - p0);
+      planar_times<NV, false>(nv, Wp, F + std::size_t(pb) * diag[k], L.data()); // L_ik = W_ik U_kk⁻¹
       std::copy(L.begin(), L.end(), Wp);
       for (int q = diag[k] + 1; q < row[k + 1]; ++q) {
         const int j = pos[col[q]];
-        if (j >= 0) block_times_sub<NV, S>(nv, L.data(), F, q, W.data() + std::size_t(nb2) * j);
+        if (j >= 0) planar_times<NV, true>(nv, L.data(), F + std::size_t(pb) * q, W.data() + std::size_t(pb) * j);
       }
     }
-    for (int m = 0; m < nv; ++m) // row-major for the inversion
-      for (int k = 0; k < nv; ++k) D[m * nv + k] = Wd[k * nv + m];
+    for (int m = 0; m < nv; ++m) // row-major interleaved for the inversion
+      for (int c = 0; c < nv; ++c) D[m * nv + c] = cd(Wd[2 * nv * c + m], Wd[2 * nv * c + nv + m]);
     if (!invert_block(nv, D.data())) return perm[i];
     for (int m = 0; m < nv; ++m)
-      for (int k = 0; k < nv; ++k) Wd[k * nv + m] = D[m * nv + k];
-    for (int p = p0; p < p1; ++p) { // planar storage, by columns
-      S *out = F + 2 * std::size_t(nb2) * p;
-      const cd *w = W.data() + std::size_t(nb2) * (p - p0);
-      for (int n = 0; n < nv; ++n)
-        for (int m = 0; m < nv; ++m) out[2 * nv * n + m] = S(w[n * nv + m].real()), out[2 * nv * n + nv + m] = S(w[n * nv + m].imag());
-    }
+      for (int c = 0; c < nv; ++c) Wd[2 * nv * c + m] = D[m * nv + c].real(), Wd[2 * nv * c + nv + m] = D[m * nv + c].imag();
+    S *out = F + std::size_t(pb) * p0; // the row's blocks are contiguous, in the layout of W
+    for (std::size_t e = 0; e < std::size_t(pb) * len; ++e) out[e] = S(W[e]);
     for (int p = p0; p < p1; ++p) pos[col[p]] = -1;
   }
   return -1;

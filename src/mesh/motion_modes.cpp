@@ -1,5 +1,7 @@
 #include "mesh/motion_modes.hpp"
 
+#include "simd/simd.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -95,6 +97,48 @@ std::vector<int> wall_nodes(const Connectivity &conn) {
   return out;
 }
 
+namespace {
+
+using simd::v4d;
+
+// w_k = 1/r_k³ from the point (x, y, z) to every wall node; returns Σ w_k and
+// the least r_k² (four wall nodes per vector operation)
+SDEU_MULTIVERSION double blend_weights(double x, double y, double z, const double *wx, const double *wy,
+                                       const double *wz, std::size_t nw, double *w, double *dmin2) {
+  v4d acc = {0.0, 0.0, 0.0, 0.0}, mn = {1e300, 1e300, 1e300, 1e300};
+  std::size_t k = 0;
+  for (; k + 4 <= nw; k += 4) {
+    const v4d dx = x - simd::load4(wx + k), dy = y - simd::load4(wy + k), dz = z - simd::load4(wz + k);
+    const v4d r2 = dx * dx + dy * dy + dz * dz;
+    mn = r2 < mn ? r2 : mn;
+    v4d r;
+    for (int l = 0; l < 4; ++l) r[l] = std::sqrt(r2[l]);
+    const v4d wk = 1.0 / (r2 * r);
+    simd::store4(w + k, wk);
+    acc += wk;
+  }
+  double sum = simd::sum(acc), m = std::min(std::min(mn[0], mn[1]), std::min(mn[2], mn[3]));
+  for (; k < nw; ++k) {
+    const double dx = x - wx[k], dy = y - wy[k], dz = z - wz[k], r2 = dx * dx + dy * dy + dz * dz;
+    m = std::min(m, r2);
+    w[k] = 1.0 / (r2 * std::sqrt(r2));
+    sum += w[k];
+  }
+  *dmin2 = m;
+  return sum;
+}
+
+SDEU_MULTIVERSION double dot(const double *a, const double *b, std::size_t n) {
+  v4d acc = {0.0, 0.0, 0.0, 0.0};
+  std::size_t k = 0;
+  for (; k + 4 <= n; k += 4) acc += simd::load4(a + k) * simd::load4(b + k);
+  double s = simd::sum(acc);
+  for (; k < n; ++k) s += a[k] * b[k];
+  return s;
+}
+
+} // namespace
+
 std::vector<std::vector<double>> grid_perturbations(const Connectivity &conn, const std::vector<double> &X,
                                                    const std::vector<MotionMode> &modes, const DeformationOptions &opt) {
   const std::size_t nm = modes.size();
@@ -122,28 +166,23 @@ std::vector<std::vector<double>> grid_perturbations(const Connectivity &conn, co
       for (int c = 0; c < 3; ++c) dX[j][3 * wn[k] + c] = wd[3 * (nm * k + j) + c];
   }
   // inverse-distance (1/r³) blend of the wall displacements, faded to zero
-  // at the decay radius; the weights are shared by all modes
-  std::vector<double> acc(3 * nm);
+  // at the decay radius; the weights are shared by all modes. The wall
+  // nodes and their displacements are kept as separate arrays, so that the
+  // weights of a node and their sums over the wall are vector loops.
+  const std::size_t nw = wn.size(), ne = 3 * nm;
+  std::vector<double> wx(nw), wy(nw), wz(nw), wdisp(ne * nw), w(nw);
+  for (std::size_t k = 0; k < nw; ++k) {
+    wx[k] = X[3 * wn[k]], wy[k] = X[3 * wn[k] + 1], wz[k] = X[3 * wn[k] + 2];
+    for (std::size_t e = 0; e < ne; ++e) wdisp[e * nw + k] = wd[ne * k + e];
+  }
   for (std::size_t n = 0; n < conn.nodes; ++n) {
     if (is_wall[n]) continue;
-    double wsum = 0.0, dmin2 = 1e300;
-    std::fill(acc.begin(), acc.end(), 0.0);
-    for (std::size_t k = 0; k < wn.size(); ++k) {
-      double r2 = 0.0;
-      for (int c = 0; c < 3; ++c) {
-        const double d = X[3 * n + c] - X[3 * wn[k] + c];
-        r2 += d * d;
-      }
-      dmin2 = std::min(dmin2, r2);
-      const double w = 1.0 / (r2 * std::sqrt(r2));
-      wsum += w;
-      const double *wk = &wd[3 * nm * k];
-      for (std::size_t e = 0; e < 3 * nm; ++e) acc[e] += w * wk[e];
-    }
+    const double x = X[3 * n], y = X[3 * n + 1], z = X[3 * n + 2];
+    double dmin2;
+    const double wsum = blend_weights(x, y, z, wx.data(), wy.data(), wz.data(), nw, w.data(), &dmin2);
     const double s = std::min(1.0, std::sqrt(dmin2) / opt.decay_radius);
     const double phi = 1.0 - 3.0 * s * s + 2.0 * s * s * s;
-    for (std::size_t j = 0; j < nm; ++j)
-      for (int c = 0; c < 3; ++c) dX[j][3 * n + c] = phi * acc[3 * j + c] / wsum;
+    for (std::size_t e = 0; e < ne; ++e) dX[e / 3][3 * n + e % 3] = phi * dot(w.data(), &wdisp[e * nw], nw) / wsum;
   }
   return dX;
 }

@@ -56,9 +56,12 @@ template <int D, class T> State<T, D> load_state(const T *q, int cell) {
 
 // Flux through one face (already multiplied by its area), from L to R.
 // qLL / qRR may be null where the grid line ends; qR is null on a boundary.
-template <int D, class T>
-State<T, D> face_flux(const Scheme<D> &s, int boundary, const State<T, D> *qLL, const State<T, D> &qL,
-                      const State<T, D> *qR, const State<T, D> *qRR, const Point<T> &S, const T &grid_flux,
+// The cell states may be of another scalar Tq than the geometry and the
+// result (T): the motion sources differentiate the flux with respect to the
+// face metrics only, and reconstruct the face states in double.
+template <int D, class T, class Tq = T>
+State<T, D> face_flux(const Scheme<D> &s, int boundary, const State<Tq, D> *qLL, const State<Tq, D> &qL,
+                      const State<Tq, D> *qR, const State<Tq, D> *qRR, const Point<T> &S, const T &grid_flux,
                       const State<double, D> &eps) {
   using std::sqrt;
   T a2 = S[0] * S[0];
@@ -68,14 +71,19 @@ State<T, D> face_flux(const Scheme<D> &s, int boundary, const State<T, D> *qLL, 
   for (int d = 0; d < D; ++d) n[d] = S[d] / area;
   const T v_n = grid_flux / area;
 
+  auto promote = [](const State<Tq, D> &a) {
+    State<T, D> b;
+    for (int m = 0; m < D + 2; ++m) b[m] = T(a[m]);
+    return b;
+  };
   State<T, D> q_left, q_right;
   if (qR) {
-    q_left = qLL ? muscl_face_state<D>(*qLL, qL, *qR, s.muscl, eps) : muscl_face_state_one_sided<D>(qL, *qR, s.muscl);
-    q_right = qRR ? muscl_face_state<D>(*qRR, *qR, qL, s.muscl, eps) : muscl_face_state_one_sided<D>(*qR, qL, s.muscl);
+    q_left = promote(qLL ? muscl_face_state<D>(*qLL, qL, *qR, s.muscl, eps) : muscl_face_state_one_sided<D>(qL, *qR, s.muscl));
+    q_right = promote(qRR ? muscl_face_state<D>(*qRR, *qR, qL, s.muscl, eps) : muscl_face_state_one_sided<D>(*qR, qL, s.muscl));
   } else {
-    q_left = qL;
-    q_right = boundary != int(BoundaryKind::FarField) ? slip_wall_state<D>(qL, n, v_n, s.gas)
-                                                  : far_field_state<D>(qL, s.q_inf, n, v_n, s.gas);
+    q_left = promote(qL);
+    q_right = boundary != int(BoundaryKind::FarField) ? slip_wall_state<D>(q_left, n, v_n, s.gas)
+                                                  : far_field_state<D>(q_left, s.q_inf, n, v_n, s.gas);
   }
   State<T, D> F = roe_flux<D>(q_left, q_right, n, v_n, s.gas, s.roe);
   for (int m = 0; m < D + 2; ++m) F[m] *= area;

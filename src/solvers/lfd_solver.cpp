@@ -31,8 +31,8 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
   try {
     for (const auto &name : o.modes) modes.push_back(parse_mode(name, o.pitch_axis, o.flap_hinge));
     dX = grid_perturbations(p.conn, p.X, modes, o.deformation);
+    source = motion_sources<D>(p.conn, p.scheme, p.X, qbar, dX);
     for (std::size_t j = 0; j < modes.size(); ++j) {
-      source.push_back(motion_source<D>(p.conn, p.scheme, p.X, qbar, dX[j]));
       // the moment axis moves with the body in rigid-body and flap modes; a
       // surface mode from a file has no body motion to carry it: axis fixed
       const double ref[3] = {p.axes.moment_axis, 0.0, 0.0};
