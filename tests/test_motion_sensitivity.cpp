@@ -97,6 +97,56 @@ TEST(MotionSource, MatchesFiniteDifferences) {
   }
 }
 
+// The motion sources of several modes from one pass are those of each mode
+// alone, and in 3D (any grid perturbation, here random, moves every face)
+// they match finite differences of the residual too.
+TEST(MotionSource, AllModesInOnePassAndIn3D) {
+  const MotionCase c = make_setup(4);
+  std::vector<std::vector<double>> dX;
+  for (const char *name : {"pitch", "plunge", "flap"})
+    dX.push_back(grid_perturbation(c.conn, c.X, parse_mode(name, 0.3, 0.5), DeformationOptions{}));
+  const std::vector<MotionSource> all = motion_sources<2>(c.conn, c.s, c.X, c.q, dX);
+  ASSERT_EQ(all.size(), dX.size());
+  for (std::size_t j = 0; j < dX.size(); ++j) {
+    const MotionSource one = motion_source<2>(c.conn, c.s, c.X, c.q, dX[j]);
+    EXPECT_LT(rel_error(all[j].dR_dx, one.dR_dx), 1e-14) << j;
+    EXPECT_LT(rel_error(all[j].dR_dxdot, one.dR_dxdot), 1e-14) << j;
+    EXPECT_LT(rel_error(all[j].dV_q, one.dV_q), 1e-14) << j;
+  }
+
+  Grid g3 = test_grids::extrude(test_grids::curved_box(8, 2.0, 0.15), 0.7);
+  for (auto &p : g3.patches)
+    if (p.kind == BoundaryKind::Symmetry) p.kind = BoundaryKind::FarField;
+  g3.patches[2].kind = BoundaryKind::Wall;
+  const Connectivity conn = build_connectivity(g3);
+  const std::vector<double> X = gather_coordinates(g3);
+  Scheme<3> s;
+  s.q_inf = free_stream_state<3>(0.7, 0.03, 0.02, s.gas);
+  set_limiter_scale<3>(s, conn, compute_geometry(conn, X.data()).volume);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> q(conn.cells * 5), d(X.size());
+  for (std::size_t i = 0; i < conn.cells; ++i)
+    for (int m = 0; m < 5; ++m) q[5 * i + m] = s.q_inf[m] * (1 + 0.05 * u(rng)) + (m > 0 && m < 4 ? 0.03 * u(rng) : 0.0);
+  for (auto &v : d) v = 0.01 * u(rng);
+  const MotionSource S = motion_sources<3>(conn, s, X, q, {d})[0];
+  auto R = [&](const std::vector<double> &Xa, const std::vector<double> *Xdot) {
+    const auto g = compute_geometry(conn, Xa.data(), Xdot ? Xdot->data() : nullptr);
+    std::vector<double> r(q.size());
+    residual<3>(conn, s, g, q.data(), r.data());
+    return r;
+  };
+  const double e = 1e-6;
+  std::vector<double> fd(q.size());
+  const auto Rp = R(axpy(X, e, d), nullptr), Rm = R(axpy(X, -e, d), nullptr);
+  for (std::size_t i = 0; i < fd.size(); ++i) fd[i] = (Rp[i] - Rm[i]) / (2 * e);
+  EXPECT_LT(rel_error(S.dR_dx, fd), 1e-7);
+  const std::vector<double> zero(X.size(), 0.0), vp = axpy(zero, e, d), vm = axpy(zero, -e, d);
+  const auto Sp = R(X, &vp), Sm = R(X, &vm);
+  for (std::size_t i = 0; i < fd.size(); ++i) fd[i] = (Sp[i] - Sm[i]) / (2 * e);
+  EXPECT_LT(rel_error(S.dR_dxdot, fd), 1e-7);
+}
+
 TEST(MotionSource, FreeStreamIsNotDisturbedByGridMotion) {
   MotionCase c = make_setup(2);
   c.grid.patches[0].kind = BoundaryKind::FarField; // no wall: a free stream everywhere
