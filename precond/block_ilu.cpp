@@ -150,10 +150,12 @@ template <class S, class W> SDEU_INLINE void diag_n(int nv, const S *a, W *y, in
 // in place inverse of a complex nv×nv block by Gauss–Jordan with partial
 // pivoting; false when singular (no usable pivot)
 bool invert_block(int nv, std::complex<double> *A) {
-  std::vector<std::complex<double>> M(A, A + nv * nv), I(nv * nv, 0.0);
+  std::complex<double> M[64], I[64]; // nv ≤ 8 (analyse checks)
+  std::copy(A, A + nv * nv, M);
+  std::fill(I, I + nv * nv, 0.0);
   for (int i = 0; i < nv; ++i) I[i * nv + i] = 1.0;
   double scale = 0.0;
-  for (const auto &z : M) scale = std::max(scale, std::abs(z));
+  for (int e = 0; e < nv * nv; ++e) scale = std::max(scale, std::abs(M[e]));
   if (!(scale > 0.0) || !std::isfinite(scale)) return false;
   for (int c = 0; c < nv; ++c) {
     int p = c;
@@ -171,7 +173,7 @@ bool invert_block(int nv, std::complex<double> *A) {
       for (int k = 0; k < nv; ++k) M[r * nv + k] -= f * M[c * nv + k], I[r * nv + k] -= f * I[c * nv + k];
     }
   }
-  std::copy(I.begin(), I.end(), A);
+  std::copy(I, I + nv * nv, A);
   return true;
 }
 
