@@ -62,34 +62,59 @@ void mult_blocks(std::size_t nb, const int *row, const int *col, const double *v
 }
 
 // The 4×4 (2D) case with four-wide vectors over the rows of a block: the
-// blocks are column-major (jacobian_csr.hpp), so column n
-// of a block times the scalar x_n (re, im broadcast) is one vector product
-// each; per block row the real and imaginary sums are interleaved into y once.
-// Compiled for x86-64-v3 (AVX2, FMA) and the baseline; the loader picks.
-SDEU_MULTIVERSION void mult_blocks4(std::size_t nb, const int *row, const int *col, const double *val, const double *vol,
-                  double sigma, const double *x, double *y, int nrhs, std::size_t stride) {
+// blocks are column-major (jacobian_csr.hpp), so column n of a block times
+// the scalar x_n (re, im broadcast) is one vector product each; per block
+// row the real and imaginary sums are interleaved into y once. NR stacked
+// vectors at a time: each block is loaded once for all of them (the product
+// is bound by the bytes of J streamed from memory).
+template <int NR>
+SDEU_INLINE void mult_rows4(std::size_t nb, const int *row, const int *col, const double *val, const double *vol,
+                            double sigma, const double *x, double *y, std::size_t stride) {
   using simd::v4d;
-  for (int r = 0; r < nrhs; ++r) {
-    const double *xs = x + r * stride;
-    double *ys = y + r * stride;
-    for (std::size_t b = 0; b < nb; ++b) {
-      v4d yr = {0.0, 0.0, 0.0, 0.0}, yi = yr;
-      for (int k = row[b]; k < row[b + 1]; ++k) {
-        const double *a = val + std::size_t(k) * 16;
-        const double *xc = xs + 8 * std::size_t(col[k]);
+  for (std::size_t b = 0; b < nb; ++b) {
+    v4d yr[NR], yi[NR];
+#pragma GCC unroll 4
+    for (int r = 0; r < NR; ++r) yr[r] = v4d{0.0, 0.0, 0.0, 0.0}, yi[r] = yr[r];
+    for (int k = row[b]; k < row[b + 1]; ++k) {
+      const double *a = val + std::size_t(k) * 16;
+      v4d an[4];
+#pragma GCC unroll 4
+      for (int n = 0; n < 4; ++n) an[n] = simd::load4(a + 4 * n);
+#pragma GCC unroll 4
+      for (int r = 0; r < NR; ++r) {
+        const double *xc = x + r * stride + 8 * std::size_t(col[k]);
+#pragma GCC unroll 4
         for (int n = 0; n < 4; ++n) {
-          const v4d an = simd::load4(a + 4 * n);
-          yr += an * xc[2 * n];
-          yi += an * xc[2 * n + 1];
+          yr[r] += an[n] * xc[2 * n];
+          yi[r] += an[n] * xc[2 * n + 1];
         }
       }
-      const double w = sigma * vol[b];
-      const double *xb = xs + 8 * b;
-      double *yb = ys + 8 * b;
+    }
+    const double w = sigma * vol[b];
+#pragma GCC unroll 4
+    for (int r = 0; r < NR; ++r) {
+      const double *xb = x + r * stride + 8 * b;
+      double *yb = y + r * stride + 8 * b;
       for (int m = 0; m < 4; ++m) {
-        yb[2 * m] = yr[m] - w * xb[2 * m + 1];
-        yb[2 * m + 1] = yi[m] + w * xb[2 * m];
+        yb[2 * m] = yr[r][m] - w * xb[2 * m + 1];
+        yb[2 * m + 1] = yi[r][m] + w * xb[2 * m];
       }
+    }
+  }
+}
+
+// Compiled for x86-64-v3 (AVX2, FMA) and the baseline; the loader picks.
+SDEU_MULTIVERSION void mult_blocks4(std::size_t nb, const int *row, const int *col, const double *val,
+                                    const double *vol, double sigma, const double *x, double *y, int nrhs,
+                                    std::size_t stride) {
+  for (int r = 0; r < nrhs;) { // up to four stacked vectors per pass over J
+    const double *xs = x + r * stride;
+    double *ys = y + r * stride;
+    switch (std::min(nrhs - r, 4)) {
+    case 4: mult_rows4<4>(nb, row, col, val, vol, sigma, xs, ys, stride), r += 4; break;
+    case 3: mult_rows4<3>(nb, row, col, val, vol, sigma, xs, ys, stride), r += 3; break;
+    case 2: mult_rows4<2>(nb, row, col, val, vol, sigma, xs, ys, stride), r += 2; break;
+    default: mult_rows4<1>(nb, row, col, val, vol, sigma, xs, ys, stride), r += 1;
     }
   }
 }
