@@ -20,6 +20,9 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 # -Wno-psabi: the SIMD kernels (src/simd) pass AVX vectors between always-inlined
 # functions, which GCC notes as an ABI change for the baseline clone
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-psabi)
+# nothing reads errno after a math call: without it, sqrt is one instruction
+# that vectorizes (the grid deformation's weights), not a call guarded by a test
+add_compile_options(-fno-math-errno)
 
 find_package(MPI REQUIRED COMPONENTS C CXX)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
