@@ -137,7 +137,8 @@ LoadTangent<D> load_tangent(const Connectivity &conn, const Scheme<D> &s, const 
   const std::vector<Dual> qd = make_dual(q, dq), Xd = make_dual(X, dX);
   const std::vector<double> zero(X.size(), 0.0);
   const std::vector<Dual> Xdot = make_dual(zero, dXdot);
-  const Geometry<Dual> g = compute_geometry<Dual>(conn, Xd.data(), Xdot.data());
+  // the loads see the boundary faces only
+  const Geometry<Dual> g = compute_geometry<Dual>(conn, Xd.data(), Xdot.data(), true);
   LoadTangent<D> t;
   LoadAxes a = axes;
   const Loads<Dual> L = integrate_loads<D, Dual>(conn, s, g, Xd.data(), qd.data(), a, dref);

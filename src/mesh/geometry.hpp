@@ -92,15 +92,19 @@ template <class T> struct Geometry {
   std::vector<T> volume;        // V per cell
 };
 
-template <class T> Geometry<T> compute_geometry(const Connectivity &conn, const T *X, const T *Xdot = nullptr) {
+// `boundary_only`: the metrics of the boundary faces alone (what the loads
+// read), the interior faces' left zero and no volumes.
+template <class T>
+Geometry<T> compute_geometry(const Connectivity &conn, const T *X, const T *Xdot = nullptr, bool boundary_only = false) {
   Geometry<T> g;
   g.area.resize(conn.faces.size());
   g.grid_flux.resize(conn.faces.size());
-  g.volume.resize(conn.cells);
-  for (std::size_t f = 0; f < conn.faces.size(); ++f) {
+  for (std::size_t f = boundary_only ? conn.interior_faces : 0; f < conn.faces.size(); ++f) {
     g.area[f] = face_area_vector(conn, conn.faces[f], X);
     g.grid_flux[f] = face_grid_flux(conn, conn.faces[f], g.area[f], Xdot);
   }
+  if (boundary_only) return g;
+  g.volume.resize(conn.cells);
   for (std::size_t c = 0; c < conn.cells; ++c) g.volume[c] = cell_volume(conn, c, X);
   return g;
 }
