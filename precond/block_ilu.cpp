@@ -149,19 +149,20 @@ template <class S, class W> SDEU_INLINE void diag_n(int nv, const S *a, W *y, in
 
 // in place inverse of a complex nv×nv block by Gauss–Jordan with partial
 // pivoting; false when singular (no usable pivot)
-bool invert_block(int nv, std::complex<double> *A) {
-  std::complex<double> M[64], I[64]; // nv ≤ 8 (analyse checks)
-  std::copy(A, A + nv * nv, M);
-  std::fill(I, I + nv * nv, 0.0);
+template <int NV> bool invert_block(int nvr, std::complex<double> *A) {
+  const int nv = NV ? NV : nvr;
+  std::vector<std::complex<double>> M(A, A + nv * nv), I(nv * nv, 0.0);
   for (int i = 0; i < nv; ++i) I[i * nv + i] = 1.0;
-  double scale = 0.0;
-  for (int e = 0; e < nv * nv; ++e) scale = std::max(scale, std::abs(M[e]));
-  if (!(scale > 0.0) || !std::isfinite(scale)) return false;
+  // pivots compared by |z|² (no square root; libstdc++'s std::norm takes one)
+  auto norm = [](const std::complex<double> &z) { return z.real() * z.real() + z.imag() * z.imag(); };
+  double scale2 = 0.0;
+  for (int e = 0; e < nv * nv; ++e) scale2 = std::max(scale2, norm(M[e]));
+  if (!(scale2 > 0.0) || !std::isfinite(scale2)) return false;
   for (int c = 0; c < nv; ++c) {
     int p = c;
     for (int r = c + 1; r < nv; ++r)
-      if (std::abs(M[r * nv + c]) > std::abs(M[p * nv + c])) p = r;
-    if (!(std::abs(M[p * nv + c]) > 1e-14 * scale)) return false;
+      if (norm(M[r * nv + c]) > norm(M[p * nv + c])) p = r;
+    if (!(norm(M[p * nv + c]) > 1e-28 * scale2)) return false; // |pivot| ≤ 1e-14 max |a|
     if (p != c)
       for (int k = 0; k < nv; ++k) std::swap(M[p * nv + k], M[c * nv + k]), std::swap(I[p * nv + k], I[c * nv + k]);
     const std::complex<double> inv = 1.0 / M[c * nv + c];
@@ -173,7 +174,7 @@ bool invert_block(int nv, std::complex<double> *A) {
       for (int k = 0; k < nv; ++k) M[r * nv + k] -= f * M[c * nv + k], I[r * nv + k] -= f * I[c * nv + k];
     }
   }
-  std::copy(I, I + nv * nv, A);
+  std::copy(I.begin(), I.end(), A);
   return true;
 }
 
@@ -254,7 +255,7 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
     }
     for (int m = 0; m < nv; ++m) // row-major interleaved for the inversion
       for (int c = 0; c < nv; ++c) D[m * nv + c] = cd(Wd[2 * nv * c + m], Wd[2 * nv * c + nv + m]);
-    if (!invert_block(nv, D.data())) return perm[i];
+    if (!invert_block<NV>(nv, D.data())) return perm[i];
     for (int m = 0; m < nv; ++m)
       for (int c = 0; c < nv; ++c) Wd[2 * nv * c + m] = D[m * nv + c].real(), Wd[2 * nv * c + nv + m] = D[m * nv + c].imag();
     S *out = F + std::size_t(pb) * p0; // the row's blocks are contiguous, in the layout of W
