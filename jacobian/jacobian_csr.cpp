@@ -11,7 +11,7 @@ int BlockCsr::find(int r, int c) const {
   return p != last && *p == c ? int(p - col.data()) : -1;
 }
 
-BlockCsr flow_matrix_pattern(const Connectivity &conn, int nv, bool first_order) {
+BlockCsr flow_matrix_pattern(const Connectivity &conn, int nv, bool first_order, bool values) {
   // every row collects its own cell and the stencil cells of the faces it
   // touches (at most 1 + 2·dim faces × 4 cells), in one flat array with
   // room counted first; then each row is sorted and its duplicates dropped
@@ -40,7 +40,7 @@ BlockCsr flow_matrix_pattern(const Connectivity &conn, int nv, bool first_order)
     J.col.insert(J.col.end(), first, std::unique(first, last));
     J.row[c + 1] = int(J.col.size());
   }
-  J.val.assign(std::size_t(J.row.back()) * nv * nv, 0.0);
+  if (values) J.val.assign(std::size_t(J.row.back()) * nv * nv, 0.0);
   return J;
 }
 
@@ -72,24 +72,36 @@ template void assemble_flow_jacobian<2>(const Connectivity &, const Scheme<2> &,
 template void assemble_flow_jacobian<3>(const Connectivity &, const Scheme<3> &, const Geometry<double> &,
                                         const double *, BlockCsr &);
 
-BlockCsr compact_jacobian(const BlockCsr &J, BlockCsr P) {
+std::vector<int> compact_map(const BlockCsr &J, const BlockCsr &P) {
   if (J.nv != P.nv || J.rows() != P.rows())
     throw std::invalid_argument("compact_jacobian: the compact pattern is not that of the Jacobian's grid");
-  const std::size_t nb = std::size_t(J.nv) * J.nv;
-  std::fill(P.val.begin(), P.val.end(), 0.0);
-  P.val.resize(P.col.size() * nb, 0.0);
+  std::vector<int> to(J.col.size());
   for (std::size_t r = 0; r < J.rows(); ++r) {
     const int diag = P.find(int(r), int(r));
     for (int k = J.row[r]; k < J.row[r + 1]; ++k) {
       const int c = J.col[k];
-      int to = P.find(int(r), c);
-      for (int q = P.row[r]; to < 0 && q < P.row[r + 1]; ++q) // the face neighbour between r and c
-        if (P.col[q] != int(r) && P.find(P.col[q], c) >= 0) to = q;
-      if (to < 0) to = diag;
-      const double *a = J.block(k);
-      double *d = P.val.data() + std::size_t(to) * nb;
-      for (std::size_t e = 0; e < nb; ++e) d[e] += a[e];
+      int t = P.find(int(r), c);
+      for (int q = P.row[r]; t < 0 && q < P.row[r + 1]; ++q) // the face neighbour between r and c
+        if (P.col[q] != int(r) && P.find(P.col[q], c) >= 0) t = q;
+      to[k] = t < 0 ? diag : t;
     }
+  }
+  return to;
+}
+
+BlockCsr compact_jacobian(const BlockCsr &J, BlockCsr P) {
+  const std::vector<int> to = compact_map(J, P);
+  return lump_blocks(J, to, std::move(P));
+}
+
+BlockCsr lump_blocks(const BlockCsr &J, const std::vector<int> &to, BlockCsr P) {
+  if (to.size() != J.col.size() || J.nv != P.nv) throw std::invalid_argument("lump_blocks: a map of another matrix");
+  const std::size_t nb = std::size_t(J.nv) * J.nv;
+  P.val.assign(P.col.size() * nb, 0.0);
+  for (std::size_t k = 0; k < J.col.size(); ++k) {
+    const double *a = J.block(int(k));
+    double *d = P.val.data() + std::size_t(to[k]) * nb;
+    for (std::size_t e = 0; e < nb; ++e) d[e] += a[e];
   }
   return P;
 }

@@ -32,7 +32,8 @@ struct BlockCsr {
 // and the diagonal), values zero. `first_order`: the stencil of the
 // first-order scheme (L, R only), the 5-point (2D) pattern an ILU of the
 // first-order Jacobian fills from.
-BlockCsr flow_matrix_pattern(const Connectivity &conn, int nv, bool first_order = false);
+// `values` false: the pattern alone (val left empty).
+BlockCsr flow_matrix_pattern(const Connectivity &conn, int nv, bool first_order = false, bool values = true);
 
 // J ← ∂R/∂q(q) on the pattern of flow_matrix_pattern(conn, D + 2, first order?)
 // (the scheme's reconstruction order must fit the pattern).
@@ -49,5 +50,13 @@ void assemble_flow_jacobian(const Connectivity &conn, const Scheme<D> &s, const 
 // needed, unlike the first-order Jacobian. A coupling with no such m (none on
 // structured grids) goes to the diagonal. Returns P with those values.
 BlockCsr compact_jacobian(const BlockCsr &J, BlockCsr P);
+
+// The rule of compact_jacobian as a map: for every entry k of J, the entry
+// of the compact pattern P that J's block k is added to. The block ILU can
+// factor the compact matrix from J and this map (precond/block_ilu.hpp),
+// with no copy of its values.
+std::vector<int> compact_map(const BlockCsr &J, const BlockCsr &P);
+// P with the values of J lumped by such a map: P's entry to[k] gets J's block k.
+BlockCsr lump_blocks(const BlockCsr &J, const std::vector<int> &to, BlockCsr P);
 
 } // namespace sdeu

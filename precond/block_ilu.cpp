@@ -224,7 +224,8 @@ template <int NV, bool Sub, class S> SDEU_INLINE void planar_times(int nvr, cons
 template <int NV, class S>
 SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int> &row, const std::vector<int> &col,
                  const std::vector<int> &diag, const std::vector<int> &src, const std::vector<int> &perm,
-                 const BlockCsr &Jp, const std::vector<double> &volume, double sigma, S *F) {
+                 const BlockCsr &Jp, const int *lump, const int *at, const std::vector<double> &volume,
+                 double sigma, S *F) {
   const int nv = NV ? NV : nvr, nb2 = nv * nv, pb = 2 * nb2; // doubles per planar block
   std::vector<int> pos(n, -1);
   std::vector<double> W, L(pb);
@@ -234,13 +235,20 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
     W.assign(std::size_t(pb) * len, 0.0);
     for (int p = p0; p < p1; ++p) {
       pos[col[p]] = p - p0;
-      if (src[p] >= 0) {
+      if (!lump && src[p] >= 0) {
         const double *a = Jp.block(src[p]); // column-major real
         double *w = W.data() + std::size_t(pb) * (p - p0);
         for (int c = 0; c < nv; ++c)
           for (int m = 0; m < nv; ++m) w[2 * nv * c + m] = a[c * nv + m];
       }
     }
+    if (lump) // the blocks of A's row, each added to the entry it is lumped into
+      for (int k = Jp.row[perm[i]]; k < Jp.row[perm[i] + 1]; ++k) {
+        const double *a = Jp.block(k);
+        double *w = W.data() + std::size_t(pb) * (at[lump[k]] - p0);
+        for (int c = 0; c < nv; ++c)
+          for (int m = 0; m < nv; ++m) w[2 * nv * c + m] += a[c * nv + m];
+      }
     double *Wd = W.data() + std::size_t(pb) * (diag[i] - p0);
     for (int m = 0; m < nv; ++m) Wd[2 * nv * m + nv + m] += sigma * volume[perm[i]];
     for (int p = p0; p < diag[i]; ++p) { // L part, ascending columns k < i
@@ -379,6 +387,9 @@ void BlockIlu::analyse(const BlockCsr &Jp, int levels, const std::vector<int> &p
     }
     row_.push_back(int(col_.size()));
   }
+  at_.assign(Jp.col.size(), -1);
+  for (std::size_t p = 0; p < src_.size(); ++p)
+    if (src_[p] >= 0) at_[src_[p]] = int(p);
   const std::size_t values = 2 * std::size_t(nv_) * nv_ * col_.size(); // planar: re and im
   f32_.clear();
   f64_.clear();
@@ -391,13 +402,30 @@ void BlockIlu::analyse(const BlockCsr &Jp, int levels, const std::vector<int> &p
 }
 
 void BlockIlu::factor(const BlockCsr &Jp, const std::vector<double> &volume, double sigma) {
+  if (Jp.col.size() != at_.size())
+    throw std::runtime_error("block ILU: factor() on a matrix other than the analysed one");
+  factor_any(Jp, nullptr, volume, sigma);
+}
+
+void BlockIlu::factor(const BlockCsr &A, const std::vector<int> &lump, const std::vector<double> &volume,
+                      double sigma) {
+  if (lump.size() != A.col.size()) throw std::runtime_error("block ILU: a lumping map of the wrong size");
+  for (int t : lump)
+    if (t < 0 || std::size_t(t) >= at_.size())
+      throw std::runtime_error("block ILU: a lumping map into entries outside the analysed pattern");
+  factor_any(A, &lump, volume, sigma);
+}
+
+void BlockIlu::factor_any(const BlockCsr &Jp, const std::vector<int> *lump, const std::vector<double> &volume,
+                          double sigma) {
   if (Jp.rows() != n_ || Jp.nv != nv_ || volume.size() != n_)
     throw std::runtime_error("block ILU: factor() on a matrix other than the analysed one");
+  const int *lp = lump ? lump->data() : nullptr;
   auto run = [&](auto *F) {
     using S = std::remove_pointer_t<decltype(F)>;
     switch (nv_) {
-    case 4: return factor_rows<4, S>(nv_, n_, row_, col_, diag_, src_, perm_, Jp, volume, sigma, F);
-    default: return factor_rows<0, S>(nv_, n_, row_, col_, diag_, src_, perm_, Jp, volume, sigma, F);
+    case 4: return factor_rows<4, S>(nv_, n_, row_, col_, diag_, src_, perm_, Jp, lp, at_.data(), volume, sigma, F);
+    default: return factor_rows<0, S>(nv_, n_, row_, col_, diag_, src_, perm_, Jp, lp, at_.data(), volume, sigma, F);
     }
   };
   const int bad = storage_ == IluStorage::Single ? run(f32_.data())

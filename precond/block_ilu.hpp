@@ -2,18 +2,22 @@
 //
 //   P(σ) = Jp + iσ V,   Jp real (∂R/∂q, or the first-order Jacobian),
 //
-// with NV×NV blocks, factored in double and stored in single precision.
+// with NV×NV blocks, factored in double and stored in single precision
+// (or bfloat16, or double).
 //
-// Why our own: in a GMRES iteration the triangular solves with the ILU
-// factors are the largest cost, and they are bound by the bytes of the
-// factors streamed from memory. A preconditioner only has to be close to
-// P⁻¹, not exact: storing the factors as complex<float> halves those bytes
-// while the Krylov iteration, the operator and every vector stay in double,
-// so the solution still meets the requested residual (checked as the true
-// residual). Factorization runs in double, row by row (IKJ), rounding each
-// finished row; the diagonal blocks are kept inverted. The fill pattern is
-// the standard level-of-fill ILU(k) of the block graph, in the ordering the
-// caller gives (PETSc's RCM, nested dissection, ...).
+// Why our own: in a Krylov iteration the triangular solves with the ILU
+// factors are the largest cost. A preconditioner only has to be close to
+// P⁻¹, not exact: factors stored as float or bfloat16 and applied in float
+// arithmetic take half or a quarter of the bytes of double and twice the
+// work per vector instruction, while the Krylov iteration, the operator and
+// every vector stay in double, so the solution still meets the requested
+// residual (checked as the true residual). The rounding of float arithmetic
+// makes the preconditioner a slightly different operator at each
+// application, so the Krylov method must be flexible (FGMRES, fbcgs: the
+// lfd defaults). Factorization runs in double, row by row (IKJ), rounding
+// each finished row; the diagonal blocks are kept inverted. The fill pattern
+// is the standard level-of-fill ILU(k) of the block graph, in the ordering
+// the caller gives (PETSc's RCM, nested dissection, ...).
 //
 // PETSc-free; precond/frequency_sweep_solver.cpp wraps it as a PCSHELL.
 #pragma once
@@ -28,10 +32,11 @@
 namespace sdeu {
 
 // How the factors are stored (they are computed in double either way):
-// double; single (float); or half, bfloat16 (float's exponent range, 8
+// double (solves in double arithmetic: the same preconditioner as PETSc's
+// ILU); single (float); or half, bfloat16 (float's exponent range, 8
 // significant bits: 4e-3 relative, a preconditioner's perturbation well
-// below ILU's own dropping, half the bytes of single where the triangular
-// solves are bound by memory bandwidth).
+// below ILU's own dropping, half the bytes of single). Single and half are
+// applied in float arithmetic.
 enum class IluStorage { Double, Single, Half };
 // "double", "single", "half": the values of -lfd_ilu_precision
 inline const char *ilu_storage_name(IluStorage s) {
@@ -67,6 +72,10 @@ public:
   // Throws std::runtime_error naming the block row when a pivot block is
   // singular.
   void factor(const BlockCsr &Jp, const std::vector<double> &volume, double sigma);
+  // The same for the analysed pattern's matrix assembled from another one,
+  // A: A's block k is added to the analysed entry lump[k] (the exact
+  // Jacobian lumped onto the compact stencil: jacobian_csr.hpp compact_map).
+  void factor(const BlockCsr &A, const std::vector<int> &lump, const std::vector<double> &volume, double sigma);
 
   // x = (L U)⁻¹ b, both in the original ordering; x may not alias b.
   void solve(const std::complex<double> *b, std::complex<double> *x) const;
@@ -87,6 +96,8 @@ private:
   std::vector<int> perm_, iperm_;       // new → old, old → new
   std::vector<int> row_, col_, diag_;   // factor pattern in the new ordering; diag_[i] = position of (i, i)
   std::vector<int> src_;                // per position: index of the Jp block (−1: fill)
+  std::vector<int> at_;                 // per block of Jp: its position (src_ inverted)
+  void factor_any(const BlockCsr &A, const std::vector<int> *lump, const std::vector<double> &volume, double sigma);
   std::vector<float> f32_;  // factor blocks, planar (re, im), single
   std::vector<Bf16> f16_;   // factor blocks, planar, bfloat16
   std::vector<double> f64_; // factor blocks, planar, double

@@ -123,7 +123,8 @@ PetscErrorCode FrequencySweepSolver::use_block_ilu(KSP ksp) {
 PetscErrorCode FrequencySweepSolver::factor_block_ilu() {
   PetscFunctionBeginUser;
   try {
-    bilu_.factor(pc_csr(), volume_, omega_);
+    if (lump_.empty()) bilu_.factor(pc_csr(), volume_, omega_);
+    else bilu_.factor(op_.matrix(), lump_, volume_, omega_);
   } catch (const std::exception &e) {
     SETERRQ(comm_, PETSC_ERR_MAT_LU_ZRPVT, "%s (at omega = %g)", e.what(), omega_);
   }
@@ -153,7 +154,7 @@ PetscErrorCode FrequencySweepSolver::apply_block_ilu(Vec x, Vec y) const {
 
 PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P1, const std::vector<double> &p_diag,
                                            const std::vector<double> &volume, const SweepSolverOptions &o,
-                                           bool pseudo_time) {
+                                           bool pseudo_time, std::vector<int> lump) {
   PC pc;
   PetscClassId id;
   PetscBool user_pc = PETSC_FALSE;
@@ -169,6 +170,7 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
   PetscCall(op_.setup(comm, std::move(J), volume));
   own_pc_matrix_ = P1.rows() > 0;
   P1_ = std::move(P1);
+  lump_ = std::move(lump);
   pc_mat_omega_ = 0.0;
   PetscCall(MatCreateVecs(op_.shifted(), &iV_, &r_));
   PetscScalar *d;
@@ -183,6 +185,10 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
   PetscCall(PetscOptionsHasName(nullptr, "lfd_", "-pc_type", &user_pc));
   use_bilu_ = !pseudo_time && !user_pc;
   if (!use_bilu_) {
+    if (!lump_.empty()) { // a PETSc preconditioner needs the values
+      P1_ = lump_blocks(op_.matrix(), lump_, std::move(P1_));
+      lump_.clear();
+    }
     std::vector<PetscScalar> diag(p_diag.begin(), p_diag.end());
     PetscCall(flow_matrix_from_csr(comm, pc_csr(), diag.empty() ? nullptr : diag.data(), "lfd_", &pc_mat_,
                                    pseudo_time ? MATAIJ : nullptr)); // PETSc's SOR needs AIJ

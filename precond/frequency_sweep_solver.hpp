@@ -2,7 +2,7 @@
 //
 //   A(ω) q̃ = b,   A(ω) = ∂R/∂q + iω V,
 //
-// solved by a PETSc KSP (prefix -lfd_; GMRES + ILU(k) by default, any KSP/PC
+// solved by a PETSc KSP (prefix -lfd_; FGMRES + sdeu's block ILU(k) by default, any KSP/PC
 // from options, direct LU via -lfd_pc_type lu -lfd_pc_factor_mat_solver_type
 // umfpack|mumps). ∂R/∂q is assembled once. The Krylov operator applies it
 // in real arithmetic (jacobian/shifted_operator.hpp); the preconditioning
@@ -103,10 +103,14 @@ public:
   // per-cell diagonal added to the preconditioning matrix (V/Δτ of the
   // pseudo-time marching; empty: none); volume: V per cell. With
   // `pseudo_time` the solver is the pseudo-time Richardson iteration
-  // described above, otherwise GMRES + the block ILU of P(ω) (or the PETSc
-  // preconditioner -lfd_pc_type names, on the assembled P(ω)).
+  // described above, otherwise FGMRES + the block ILU of P(ω) (or the PETSc
+  // preconditioner -lfd_pc_type names, on the assembled P(ω)). `lump`, when
+  // not empty: P1 is a pattern only, whose values are J's blocks lumped by
+  // this map (J compressed onto the compact stencil: compact_map); the block
+  // ILU then factors them from J directly, with no copy.
   PetscErrorCode setup(MPI_Comm comm, BlockCsr J, BlockCsr P1, const std::vector<double> &p_diag,
-                       const std::vector<double> &volume, const SweepSolverOptions &o, bool pseudo_time = false);
+                       const std::vector<double> &volume, const SweepSolverOptions &o, bool pseudo_time = false,
+                       std::vector<int> lump = {});
   // frequencies_left: the frequencies still to come in the sweep, this one
   // included (0: unknown, no look-ahead)
   PetscErrorCode set_frequency(double omega, int frequencies_left = 0);
@@ -130,6 +134,7 @@ private:
   MPI_Comm comm_ = MPI_COMM_NULL;
   ShiftedOperator op_;             // A(ω), the Krylov operator
   BlockCsr P1_;                    // the preconditioning matrix if not J (first-order or compact Jacobian)
+  std::vector<int> lump_;          // J's entry k goes to P1_'s entry lump_[k] (empty: P1_ has its values)
   const BlockCsr &pc_csr() const { return own_pc_matrix_ ? P1_ : op_.matrix(); }
   std::vector<double> volume_;
   bool use_bilu_ = false;

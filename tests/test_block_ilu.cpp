@@ -154,3 +154,39 @@ TEST(BlockIlu, ManyRightHandSidesEqualOneAtATime) {
       EXPECT_LT(residual_of_solve(ilu, J, V, 1.3), 0.5); // a preconditioner, not garbage
     }
 }
+
+// Factoring a matrix given as another one's blocks lumped by a map (the
+// exact Jacobian onto the compact stencil) is factoring the lumped matrix.
+TEST(BlockIlu, LumpedFactorIsTheFactorOfTheLumpedMatrix) {
+  const BlockCsr A = grid_matrix(6, 5, 4, 3);
+  const std::vector<double> V(A.rows(), 0.4);
+  std::vector<int> lump(A.col.size());
+  for (std::size_t r = 0; r < A.rows(); ++r)
+    for (int k = A.row[r]; k < A.row[r + 1]; ++k) // the east coupling onto the diagonal, the rest kept
+      lump[k] = A.col[k] == int(r) + 1 ? A.find(int(r), int(r)) : k;
+  const BlockCsr P = lump_blocks(A, lump, A);
+  std::vector<int> rcm(A.rows());
+  for (std::size_t i = 0; i < rcm.size(); ++i) rcm[i] = int(rcm.size() - 1 - i);
+  for (auto storage : {IluStorage::Double, IluStorage::Single}) {
+    BlockIlu direct, lumped;
+    direct.analyse(P, 1, rcm, storage);
+    lumped.analyse(P, 1, rcm, storage);
+    direct.factor(P, V, 1.5);
+    lumped.factor(A, lump, V, 1.5);
+    const std::size_t n = A.rows() * 4;
+    std::vector<cplx> b(n), x1(n), x2(n);
+    for (std::size_t i = 0; i < n; ++i) b[i] = cplx(std::cos(0.2 * i), std::sin(0.9 * i));
+    direct.solve(b.data(), x1.data());
+    lumped.solve(b.data(), x2.data());
+    double d = 0, s = 0;
+    for (std::size_t i = 0; i < n; ++i) d = std::max(d, std::abs(x1[i] - x2[i])), s = std::max(s, std::abs(x1[i]));
+    EXPECT_LT(d, 1e-14 * s) << ilu_storage_name(storage);
+    EXPECT_GT(residual_of_solve(lumped, A, V, 1.5), 1e-6); // A itself is not what was factored
+  }
+  BlockIlu ilu;
+  ilu.analyse(P, 1, {}, IluStorage::Double);
+  std::vector<int> bad(lump);
+  bad[3] = int(P.col.size());
+  EXPECT_THROW(ilu.factor(A, bad, V, 1.0), std::runtime_error);
+  EXPECT_THROW(ilu.factor(A, std::vector<int>(2, 0), V, 1.0), std::runtime_error);
+}

@@ -77,6 +77,7 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
   // for the pseudo-time marching, + V/Δτ, Δτ the local step at CFL
   // pseudo_cfl), or J compressed onto the compact stencil
   BlockCsr J1;
+  std::vector<int> lump;
   std::vector<double> diag;
   const char *pc_label = "";
   if (o.pseudo_time || o.pc_matrix == LfdOptions::PcMatrix::FirstOrder) {
@@ -87,7 +88,8 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
     assemble_flow_jacobian<D>(p.conn, first, p.geom, qbar.data(), J1);
   } else if (o.pc_matrix == LfdOptions::PcMatrix::Compact) {
     pc_label = "compact Jacobian: ";
-    J1 = compact_jacobian(J, flow_matrix_pattern(p.conn, NV, true));
+    J1 = flow_matrix_pattern(p.conn, NV, true, false); // values: J lumped, in the factorization
+    lump = compact_map(J, J1);
   }
   if (o.pseudo_time) {
     const std::vector<double> rad = spectral_radius<D>(p, qbar.data());
@@ -97,7 +99,8 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
   PetscCall(PetscLogEventEnd(ev_assembly, 0, 0, 0, 0));
   FrequencySweepSolver solver;
   PetscCall(PetscLogEventBegin(ev_setup, 0, 0, 0, 0));
-  PetscCall(solver.setup(comm, std::move(J), std::move(J1), diag, p.geom.volume, o.solver, o.pseudo_time));
+  PetscCall(solver.setup(comm, std::move(J), std::move(J1), diag, p.geom.volume, o.solver, o.pseudo_time,
+                         std::move(lump)));
   PetscCall(PetscLogEventEnd(ev_setup, 0, 0, 0, 0));
   summary->solver = pc_label + solver.description();
   if (after_setup) PetscCall(after_setup());
