@@ -217,18 +217,20 @@ template <int NV, bool Sub, class S> SDEU_INLINE void planar_times(int nvr, cons
 
 // Row by row (IKJ), the work row W planar in double like the stored blocks:
 // W_ik ← W_ik U_kk⁻¹ for the columns k < i of the row, W_ij −= W_ik U_kj
-// for the columns j > k that the pattern of row i has; then the diagonal
-// block is inverted and the row rounded into storage.
+// for the columns j > k that the pattern of row i has (the others are the
+// dropped fill: with `relax` = ω, ω times their sum goes to the diagonal
+// block); then the diagonal block is inverted and the row rounded into
+// storage.
 // Returns the (original) block row of a singular pivot, or −1; no exception
 // leaves a multiversioned function (with GCC 12, one thrown through a target_clones function ended the program).
 template <int NV, class S>
 SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int> &row, const std::vector<int> &col,
                  const std::vector<int> &diag, const std::vector<int> &src, const std::vector<int> &perm,
                  const BlockCsr &Jp, const int *lump, const int *at, const std::vector<double> &volume,
-                 double sigma, S *F) {
+                 double sigma, double relax, S *F) {
   const int nv = NV ? NV : nvr, nb2 = nv * nv, pb = 2 * nb2; // doubles per planar block
   std::vector<int> pos(n, -1);
-  std::vector<double> W, L(pb);
+  std::vector<double> W, L(pb), drop(pb);
   std::vector<cd> D(nb2);
   for (std::size_t i = 0; i < n; ++i) {
     const int p0 = row[i], p1 = row[i + 1], len = p1 - p0;
@@ -250,6 +252,7 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
           for (int m = 0; m < nv; ++m) w[2 * nv * c + m] += a[c * nv + m];
       }
     double *Wd = W.data() + std::size_t(pb) * (diag[i] - p0);
+    if (relax != 0.0) std::fill(drop.begin(), drop.end(), 0.0);
     for (int m = 0; m < nv; ++m) Wd[2 * nv * m + nv + m] += sigma * volume[perm[i]];
     for (int p = p0; p < diag[i]; ++p) { // L part, ascending columns k < i
       const int k = col[p];
@@ -259,8 +262,11 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
       for (int q = diag[k] + 1; q < row[k + 1]; ++q) {
         const int j = pos[col[q]];
         if (j >= 0) planar_times<NV, true>(nv, L.data(), F + std::size_t(pb) * q, W.data() + std::size_t(pb) * j);
+        else if (relax != 0.0) planar_times<NV, true>(nv, L.data(), F + std::size_t(pb) * q, drop.data());
       }
     }
+    if (relax != 0.0) // relaxed modified ILU: ω × the fill dropped from the row onto its diagonal block
+      for (int e = 0; e < pb; ++e) Wd[e] += relax * drop[e];
     for (int m = 0; m < nv; ++m) // row-major interleaved for the inversion
       for (int c = 0; c < nv; ++c) D[m * nv + c] = cd(Wd[2 * nv * c + m], Wd[2 * nv * c + nv + m]);
     if (!invert_block<NV>(nv, D.data())) return perm[i];
@@ -424,8 +430,8 @@ void BlockIlu::factor_any(const BlockCsr &Jp, const std::vector<int> *lump, cons
   auto run = [&](auto *F) {
     using S = std::remove_pointer_t<decltype(F)>;
     switch (nv_) {
-    case 4: return factor_rows<4, S>(nv_, n_, row_, col_, diag_, src_, perm_, Jp, lp, at_.data(), volume, sigma, F);
-    default: return factor_rows<0, S>(nv_, n_, row_, col_, diag_, src_, perm_, Jp, lp, at_.data(), volume, sigma, F);
+    case 4: return factor_rows<4, S>(nv_, n_, row_, col_, diag_, src_, perm_, Jp, lp, at_.data(), volume, sigma, relax_, F);
+    default: return factor_rows<0, S>(nv_, n_, row_, col_, diag_, src_, perm_, Jp, lp, at_.data(), volume, sigma, relax_, F);
     }
   };
   const int bad = storage_ == IluStorage::Single ? run(f32_.data())

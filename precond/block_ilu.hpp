@@ -83,6 +83,13 @@ public:
   // the factors are streamed from memory once for all of them
   void solve(const std::complex<double> *const *b, std::complex<double> *const *x, int nrhs) const;
 
+  // Relaxed modified ILU (Axelsson): ω times the fill dropped from a row is
+  // added to its diagonal block; ω = 0 is ILU(k), ω = 1 the modified ILU,
+  // whose factors keep the block-row sums (L U c = P c for c the same in
+  // every cell). Applies to the next factor().
+  void set_relaxation(double omega) { relax_ = omega; }
+  double relaxation() const { return relax_; }
+
   std::size_t rows() const { return n_; }
   std::size_t blocks() const { return col_.size(); }      // stored blocks of L + U (diagonal included)
   std::size_t bytes() const;                              // of the stored factors
@@ -91,6 +98,7 @@ public:
 
 private:
   int nv_ = 0, levels_ = 0;
+  double relax_ = 0.0;
   IluStorage storage_ = IluStorage::Single;
   std::size_t n_ = 0;
   std::vector<int> perm_, iperm_;       // new → old, old → new

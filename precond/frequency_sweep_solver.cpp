@@ -215,12 +215,14 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
     PetscCall(block_ordering(pc_csr(), ordering, &perm));
     try {
       bilu_.analyse(pc_csr(), int(levels), perm, o.bilu_storage);
+      bilu_.set_relaxation(o.bilu_relax);
     } catch (const std::exception &e) {
       SETERRQ(comm, PETSC_ERR_ARG_WRONG, "%s", e.what());
     }
     pc_name = "sdeu block ILU(" + std::to_string(levels) + "), " +
               (o.bilu_storage == IluStorage::Half ? "bfloat16" : ilu_storage_name(o.bilu_storage)) +
-              "-precision factors, " + ordering + " ordering";
+              "-precision factors, " + ordering + " ordering" +
+              (o.bilu_relax > 0.0 ? ", relaxed MILU " + std::to_string(o.bilu_relax).substr(0, 4) : "");
     pc_name_ = pc_name;
     PetscCall(use_block_ilu(ksp_));
   } else {

@@ -75,6 +75,7 @@ struct SweepSolverOptions {
   int bilu_levels = 2;
   std::string bilu_ordering = "natural"; // a PETSc MatOrderingType
   IluStorage bilu_storage = IluStorage::Single; // how the factors are stored (block_ilu.hpp)
+  double bilu_relax = 0.0; // relaxed modified ILU: ω of the dropped fill onto the diagonal (block_ilu.hpp)
   // the modes of a frequency in one stacked system (solve_modes); off, each
   // mode starts from the solutions of the modes before it, which on the
   // C-grids saves more than stacking does (bench/run_bench.py, table

@@ -190,3 +190,41 @@ TEST(BlockIlu, LumpedFactorIsTheFactorOfTheLumpedMatrix) {
   EXPECT_THROW(ilu.factor(A, bad, V, 1.0), std::runtime_error);
   EXPECT_THROW(ilu.factor(A, std::vector<int>(2, 0), V, 1.0), std::runtime_error);
 }
+
+// The relaxed modified ILU: with ω = 1 the fill dropped from a row goes to
+// its diagonal block, so the factors keep the block-row sums, L U c = P c
+// for c the same in every cell; ω = 0 (ILU) does not; with full fill nothing
+// is dropped and any ω gives the exact LU.
+TEST(BlockIlu, ModifiedIluKeepsTheBlockRowSums) {
+  const BlockCsr J = grid_matrix(7, 6, 4, 5);
+  const std::vector<double> V(J.rows(), 0.2);
+  const double sigma = 0.8;
+  const std::size_t n = J.rows() * 4;
+  const cplx c[4] = {cplx(1.0, 0.2), cplx(-0.5, 0.1), cplx(0.3, -0.7), cplx(2.0, 0.0)};
+  std::vector<cplx> Pc(n, 0.0), x(n);
+  for (std::size_t r = 0; r < J.rows(); ++r)
+    for (int m = 0; m < 4; ++m) {
+      Pc[4 * r + m] = cplx(0.0, sigma * V[r]) * c[m];
+      for (int k = J.row[r]; k < J.row[r + 1]; ++k)
+        for (int q = 0; q < 4; ++q) Pc[4 * r + m] += J.entry(k, m, q) * c[q];
+    }
+  auto error = [&](int levels, double omega) {
+    BlockIlu ilu;
+    ilu.analyse(J, levels, {}, IluStorage::Double);
+    ilu.set_relaxation(omega);
+    ilu.factor(J, V, sigma);
+    ilu.solve(Pc.data(), x.data());
+    double e = 0.0;
+    for (std::size_t i = 0; i < n; ++i) e = std::max(e, std::abs(x[i] - c[i % 4]));
+    return e;
+  };
+  EXPECT_LT(error(0, 1.0), 1e-12);
+  EXPECT_LT(error(1, 1.0), 1e-12);
+  EXPECT_GT(error(0, 0.0), 1e-4);
+  EXPECT_GT(error(0, 0.5), 1e-6); // relaxed: in between
+  BlockIlu full;
+  full.analyse(J, 1000, {}, IluStorage::Double);
+  full.set_relaxation(1.0);
+  full.factor(J, V, sigma);
+  EXPECT_LT(residual_of_solve(full, J, V, sigma), 1e-12);
+}

@@ -40,6 +40,7 @@ PetscErrorCode read_lfd_options(LfdOptions *o, bool quiet) {
   PetscCall(opt::get_int("-lfd_guess_basis", &o->solver.guess_basis, 0, 1000));
   std::string precision = ilu_storage_name(o->solver.bilu_storage);
   PetscCall(opt::get_choice("-lfd_ilu_precision", {"single", "double", "half"}, &precision));
+  PetscCall(opt::get_real("-lfd_ilu_relax", &o->solver.bilu_relax, 0.0, 1.0));
   PetscCall(opt::get_bool("-lfd_stack_modes", &o->solver.stack_modes));
   o->solver.bilu_storage = precision == "single" ? IluStorage::Single : precision == "half" ? IluStorage::Half : IluStorage::Double;
   PetscCall(opt::get_bool("-lfd_pseudo_time", &o->pseudo_time));
