@@ -192,15 +192,15 @@ def best_of(run, seconds, stale=None):
 def section_lfd(r, md, raw):
     md.append("## Frequency domain on the paper grids\n")
     md.append("One frequency = both modes (pitch, plunge) at one k_red; the sweep = 10 frequencies x 2 modes, "
-              "the Krylov method and preconditioner of the case file (BiCGStab + sdeu's block ILU(2) of the "
-              "compact exact Jacobian in RCM order, single-precision factors, on the C-grids; GMRES + its ILU(1) of "
-              "the exact Jacobian in RCM order, bfloat16 factors, on the H-grid), the preconditioner reused across "
+              "the Krylov method and preconditioner of the case file (flexible BiCGStab + sdeu's block ILU(2) of the "
+              "compact exact Jacobian in RCM order on the C-grids; FGMRES + its ILU(1) of the exact Jacobian in RCM "
+              "order on the H-grid; bfloat16 factors applied in float arithmetic), the preconditioner reused across "
               "the sweep, each solve started from the best combination of the earlier solutions, the operator "
               "J + i omega V applied with J in real arithmetic, to the default "
               "relative residual 1e-5 (loads to about 1e-5). Ratios to the steady solve "
               "of the same case, measured in this run; every time is the best of %d runs.\n" % REPEATS)
     rows, its_rows, reuse_rows, ksp_rows, out = [], [], [], [], {}
-    pc_rows, fill_rows, stack_rows, pcm_rows = [], [], [], []
+    pc_rows, fill_rows, stack_rows, pcm_rows, relax_rows = [], [], [], [], []
     for name, c in CASES.items():
         steady, rss_s = best_of(lambda: r.run("steady", c["file"], "lfd_" + name, "-steady_write_vtk", "0"),
                                 lambda d: d["wall_seconds"])
@@ -222,7 +222,8 @@ def section_lfd(r, md, raw):
                 its_rows.append([name, "%g" % e["k_red"], e["linear_iterations"], "%.3f" % e["wall_seconds"],
                                  "yes" if e["preconditioner_built"] else ""])
         for pol in ("none", "frequency", "sweep"):
-            d, _, _ = r.run("lfd", c["file"], "lfd_" + name, "-lfd_k_red", ks, "-lfd_write_vtk", "0", "-lfd_reuse", pol)
+            d, _ = best_of(lambda: r.run("lfd", c["file"], "lfd_" + name, "-lfd_k_red", ks, "-lfd_write_vtk", "0",
+                                         "-lfd_reuse", pol), lambda d: d["wall_seconds"])
             its = sum(e["linear_iterations"] for e in d["results"])
             built = sum(1 for e in d["results"] if e["preconditioner_built"])
             reuse_rows.append([name, pol, built, its, "%.2f" % d["wall_seconds"]])
@@ -231,13 +232,13 @@ def section_lfd(r, md, raw):
             d, _ = best_of(lambda: r.run("lfd", c["file"], "lfd_" + name, "-lfd_k_red", ks, "-lfd_write_vtk", "0",
                                          "-lfd_ksp_type", ksp), lambda d: d["wall_seconds"])
             ksp_rows.append([name, ksp, sum(e["linear_iterations"] for e in d["results"]), "%.2f" % d["wall_seconds"]])
-        # the preconditioner's implementation: sdeu's block ILU (single, double factors) against
+        # the preconditioner's implementation: sdeu's block ILU (single, bfloat16, double factors) against
         # PETSc's ILU of the assembled complex matrix, same fill level and ordering
         base = ["-lfd_write_vtk", "0"]
         storage = case_option(c["file"], "-lfd_ilu_precision", "single")
-        for label, opts in (("sdeu block ILU, single-precision factors", ["-lfd_ilu_precision", "single"]),
-                            ("sdeu block ILU, bfloat16 factors", ["-lfd_ilu_precision", "half"]),
-                            ("sdeu block ILU, double-precision factors", ["-lfd_ilu_precision", "double"]),
+        for label, opts in (("sdeu block ILU, single-precision factors, float arithmetic", ["-lfd_ilu_precision", "single"]),
+                            ("sdeu block ILU, bfloat16 factors, float arithmetic", ["-lfd_ilu_precision", "half"]),
+                            ("sdeu block ILU, double-precision factors and arithmetic", ["-lfd_ilu_precision", "double"]),
                             ("PETSc ILU (-lfd_pc_type ilu)", ["-lfd_pc_type", "ilu"])):
             d1, _ = best_of(lambda: r.run("lfd", c["file"], "lfd_" + name, "-lfd_k_red", c["k_td"][0], *base, *opts),
                             lambda d: d["wall_seconds"])
@@ -270,11 +271,23 @@ def section_lfd(r, md, raw):
                                          "-lfd_pc_factor_levels", lev), lambda d: d["wall_seconds"])
             fill_rows.append([name, "ILU(%d)%s" % (lev, " (case file)" if lev == level else ""),
                               sum(e["linear_iterations"] for e in d["results"]), "%.2f" % d["wall_seconds"]])
+        # the relaxed modified ILU: omega of the dropped fill onto the diagonal
+        relax = float(case_option(c["file"], "-lfd_ilu_relax", "0"))
+        for w in sorted({0.0, 0.25, 0.5, relax}):
+            d1, _ = best_of(lambda: r.run("lfd", c["file"], "lfd_" + name, "-lfd_k_red", c["k_td"][0], *base,
+                                          "-lfd_ilu_relax", w), lambda d: d["wall_seconds"])
+            dn, _ = best_of(lambda: r.run("lfd", c["file"], "lfd_" + name, "-lfd_k_red", ks, *base,
+                                          "-lfd_ilu_relax", w), lambda d: d["wall_seconds"])
+            relax_rows.append([name, "%g%s" % (w, " (case file)" if w == relax else ""), "%.3f" % d1["wall_seconds"],
+                               "%.2f" % dn["wall_seconds"], sum(e["linear_iterations"] for e in dn["results"])])
         stacked = case_option(c["file"], "-lfd_stack_modes", "false")
         for st in ("false", "true"):
+            d1, _ = best_of(lambda: r.run("lfd", c["file"], "lfd_" + name, "-lfd_k_red", c["k_td"][0], *base,
+                                          "-lfd_stack_modes", st), lambda d: d["wall_seconds"])
             d, _ = best_of(lambda: r.run("lfd", c["file"], "lfd_" + name, "-lfd_k_red", ks, *base,
                                          "-lfd_stack_modes", st), lambda d: d["wall_seconds"])
             stack_rows.append([name, ("stacked" if st == "true" else "one by one") + (" (case file)" if st == stacked else ""),
+                               "%.3f" % d1["wall_seconds"],
                                sum(e["linear_iterations"] for e in d["results"]) // (2 if st == "true" else 1),
                                "%.2f" % d["wall_seconds"]])
         out[name] = dict(steady=steady, one=one, sweep=sweep)
@@ -284,12 +297,13 @@ def section_lfd(r, md, raw):
     md.append("\n'1 frequency' is the whole `sdeu lfd` run at one k_red (wall_seconds of lfd.json: Jacobian, motion "
               "sources, preconditioner, both solves, loads); 'each further freq' is (sweep - 1 frequency) / 9, the "
               "marginal cost of a frequency once the Jacobian and motion sources exist.\n")
-    md.append("\n### Krylov iterations against k_red (pitch, sweep reuse; BiCGStab on the C-grids, GMRES on the H-grid)\n")
+    md.append("\n### Krylov iterations against k_red (pitch, sweep reuse; flexible BiCGStab on the C-grids, FGMRES on the H-grid)\n")
     md.append(table(["case", "k_red", "Krylov its", "seconds", "new preconditioner"], its_rows))
-    md.append("\n### Preconditioner reuse policies (10 frequencies x 2 modes)\n")
+    md.append("\n### Preconditioner reuse policies (10 frequencies x 2 modes; best of %d runs)\n" % REPEATS)
     md.append(table(["case", "policy", "factorizations", "Krylov its (total)", "seconds"], reuse_rows) + "\n")
     md.append("\n### Krylov method (10 frequencies x 2 modes, sweep reuse; best of %d runs)\n" % REPEATS)
-    md.append("BiCGStab counts an iteration per two operator and two preconditioner applications, GMRES per one.\n")
+    md.append("BiCGStab counts an iteration per two operator and two preconditioner applications, GMRES per one; "
+              "both flexible (fbcgs, fgmres), as the block ILU in float arithmetic needs.\n")
     md.append(table(["case", "-lfd_ksp_type", "Krylov its (total)", "seconds"], ksp_rows) + "\n")
     md.append("\n### Preconditioner implementation (same fill level and ordering; best of %d runs)\n" % REPEATS)
     md.append("One frequency (2 modes) and the 10 x 2 sweep. sdeu's block ILU keeps its factors planar (re, im) and "
@@ -303,11 +317,16 @@ def section_lfd(r, md, raw):
     md.append(table(["case", "-lfd_jacobian", "1 frequency s", "sweep s", "Krylov its (sweep)"], pcm_rows) + "\n")
     md.append("\n### ILU fill level (10 frequencies x 2 modes; best of %d runs)\n" % REPEATS)
     md.append(table(["case", "preconditioner", "Krylov its (total)", "seconds"], fill_rows) + "\n")
-    md.append("\n### Modes stacked or one by one (-lfd_stack_modes; 10 frequencies x 2 modes; best of %d runs)\n" % REPEATS)
+    md.append("\n### ILU relaxation (-lfd_ilu_relax; one frequency and the 10 x 2 sweep; best of %d runs)\n" % REPEATS)
+    md.append("Relaxed modified ILU: omega times the fill that ILU(k) drops from a row is added to its diagonal block "
+              "(0: ILU(k); 1: modified ILU, which keeps the block-row sums). Krylov iterations summed over the "
+              "solves of both modes (a stacked solve counts for each).\n")
+    md.append(table(["case", "omega", "1 frequency s", "sweep s", "Krylov its (sweep)"], relax_rows) + "\n")
+    md.append("\n### Modes stacked or one by one (-lfd_stack_modes; one frequency and the 10 x 2 sweep; best of %d runs)\n" % REPEATS)
     md.append("Stacked: both modes of a frequency in one Krylov iteration (the factors streamed once per application "
               "for both; iterations counted once). One by one: each mode starts from the best combination of the "
               "solutions so far, the other mode's at the same frequency included.\n")
-    md.append(table(["case", "modes", "Krylov its", "seconds"], stack_rows) + "\n")
+    md.append(table(["case", "modes", "1 frequency s", "Krylov its (sweep)", "sweep s"], stack_rows) + "\n")
     raw["lfd"] = out
 
 
