@@ -194,8 +194,9 @@ def section_lfd(r, md, raw):
     md.append("One frequency = both modes (pitch, plunge) at one k_red; the sweep = 10 frequencies x 2 modes, "
               "the Krylov method and preconditioner of the case file (flexible BiCGStab + sdeu's block ILU(2) of the "
               "compact exact Jacobian in RCM order on the C-grids; FGMRES + its ILU(1) of the exact Jacobian in RCM "
-              "order on the H-grid; bfloat16 factors applied in float arithmetic), the preconditioner reused across "
-              "the sweep, each solve started from the best combination of the earlier solutions, the operator "
+              "order on the H-grid; bfloat16 factors applied in float arithmetic), the preconditioner renewed at each "
+              "frequency on the C-grids and reused across the sweep on the H-grid (the case files' -lfd_reuse), "
+              "each solve started from the best combination of the earlier solutions, the operator "
               "J + i omega V applied with J in real arithmetic, to the default "
               "relative residual 1e-5 (loads to about 1e-5). Ratios to the steady solve "
               "of the same case, measured in this run; every time is the best of %d runs.\n" % REPEATS)
@@ -297,36 +298,40 @@ def section_lfd(r, md, raw):
     md.append("\n'1 frequency' is the whole `sdeu lfd` run at one k_red (wall_seconds of lfd.json: Jacobian, motion "
               "sources, preconditioner, both solves, loads); 'each further freq' is (sweep - 1 frequency) / 9, the "
               "marginal cost of a frequency once the Jacobian and motion sources exist.\n")
-    md.append("\n### Krylov iterations against k_red (pitch, sweep reuse; flexible BiCGStab on the C-grids, FGMRES on the H-grid)\n")
+    md.append("\n### Krylov iterations against k_red (pitch; the case file's solver and reuse policy: flexible BiCGStab and a fresh preconditioner per frequency on the C-grids, FGMRES and sweep reuse on the H-grid)\n")
     md.append(table(["case", "k_red", "Krylov its", "seconds", "new preconditioner"], its_rows))
-    md.append("\n### Preconditioner reuse policies (10 frequencies x 2 modes; best of %d runs)\n" % REPEATS)
-    md.append(table(["case", "policy", "factorizations", "Krylov its (total)", "seconds"], reuse_rows) + "\n")
-    md.append("\n### Krylov method (10 frequencies x 2 modes, sweep reuse; best of %d runs)\n" % REPEATS)
-    md.append("BiCGStab counts an iteration per two operator and two preconditioner applications, GMRES per one; "
-              "both flexible (fbcgs, fgmres), as the block ILU in float arithmetic needs.\n")
-    md.append(table(["case", "-lfd_ksp_type", "Krylov its (total)", "seconds"], ksp_rows) + "\n")
-    md.append("\n### Preconditioner implementation (same fill level and ordering; best of %d runs)\n" % REPEATS)
-    md.append("One frequency (2 modes) and the 10 x 2 sweep. sdeu's block ILU keeps its factors planar (re, im) and "
-              "applies them with vector kernels; in double precision it is the same preconditioner as PETSc's "
-              "(tests: Lfd.BlockIluIsPetscIlu).\n")
-    md.append(table(["case", "preconditioner", "1 frequency s", "sweep s", "Krylov its (sweep)"], pc_rows) + "\n")
-    md.append("\n### Preconditioning matrix (-lfd_jacobian; same ILU; best of %d runs)\n" % REPEATS)
-    md.append("exact: the Jacobian itself; first_order: the first-order scheme's Jacobian (a second Jacobian "
-              "pass); compact: the exact Jacobian with each coupling to a next-but-one cell added to the face "
-              "neighbour in between (block row sums kept, no second pass).\n")
-    md.append(table(["case", "-lfd_jacobian", "1 frequency s", "sweep s", "Krylov its (sweep)"], pcm_rows) + "\n")
-    md.append("\n### ILU fill level (10 frequencies x 2 modes; best of %d runs)\n" % REPEATS)
-    md.append(table(["case", "preconditioner", "Krylov its (total)", "seconds"], fill_rows) + "\n")
-    md.append("\n### ILU relaxation (-lfd_ilu_relax; one frequency and the 10 x 2 sweep; best of %d runs)\n" % REPEATS)
-    md.append("Relaxed modified ILU: omega times the fill that ILU(k) drops from a row is added to its diagonal block "
-              "(0: ILU(k); 1: modified ILU, which keeps the block-row sums). Krylov iterations summed over the "
-              "solves of both modes (a stacked solve counts for each).\n")
-    md.append(table(["case", "omega", "1 frequency s", "sweep s", "Krylov its (sweep)"], relax_rows) + "\n")
-    md.append("\n### Modes stacked or one by one (-lfd_stack_modes; one frequency and the 10 x 2 sweep; best of %d runs)\n" % REPEATS)
-    md.append("Stacked: both modes of a frequency in one Krylov iteration (the factors streamed once per application "
-              "for both; iterations counted once). One by one: each mode starts from the best combination of the "
-              "solutions so far, the other mode's at the same frequency included.\n")
-    md.append(table(["case", "modes", "1 frequency s", "Krylov its (sweep)", "sweep s"], stack_rows) + "\n")
+    def subsection(title, header, rows, text=None):
+        md.append("\n### %s; best of %d runs)\n" % (title, REPEATS))
+        if text:
+            md.append(text + "\n")
+        md.append(table(header, rows) + "\n")
+
+    subsection("Preconditioner reuse policies (10 frequencies x 2 modes",
+               ["case", "policy", "factorizations", "Krylov its (total)", "seconds"], reuse_rows)
+    subsection("Krylov method (10 frequencies x 2 modes, the case file's reuse policy", ["case", "-lfd_ksp_type", "Krylov its (total)",
+                                                                       "seconds"], ksp_rows,
+               "BiCGStab counts an iteration per two operator and two preconditioner applications, GMRES per one; "
+               "both flexible (fbcgs, fgmres), as the block ILU in float arithmetic needs.")
+    one_and_sweep = ["1 frequency s", "sweep s", "Krylov its (sweep)"]
+    subsection("Preconditioner implementation (same fill level and ordering", ["case", "preconditioner"] + one_and_sweep,
+               pc_rows, "One frequency (2 modes) and the 10 x 2 sweep. sdeu's block ILU keeps its factors planar (re, im) "
+               "and applies them with vector kernels; in double precision it is the same preconditioner as PETSc's "
+               "(tests: Lfd.BlockIluIsPetscIlu).")
+    subsection("Preconditioning matrix (-lfd_jacobian; same ILU", ["case", "-lfd_jacobian"] + one_and_sweep, pcm_rows,
+               "exact: the Jacobian itself; first_order: the first-order scheme's Jacobian (a second Jacobian "
+               "pass); compact: the exact Jacobian with each coupling to a next-but-one cell added to the face "
+               "neighbour in between (block row sums kept, no second pass).")
+    subsection("ILU fill level (10 frequencies x 2 modes", ["case", "preconditioner", "Krylov its (total)", "seconds"],
+               fill_rows)
+    subsection("ILU relaxation (-lfd_ilu_relax; one frequency and the 10 x 2 sweep", ["case", "omega"] + one_and_sweep,
+               relax_rows, "Relaxed modified ILU: omega times the fill that ILU(k) drops from a row is added to its "
+               "diagonal block (0: ILU(k); 1: modified ILU, which keeps the block-row sums). Krylov iterations summed "
+               "over the solves of both modes (a stacked solve counts for each).")
+    subsection("Modes stacked or one by one (-lfd_stack_modes; one frequency and the 10 x 2 sweep",
+               ["case", "modes", "1 frequency s", "Krylov its (sweep)", "sweep s"], stack_rows,
+               "Stacked: both modes of a frequency in one Krylov iteration (the factors streamed once per application "
+               "for both; iterations counted once). One by one: each mode starts from the best combination of the "
+               "solutions so far, the other mode's at the same frequency included.")
     raw["lfd"] = out
 
 
