@@ -96,6 +96,8 @@ BlockCsr compact_jacobian(const BlockCsr &J, BlockCsr P) {
 
 BlockCsr lump_blocks(const BlockCsr &J, const std::vector<int> &to, BlockCsr P) {
   if (to.size() != J.col.size() || J.nv != P.nv) throw std::invalid_argument("lump_blocks: a map of another matrix");
+  for (int t : to)
+    if (t < 0 || std::size_t(t) >= P.col.size()) throw std::invalid_argument("lump_blocks: a map outside the pattern");
   const std::size_t nb = std::size_t(J.nv) * J.nv;
   P.val.assign(P.col.size() * nb, 0.0);
   for (std::size_t k = 0; k < J.col.size(); ++k) {

@@ -31,7 +31,8 @@ using simd::v8i;
 // right-hand side: nv real parts, then nv imaginary parts), so a block column
 // times a scalar is one short SIMD vector operation with no shuffles: the
 // solves are the hottest loop of a frequency sweep. The factorization works
-// in interleaved complex double and rounds each finished row into storage.
+// on planar double rows in the same layout and rounds each finished row into
+// storage.
 // This file is compiled with -fcx-limited-range: complex products are the
 // plain formula, without the C99 Annex G inf/nan recovery (a library call per
 // product), which the finite factors never need.
@@ -408,17 +409,23 @@ void BlockIlu::analyse(const BlockCsr &Jp, int levels, const std::vector<int> &p
 }
 
 void BlockIlu::factor(const BlockCsr &Jp, const std::vector<double> &volume, double sigma) {
-  if (Jp.col.size() != at_.size())
-    throw std::runtime_error("block ILU: factor() on a matrix other than the analysed one");
+  if (Jp.col.size() != at_.size() || Jp.val.size() != Jp.col.size() * std::size_t(Jp.nv) * Jp.nv)
+    throw std::runtime_error("block ILU: factor() on a matrix other than the analysed one, or one without values");
   factor_any(Jp, nullptr, volume, sigma);
 }
 
 void BlockIlu::factor(const BlockCsr &A, const std::vector<int> &lump, const std::vector<double> &volume,
                       double sigma) {
-  if (lump.size() != A.col.size()) throw std::runtime_error("block ILU: a lumping map of the wrong size");
-  for (int t : lump)
-    if (t < 0 || std::size_t(t) >= at_.size())
-      throw std::runtime_error("block ILU: a lumping map into entries outside the analysed pattern");
+  if (lump.size() != A.col.size() || A.rows() != n_ || A.val.size() != A.col.size() * std::size_t(A.nv) * A.nv)
+    throw std::runtime_error("block ILU: a lumping map of the wrong size, or a matrix without values");
+  for (std::size_t r = 0; r < A.rows(); ++r) // each block into an entry of its own row
+    for (int k = A.row[r]; k < A.row[r + 1]; ++k) {
+      const int t = lump[k];
+      const int p = t < 0 || std::size_t(t) >= at_.size() ? -1 : at_[t];
+      if (p < row_[iperm_[r]] || p >= row_[iperm_[r] + 1])
+        throw std::runtime_error("block ILU: a lumping map into entries outside the analysed pattern's row " +
+                                 std::to_string(r));
+    }
   factor_any(A, &lump, volume, sigma);
 }
 

@@ -13,8 +13,8 @@
 // every vector stay in double, so the solution still meets the requested
 // residual (checked as the true residual). The rounding of float arithmetic
 // makes the preconditioner a slightly different operator at each
-// application, so the Krylov method must be flexible (FGMRES, fbcgs: the
-// lfd defaults). Factorization runs in double, row by row (IKJ), rounding
+// application, so the Krylov method must be flexible (FGMRES, the lfd
+// default, or fbcgs, which the C-grid case files use). Factorization runs in double, row by row (IKJ), rounding
 // each finished row; the diagonal blocks are kept inverted. The fill pattern
 // is the standard level-of-fill ILU(k) of the block graph, in the ordering
 // the caller gives (PETSc's RCM, nested dissection, ...).

@@ -6,8 +6,10 @@
 // from options, direct LU via -lfd_pc_type lu -lfd_pc_factor_mat_solver_type
 // umfpack|mumps). ∂R/∂q is assembled once. The Krylov operator applies it
 // in real arithmetic (jacobian/shifted_operator.hpp); the preconditioning
-// matrix (∂R/∂q itself, or the first-order Jacobian) is complex and gets
-// iωV on its diagonal in place at each frequency.
+// matrix is ∂R/∂q itself, the first-order Jacobian, or ∂R/∂q lumped onto the
+// compact stencil, plus iωV: sdeu's block ILU adds iωV in its factorization,
+// a PETSc preconditioner gets it on the diagonal of the assembled complex
+// matrix in place at each frequency.
 //
 // Reuse of the preconditioner (-lfd_reuse):
 //   none      : rebuilt for every solve (every mode, every frequency; with
@@ -76,10 +78,10 @@ struct SweepSolverOptions {
   std::string bilu_ordering = "natural"; // a PETSc MatOrderingType
   IluStorage bilu_storage = IluStorage::Single; // how the factors are stored (block_ilu.hpp)
   double bilu_relax = 0.0; // relaxed modified ILU: ω of the dropped fill onto the diagonal (block_ilu.hpp)
-  // the modes of a frequency in one stacked system (solve_modes); off, each
-  // mode starts from the solutions of the modes before it, which on the
-  // C-grids saves more than stacking does (bench/run_bench.py, table
-  // "Modes stacked or one by one")
+  // the modes of a frequency in one stacked system (solve_modes); off by
+  // default: each mode starts from the solutions of the modes before it.
+  // The C-grid case files stack (bench/run_bench.py, table "Modes stacked
+  // or one by one": at or below one by one there)
   bool stack_modes = false;
 };
 

@@ -14,7 +14,7 @@
 // n × m matrix A(ω) X, m ≤ capacity. The response to one mode is a smooth
 // function of ω, and the responses to the other modes at the same frequency
 // share its slowly converging global components (the acoustic and wake
-// modes that ILU does not capture), so GMRES starts well below ‖b‖.
+// modes that ILU does not capture), so the Krylov method starts well below ‖b‖.
 //
 // The QR is kept while the frequency stays: the next mode at the same ω
 // appends the solution just found as one more column (one Gram–Schmidt
