@@ -226,7 +226,7 @@ template <int NV, bool Sub, class S> SDEU_INLINE void planar_times(int nvr, cons
 // leaves a multiversioned function (with GCC 12, one thrown through a target_clones function ended the program).
 template <int NV, class S>
 SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int> &row, const std::vector<int> &col,
-                 const std::vector<int> &diag, const std::vector<int> &src, const std::vector<int> &perm,
+                 const std::vector<int> &diag, const std::vector<int> &perm,
                  const BlockCsr &Jp, const int *lump, const int *at, const std::vector<double> &volume,
                  double sigma, double relax, S *F) {
   const int nv = NV ? NV : nvr, nb2 = nv * nv, pb = 2 * nb2; // doubles per planar block
@@ -236,22 +236,15 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
   for (std::size_t i = 0; i < n; ++i) {
     const int p0 = row[i], p1 = row[i + 1], len = p1 - p0;
     W.assign(std::size_t(pb) * len, 0.0);
-    for (int p = p0; p < p1; ++p) {
-      pos[col[p]] = p - p0;
-      if (!lump && src[p] >= 0) {
-        const double *a = Jp.block(src[p]); // column-major real
-        double *w = W.data() + std::size_t(pb) * (p - p0);
-        for (int c = 0; c < nv; ++c)
-          for (int m = 0; m < nv; ++m) w[2 * nv * c + m] = a[c * nv + m];
-      }
+    for (int p = p0; p < p1; ++p) pos[col[p]] = p - p0;
+    // the blocks of the row (column-major real), each added to its position:
+    // its own entry, or the one a lumping map sends it to
+    for (int k = Jp.row[perm[i]]; k < Jp.row[perm[i] + 1]; ++k) {
+      const double *a = Jp.block(k);
+      double *w = W.data() + std::size_t(pb) * (at[lump ? lump[k] : k] - p0);
+      for (int c = 0; c < nv; ++c)
+        for (int m = 0; m < nv; ++m) w[2 * nv * c + m] += a[c * nv + m];
     }
-    if (lump) // the blocks of A's row, each added to the entry it is lumped into
-      for (int k = Jp.row[perm[i]]; k < Jp.row[perm[i] + 1]; ++k) {
-        const double *a = Jp.block(k);
-        double *w = W.data() + std::size_t(pb) * (at[lump[k]] - p0);
-        for (int c = 0; c < nv; ++c)
-          for (int m = 0; m < nv; ++m) w[2 * nv * c + m] += a[c * nv + m];
-      }
     double *Wd = W.data() + std::size_t(pb) * (diag[i] - p0);
     if (relax != 0.0) std::fill(drop.begin(), drop.end(), 0.0);
     for (int m = 0; m < nv; ++m) Wd[2 * nv * m + nv + m] += sigma * volume[perm[i]];
@@ -349,7 +342,7 @@ void BlockIlu::analyse(const BlockCsr &Jp, int levels, const std::vector<int> &p
   row_.assign(1, 0);
   col_.clear();
   diag_.assign(n_, -1);
-  src_.clear();
+  at_.assign(Jp.col.size(), -1);
   std::vector<std::pair<int, int>> orig;
   for (std::size_t i = 0; i < n_; ++i) {
     const int old = perm_[i];
@@ -390,13 +383,10 @@ void BlockIlu::analyse(const BlockCsr &Jp, int levels, const std::vector<int> &p
       if (c == int(i)) diag_[i] = int(col_.size());
       col_.push_back(c);
       levs.push_back(lev[c]);
-      src_.push_back(srcidx[c]);
+      if (srcidx[c] >= 0) at_[srcidx[c]] = int(col_.size()) - 1;
     }
     row_.push_back(int(col_.size()));
   }
-  at_.assign(Jp.col.size(), -1);
-  for (std::size_t p = 0; p < src_.size(); ++p)
-    if (src_[p] >= 0) at_[src_[p]] = int(p);
   const std::size_t values = 2 * std::size_t(nv_) * nv_ * col_.size(); // planar: re and im
   f32_.clear();
   f64_.clear();
@@ -437,8 +427,8 @@ void BlockIlu::factor_any(const BlockCsr &Jp, const std::vector<int> *lump, cons
   auto run = [&](auto *F) {
     using S = std::remove_pointer_t<decltype(F)>;
     switch (nv_) {
-    case 4: return factor_rows<4, S>(nv_, n_, row_, col_, diag_, src_, perm_, Jp, lp, at_.data(), volume, sigma, relax_, F);
-    default: return factor_rows<0, S>(nv_, n_, row_, col_, diag_, src_, perm_, Jp, lp, at_.data(), volume, sigma, relax_, F);
+    case 4: return factor_rows<4, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, relax_, F);
+    default: return factor_rows<0, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, relax_, F);
     }
   };
   const int bad = storage_ == IluStorage::Single ? run(f32_.data())
@@ -476,7 +466,7 @@ void BlockIlu::solve(const std::complex<double> *const *b, std::complex<double> 
 
 std::size_t BlockIlu::bytes() const {
   return f32_.size() * sizeof(float) + f64_.size() * sizeof(double) + f16_.size() * sizeof(Bf16) +
-         (col_.size() + src_.size() + row_.size() + diag_.size()) * sizeof(int);
+         (col_.size() + at_.size() + row_.size() + diag_.size()) * sizeof(int);
 }
 
 } // namespace sdeu

@@ -103,8 +103,7 @@ private:
   std::size_t n_ = 0;
   std::vector<int> perm_, iperm_;       // new → old, old → new
   std::vector<int> row_, col_, diag_;   // factor pattern in the new ordering; diag_[i] = position of (i, i)
-  std::vector<int> src_;                // per position: index of the Jp block (−1: fill)
-  std::vector<int> at_;                 // per block of Jp: its position (src_ inverted)
+  std::vector<int> at_;                 // per block of the analysed Jp: its position in the factors
   void factor_any(const BlockCsr &A, const std::vector<int> *lump, const std::vector<double> &volume, double sigma);
   std::vector<float> f32_;  // factor blocks, planar (re, im), single
   std::vector<Bf16> f16_;   // factor blocks, planar, bfloat16
