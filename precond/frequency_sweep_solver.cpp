@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
@@ -219,10 +220,12 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
     } catch (const std::exception &e) {
       SETERRQ(comm, PETSC_ERR_ARG_WRONG, "%s", e.what());
     }
+    char relax_text[32];
+    std::snprintf(relax_text, sizeof relax_text, "%g", o.bilu_relax);
     pc_name = "sdeu block ILU(" + std::to_string(levels) + "), " +
               (o.bilu_storage == IluStorage::Half ? "bfloat16" : ilu_storage_name(o.bilu_storage)) +
               "-precision factors, " + ordering + " ordering" +
-              (o.bilu_relax > 0.0 ? ", relaxed MILU " + std::to_string(o.bilu_relax).substr(0, 4) : "");
+              (o.bilu_relax > 0.0 ? std::string(", relaxed MILU ") + relax_text : std::string());
     pc_name_ = pc_name;
     PetscCall(use_block_ilu(ksp_));
   } else {
