@@ -36,6 +36,9 @@ void for_each_face_jacobian_nc(const Connectivity &conn, const Scheme<D> &s, con
   using Deriv = Eigen::Matrix<double, NC * NV, 1>;
   using AD = Eigen::AutoDiffScalar<Deriv>;
   FaceJacobian<D> J;
+  // Γ of the far-field vortex held at its value: these blocks are ∂F/∂q at
+  // fixed Γ, the coupling through Γ is the rank-one term of vortex_coupling.hpp
+  const double gamma = circulation<D, double>(conn, s, g, q);
   for (std::size_t fi = 0; fi < conn.faces.size(); ++fi) {
     const Face &f = conn.faces[fi];
     State<AD, D> st[4];
@@ -48,7 +51,7 @@ void for_each_face_jacobian_nc(const Connectivity &conn, const Scheme<D> &s, con
     const bool ll = NC == 4 && f.cell[0] != kNoCell, rr = NC == 4 && f.cell[3] != kNoCell;
     const State<AD, D> F = face_flux<D, AD>(s, f.boundary, ll ? &st[0] : nullptr, st[1],
                                             f.cell[2] != kNoCell ? &st[2] : nullptr, rr ? &st[3] : nullptr, S, gf,
-                                            s.limiter_eps[fi]);
+                                            s.limiter_eps[fi], promote_state<D, AD>(far_stream<D, double>(s, fi, gamma)));
     J.cell = f.cell;
     if (NC == 2) J.cell[0] = J.cell[3] = kNoCell;
     for (int m = 0; m < NV; ++m) {

@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "jacobian/vortex_coupling.hpp"
 #include "physics/loads.hpp"
 #include "physics/surface.hpp"
 
@@ -61,6 +62,9 @@ std::vector<MotionSource> motion_sources(const Connectivity &conn, const Scheme<
   std::vector<double> dF(nf * NV * NG);
   {
     const Geometry<double> g = compute_geometry<double>(conn, X.data());
+    // Γ held (its own motion sensitivity is added by the caller through the
+    // rank-one coupling, vortex_coupling.hpp)
+    const double gamma = circulation<D, double>(conn, s, g, q.data());
     State<double, D> st[4];
     for (std::size_t fi = 0; fi < nf; ++fi) {
       const Face &f = conn.faces[fi];
@@ -71,12 +75,20 @@ std::vector<MotionSource> motion_sources(const Connectivity &conn, const Scheme<
       const ADg gf(g.grid_flux[fi], NG, D);
       const State<ADg, D> F = face_flux<D, ADg, double>(s, f.boundary, f.cell[0] != kNoCell ? &st[0] : nullptr, st[1],
                                                 f.cell[2] != kNoCell ? &st[2] : nullptr,
-                                                f.cell[3] != kNoCell ? &st[3] : nullptr, S, gf, s.limiter_eps[fi]);
+                                                f.cell[3] != kNoCell ? &st[3] : nullptr, S, gf, s.limiter_eps[fi],
+                                                promote_state<D, ADg>(far_stream<D, double>(s, fi, gamma)));
       for (int m = 0; m < NV; ++m)
         for (int c = 0; c < NG; ++c)
           dF[(fi * NG + c) * NV + m] = F[m].derivatives().size() ? F[m].derivatives()[c] : 0.0;
     }
   }
+  // the far-field vortex: Γ moves with the wall metrics, and R with Γ
+  // (vortex_coupling.hpp): ∂R/∂x·x̃ gains u·(∂Γ/∂(S,g) of the wall faces · (S̃, g̃))
+  RankOneTerm vortex;
+  if (s.vortex.on) vortex = vortex_coupling<D>(conn, s, compute_geometry<double>(conn, X.data()), q.data());
+  const int up = up_axis<D>();
+  const double rho = s.q_inf[kDensity], ux = s.q_inf[kMomentum] / rho, uup = s.q_inf[kMomentum + up] / rho;
+  const double ru2 = rho * (ux * ux + uup * uup);
   std::vector<MotionSource> out;
   std::vector<Dual2> Xd(X.size()), Xdot(X.size());
   for (const auto &dx : dX) {
@@ -91,6 +103,7 @@ std::vector<MotionSource> motion_sources(const Connectivity &conn, const Scheme<
     m.dR_dxdot.assign(q.size(), 0.0);
     m.dV_q.resize(q.size());
     auto slot = [](const Dual2 &v, int k) { return v.derivatives().size() ? v.derivatives()[k] : 0.0; };
+    double dgamma[2] = {0.0, 0.0}; // ∂Γ/∂x·x̃, ∂Γ/∂ẋ·x̃
     for (std::size_t fi = 0; fi < nf; ++fi) {
       const Face &f = conn.faces[fi];
       double pert[2][NG]; // (S̃, g̃) of slot 0 (x̃) and slot 1 (ẋ = x̃)
@@ -99,6 +112,10 @@ std::vector<MotionSource> motion_sources(const Connectivity &conn, const Scheme<
         pert[k][D] = slot(g.grid_flux[fi], k);
       }
       const double *J = dF.data() + fi * NV * NG;
+      if (!vortex.empty() && f.boundary == int(BoundaryKind::Wall))
+        for (int k = 0; k < 2; ++k)
+          for (int c = 0; c < NG; ++c) // wall_circulation: (F_up u_x − F_x u_up)/(ρ∞U∞²)
+            dgamma[k] += (-uup * J[c * NV + kMomentum] + ux * J[c * NV + kMomentum + up]) / ru2 * pert[k][c];
       for (int r = 0; r < NV; ++r) {
         double t0 = 0.0, t1 = 0.0;
         for (int c = 0; c < NG; ++c) t0 += J[c * NV + r] * pert[0][c], t1 += J[c * NV + r] * pert[1][c];
@@ -106,6 +123,8 @@ std::vector<MotionSource> motion_sources(const Connectivity &conn, const Scheme<
         if (f.cell[2] != kNoCell) m.dR_dx[NV * f.cell[2] + r] -= t0, m.dR_dxdot[NV * f.cell[2] + r] -= t1;
       }
     }
+    for (std::size_t i = 0; i < vortex.u.size(); ++i)
+      m.dR_dx[i] += vortex.u[i] * dgamma[0], m.dR_dxdot[i] += vortex.u[i] * dgamma[1];
     for (std::size_t c = 0; c < conn.cells; ++c)
       for (int k = 0; k < NV; ++k) m.dV_q[NV * c + k] = slot(g.volume[c], 0) * q[NV * c + k];
     out.push_back(std::move(m));

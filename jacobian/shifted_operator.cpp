@@ -126,7 +126,8 @@ ShiftedOperator::~ShiftedOperator() {
   MatDestroy(&jacobian_);
 }
 
-PetscErrorCode ShiftedOperator::setup(MPI_Comm comm, BlockCsr J, const std::vector<double> &volume) {
+PetscErrorCode ShiftedOperator::setup(MPI_Comm comm, BlockCsr J, const std::vector<double> &volume,
+                                      RankOneTerm rank_one) {
   PetscMPIInt size;
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_size(comm, &size));
@@ -136,7 +137,11 @@ PetscErrorCode ShiftedOperator::setup(MPI_Comm comm, BlockCsr J, const std::vect
   PetscCheck(J.nv >= 1 && J.nv <= 8, comm, PETSC_ERR_ARG_OUTOFRANGE, "block size %d is not in 1..8", J.nv);
   PetscCheck(J.rows() == volume.size(), comm, PETSC_ERR_ARG_SIZ, "operator with %zu block rows for %zu cells",
              J.rows(), volume.size());
+  PetscCheck(rank_one.empty() || (rank_one.u.size() == J.rows() * J.nv && rank_one.w.size() == J.rows() * J.nv),
+             comm, PETSC_ERR_ARG_SIZ, "rank-one term of sizes %zu, %zu for %zu unknowns", rank_one.u.size(),
+             rank_one.w.size(), J.rows() * J.nv);
   J_ = std::move(J);
+  rank_one_ = std::move(rank_one);
   volume_ = volume;
   PetscCall(create_shell(comm, 1, true, &shifted_));
   PetscCall(create_shell(comm, 1, false, &jacobian_));
@@ -181,6 +186,15 @@ PetscErrorCode ShiftedOperator::apply(double sigma, Vec x, Vec y) const {
   case 5: mult_blocks<5>(nb, row, col, val, vol, sigma, xd, yd, m, stride); break;
   default: mult_blocks<0>(nb, row, col, val, vol, sigma, xd, yd, m, stride, J_.nv);
   }
+  if (!rank_one_.empty()) // y += u (wᵀx), x complex, u and w real
+    for (int r = 0; r < m; ++r) {
+      const double *xr = xd + r * stride;
+      double *yr = yd + r * stride;
+      double dre = 0.0, dim = 0.0;
+      const std::size_t n = rank_one_.w.size();
+      for (std::size_t i = 0; i < n; ++i) dre += rank_one_.w[i] * xr[2 * i], dim += rank_one_.w[i] * xr[2 * i + 1];
+      for (std::size_t i = 0; i < n; ++i) yr[2 * i] += rank_one_.u[i] * dre, yr[2 * i + 1] += rank_one_.u[i] * dim;
+    }
   PetscCall(VecRestoreArrayRead(x, &xx));
   PetscCall(VecRestoreArrayWrite(y, &yy));
   // 4 real flops per real block entry (re and im); PETSc counts complex

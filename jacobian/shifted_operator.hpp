@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "jacobian/jacobian_csr.hpp"
+#include "jacobian/vortex_coupling.hpp"
 
 namespace sdeu {
 
@@ -30,7 +31,9 @@ public:
   // J: ∂R/∂q (kept); volume: V per cell. The rows are the cells of this
   // process; columns index the same cells (one process: the face loops are
   // not distributed yet).
-  PetscErrorCode setup(MPI_Comm comm, BlockCsr J, const std::vector<double> &volume);
+  // `rank_one`: the far-field vortex's u wᵀ (vortex_coupling.hpp), part of
+  // ∂R/∂q but not of the sparse J; empty: none.
+  PetscErrorCode setup(MPI_Comm comm, BlockCsr J, const std::vector<double> &volume, RankOneTerm rank_one = {});
   void set_frequency(double omega) { omega_ = omega; }
   double frequency() const { return omega_; }
 
@@ -48,6 +51,7 @@ public:
 
 private:
   BlockCsr J_;
+  RankOneTerm rank_one_;
   std::vector<double> volume_;
   double omega_ = 0.0;
   Mat shifted_ = nullptr, jacobian_ = nullptr;

@@ -155,7 +155,7 @@ PetscErrorCode FrequencySweepSolver::apply_block_ilu(Vec x, Vec y) const {
 
 PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P1, const std::vector<double> &p_diag,
                                            const std::vector<double> &volume, const SweepSolverOptions &o,
-                                           bool pseudo_time, std::vector<int> lump) {
+                                           bool pseudo_time, std::vector<int> lump, RankOneTerm rank_one) {
   PC pc;
   PetscClassId id;
   PetscBool user_pc = PETSC_FALSE;
@@ -168,7 +168,7 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
   PetscCall(PetscLogEventRegister("LfdKSPSolve", id, &ev_solve_));
   PetscCall(PetscLogEventRegister("LfdGuess", id, &ev_guess_));
   const int nv = J.nv;
-  PetscCall(op_.setup(comm, std::move(J), volume));
+  PetscCall(op_.setup(comm, std::move(J), volume, std::move(rank_one)));
   own_pc_matrix_ = P1.rows() > 0;
   P1_ = std::move(P1);
   lump_ = std::move(lump);

@@ -110,10 +110,12 @@ public:
   // preconditioner -lfd_pc_type names, on the assembled P(ω)). `lump`, when
   // not empty: P1 is a pattern only, whose values are J's blocks lumped by
   // this map (J compressed onto the compact stencil: compact_map); the block
-  // ILU then factors them from J directly, with no copy.
+  // ILU then factors them from J directly, with no copy. `rank_one`: the
+  // far-field vortex's term of ∂R/∂q (vortex_coupling.hpp), applied in the
+  // operator's product, left out of every preconditioning matrix.
   PetscErrorCode setup(MPI_Comm comm, BlockCsr J, BlockCsr P1, const std::vector<double> &p_diag,
                        const std::vector<double> &volume, const SweepSolverOptions &o, bool pseudo_time = false,
-                       std::vector<int> lump = {});
+                       std::vector<int> lump = {}, RankOneTerm rank_one = {});
   // frequencies_left: the frequencies still to come in the sweep, this one
   // included (0: unknown, no look-ahead)
   PetscErrorCode set_frequency(double omega, int frequencies_left = 0);

@@ -73,7 +73,7 @@ TEST(Connectivity, ConservationAcrossTheWakeCut) {
   for (std::size_t i = 0; i < c.cells; ++i)
     for (int m = 0; m < 4; ++m) total[m] += R[4 * i + m];
   for (std::size_t fi = c.interior_faces; fi < c.faces.size(); ++fi) {
-    const auto F = face_flux<2>(sch, c.faces[fi], geo, fi, q.data());
+    const auto F = face_flux<2>(sch, c.faces[fi], geo, fi, q.data(), circulation<2>(c, sch, geo, q.data()));
     for (int m = 0; m < 4; ++m) bnd[m] += F[m];
   }
   for (int m = 0; m < 4; ++m) EXPECT_NEAR(total[m], bnd[m], 1e-12);

@@ -1,8 +1,8 @@
 // The exact Jacobian ∂R/∂q (AD of the face kernel) against complex step and
 // central finite differences of the residual, on rough transonic and
 // supersonic states where the van Albada limiter is active, for every
-// boundary kind (slip wall, subsonic and supersonic far field), on a moving
-// grid and on the 3D path.
+// boundary kind (slip wall, subsonic and supersonic far field, the far-field
+// point vortex), on a moving grid and on the 3D path.
 #include <gtest/gtest.h>
 
 #include <complex>
@@ -11,6 +11,8 @@
 #include "grids_for_tests.hpp"
 #include "jacobian/flux_jacobian.hpp"
 #include "jacobian/jacobian_csr.hpp"
+#include "jacobian/vortex_coupling.hpp"
+#include "physics/flow_conditions.hpp"
 
 using namespace sdeu;
 using cplx = std::complex<double>;
@@ -69,7 +71,15 @@ template <int D> void check_jacobian(const Case<D> &c, double tol_cs, double tol
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<double> v(c.q.size());
   for (auto &x : v) x = u(rng);
-  const std::vector<double> Jv = jacobian_times<D>(c.conn, c.s, g, c.q.data(), v.data());
+  std::vector<double> Jv = jacobian_times<D>(c.conn, c.s, g, c.q.data(), v.data());
+  // the far-field vortex's rank-one term u (wᵀv), which the face blocks leave out
+  const RankOneTerm r1 = vortex_coupling<D>(c.conn, c.s, g, c.q.data());
+  const std::vector<double> Jv_sparse = Jv;
+  if (!r1.empty()) {
+    double wv = 0.0;
+    for (std::size_t i = 0; i < v.size(); ++i) wv += r1.w[i] * v[i];
+    for (std::size_t i = 0; i < v.size(); ++i) Jv[i] += r1.u[i] * wv;
+  }
 
   // complex step: Im R(q + i h v)/h, exact to round-off for h = 1e-30
   const double h = 1e-30;
@@ -83,17 +93,22 @@ template <int D> void check_jacobian(const Case<D> &c, double tol_cs, double tol
   residual<D>(c.conn, c.s, g, qp.data(), Rp.data());
   residual<D>(c.conn, c.s, g, qm.data(), Rm.data());
 
-  double n_cs = 0, n_fd = 0, n_ref = 0;
+  double n_cs = 0, n_fd = 0, n_ref = 0, n_sparse = 0;
   for (std::size_t i = 0; i < Jv.size(); ++i) {
     const double cs = Rc[i].imag() / h, fd = (Rp[i] - Rm[i]) / (2 * e);
     n_cs += std::pow(Jv[i] - cs, 2);
     n_fd += std::pow(Jv[i] - fd, 2);
+    n_sparse += std::pow(Jv_sparse[i] - cs, 2);
     n_ref += cs * cs;
   }
   const double err_cs = std::sqrt(n_cs / n_ref), err_fd = std::sqrt(n_fd / n_ref);
   std::printf("  |Jv - CS|/|CS| = %.2e, |Jv - FD|/|CS| = %.2e\n", err_cs, err_fd);
   EXPECT_LT(err_cs, tol_cs);
   EXPECT_LT(err_fd, tol_fd);
+  if (!r1.empty()) { // the rank-one term matters: the face blocks alone miss it by far more
+    std::printf("  without the rank-one term: |Jv - CS|/|CS| = %.2e\n", std::sqrt(n_sparse / n_ref));
+    EXPECT_GT(std::sqrt(n_sparse / n_ref), 1e3 * tol_cs);
+  }
 }
 
 // The block-CSR assembly (the frequency-domain operator and preconditioning
@@ -142,6 +157,19 @@ Grid box_with_wall(int n) {
 // differences carry O(e²) truncation and O(ε/e) round-off, 1e-7 relative.
 TEST(Jacobian, TransonicWithWallAndSubsonicFarField) {
   check_jacobian<2>(make_case<2>(box_with_wall(12), 0.8, false, 1), 1e-12, 1e-7);
+}
+// The far-field point vortex: Γ from the wall fluxes couples every far-field
+// cell to the wall cells (the rank-one term of vortex_coupling.hpp), on a
+// fixed and on a moving grid.
+TEST(Jacobian, FarFieldVortex) {
+  for (bool moving : {false, true}) {
+    auto c = make_case<2>(box_with_wall(12), 0.7, moving, 12);
+    FlowSpec f;
+    f.mach = 0.7;
+    f.alpha_deg = 0.05 * 180.0 / M_PI; // make_case's free-stream angle
+    set_farfield_vortex<2>(c.s, c.conn, c.X, f);
+    check_jacobian<2>(c, 1e-12, 1e-7);
+  }
 }
 TEST(Jacobian, SupersonicFarField) { check_jacobian<2>(make_case<2>(box_with_wall(12), 1.4, false, 2), 1e-12, 1e-7); }
 TEST(Jacobian, MovingGrid) { check_jacobian<2>(make_case<2>(box_with_wall(12), 0.7, true, 3), 1e-12, 1e-7); }

@@ -10,6 +10,7 @@
 
 #include "grids_for_tests.hpp"
 #include "jacobian/motion_sensitivity.hpp"
+#include "physics/flow_conditions.hpp"
 #include "mesh/motion_modes.hpp"
 
 using namespace sdeu;
@@ -71,7 +72,14 @@ std::vector<double> axpy(const std::vector<double> &x, double a, const std::vect
 } // namespace
 
 TEST(MotionSource, MatchesFiniteDifferences) {
-  const MotionCase c = make_setup(1);
+  for (bool vortex : {false, true}) {
+  MotionCase c = make_setup(1);
+  if (vortex) { // Γ moves with the wall: the motion source carries u·Γ̃ (vortex_coupling.hpp)
+    FlowSpec f;
+    f.mach = 0.7;
+    f.alpha_deg = 0.03 * 180.0 / M_PI;
+    set_farfield_vortex<2>(c.s, c.conn, c.X, f);
+  }
   for (const char *name : {"pitch", "plunge", "flap"}) {
     const MotionMode m = parse_mode(name, 0.3, 0.5);
     const std::vector<double> dX = grid_perturbation(c.conn, c.X, m, DeformationOptions{});
@@ -94,6 +102,7 @@ TEST(MotionSource, MatchesFiniteDifferences) {
       for (int k = 0; k < 4; ++k) fd[4 * cell + k] = dV * c.q[4 * cell + k];
     }
     EXPECT_LT(rel_error(S.dV_q, fd), 1e-7) << name;
+  }
   }
 }
 

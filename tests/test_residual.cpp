@@ -178,7 +178,7 @@ TEST(Conservation, InteriorFluxesCancelAcrossBlocks) {
   for (std::size_t c = 0; c < conn.cells; ++c)
     for (int m = 0; m < 4; ++m) total[m] += R[4 * c + m];
   for (std::size_t f = conn.interior_faces; f < conn.faces.size(); ++f) {
-    const auto F = face_flux<2>(s, conn.faces[f], geo, f, q.data());
+    const auto F = face_flux<2>(s, conn.faces[f], geo, f, q.data(), circulation<2>(conn, s, geo, q.data()));
     for (int m = 0; m < 4; ++m) boundary[m] += F[m];
   }
   for (int m = 0; m < 4; ++m) EXPECT_NEAR(total[m], boundary[m], 1e-12);

@@ -29,19 +29,14 @@ State<T, D> slip_wall_state(const State<T, D> &q_in, const Vector<T, D> &n, cons
 }
 
 template <int D, class T>
-State<T, D> far_field_state(const State<T, D> &q_in, const State<double, D> &q_inf, const Vector<T, D> &n, const T &v_n,
+State<T, D> far_field_state(const State<T, D> &q_in, const State<T, D> &q_inf, const Vector<T, D> &n, const T &v_n,
                             const Gas &gas) {
   using std::pow;
   using std::sqrt;
   const double g = gas.gamma;
   const Primitive<T, D> wi = to_primitive<D>(q_in, gas);
   Primitive<T, D> wf;
-  {
-    const Primitive<double, D> w = to_primitive<D>(q_inf, gas);
-    wf.rho = T(w.rho);
-    wf.p = T(w.p);
-    for (int d = 0; d < D; ++d) wf.u[d] = T(w.u[d]);
-  }
+  wf = to_primitive<D>(q_inf, gas);
   const T ci = sound_speed<D>(wi, gas), cf = sound_speed<D>(wf, gas);
   const T Ui = dot<D>(wi.u, n) - v_n, Uf = dot<D>(wf.u, n) - v_n;
 

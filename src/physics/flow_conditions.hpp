@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "physics/residual.hpp"
 
@@ -30,6 +32,29 @@ template <int D> Scheme<D> make_scheme(const FlowSpec &f, const Connectivity &co
   s.q_inf = free_stream_state<D>(f.mach, degrees_to_radians(f.alpha_deg), 0.0, s.gas);
   set_limiter_scale<D>(s, conn, volume);
   return s;
+}
+
+// Switches the far-field point vortex on (farfield_vortex.hpp): the
+// velocity per unit Γ at the centre of every far-field face of the grid X
+// (node coordinates, 3 per node). Throws where the correction does not
+// apply: 3D grids (a wing's far field sees a horseshoe vortex system, not a
+// point vortex), Mach ≥ 1 (the subsonic vortex's β = √(1 − M²)).
+template <int D>
+void set_farfield_vortex(Scheme<D> &s, const Connectivity &conn, const std::vector<double> &X, const FlowSpec &f) {
+  if (D != 2 || conn.dim != 2)
+    throw std::runtime_error("-farfield_vortex: the point-vortex far field is a 2D correction (this grid is 3D)");
+  if (!(f.mach < 1.0))
+    throw std::runtime_error("-farfield_vortex: the point-vortex far field needs a subsonic free stream (Mach " +
+                             std::to_string(f.mach) + ")");
+  s.vortex.on = true;
+  s.vortex.influence.assign(conn.faces.size(), {0.0, 0.0});
+  for (std::size_t fi = conn.interior_faces; fi < conn.faces.size(); ++fi) {
+    const Face &face = conn.faces[fi];
+    if (face.boundary != int(BoundaryKind::FarField)) continue;
+    const double c[2] = {0.5 * (X[3 * face.node[0]] + X[3 * face.node[1]]),
+                         0.5 * (X[3 * face.node[0] + 1] + X[3 * face.node[1] + 1])};
+    s.vortex.influence[fi] = vortex_influence(s.vortex.centre, c, f.mach, degrees_to_radians(f.alpha_deg));
+  }
 }
 
 } // namespace sdeu

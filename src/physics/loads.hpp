@@ -49,7 +49,7 @@ struct LoadAxes {
 // force vector F_mom.
 template <int D, class T>
 Vector<T, D> wall_force(const Scheme<D> &s, const Face &f, const Geometry<T> &g, std::size_t fi, const T *q) {
-  const State<T, D> F = face_flux<D, T>(s, f, g, fi, q);
+  const State<T, D> F = face_flux<D, T>(s, f, g, fi, q, T(0.0)); // a wall face: no far-field state
   Vector<T, D> force;
   for (int d = 0; d < D; ++d) force[d] = F[kMomentum + d];
   return force;

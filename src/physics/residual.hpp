@@ -19,6 +19,7 @@
 #include "mesh/connectivity.hpp"
 #include "mesh/geometry.hpp"
 #include "physics/boundary_state.hpp"
+#include "physics/farfield_vortex.hpp"
 #include "physics/muscl.hpp"
 #include "physics/roe_flux.hpp"
 
@@ -30,6 +31,7 @@ template <int D> struct Scheme {
   MusclOptions muscl;
   State<double, D> q_inf;
   std::vector<State<double, D>> limiter_eps; // ε of the van Albada limiter per face (muscl.hpp)
+  FarFieldVortex vortex;                      // 2D far-field point vortex (farfield_vortex.hpp)
 };
 
 // ε_f = max((K h)³ q_ref², floor) with h = V^(1/dim) of the face's L cell and
@@ -48,6 +50,22 @@ template <int D> void set_limiter_scale(Scheme<D> &s, const Connectivity &conn, 
   }
 }
 
+template <int D, class T, class Tq> State<T, D> promote_state(const State<Tq, D> &a) {
+  State<T, D> b;
+  for (int m = 0; m < D + 2; ++m) b[m] = T(a[m]);
+  return b;
+}
+
+// The state the far-field condition of face fi takes as its free stream:
+// q∞, or q∞ plus the point vortex of circulation `gamma`.
+template <int D, class T> State<T, D> far_stream(const Scheme<D> &s, std::size_t fi, const T &gamma) {
+  State<T, D> q;
+  if constexpr (D == 2)
+    if (s.vortex.on) return vortex_free_stream<T>(s.q_inf, s.vortex.influence[fi], gamma, s.gas);
+  for (int m = 0; m < D + 2; ++m) q[m] = T(s.q_inf[m]);
+  return q;
+}
+
 template <int D, class T> State<T, D> load_state(const T *q, int cell) {
   State<T, D> s;
   for (int m = 0; m < D + 2; ++m) s[m] = q[(D + 2) * cell + m];
@@ -59,10 +77,13 @@ template <int D, class T> State<T, D> load_state(const T *q, int cell) {
 // The cell states may be of another scalar Tq than the geometry and the
 // result (T): the motion sources differentiate the flux with respect to the
 // face metrics only, and reconstruct the face states in double.
+// `q_far` is the free-stream state the far-field condition sees at this face
+// (far_stream: the free stream, or with the point-vortex correction the
+// vortex's flow there); other faces ignore it.
 template <int D, class T, class Tq = T>
 State<T, D> face_flux(const Scheme<D> &s, int boundary, const State<Tq, D> *qLL, const State<Tq, D> &qL,
                       const State<Tq, D> *qR, const State<Tq, D> *qRR, const Point<T> &S, const T &grid_flux,
-                      const State<double, D> &eps) {
+                      const State<double, D> &eps, const State<T, D> &q_far) {
   using std::sqrt;
   T a2 = S[0] * S[0];
   for (int d = 1; d < D; ++d) a2 += S[d] * S[d];
@@ -71,33 +92,70 @@ State<T, D> face_flux(const Scheme<D> &s, int boundary, const State<Tq, D> *qLL,
   for (int d = 0; d < D; ++d) n[d] = S[d] / area;
   const T v_n = grid_flux / area;
 
-  auto promote = [](const State<Tq, D> &a) {
-    State<T, D> b;
-    for (int m = 0; m < D + 2; ++m) b[m] = T(a[m]);
-    return b;
-  };
+  auto promote = [](const State<Tq, D> &a) { return promote_state<D, T>(a); };
   State<T, D> q_left, q_right;
   if (qR) {
     q_left = promote(qLL ? muscl_face_state<D>(*qLL, qL, *qR, s.muscl, eps) : muscl_face_state_one_sided<D>(qL, *qR, s.muscl));
     q_right = promote(qRR ? muscl_face_state<D>(*qRR, *qR, qL, s.muscl, eps) : muscl_face_state_one_sided<D>(*qR, qL, s.muscl));
-  } else {
+  } else if (boundary == int(BoundaryKind::FarField)) {
     q_left = promote(qL);
-    q_right = boundary != int(BoundaryKind::FarField) ? slip_wall_state<D>(q_left, n, v_n, s.gas)
-                                                  : far_field_state<D>(q_left, s.q_inf, n, v_n, s.gas);
+    q_right = far_field_state<D>(q_left, q_far, n, v_n, s.gas);
+  } else {
+    // walls: the state extrapolated to the wall (second-order wall pressure);
+    // symmetry planes: the cell state, whose mirror is the symmetric ghost
+    q_left = promote(boundary == int(BoundaryKind::Wall) ? wall_face_state<D>(qLL, qL, s.muscl) : qL);
+    q_right = slip_wall_state<D>(q_left, n, v_n, s.gas);
   }
   State<T, D> F = roe_flux<D>(q_left, q_right, n, v_n, s.gas, s.roe);
   for (int m = 0; m < D + 2; ++m) F[m] *= area;
   return F;
 }
 
-template <int D, class T> State<T, D> face_flux(const Scheme<D> &s, const Face &f, const Geometry<T> &g, std::size_t fi, const T *q) {
+// The circulation Γ = L/(ρ∞U∞) of the far-field vortex, L the force on the
+// wall normal to the free stream, integrated from the same wall-face fluxes
+// as the loads (loads.hpp). wall_circulation is one wall face's share.
+template <int D, class T, class Tq = T>
+T wall_circulation(const Scheme<D> &s, const Point<T> &S, const T &grid_flux, const State<double, D> &eps,
+                   const State<Tq, D> *qLL, const State<Tq, D> &qL) {
+  const int up = up_axis<D>();
+  const double rho = s.q_inf[kDensity], ux = s.q_inf[kMomentum] / rho, uup = s.q_inf[kMomentum + up] / rho;
+  const double ru2 = rho * (ux * ux + uup * uup);
+  const State<T, D> F = face_flux<D, T, Tq>(s, int(BoundaryKind::Wall), qLL, qL, nullptr, nullptr, S, grid_flux, eps,
+                                            promote_state<D, T>(s.q_inf));
+  // (F_up u_x − F_x u_up)/(ρ∞ U∞²)
+  return T(-uup / ru2) * F[kMomentum] + T(ux / ru2) * F[kMomentum + up];
+}
+
+// Zero without the vortex correction.
+template <int D, class T>
+T circulation(const Connectivity &conn, const Scheme<D> &s, const Geometry<T> &g, const T *q) {
+  T gamma = T(0.0);
+  if (!s.vortex.on) return gamma;
+  for (std::size_t fi = conn.interior_faces; fi < conn.faces.size(); ++fi) {
+    const Face &f = conn.faces[fi];
+    if (f.boundary != int(BoundaryKind::Wall)) continue;
+    const State<T, D> qL = load_state<D>(q, f.cell[1]);
+    State<T, D> qLL;
+    if (f.cell[0] != kNoCell) qLL = load_state<D>(q, f.cell[0]);
+    gamma += wall_circulation<D, T>(s, g.area[fi], g.grid_flux[fi], s.limiter_eps[fi],
+                                    f.cell[0] != kNoCell ? &qLL : nullptr, qL);
+  }
+  return gamma;
+}
+
+// The flux of face fi of the grid; `gamma` is the circulation the far-field
+// vortex carries (circulation(), farfield_vortex.hpp; ignored without it).
+template <int D, class T>
+State<T, D> face_flux(const Scheme<D> &s, const Face &f, const Geometry<T> &g, std::size_t fi, const T *q,
+                      const T &gamma) {
   const State<T, D> qL = load_state<D>(q, f.cell[1]);
   State<T, D> qLL, qR, qRR;
   if (f.cell[0] != kNoCell) qLL = load_state<D>(q, f.cell[0]);
   if (f.cell[2] != kNoCell) qR = load_state<D>(q, f.cell[2]);
   if (f.cell[3] != kNoCell) qRR = load_state<D>(q, f.cell[3]);
   return face_flux<D>(s, f.boundary, f.cell[0] != kNoCell ? &qLL : nullptr, qL, f.cell[2] != kNoCell ? &qR : nullptr,
-                      f.cell[3] != kNoCell ? &qRR : nullptr, g.area[fi], g.grid_flux[fi], s.limiter_eps[fi]);
+                      f.cell[3] != kNoCell ? &qRR : nullptr, g.area[fi], g.grid_flux[fi], s.limiter_eps[fi],
+                      far_stream<D, T>(s, fi, gamma));
 }
 
 // R = Σ face fluxes, for all cells. q and R hold NV = D+2 values per cell.
@@ -105,9 +163,12 @@ template <int D, class T>
 void residual(const Connectivity &conn, const Scheme<D> &s, const Geometry<T> &g, const T *q, T *R) {
   constexpr int NV = D + 2;
   for (std::size_t i = 0; i < conn.cells * NV; ++i) R[i] = T(0.0);
+  // the far-field vortex's circulation from the wall fluxes of this very q
+  // and grid: R stays one function of (q; x, ẋ) with it
+  const T gamma = circulation<D, T>(conn, s, g, q);
   for (std::size_t fi = 0; fi < conn.faces.size(); ++fi) {
     const Face &f = conn.faces[fi];
-    const State<T, D> F = face_flux<D>(s, f, g, fi, q);
+    const State<T, D> F = face_flux<D>(s, f, g, fi, q, gamma);
     for (int m = 0; m < NV; ++m) R[NV * f.cell[1] + m] += F[m];
     if (f.cell[2] != kNoCell)
       for (int m = 0; m < NV; ++m) R[NV * f.cell[2] + m] -= F[m];

@@ -33,6 +33,7 @@ template <int D> FlowProblem<D> make_flow_problem(Grid grid, const FlowSpec &flo
   p.X = gather_coordinates(p.grid);
   p.geom = compute_geometry(p.conn, p.X.data());
   p.scheme = make_scheme<D>(flow, p.conn, p.geom.volume);
+  if (flow.farfield_vortex) set_farfield_vortex<D>(p.scheme, p.conn, p.X, flow);
   p.flow = flow;
   p.axes.alpha = degrees_to_radians(flow.alpha_deg);
   p.axes.moment_axis = flow.moment_axis;
@@ -73,9 +74,10 @@ template <int D> std::vector<double> spectral_radius(const FlowProblem<D> &p, co
 template <int D> double flux_magnitude_norm(const FlowProblem<D> &p, const Geometry<double> &g, const double *q) {
   constexpr int NV = D + 2;
   std::vector<double> acc(p.unknowns(), 0.0);
+  const double gamma = circulation<D, double>(p.conn, p.scheme, g, q);
   for (std::size_t fi = 0; fi < p.conn.faces.size(); ++fi) {
     const Face &f = p.conn.faces[fi];
-    const State<double, D> F = face_flux<D, double>(p.scheme, f, g, fi, q);
+    const State<double, D> F = face_flux<D, double>(p.scheme, f, g, fi, q, gamma);
     for (int side : {1, 2})
       if (f.cell[side] != kNoCell)
         for (int m = 0; m < NV; ++m) acc[NV * f.cell[side] + m] += std::abs(F[m]);

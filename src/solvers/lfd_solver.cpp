@@ -100,7 +100,7 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
   FrequencySweepSolver solver;
   PetscCall(PetscLogEventBegin(ev_setup, 0, 0, 0, 0));
   PetscCall(solver.setup(comm, std::move(J), std::move(J1), diag, p.geom.volume, o.solver, o.pseudo_time,
-                         std::move(lump)));
+                         std::move(lump), vortex_coupling<D>(p.conn, scheme, p.geom, qbar.data())));
   PetscCall(PetscLogEventEnd(ev_setup, 0, 0, 0, 0));
   summary->solver = pc_label + solver.description();
   if (after_setup) PetscCall(after_setup());

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "jacobian/rank_one_operator.hpp"
+
 namespace sdeu {
 
 namespace {
@@ -100,6 +102,10 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
 
   PetscCall(create_flow_matrix(comm, p.conn, NV, "steady_", &A));
   if (o.first_order_pc) PetscCall(create_flow_matrix(comm, p.conn, NV, "steady_", &P));
+  // with the far-field vortex the exact Jacobian is A + u wᵀ: the Krylov
+  // method iterates on that shell, the preconditioner is built from A (or P)
+  Mat Op = nullptr;
+  if (p.scheme.vortex.on) PetscCall(create_rank_one_operator(A, &Op));
   PetscCall(MatCreateVecs(A, &x, &b));
   if (after_setup) PetscCall(after_setup());
   Scheme<D> first_order = p.scheme;
@@ -163,7 +169,8 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
     if (P) PetscCall(assemble_flow_jacobian<D>(p.conn, first_order, p.geom, q.data(), diag.data(), P));
     res->t_assembly += MPI_Wtime() - t0;
     PetscCall(PetscLogEventEnd(ev.assembly, 0, 0, 0, 0));
-    PetscCall(KSPSetOperators(ksp, A, P ? P : A));
+    if (Op) PetscCall(set_rank_one(Op, vortex_coupling<D>(p.conn, p.scheme, p.geom, q.data())));
+    PetscCall(KSPSetOperators(ksp, Op ? Op : A, P ? P : A));
 
     // inexact Newton: Eisenstat–Walker forcing η = 0.9 (‖R_n‖/‖R_{n−1}‖)², in [1e-12, 1e-2]
     if (!user_rtol) {
@@ -262,6 +269,7 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
   }
   PetscCall(VecDestroy(&x));
   PetscCall(VecDestroy(&b));
+  PetscCall(MatDestroy(&Op));
   PetscCall(MatDestroy(&A));
   PetscCall(MatDestroy(&P));
   PetscCall(KSPDestroy(&ksp));

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "jacobian/jacobian_assembly.hpp"
+#include "jacobian/rank_one_operator.hpp"
 #include "physics/surface.hpp"
 
 namespace sdeu {
@@ -81,6 +82,8 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
   PetscCall(KSPSetTolerances(ksp, 1e-3, 1e-300, PETSC_DEFAULT, 500));
   PetscCall(KSPSetFromOptions(ksp));
   PetscCall(create_flow_matrix(comm, p.conn, NV, "unsteady_", &A));
+  Mat Op = nullptr; // A + the far-field vortex's rank-one term (steady_solver.cpp)
+  if (p.scheme.vortex.on) PetscCall(create_rank_one_operator(A, &Op));
   PetscCall(MatCreateVecs(A, &x, &b));
   if (after_setup) PetscCall(after_setup());
 
@@ -181,7 +184,8 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
     PetscCheck(std::isfinite(r0), comm, PETSC_ERR_FP, "non-finite residual at time step %d", n + 1);
     while (r > o.inner_rtol * r0 && r > atol && newton < o.inner_max_it) {
       PetscCall(assemble_flow_jacobian<D>(p.conn, p.scheme, g, q_new.data(), diag.data(), A));
-      PetscCall(KSPSetOperators(ksp, A, A));
+      if (Op) PetscCall(set_rank_one(Op, vortex_coupling<D>(p.conn, p.scheme, g, q_new.data())));
+      PetscCall(KSPSetOperators(ksp, Op ? Op : A, A));
       PetscScalar *bb;
       PetscCall(VecGetArray(b, &bb));
       for (std::size_t i = 0; i < R.size(); ++i) bb[i] = -R[i];
@@ -249,6 +253,7 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
   res->wall_seconds = MPI_Wtime() - t_start;
   PetscCall(VecDestroy(&x));
   PetscCall(VecDestroy(&b));
+  PetscCall(MatDestroy(&Op));
   PetscCall(MatDestroy(&A));
   PetscCall(KSPDestroy(&ksp));
   PetscFunctionReturn(0);
