@@ -124,16 +124,23 @@ MotionSource motion_source(const Connectivity &conn, const Scheme<D> &s, const s
 template <int D> struct LoadTangent {
   double CL, CD, CM;
   std::vector<double> cp;                 // per wall face, the order of surface_pressure
-  std::vector<double> generalized_force;  // Σ_f δF_f · h_i(x̄_f) / q∞ for each weight set h_i
+  std::vector<double> generalized_force;  // Q_ij of mode_kinematics.hpp for each weight set h_i
 };
 
-// `mode_weights[i]` holds h_i at each wall face (D values per face, order of
-// surface_pressure), for the generalized forces.
+// The generalized forces (mesh/mode_kinematics.hpp)
+//   Q_i = Σ_f [ δG_f · h_i(f) + Ḡ_f · H_i(f) ] / (q∞ A),  G_f = F_f − p∞ S_f,
+// δG_f the tangent of the gauge face load along the direction (it includes
+// −p∞ δS_f of the moving normals). `mode_weights[i]` holds h_i at each wall
+// face (D values per face, order of surface_pressure); `second_variation`,
+// if given, H_i = ∂²x/∂ξ_i∂ξ_j of the mode j that the direction is, at the
+// same faces: the mean load's work along the change of the virtual
+// displacement, in phase with the displacement (give it with δx, not δẋ).
 template <int D>
 LoadTangent<D> load_tangent(const Connectivity &conn, const Scheme<D> &s, const LoadAxes &axes,
                             const std::vector<double> &X, const std::vector<double> &q, const std::vector<double> *dq,
                             const std::vector<double> *dX, const std::vector<double> *dXdot,
-                            const std::vector<std::vector<double>> &mode_weights, const double *dref = nullptr) {
+                            const std::vector<std::vector<double>> &mode_weights, const double *dref = nullptr,
+                            const std::vector<std::vector<double>> *second_variation = nullptr) {
   const std::vector<Dual> qd = make_dual(q, dq), Xd = make_dual(X, dX);
   const std::vector<double> zero(X.size(), 0.0);
   const std::vector<Dual> Xdot = make_dual(zero, dXdot);
@@ -147,15 +154,27 @@ LoadTangent<D> load_tangent(const Connectivity &conn, const Scheme<D> &s, const 
   t.CM = tangent(L.CM);
   const auto sp = surface_pressure<D, Dual>(conn, s, g, X.data(), qd.data(), axes.q_inf);
   for (const auto &pt : sp) t.cp.push_back(tangent(pt.cp));
-  for (const auto &h : mode_weights) {
-    double Q = 0.0;
-    std::size_t k = 0;
-    for (const auto &pt : sp) {
-      const Vector<Dual, D> F = wall_force<D, Dual>(s, conn.faces[pt.face], g, pt.face, qd.data());
-      for (int d = 0; d < D; ++d) Q += tangent(F[d]) * h[D * k + d];
-      ++k;
+  if (mode_weights.empty()) return t;
+  // gauge face loads Ḡ_f and their tangents δG_f, once for all modes
+  const double p_inf = pressure<D>(s.q_inf, s.gas);
+  std::vector<double> G(D * sp.size()), dG(D * sp.size());
+  for (std::size_t k = 0; k < sp.size(); ++k) {
+    const std::size_t fi = sp[k].face;
+    const Vector<Dual, D> F = wall_force<D, Dual>(s, conn.faces[fi], g, fi, qd.data());
+    for (int d = 0; d < D; ++d) {
+      G[D * k + d] = value(F[d]) - p_inf * value(g.area[fi][d]);
+      dG[D * k + d] = tangent(F[d]) - p_inf * tangent(g.area[fi][d]);
     }
-    t.generalized_force.push_back(Q / (axes.q_inf * (D == 3 ? axes.span : 1.0)));
+  }
+  const double qA = axes.q_inf * (D == 3 ? axes.span : 1.0);
+  for (std::size_t i = 0; i < mode_weights.size(); ++i) {
+    const std::vector<double> &h = mode_weights[i];
+    const std::vector<double> *H = second_variation ? &(*second_variation)[i] : nullptr;
+    if (h.size() != G.size() || (H && H->size() != G.size()))
+      throw std::runtime_error("load_tangent: mode weights not at the wall faces of surface_pressure");
+    double Q = 0.0;
+    for (std::size_t e = 0; e < G.size(); ++e) Q += dG[e] * h[e] + (H ? G[e] * (*H)[e] : 0.0);
+    t.generalized_force.push_back(Q / qA);
   }
   return t;
 }

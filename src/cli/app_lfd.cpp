@@ -161,9 +161,20 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOp
 
   PetscCall(prepare_output(ctx));
   PetscCall(guarded(ctx.comm, [&] {
-    // GAF matrix Q_ij(k): generalized force in mode i due to unit motion in mode j, per q∞ c (2D)
+    // GAF matrix Q_ij(k): generalized force in mode i due to unit motion in
+    // mode j, per q∞ c (2D) or q∞ × span × chord (3D); the definition is
+    // derived in mesh/mode_kinematics.hpp
     std::ostringstream gaf;
-    gaf << "# sdeu generalized aerodynamic forces Q_ij(k) = sum_f F~_f(j) . h_i(x_f) / q_inf\n"
+    gaf << "# sdeu generalized aerodynamic forces Q_ij(k), per q_inf and reference area (chord 1; 3D: span x chord):\n"
+        << "#   Q_ij = sum_f [ d_j(F_f - p_inf S_f) . h_i(f) + (Fbar_f - p_inf Sbar_f) . H_ij(f) ] / (q_inf A)\n"
+        << "# F_f wall-face force on the body (wall pressure times the area vector S_f, into the body, plus the Roe\n"
+        << "# dissipation), p_inf the free-stream pressure (gauge loads: the ambient does no work), d_j the first\n"
+        << "# harmonic in mode j, h_i mode i's virtual displacement at the face, H_ij = d2x/dxi_i dxi_j (symmetric)\n"
+        << "# the change of h_i when the body moves in mode j: frames plunge > pitch > flap > file, an outer mode o\n"
+        << "# with linear part G_o about its axis a_o gives H_on = G_o (x_n(x) - x_n(a_o)); zero among plunge and\n"
+        << "# file modes. Hence Q_pitch,j = CM~_j when pitch_axis = moment_axis, Q_plunge,j = d_j(CL cos a + CD sin a).\n"
+        << "# Units per unit amplitude: pitch and flap per radian (nose-up, trailing edge down), plunge per chord (up);\n"
+        << "# Re in phase with the motion, Im with its rate (x = xbar + x~ e^{i w t}).\n"
         << "# columns: k_red i j Re(Q_ij) Im(Q_ij); modes:";
     for (std::size_t m = 0; m < o.modes.size(); ++m) gaf << " " << m << "=" << o.modes[m];
     gaf << "\n";

@@ -2,6 +2,7 @@
 
 #include "jacobian/jacobian_assembly.hpp"
 #include "jacobian/motion_sensitivity.hpp"
+#include "mesh/mode_kinematics.hpp"
 #include "physics/surface.hpp"
 
 namespace sdeu {
@@ -36,8 +37,8 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
       // the moment axis moves with the body in rigid-body and flap modes; a
       // surface mode from a file has no body motion to carry it: axis fixed
       const double ref[3] = {p.axes.moment_axis, 0.0, 0.0};
-      std::array<double, 3> d{0.0, 0.0, 0.0};
-      if (modes[j].kind != ModeKind::File) mode_displacement(modes[j], D, ref, d.data());
+      std::array<double, 3> d;
+      body_point_displacement(modes[j], D, ref, d.data());
       dref.push_back(d);
     }
   } catch (const std::exception &e) {
@@ -46,16 +47,12 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
   PetscCall(PetscLogEventEnd(ev_source, 0, 0, 0, 0));
   summary->seconds_source = MPI_Wtime() - t0;
 
-  // mode shapes at the wall faces, for the generalized forces
+  // virtual displacements of the modes at the wall faces and their second
+  // variations, for the generalized forces (mesh/mode_kinematics.hpp)
   const auto sp = surface_pressure<D, double>(p.conn, p.scheme, p.geom, p.X.data(), qbar.data(), p.axes.q_inf);
-  std::vector<std::vector<double>> weights(modes.size());
-  for (std::size_t i = 0; i < modes.size(); ++i)
-    for (const auto &pt : sp) {
-      const double c[3] = {pt.x, pt.y, pt.z};
-      double d[3];
-      mode_displacement(modes[i], D, c, d);
-      for (int k = 0; k < D; ++k) weights[i].push_back(d[k]);
-    }
+  std::vector<std::size_t> wall_faces;
+  for (const auto &pt : sp) wall_faces.push_back(pt.face);
+  const GafWeights gaf = gaf_weights(p.conn, p.X, modes, wall_faces);
   summary->cp_x.clear();
   summary->cp_y.clear();
   summary->cp_mean.clear();
@@ -140,11 +137,13 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
       if (keep_fields) e.field.assign(xx, xx + qbar.size());
       PetscCall(VecRestoreArrayRead(x[j], &xx));
 
-      // L̃ = [∂L/∂q Re q̃ + ∂L/∂x x̃] + i[∂L/∂q Im q̃ + ω ∂L/∂ẋ x̃]
+      // L̃ = [∂L/∂q Re q̃ + ∂L/∂x x̃] + i[∂L/∂q Im q̃ + ω ∂L/∂ẋ x̃]; the moment
+      // reference point and the virtual displacements move with x̃, in phase
       PetscCall(PetscLogEventBegin(ev_loads, 0, 0, 0, 0));
       for (std::size_t i = 0; i < wx.size(); ++i) wx[i] = omega * dX[j][i];
-      const auto t_re = load_tangent<D>(p.conn, p.scheme, p.axes, p.X, qbar, &re, &dX[j], nullptr, weights, dref[j].data());
-      const auto t_im = load_tangent<D>(p.conn, p.scheme, p.axes, p.X, qbar, &im, nullptr, &wx, weights);
+      const auto t_re = load_tangent<D>(p.conn, p.scheme, p.axes, p.X, qbar, &re, &dX[j], nullptr, gaf.h,
+                                        dref[j].data(), &gaf.H[j]);
+      const auto t_im = load_tangent<D>(p.conn, p.scheme, p.axes, p.X, qbar, &im, nullptr, &wx, gaf.h);
       PetscCall(PetscLogEventEnd(ev_loads, 0, 0, 0, 0));
       e.mode = modes[j].name;
       e.k_red = k;
