@@ -3,8 +3,9 @@
 // independently of PETSc (matrix-free AD Jacobian); linearity in the mode
 // amplitude; independence of the grid-deformation choice; the quasi-steady
 // plunge-rate / pitch equivalence; the rigid transfer of the moment between
-// axes; no first-harmonic drag on a symmetric airfoil at zero mean
-// incidence; and the sweep's preconditioner reuse giving the same answers.
+// axes; the generalized forces of pitch and plunge as moment and lift; no
+// first-harmonic drag on a symmetric airfoil at zero mean incidence; and the
+// sweep's preconditioner reuse giving the same answers.
 #include <cmath>
 
 #include "jacobian/flux_jacobian.hpp"
@@ -223,6 +224,24 @@ TEST(Lfd, MomentTransferBetweenAxes) {
     const cplx expected = ra[k].CM + (0.6 - 0.25) * (ra[k].CL + CD);
     EXPECT_LT(std::abs(rb[k].CM - expected), 1e-9 * std::abs(ra[k].CL)) << "k " << ra[k].k_red;
     EXPECT_LT(rel(rb[k].CL, ra[k].CL), 1e-12);
+  }
+}
+
+// The generalized forces of the solver's sweep (mesh/mode_kinematics.hpp):
+// with the pitch axis at the moment axis, Q_pitch,j is the moment and
+// Q_plunge,j the lift (α₀ = 0), in phase and in quadrature, every k.
+TEST(Lfd, GeneralizedForcesAreTheMomentAndTheLift) {
+  const Case c = parabolic_case(0.4);
+  LfdOptions o = tight_options();
+  o.k_red = {0.0, 0.6};
+  o.modes = {"pitch", "plunge"};
+  o.pitch_axis = 0.4;
+  const auto r = run(c, o);
+  ASSERT_EQ(r.size(), 4u);
+  for (const auto &e : r) {
+    ASSERT_EQ(e.generalized_force.size(), 2u);
+    EXPECT_LT(std::abs(e.generalized_force[0] - e.CM), 1e-10 * (1 + std::abs(e.CM))) << e.mode << " k " << e.k_red;
+    EXPECT_LT(std::abs(e.generalized_force[1] - e.CL), 1e-10 * (1 + std::abs(e.CL))) << e.mode << " k " << e.k_red;
   }
 }
 
