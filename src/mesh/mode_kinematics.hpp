@@ -50,8 +50,13 @@
 //    point moves by x̃_j(a_p) too).
 //  * Q_plunge(ξ) = F_up/(q∞A) (the p∞ S_f sum to zero on a closed wall), so
 //    Q_plunge,j = δ(C_L cos α + C_D sin α), C̃_L at α = 0.
-//  * deformation modes among themselves (flap, file): H = 0, Q_ij is the
-//    tangent of Σ_f G_f·h_i with h_i fixed.
+//  * among plunge and file modes H = 0 (also flap–flap: a shear is linear),
+//    Q_ij is the tangent of Σ_f G_f·h_i with h_i fixed.
+// Why both H_on and H_no: a rule that moved only the rotation modes' virtual
+// displacements (a surface mode's h_i fixed in space while the body pitches)
+// is no Hessian of any map; under it a uniform overpressure would do work on
+// a surface mode when the body merely pitches (Q_file,pitch ≠ 0), whereas the
+// volume change of a body-fixed deformation does not depend on the attitude.
 // Signs: pitch per radian nose-up, plunge per chord up, flap per radian
 // trailing edge down; Q_i > 0 when the loads do positive work in mode i
 // (Q_pitch a nose-up moment, Q_plunge an upward force).
@@ -65,7 +70,7 @@
 namespace sdeu {
 
 // Linear part of a mode about its axis: x̃(p) = G (p − axis) where the mode
-// acts (p_x > region_x0), the full field for pitch and flap.
+// acts (p_x > region_x0: the flap part; everywhere for pitch).
 struct ModeLinearPart {
   bool present = false; // false: a translation or a surface mode
   double G[3][3] = {};

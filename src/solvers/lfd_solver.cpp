@@ -52,7 +52,12 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
   const auto sp = surface_pressure<D, double>(p.conn, p.scheme, p.geom, p.X.data(), qbar.data(), p.axes.q_inf);
   std::vector<std::size_t> wall_faces;
   for (const auto &pt : sp) wall_faces.push_back(pt.face);
-  const GafWeights gaf = gaf_weights(p.conn, p.X, modes, wall_faces);
+  GafWeights gaf;
+  try {
+    gaf = gaf_weights(p.conn, p.X, modes, wall_faces);
+  } catch (const std::exception &e) {
+    SETERRQ(comm, PETSC_ERR_PLIB, "%s", e.what());
+  }
   summary->cp_x.clear();
   summary->cp_y.clear();
   summary->cp_mean.clear();
