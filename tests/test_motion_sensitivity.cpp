@@ -168,6 +168,9 @@ TEST(MotionSource, FreeStreamIsNotDisturbedByGridMotion) {
   }
 }
 
+// c_L, c_D and c_M along each direction the frequency domain uses: δq, δx,
+// δẋ, and δx with the moment reference point moving with the body (dref, as
+// lfd_solver.cpp passes it for the rigid modes), against central differences.
 TEST(LoadTangent, MatchesFiniteDifferences) {
   const MotionCase c = make_setup(3);
   const MotionMode m = parse_mode("pitch", 0.25, 0.75);
@@ -177,30 +180,44 @@ TEST(LoadTangent, MatchesFiniteDifferences) {
   std::vector<double> dq(c.q.size());
   for (auto &x : dq) x = 0.01 * u(rng);
   const double e = 1e-6;
-  auto loads = [&](const std::vector<double> &q, const std::vector<double> &X, const std::vector<double> *Xdot) {
+  // the moment reference point's displacement under the pitch mode (about 0.25, reference at 0.25 + 0.1)
+  LoadAxes axes = c.axes;
+  axes.moment_axis = 0.35;
+  axes.reference_up = 0.02;
+  double ref[3] = {axes.moment_axis, axes.reference_up, 0.0}, dref[3] = {0.0, 0.0, 0.0};
+  mode_displacement(m, 2, ref, dref);
+  ASSERT_NE(dref[1], 0.0); // the pitch mode moves a point off its axis
+  auto loads = [&](const std::vector<double> &q, const std::vector<double> &X, const std::vector<double> *Xdot,
+                   double shift = 0.0) {
     const auto g = compute_geometry(c.conn, X.data(), Xdot ? Xdot->data() : nullptr);
-    return integrate_loads<2, double>(c.conn, c.s, g, X.data(), q.data(), c.axes);
+    LoadAxes a = axes;
+    a.moment_axis += shift * dref[0];
+    a.reference_up += shift * dref[1];
+    return integrate_loads<2, double>(c.conn, c.s, g, X.data(), q.data(), a);
+  };
+  const auto expect_tangent = [&](const LoadTangent<2> &t, const Loads<double> &Lp, const Loads<double> &Lm,
+                                  const char *what) {
+    const double fd[3] = {(Lp.CL - Lm.CL) / (2 * e), (Lp.CD - Lm.CD) / (2 * e), (Lp.CM - Lm.CM) / (2 * e)};
+    EXPECT_NEAR(t.CL, fd[0], 1e-7 * (1 + std::abs(fd[0]))) << what;
+    EXPECT_NEAR(t.CD, fd[1], 1e-7 * (1 + std::abs(fd[1]))) << what;
+    EXPECT_NEAR(t.CM, fd[2], 1e-7 * (1 + std::abs(fd[2]))) << what;
+    // a tangent of exactly zero would pass the bounds above trivially
+    EXPECT_GT(std::abs(t.CM), 1e-4) << what;
   };
   const std::vector<std::vector<double>> none;
-  // along q
-  {
-    const auto t = load_tangent<2>(c.conn, c.s, c.axes, c.X, c.q, &dq, nullptr, nullptr, none);
-    const auto Lp = loads(axpy(c.q, e, dq), c.X, nullptr), Lm = loads(axpy(c.q, -e, dq), c.X, nullptr);
-    EXPECT_NEAR(t.CL, (Lp.CL - Lm.CL) / (2 * e), 1e-7 * (1 + std::abs(t.CL)));
-    EXPECT_NEAR(t.CM, (Lp.CM - Lm.CM) / (2 * e), 1e-7 * (1 + std::abs(t.CM)));
-  }
-  // along x and ẋ
-  {
-    const auto t = load_tangent<2>(c.conn, c.s, c.axes, c.X, c.q, nullptr, &dX, nullptr, none);
-    const auto Lp = loads(c.q, axpy(c.X, e, dX), nullptr), Lm = loads(c.q, axpy(c.X, -e, dX), nullptr);
-    EXPECT_NEAR(t.CL, (Lp.CL - Lm.CL) / (2 * e), 1e-7 * (1 + std::abs(t.CL)));
-    EXPECT_NEAR(t.CD, (Lp.CD - Lm.CD) / (2 * e), 1e-7 * (1 + std::abs(t.CD)));
-    const std::vector<double> zero(c.X.size(), 0.0), vp = axpy(zero, e, dX), vm = axpy(zero, -e, dX);
-    const auto s = load_tangent<2>(c.conn, c.s, c.axes, c.X, c.q, nullptr, nullptr, &dX, none);
-    const auto Vp = loads(c.q, c.X, &vp), Vm = loads(c.q, c.X, &vm);
-    EXPECT_NEAR(s.CL, (Vp.CL - Vm.CL) / (2 * e), 1e-7 * (1 + std::abs(s.CL)));
-    EXPECT_NEAR(s.CM, (Vp.CM - Vm.CM) / (2 * e), 1e-7 * (1 + std::abs(s.CM)));
-  }
+  const std::vector<double> zero(c.X.size(), 0.0), vp = axpy(zero, e, dX), vm = axpy(zero, -e, dX);
+  expect_tangent(load_tangent<2>(c.conn, c.s, axes, c.X, c.q, &dq, nullptr, nullptr, none),
+                 loads(axpy(c.q, e, dq), c.X, nullptr), loads(axpy(c.q, -e, dq), c.X, nullptr), "along q");
+  expect_tangent(load_tangent<2>(c.conn, c.s, axes, c.X, c.q, nullptr, &dX, nullptr, none),
+                 loads(c.q, axpy(c.X, e, dX), nullptr), loads(c.q, axpy(c.X, -e, dX), nullptr), "along x");
+  expect_tangent(load_tangent<2>(c.conn, c.s, axes, c.X, c.q, nullptr, nullptr, &dX, none),
+                 loads(c.q, c.X, &vp), loads(c.q, c.X, &vm), "along xdot");
+  const auto body = load_tangent<2>(c.conn, c.s, axes, c.X, c.q, nullptr, &dX, nullptr, none, dref);
+  expect_tangent(body, loads(c.q, axpy(c.X, e, dX), nullptr, e), loads(c.q, axpy(c.X, -e, dX), nullptr, -e),
+                 "along x, body-fixed moment reference");
+  // the moving reference changes c_M by the force times the reference's displacement
+  const auto fixed = load_tangent<2>(c.conn, c.s, axes, c.X, c.q, nullptr, &dX, nullptr, none);
+  EXPECT_GT(std::abs(body.CM - fixed.CM), 1e-6);
 }
 
 TEST(Deformation, WallFollowsTheModeAndFarFieldStays) {

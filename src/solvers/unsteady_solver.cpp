@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "jacobian/jacobian_assembly.hpp"
+#include "mesh/moving_grid.hpp"
 #include "physics/surface.hpp"
 
 namespace sdeu {
@@ -13,32 +14,6 @@ std::complex<double> fourier_coefficient(const std::vector<double> &t, const std
   for (std::size_t k = first; k < last; ++k) c += f[k] * std::exp(std::complex<double>(0.0, -n * omega * t[k]));
   return c * (n == 0 ? 1.0 : 2.0) / double(last - first);
 }
-
-namespace {
-
-// Volume swept by each face as its nodes move linearly from X0 to X1.
-std::vector<double> swept_volumes(const Connectivity &conn, const std::vector<double> &X0, const std::vector<double> &X1) {
-  std::vector<double> dV(conn.faces.size());
-  std::vector<double> Xm(X0.size());
-  for (std::size_t i = 0; i < X0.size(); ++i) Xm[i] = 0.5 * (X0[i] + X1[i]);
-  const int nn = conn.face_nodes();
-  for (std::size_t fi = 0; fi < conn.faces.size(); ++fi) {
-    const Face &f = conn.faces[fi];
-    const Point<double> S0 = face_area_vector(conn, f, X0.data()), S1 = face_area_vector(conn, f, X1.data());
-    const Point<double> Sm = face_area_vector(conn, f, Xm.data());
-    double v[3] = {0, 0, 0};
-    for (int a = 0; a < nn; ++a)
-      for (int d = 0; d < 3; ++d) v[d] += (X1[3 * f.node[a] + d] - X0[3 * f.node[a] + d]) / nn;
-    // S(t) is linear in t in 2D (then Simpson = trapezoid, exact) and
-    // quadratic in 3D: Simpson's rule integrates it exactly.
-    double s = 0.0;
-    for (int d = 0; d < 3; ++d) s += v[d] * (S0[d] + 4.0 * Sm[d] + S1[d]) / 6.0;
-    dV[fi] = s;
-  }
-  return dV;
-}
-
-} // namespace
 
 template <int D>
 PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std::vector<double> &qbar,
@@ -147,11 +122,11 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
     const std::vector<double> X_new = grid_at(n + 1);
     Geometry<double> g = compute_geometry(p.conn, X_new.data());
     const std::vector<double> dV = swept_volumes(p.conn, X, X_new);
-    for (std::size_t f = 0; f < g.grid_flux.size(); ++f)
-      g.grid_flux[f] = bdf2 ? (3.0 * dV[f] - dV_prev[f]) / (2.0 * dt) : dV[f] / dt;
+    bdf_grid_fluxes(bdf2, dt, dV, dV_prev, &g.grid_flux);
     const std::vector<double> &V_new = g.volume;
     // R*(q) = c_new V_new q + src + R(q), src = −(c_n V q^n) + c_o V_old q^{n−1}
-    const double c_new = bdf2 ? 1.5 / dt : 1.0 / dt, c_n = bdf2 ? 2.0 / dt : 1.0 / dt, c_o = bdf2 ? 0.5 / dt : 0.0;
+    const BdfCoefficients bdf = bdf_coefficients(bdf2, dt);
+    const double c_new = bdf.c_new, c_n = bdf.c_n, c_o = bdf.c_old;
     std::vector<double> src(q.size());
     for (std::size_t c = 0; c < p.conn.cells; ++c)
       for (int m = 0; m < NV; ++m)
