@@ -180,6 +180,10 @@ protected:
     hd.mach = 0.8;
     hd.alpha_deg = 1.25;
     hd.gamma = 1.4;
+    hd.muscl_order = 1;
+    hd.limiter_k = 0.3;
+    hd.entropy_fix = 0.07;
+    hd.farfield_vortex = true;
     hd.grid_signature = grid_signature(grid);
     for (std::size_t m = 0; m < hd.cells * 4; ++m) q.push_back(std::sin(0.37 * m) / 3.0 + 1e-3 * m);
     q[0] = -0.0;
@@ -219,6 +223,52 @@ TEST_F(StateFile, RoundTripIsBitExact) {
   EXPECT_TRUE(same_bits(back.alpha_deg, 1.25));
   EXPECT_TRUE(same_bits(back.gamma, 1.4));
   EXPECT_EQ(back.grid_signature, grid_signature(grid));
+  EXPECT_TRUE(back.has_scheme);
+  EXPECT_EQ(back.muscl_order, 1);
+  EXPECT_TRUE(same_bits(back.limiter_k, 0.3));
+  EXPECT_TRUE(same_bits(back.entropy_fix, 0.07));
+  EXPECT_TRUE(back.farfield_vortex);
+  EXPECT_EQ(state_mismatch(back, hd), "");
+}
+
+// A state of another flow or scheme is named by the option that differs, with
+// both values; a format-1 file (no scheme keys) still reads, but is no
+// state to linearize about.
+TEST_F(StateFile, MismatchNamesTheFieldAndBothValues) {
+  const StateHeader back = [&] { StateHeader h; read_state(path, &h); return h; }();
+  const auto mismatch = [&](auto change) {
+    StateHeader run = hd;
+    change(run);
+    return state_mismatch(back, run);
+  };
+  EXPECT_EQ(mismatch([](StateHeader &h) { h.gamma = 1.3; }), "-gamma is 1.4 in the state file, 1.3 in this run");
+  EXPECT_EQ(mismatch([](StateHeader &h) { h.muscl_order = 2; }), "-muscl_order is 1 in the state file, 2 in this run");
+  EXPECT_EQ(mismatch([](StateHeader &h) { h.limiter_k = 1.0; }),
+            "-muscl_limiter_k is 0.3 in the state file, 1 in this run");
+  EXPECT_EQ(mismatch([](StateHeader &h) { h.entropy_fix = 0.05; }),
+            "-flux_entropy_fix is 0.07 in the state file, 0.05 in this run");
+  EXPECT_EQ(mismatch([](StateHeader &h) { h.farfield_vortex = false; }),
+            "-farfield_vortex is true in the state file, false in this run");
+  EXPECT_EQ(mismatch([](StateHeader &h) { h.mach = 0.5; }), "-mach is 0.8 in the state file, 0.5 in this run");
+  EXPECT_NE(mismatch([](StateHeader &h) { h.grid_signature += "x"; }).find("the grid is"), std::string::npos);
+  EXPECT_EQ(mismatch([](StateHeader &h) { h.limiter_k = 0.3 * (1 + 1e-14); }), ""); // the same value, other digits
+
+  std::string old = read_text(path);
+  old.replace(old.find("sdeu-state 2"), 12, "sdeu-state 1");
+  for (const char *key : {"muscl_order", "limiter_k", "entropy_fix", "farfield_vortex"}) {
+    const auto at = old.find(std::string(key) + " = ");
+    old.erase(at, old.find('\n', at) + 1 - at);
+  }
+  const std::string p1 = temp_path("format1_state.txt");
+  write_text(p1, old);
+  StateHeader h1;
+  EXPECT_EQ(read_state(p1, &h1).size(), q.size());
+  EXPECT_FALSE(h1.has_scheme);
+  EXPECT_NE(state_mismatch(h1, hd).find("format 1"), std::string::npos);
+  // the scheme keys belong to format 2 only
+  write_text(p1, old.replace(old.find("gamma = "), 0, "limiter_k = 1\n"));
+  EXPECT_NE(error_of([&] { read_state(p1, nullptr); }).find("unknown key 'limiter_k'"), std::string::npos);
+  std::remove(p1.c_str());
 }
 
 TEST_F(StateFile, RefusesTruncatedBadHeaderAndNaN) {
@@ -234,7 +284,7 @@ TEST_F(StateFile, RefusesTruncatedBadHeaderAndNaN) {
   s.replace(s.find("cells = "), 8, "cellz = ");
   expect_refused(s, "cellz");
   s = good;
-  s.replace(s.find("sdeu-state 1"), 12, "sdeu-state 9");
+  s.replace(s.find("sdeu-state 2"), 12, "sdeu-state 9");
   expect_refused(s, "sdeu-state 9");
   s = good;
   const auto d = s.find("data\n") + 5;
@@ -250,6 +300,12 @@ TEST_F(StateFile, RefusesTruncatedBadHeaderAndNaN) {
   s = good;
   s.erase(s.find("gamma = "), s.find('\n', s.find("gamma = ")) + 1 - s.find("gamma = "));
   expect_refused(s, "missing key 'gamma'");
+  s = good;
+  s.erase(s.find("limiter_k = "), s.find('\n', s.find("limiter_k = ")) + 1 - s.find("limiter_k = "));
+  expect_refused(s, "missing key 'limiter_k'");
+  s = good;
+  s.replace(s.find("farfield_vortex = 1"), 19, "farfield_vortex = 2");
+  expect_refused(s, "farfield_vortex = '2'");
   const std::string missing = temp_path("no_such_state.txt");
   EXPECT_NE(error_of([&] { read_state(missing, nullptr); }).find(missing), std::string::npos);
 }

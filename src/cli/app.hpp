@@ -18,6 +18,7 @@ struct AppContext {
   std::string case_file;   // positional options file ("" if none)
   std::string case_name;   // basename of the case file, or "default"
   std::string output_dir;  // -output_dir, default out/<case_name>
+  std::string caller;      // -sdeu_caller: the command that runs this one as a stage (run, lfd, unsteady), or ""
   bool quiet = false;
   int argc = 0;            // the command's own arguments (after the case file),
   char **argv = nullptr;   // for re-running another stage with the same options
@@ -35,7 +36,15 @@ PetscErrorCode app_summary(AppContext &ctx);
 // command's options are read and its solver is set up (solver-prefixed
 // options are skipped then: PETSc reads viewers and monitors only while
 // solving), and once more at the end with `final` to check those.
-PetscErrorCode check_options_used(const AppContext &ctx, unsigned command_mask, const char *solver_prefix,
-                                  bool final = false);
+// An option of sdeu's table given on the command line must belong to this
+// command (or to the command running it as a stage, ctx.caller; lfd and
+// unsteady also take the steady options, for the steady solve they run when
+// the state is missing; grid takes the flow options, which describe the case
+// as the grid options do). Otherwise an error names the sub-commands the
+// option belongs to. A case file may hold options of every sub-command.
+// Called before any work is done.
+PetscErrorCode check_command_line(const AppContext &ctx);
+
+PetscErrorCode check_options_used(const AppContext &ctx, const char *solver_prefix, bool final = false);
 
 } // namespace sdeu

@@ -1,6 +1,11 @@
 #include "cli/app_common.hpp"
 
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include "cli/options.hpp"
+#include "cli/program_dir.hpp"
 #include "mesh/connectivity.hpp"
 #include "mesh/grid_quality.hpp"
 
@@ -59,6 +64,69 @@ PetscErrorCode make_case_grid(const AppContext &ctx, Grid *grid) {
 PetscErrorCode prepare_output(const AppContext &ctx) {
   PetscFunctionBeginUser;
   PetscCall(guarded(ctx.comm, [&] { make_output_directory(ctx.output_dir); }));
+  PetscFunctionReturn(0);
+}
+
+StateHeader state_header(int dim, std::size_t cells, const Grid &grid, const FlowSpec &flow) {
+  StateHeader h;
+  h.dim = dim;
+  h.cells = cells;
+  h.nvar = dim + 2;
+  h.mach = flow.mach;
+  h.alpha_deg = flow.alpha_deg;
+  h.gamma = flow.gamma;
+  h.muscl_order = flow.muscl_order;
+  h.limiter_k = flow.limiter_k;
+  h.entropy_fix = flow.entropy_fix;
+  h.farfield_vortex = flow.farfield_vortex;
+  h.grid_signature = grid_signature(grid);
+  return h;
+}
+
+PetscErrorCode read_matching_state(const AppContext &ctx, const Grid &grid, const FlowSpec &flow, int dim,
+                                   std::size_t cells, std::vector<double> *q) {
+  StateHeader found;
+  PetscFunctionBeginUser;
+  const std::string path = ctx.output_dir + "/steady.state";
+  PetscCall(guarded(ctx.comm, [&] { *q = read_state(path, &found); }));
+  const std::string why = state_mismatch(found, state_header(dim, cells, grid, flow));
+  PetscCheck(why.empty(), ctx.comm, PETSC_ERR_USER_INPUT,
+             "steady state %s is not a solution of this run's problem: %s; rerun sdeu steady with the same options "
+             "(or delete the file: sdeu %s then computes it)",
+             path.c_str(), why.c_str(), ctx.command.c_str());
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode ensure_steady_state(const AppContext &ctx) {
+  struct stat st;
+  bool run_steady = true;
+  PetscFunctionBeginUser;
+  const std::string path = ctx.output_dir + "/steady.state";
+  if (::stat(path.c_str(), &st) == 0) PetscFunctionReturn(0);
+  PetscCall(opt::get_bool("-lfd_steady_command", &run_steady));
+  PetscCheck(run_steady, ctx.comm, PETSC_ERR_FILE_OPEN, "steady state %s is missing (run sdeu steady first)",
+             path.c_str());
+  PetscCall(PetscPrintf(ctx.comm, "sdeu %s: %s is missing; running the steady solve first\n", ctx.command.c_str(),
+                        path.c_str()));
+  const std::string prog = program_dir() + "/sdeu-real";
+  std::vector<std::string> args = {prog, "steady"};
+  if (!ctx.case_file.empty()) args.push_back(ctx.case_file);
+  for (int i = 1; i < ctx.argc; ++i) args.push_back(ctx.argv[i]);
+  // the steady solve accepts this command's options on its command line (see check_command_line)
+  args.push_back("-sdeu_caller");
+  args.push_back(ctx.caller.empty() ? ctx.command : ctx.caller);
+  std::vector<char *> cargs;
+  for (auto &a : args) cargs.push_back(const_cast<char *>(a.c_str()));
+  cargs.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execv(prog.c_str(), cargs.data());
+    std::_Exit(127);
+  }
+  int status = 0;
+  if (pid > 0) ::waitpid(pid, &status, 0);
+  PetscCheck(pid > 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0, ctx.comm, PETSC_ERR_NOT_CONVERGED,
+             "the steady solve needed by %s failed (see its messages above)", ctx.command.c_str());
   PetscFunctionReturn(0);
 }
 

@@ -8,6 +8,7 @@
 
 #include "cli/app.hpp"
 #include "io/json.hpp"
+#include "io/state_file.hpp"
 #include "mesh/grid_factory.hpp"
 #include "physics/flow_conditions.hpp"
 
@@ -26,7 +27,21 @@ template <class F> PetscErrorCode guarded(MPI_Comm comm, F &&f) {
 PetscErrorCode read_grid_spec(GridSpec *spec);
 PetscErrorCode read_flow_spec(FlowSpec *spec);
 PetscErrorCode make_case_grid(const AppContext &ctx, Grid *grid);
+// Creates the output directory and checks that it is writable; every
+// sub-command calls it before any solve, so a bad -output_dir costs seconds.
 PetscErrorCode prepare_output(const AppContext &ctx);
+
+// The header a steady state of this grid and flow carries (written by steady,
+// expected by lfd and unsteady).
+StateHeader state_header(int dim, std::size_t cells, const Grid &grid, const FlowSpec &flow);
+// Reads <output_dir>/steady.state for a solve that starts from it (lfd
+// linearizes about it, unsteady marches from it) and refuses a state of
+// another grid, flow or scheme, naming the field and both values.
+PetscErrorCode read_matching_state(const AppContext &ctx, const Grid &grid, const FlowSpec &flow, int dim,
+                                   std::size_t cells, std::vector<double> *q);
+// Runs `sdeu-real steady` with this command's arguments when the state file
+// is missing (lfd and unsteady; -lfd_steady_command false: an error instead).
+PetscErrorCode ensure_steady_state(const AppContext &ctx);
 PetscErrorCode write_json(const AppContext &ctx, const std::string &file, const Json &j);
 Json grid_summary(const Grid &grid);
 

@@ -13,7 +13,7 @@ PetscErrorCode app_grid(AppContext &ctx) {
   PetscCall(PetscLogStageRegister("Grid", &stage));
   PetscCall(PetscLogStagePush(stage));
   PetscCall(make_case_grid(ctx, &grid));
-  PetscCall(check_options_used(ctx, kCmdGrid, nullptr));
+  PetscCall(check_options_used(ctx, nullptr));
   PetscCall(prepare_output(ctx));
   Json j;
   PetscCall(guarded(ctx.comm, [&] {

@@ -3,10 +3,6 @@
 // (running `sdeu-real steady` with the same arguments first when it is
 // missing), writes lfd.json, lfd_cp_<mode>_k<k>.csv, lfd_gaf.txt and VTK of the
 // perturbation fields.
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -14,9 +10,7 @@
 
 #include "cli/app_common.hpp"
 #include "cli/options.hpp"
-#include "cli/program_dir.hpp"
 #include "io/csv.hpp"
-#include "io/state_file.hpp"
 #include "io/vtk.hpp"
 #include "solvers/lfd_solver.hpp"
 
@@ -58,35 +52,6 @@ PetscErrorCode read_lfd_options(LfdOptions *o, bool quiet) {
 }
 
 
-// The steady state, computed by the real-arithmetic program when missing.
-PetscErrorCode ensure_steady_state(const AppContext &ctx, int argc, char **argv, const std::string &path) {
-  struct stat st;
-  bool run_steady = true;
-  PetscFunctionBeginUser;
-  if (::stat(path.c_str(), &st) == 0) PetscFunctionReturn(0);
-  PetscCall(opt::get_bool("-lfd_steady_command", &run_steady));
-  PetscCheck(run_steady, ctx.comm, PETSC_ERR_FILE_OPEN, "steady state %s is missing (run sdeu steady first)",
-             path.c_str());
-  PetscCall(PetscPrintf(ctx.comm, "sdeu lfd: %s is missing; running the steady solve first\n", path.c_str()));
-  const std::string prog = program_dir() + "/sdeu-real";
-  std::vector<std::string> args = {prog, "steady"};
-  if (!ctx.case_file.empty()) args.push_back(ctx.case_file);
-  for (int i = 1; i < argc; ++i) args.push_back(argv[i]);
-  std::vector<char *> cargs;
-  for (auto &a : args) cargs.push_back(const_cast<char *>(a.c_str()));
-  cargs.push_back(nullptr);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::execv(prog.c_str(), cargs.data());
-    std::_Exit(127);
-  }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  PetscCheck(pid > 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0, ctx.comm, PETSC_ERR_NOT_CONVERGED,
-             "the steady solve needed by lfd failed (see its messages above)");
-  PetscFunctionReturn(0);
-}
-
 Json complex_json(cplx z) { return Json::pair(z.real(), z.imag()); }
 
 std::string k_tag(double k) {
@@ -98,27 +63,18 @@ std::string k_tag(double k) {
 template <int D>
 PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOptions &o, bool vtk_output) {
   FlowProblem<D> p;
-  StateHeader h;
   std::vector<double> qbar;
   std::vector<LfdEntry> results;
   LfdSummary summary;
   PetscFunctionBeginUser;
-  const std::string state_path = ctx.output_dir + "/steady.state";
-  PetscCall(guarded(ctx.comm, [&] {
-    p = make_flow_problem<D>(std::move(grid), flow);
-    qbar = read_state(state_path, &h);
-  }));
-  PetscCheck(h.grid_signature == grid_signature(p.grid) && h.dim == D, ctx.comm, PETSC_ERR_USER_INPUT,
-             "steady state %s belongs to another grid: rerun sdeu steady", state_path.c_str());
-  PetscCheck(std::abs(h.mach - flow.mach) < 1e-12 && std::abs(h.alpha_deg - flow.alpha_deg) < 1e-12, ctx.comm,
-             PETSC_ERR_USER_INPUT, "steady state %s is for Mach %g, alpha %g, not Mach %g, alpha %g: rerun sdeu steady",
-             state_path.c_str(), h.mach, h.alpha_deg, flow.mach, flow.alpha_deg);
+  PetscCall(guarded(ctx.comm, [&] { p = make_flow_problem<D>(std::move(grid), flow); }));
+  PetscCall(read_matching_state(ctx, p.grid, flow, D, p.conn.cells, &qbar));
   if (!ctx.quiet)
     PetscCall(PetscPrintf(ctx.comm, "sdeu lfd: %s, %zu cells, Mach %g, alpha %g deg, %zu modes x %zu frequencies\n",
                           ctx.case_name.c_str(), p.conn.cells, flow.mach, flow.alpha_deg, o.modes.size(),
                           o.k_red.size()));
   PetscCall(solve_lfd<D>(ctx.comm, p, qbar, o, vtk_output, &results, &summary,
-                         [&] { return check_options_used(ctx, kCmdLfd, "-lfd_"); }));
+                         [&] { return check_options_used(ctx, "-lfd_"); }));
 
   Json j = Json::object();
   j["case"] = ctx.case_name;
@@ -225,11 +181,11 @@ PetscErrorCode app_lfd(AppContext &ctx) {
   PetscCall(read_flow_spec(&flow));
   PetscCall(read_lfd_options(&o, ctx.quiet));
   PetscCall(opt::get_bool("-lfd_write_vtk", &vtk_output));
-  PetscCall(ensure_steady_state(ctx, ctx.argc, ctx.argv, ctx.output_dir + "/steady.state"));
+  PetscCall(ensure_steady_state(ctx));
   if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, o, vtk_output));
   else PetscCall(run<3>(ctx, std::move(grid), flow, o, vtk_output));
   PetscCall(PetscLogStagePop());
-  PetscCall(check_options_used(ctx, kCmdLfd, "-lfd_", true));
+  PetscCall(check_options_used(ctx, "-lfd_", true));
   PetscFunctionReturn(0);
 }
 

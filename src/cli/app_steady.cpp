@@ -94,7 +94,7 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Stead
   if (!ctx.quiet)
     PetscCall(PetscPrintf(ctx.comm, "sdeu steady: %s, %zu cells, Mach %g, alpha %g deg\n", ctx.case_name.c_str(),
                           p.conn.cells, flow.mach, flow.alpha_deg));
-  PetscCall(solve_steady<D>(ctx.comm, p, so, q, &res, [&] { return check_options_used(ctx, kCmdSteady, "-steady_"); }));
+  PetscCall(solve_steady<D>(ctx.comm, p, so, q, &res, [&] { return check_options_used(ctx, "-steady_"); }));
 
   // PETSc's finite-difference check of the Jacobian, at the final (shocked, limited) state
   if (opt::has("-steady_snes_test_jacobian")) PetscCall(test_steady_jacobian<D>(ctx.comm, p, q));
@@ -152,8 +152,7 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Stead
     write_csv(dir + "/steady_history.csv", {"iteration", "residual", "ratio", "cfl", "linear_iterations", "seconds"},
               hist_rows, note);
     if (res.converged) {
-      StateHeader h{D, p.conn.cells, D + 2, flow.mach, flow.alpha_deg, flow.gamma, grid_signature(p.grid)};
-      write_state(dir + "/steady.state", h, q);
+      write_state(dir + "/steady.state", state_header(D, p.conn.cells, p.grid, flow), q);
     }
     if (vtk_output) write_vtk(p.grid, flow_fields<D>(p, q), dir, "steady");
   }));
@@ -186,7 +185,7 @@ PetscErrorCode app_steady(AppContext &ctx) {
   if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, so, vtk_output));
   else PetscCall(run<3>(ctx, std::move(grid), flow, so, vtk_output));
   PetscCall(PetscLogStagePop());
-  PetscCall(check_options_used(ctx, kCmdSteady, "-steady_", true));
+  PetscCall(check_options_used(ctx, "-steady_", true));
   PetscFunctionReturn(0);
 }
 

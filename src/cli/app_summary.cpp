@@ -11,7 +11,7 @@ namespace sdeu {
 
 PetscErrorCode app_summary(AppContext &ctx) {
   PetscFunctionBeginUser;
-  PetscCall(check_options_used(ctx, kCmdRun, nullptr));
+  PetscCall(check_options_used(ctx, nullptr));
   const std::string dir = ctx.output_dir;
   for (const char *script : {"summary.py", "plot_results.py"}) {
     const std::string cmd = std::string("python3 '") + SDEU_SCRIPTS_DIR + "/" + script + "' '" + dir + "'";

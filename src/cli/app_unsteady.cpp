@@ -1,4 +1,6 @@
-// `sdeu unsteady`: the nonlinear time-domain reference at finite amplitude.
+// `sdeu unsteady`: the nonlinear time-domain reference at finite amplitude,
+// marched from <output_dir>/steady.state (computed first when missing, as
+// `sdeu lfd` does).
 // Writes unsteady.json and unsteady_<mode>_k<k>.json (same content), and
 // unsteady_<mode>_k<k>_history.csv with the load history.
 #include <cmath>
@@ -7,7 +9,6 @@
 #include "cli/app_common.hpp"
 #include "cli/options.hpp"
 #include "io/csv.hpp"
-#include "io/state_file.hpp"
 #include "solvers/unsteady_solver.hpp"
 
 namespace sdeu {
@@ -42,25 +43,17 @@ PetscErrorCode read_unsteady_options(UnsteadyOptions *o, double *amplitude_input
 template <int D>
 PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const UnsteadyOptions &o, double amp_in) {
   FlowProblem<D> p;
-  StateHeader h;
   std::vector<double> qbar;
   UnsteadyResult res;
   PetscFunctionBeginUser;
-  const std::string state_path = ctx.output_dir + "/steady.state";
-  PetscCall(guarded(ctx.comm, [&] {
-    p = make_flow_problem<D>(std::move(grid), flow);
-    qbar = read_state(state_path, &h);
-  }));
-  PetscCheck(h.grid_signature == grid_signature(p.grid) && h.dim == D && std::abs(h.mach - flow.mach) < 1e-12 &&
-                 std::abs(h.alpha_deg - flow.alpha_deg) < 1e-12,
-             ctx.comm, PETSC_ERR_USER_INPUT, "steady state %s is for another grid or flow: rerun sdeu steady",
-             state_path.c_str());
+  PetscCall(guarded(ctx.comm, [&] { p = make_flow_problem<D>(std::move(grid), flow); }));
+  PetscCall(read_matching_state(ctx, p.grid, flow, D, p.conn.cells, &qbar));
   if (!ctx.quiet)
     PetscCall(PetscPrintf(ctx.comm, "sdeu unsteady: %s, %zu cells, %s k_red %g amplitude %g, %d periods x %d steps\n",
                           ctx.case_name.c_str(), p.conn.cells, o.mode.c_str(), o.k_red, amp_in, o.periods,
                           o.steps_per_period));
   PetscCall(solve_unsteady<D>(ctx.comm, p, qbar, o, &res,
-                              [&] { return check_options_used(ctx, kCmdUnsteady, "-unsteady_"); }));
+                              [&] { return check_options_used(ctx, "-unsteady_"); }));
   Json j = Json::object();
   j["case"] = ctx.case_name;
   j["mode"] = o.mode;
@@ -137,10 +130,11 @@ PetscErrorCode app_unsteady(AppContext &ctx) {
   PetscCall(make_case_grid(ctx, &grid));
   PetscCall(read_flow_spec(&flow));
   PetscCall(read_unsteady_options(&o, &amp, ctx.quiet));
+  PetscCall(ensure_steady_state(ctx));
   if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, o, amp));
   else PetscCall(run<3>(ctx, std::move(grid), flow, o, amp));
   PetscCall(PetscLogStagePop());
-  PetscCall(check_options_used(ctx, kCmdUnsteady, "-unsteady_", true));
+  PetscCall(check_options_used(ctx, "-unsteady_", true));
   PetscFunctionReturn(0);
 }
 

@@ -17,7 +17,7 @@ namespace {
 const char *const kPetscGlobalPrefixes[] = {"-log", "-info", "-malloc", "-options_", "-help", "-version", "-on_error",
                                             "-mpi", "-viewer", "-no_signal_handler", "-fp_trap", "-objects_dump",
                                             "-memory_view", "-check_pointer_intensity", "-history", "-skip_petscrc",
-                                            "-sdeu_traceback", "-use_gpu_aware_mpi", "-display", "-nox", "-stack_view"};
+                                            "-sdeu_traceback", "-sdeu_caller", "-use_gpu_aware_mpi", "-display", "-nox", "-stack_view"};
 const char *const kSolverPrefixes[] = {"-steady_", "-lfd_", "-unsteady_"};
 // suffixes for suggestions on misspelled solver options
 const char *const kSolverSuffixes[] = {"ksp_type", "ksp_rtol", "ksp_atol", "ksp_max_it", "ksp_monitor",
@@ -29,7 +29,61 @@ bool starts_with(const std::string &s, const char *p) { return s.compare(0, std:
 
 } // namespace
 
-PetscErrorCode check_options_used(const AppContext &ctx, unsigned command_mask, const char *solver_prefix, bool final) {
+namespace {
+
+unsigned command_bit(const std::string &command) {
+  if (command == "grid") return kCmdGrid;
+  if (command == "steady") return kCmdSteady;
+  if (command == "lfd") return kCmdLfd | kCmdSteady;
+  if (command == "unsteady") return kCmdUnsteady | kCmdSteady;
+  if (command == "run" || command == "summary") return kCmdRun;
+  return 0;
+}
+
+// "lfd, unsteady and run"
+std::string command_names(unsigned mask) {
+  static const std::pair<unsigned, const char *> names[] = {
+      {kCmdGrid, "grid"}, {kCmdSteady, "steady"}, {kCmdLfd, "lfd"}, {kCmdUnsteady, "unsteady"}, {kCmdRun, "run"}};
+  std::vector<std::string> list;
+  for (const auto &n : names)
+    if (mask & n.first) list.push_back(n.second);
+  std::string out;
+  for (std::size_t i = 0; i < list.size(); ++i)
+    out += (i == 0 ? "" : i + 1 == list.size() ? " and " : ", ") + list[i];
+  return out;
+}
+
+} // namespace
+
+PetscErrorCode check_command_line(const AppContext &ctx) {
+  PetscFunctionBeginUser;
+  // the command the user typed: the caller when this one runs as its stage
+  const std::string user_command = ctx.caller.empty() ? ctx.command : ctx.caller;
+  const unsigned allowed = command_bit(ctx.command) | command_bit(ctx.caller);
+  // solver options (KSP, PC, ...) by their prefix
+  static const std::pair<const char *, unsigned> solver_of[] = {
+      {"-steady_", kCmdSteady | kCmdRun}, {"-lfd_", kCmdLfd | kCmdRun}, {"-unsteady_", kCmdUnsteady}};
+  for (int i = 1; i < ctx.argc; ++i) {
+    const OptionInfo *o = find_option(ctx.argv[i]);
+    if (!o) {
+      for (const auto &s : solver_of)
+        PetscCheck(!starts_with(ctx.argv[i], s.first) || (s.second & allowed), ctx.comm, PETSC_ERR_USER_INPUT,
+                   "option %s is for the solver of sdeu %s; sdeu %s does not use it (on the command line, give each "
+                   "sub-command its own options; a case file may hold those of all)",
+                   ctx.argv[i], command_names(s.second).c_str(), user_command.c_str());
+      continue;
+    }
+    if (o->commands & allowed) continue;
+    if (ctx.command == "grid" && (o->commands & kCmdFlow) == kCmdFlow) continue; // a case-wide flow option
+    SETERRQ(ctx.comm, PETSC_ERR_USER_INPUT,
+            "option %s is an option of sdeu %s; sdeu %s does not use it (on the command line, give each "
+            "sub-command its own options; a case file may hold those of all)",
+            o->name, command_names(o->commands).c_str(), user_command.c_str());
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode check_options_used(const AppContext &ctx, const char *solver_prefix, bool final) {
   PetscInt n = 0;
   char **names = nullptr, **values = nullptr;
   PetscFunctionBeginUser;
@@ -40,10 +94,9 @@ PetscErrorCode check_options_used(const AppContext &ctx, unsigned command_mask, 
     bool global = false;
     for (const char *p : kPetscGlobalPrefixes) global = global || starts_with(name, p);
     if (global) continue;
-    if (const OptionInfo *o = find_option(name)) {
-      (void)o; // one of ours, for this command or another (case files are shared)
-      continue;
-    }
+    // one of ours, for this command or another: case files are shared (the
+    // command line is checked against the command by check_command_line)
+    if (find_option(name)) continue;
     const char *prefix = nullptr;
     for (const char *p : kSolverPrefixes)
       if (starts_with(name, p)) prefix = p;
@@ -73,7 +126,6 @@ PetscErrorCode check_options_used(const AppContext &ctx, unsigned command_mask, 
     if (!guess.empty() && problem.find(" has no solver prefix") == std::string::npos) problem += "; did you mean " + guess + "?";
   }
   PetscCall(PetscOptionsLeftRestore(nullptr, &n, &names, &values));
-  (void)command_mask;
   PetscCheck(problem.empty(), ctx.comm, PETSC_ERR_USER_INPUT, "%s", problem.c_str());
   PetscFunctionReturn(0);
 }

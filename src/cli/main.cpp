@@ -73,8 +73,11 @@ int main(int argc, char **argv) {
   if (cmd == "grid" || cmd == "steady" || cmd == "unsteady") return run_program(dir + "/sdeu-real", args);
   if (cmd == "lfd") return run_program(dir + "/sdeu-complex", args);
   if (cmd == "run") {
-    // run = steady (real) -> lfd (complex) -> figures; each stage its own process
+    // run = steady (real) -> lfd (complex) -> figures; each stage its own
+    // process, told that it is a stage of run (it accepts run's options)
     std::vector<std::string> stage(args);
+    stage.push_back("-sdeu_caller");
+    stage.push_back("run");
     stage[0] = "steady";
     int rc = run_program(dir + "/sdeu-real", stage);
     if (rc) return rc;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cli/app.hpp"
+#include "cli/app_common.hpp"
 #include "cli/option_table.hpp"
 #include "cli/options.hpp"
 
@@ -87,6 +88,11 @@ int main(int argc, char **argv) {
   }
   ierr = sdeu::opt::get_string("-output_dir", &ctx.output_dir);
   if (!ierr) ierr = sdeu::opt::get_bool("-quiet", &ctx.quiet);
+  if (!ierr) ierr = sdeu::opt::get_string("-sdeu_caller", &ctx.caller);
+  // before any work: options of another sub-command, an output directory that
+  // cannot be written (found after a solve of hours, it would lose it)
+  if (!ierr) ierr = sdeu::check_command_line(ctx);
+  if (!ierr) ierr = sdeu::prepare_output(ctx);
   if (!ierr) {
     if (ctx.command == "grid") ierr = sdeu::app_grid(ctx);
 #if defined(PETSC_USE_COMPLEX)

@@ -66,7 +66,7 @@ const std::vector<OptionInfo> &option_table() {
       {"-lfd_pseudo_cfl", "C", "5", "pseudo-time CFL of -lfd_pseudo_time", kCmdLfd | kCmdRun},
       {"-lfd_decay_radius", "R", "10", "blend deformation: wall distance where the grid stops moving", kCmdLfd | kCmdUnsteady | kCmdRun},
       {"-lfd_write_vtk", "", "true", "write the perturbation fields as VTK", kCmdLfd | kCmdRun},
-      {"-lfd_steady_command", "", "true", "run the steady solve first when its state is missing", kCmdLfd | kCmdRun},
+      {"-lfd_steady_command", "", "true", "lfd, unsteady: run the steady solve first when its state is missing", kCmdLfd | kCmdUnsteady | kCmdRun},
       // time domain
       {"-unsteady_mode", "M", "pitch", "motion mode", kCmdUnsteady},
       {"-unsteady_k_red", "K", "0.1", "reduced frequency", kCmdUnsteady},

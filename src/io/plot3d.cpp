@@ -46,9 +46,10 @@ public:
   }
 
 private:
-  [[noreturn]] void fail(const char *what, const std::string &file, const char *more = "") {
+  // names the grid file the user asked for (the temporary file beside it is ours)
+  [[noreturn]] void fail(const char *what, const std::string &, const char * = "") {
     const int e = errno;
-    throw std::runtime_error(std::string("write_plot3d: ") + what + " '" + file + "'" + more + ": " + std::strerror(e));
+    throw std::runtime_error("cannot write grid file '" + path_ + "' (" + what + " " + tmp_ + "): " + std::strerror(e));
   }
   std::FILE *f_ = nullptr;
   std::string tmp_, path_;
@@ -95,10 +96,10 @@ Tokens tokenize(const std::string &path) {
   Tokens t;
   {
     std::ifstream f(path, std::ios::binary);
-    if (!f) throw std::runtime_error("read_plot3d: cannot open '" + path + "': " + std::strerror(errno));
+    if (!f) throw std::runtime_error("cannot open grid file '" + path + "': " + std::strerror(errno));
     std::ostringstream ss;
     ss << f.rdbuf();
-    if (f.bad()) throw std::runtime_error("read_plot3d: cannot read '" + path + "'");
+    if (f.bad()) throw std::runtime_error("cannot read grid file '" + path + "'");
     t.text = ss.str();
   }
   const std::string &s = t.text;
@@ -117,7 +118,7 @@ Tokens tokenize(const std::string &path) {
     t.offset.push_back(b);
     if (r.ec != std::errc() || r.ptr != last) {
       std::ostringstream os;
-      os << "read_plot3d: '" << path << "': " << where(t, t.offset.size() - 1) << (r.ec == std::errc::result_out_of_range ? " is out of range" : " is not a number");
+      os << "grid file '" << path << "': " << where(t, t.offset.size() - 1) << (r.ec == std::errc::result_out_of_range ? " is out of range" : " is not a number");
       throw std::runtime_error(os.str());
     }
     t.value.push_back(v);
@@ -193,17 +194,17 @@ std::string describe(const Layout &L) {
 
 void write_plot3d(const Grid &g, const std::string &path) {
   if (g.dim != 2 && g.dim != 3)
-    throw std::runtime_error("write_plot3d: '" + path + "': grid dim " + std::to_string(g.dim) + " is not 2 or 3");
+    throw std::runtime_error("grid file '" + path + "': grid dim " + std::to_string(g.dim) + " is not 2 or 3");
   for (std::size_t b = 0; b < g.blocks.size(); ++b) {
     const Block &bl = g.blocks[b];
     const std::size_t n = bl.node_count();
     if (bl.x.size() != n || bl.y.size() != n || (g.dim == 3 && bl.z.size() != n) || bl.ni < 1 || bl.nj < 1 ||
         (g.dim == 3 && bl.nk < 1))
-      throw std::runtime_error("write_plot3d: '" + path + "': block " + std::to_string(b) + " '" + bl.name +
+      throw std::runtime_error("grid file '" + path + "': block " + std::to_string(b) + " '" + bl.name +
                                "' has bad cell counts or coordinate arrays of the wrong size");
     for (std::size_t p = 0; p < n; ++p)
       if (!std::isfinite(bl.x[p]) || !std::isfinite(bl.y[p]) || (g.dim == 3 && !std::isfinite(bl.z[p])))
-        throw std::runtime_error("write_plot3d: '" + path + "': block " + std::to_string(b) + " '" + bl.name +
+        throw std::runtime_error("grid file '" + path + "': block " + std::to_string(b) + " '" + bl.name +
                                  "' node " + std::to_string(p) + " has a non-finite coordinate");
   }
   TmpFile f(path);
@@ -228,11 +229,11 @@ void write_plot3d(const Grid &g, const std::string &path) {
 
 Grid read_plot3d(const std::string &path, int dim_hint) {
   if (dim_hint != 0 && dim_hint != 2 && dim_hint != 3)
-    throw std::runtime_error("read_plot3d: '" + path + "': dim_hint " + std::to_string(dim_hint) +
+    throw std::runtime_error("grid file '" + path + "': dim_hint " + std::to_string(dim_hint) +
                              " must be 0 (detect), 2 or 3");
   const Tokens t = tokenize(path);
   const std::size_t n = t.value.size();
-  if (n == 0) throw std::runtime_error("read_plot3d: '" + path + "': the file holds no numbers");
+  if (n == 0) throw std::runtime_error("grid file '" + path + "': the file holds no numbers");
 
   std::vector<Layout> all;
   for (bool multi : {true, false})
@@ -248,7 +249,7 @@ Grid read_plot3d(const std::string &path, int dim_hint) {
   }
   if (!pick) {
     std::ostringstream os;
-    os << "read_plot3d: '" << path << "': " << n << " numbers do not fit a formatted Plot3D grid";
+    os << "grid file '" << path << "': " << n << " numbers do not fit a formatted Plot3D grid";
     if (dim_hint) os << " of dimension " << dim_hint;
     for (const Layout &L : all) {
       os << "; " << describe(L);
@@ -264,7 +265,7 @@ Grid read_plot3d(const std::string &path, int dim_hint) {
     for (int c = 0; c < L.dim; ++c)
       if (L.nodes[b][c] < 2) {
         const std::size_t tok = (L.multi ? 1 : 0) + b * L.dim + c;
-        throw std::runtime_error("read_plot3d: '" + path + "': " + L.name() + " block " + std::to_string(b) + " has " +
+        throw std::runtime_error("grid file '" + path + "': " + L.name() + " block " + std::to_string(b) + " has " +
                                  std::to_string(L.nodes[b][c]) + " node in " + dname[c] + " (" + where(t, tok) +
                                  "); a block needs >= 2 nodes in every direction");
       }
@@ -283,7 +284,7 @@ Grid read_plot3d(const std::string &path, int dim_hint) {
         v[p] = t.value[pos];
         if (!std::isfinite(v[p])) {
           std::ostringstream os;
-          os << "read_plot3d: '" << path << "': non-finite " << "xyz"[c]
+          os << "grid file '" << path << "': non-finite " << "xyz"[c]
              << " coordinate " << where(t, pos) << " at block " << b << " node (" << p % bl.nodes_i() << ","
              << p / bl.nodes_i() % bl.nodes_j();
           if (L.dim == 3) os << "," << p / (std::size_t(bl.nodes_i()) * bl.nodes_j());

@@ -5,9 +5,11 @@
 
 #include "io/json.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -18,7 +20,8 @@ namespace sdeu {
 
 namespace {
 
-const char *const kFormat = "sdeu-state 1";
+const char *const kFormat = "sdeu-state 2";
+const char *const kFormat1 = "sdeu-state 1"; // before the scheme keys: still read
 
 void append_number(std::string &out, double v) {
   char buf[40];
@@ -79,8 +82,10 @@ void write_state(const std::string &path, const StateHeader &hd, const std::vect
   if (q.size() != hd.cells * std::size_t(hd.nvar))
     bad(std::to_string(q.size()) + " values for " + std::to_string(hd.cells) + " cells x " +
         std::to_string(hd.nvar) + " variables");
-  if (!std::isfinite(hd.mach) || !std::isfinite(hd.alpha_deg) || !std::isfinite(hd.gamma))
-    bad("non-finite mach, alpha_deg or gamma");
+  if (!std::isfinite(hd.mach) || !std::isfinite(hd.alpha_deg) || !std::isfinite(hd.gamma) ||
+      !std::isfinite(hd.limiter_k) || !std::isfinite(hd.entropy_fix))
+    bad("non-finite mach, alpha_deg, gamma, limiter_k or entropy_fix");
+  if (!hd.has_scheme) bad("header without the scheme (muscl_order, limiter_k, entropy_fix, farfield_vortex)");
   if (hd.grid_signature.find_first_of("\r\n") != std::string::npos) bad("grid signature holds a line break");
   for (std::size_t m = 0; m < q.size(); ++m)
     if (!std::isfinite(q[m]))
@@ -94,6 +99,10 @@ void write_state(const std::string &path, const StateHeader &hd, const std::vect
   out += "mach = "; append_number(out, hd.mach); out += '\n';
   out += "alpha_deg = "; append_number(out, hd.alpha_deg); out += '\n';
   out += "gamma = "; append_number(out, hd.gamma); out += '\n';
+  out += "muscl_order = " + std::to_string(hd.muscl_order) + "\n";
+  out += "limiter_k = "; append_number(out, hd.limiter_k); out += '\n';
+  out += "entropy_fix = "; append_number(out, hd.entropy_fix); out += '\n';
+  out += std::string("farfield_vortex = ") + (hd.farfield_vortex ? "1" : "0") + "\n";
   out += "grid_signature = " + hd.grid_signature + "\n";
   out += "data\n";
   out.reserve(out.size() + q.size() * 25 + 8);
@@ -128,14 +137,22 @@ std::vector<double> read_state(const std::string &path, StateHeader *header) {
   if (!data) fail(path, "bad header: no 'data' line (truncated or not a state file)");
 
   static const char *const keys[] = {"format", "dim", "cells", "nvar", "mach", "alpha_deg", "gamma", "grid_signature"};
+  static const char *const scheme_keys[] = {"muscl_order", "limiter_k", "entropy_fix", "farfield_vortex"};
+  if (!kv.count("format")) fail(path, "bad header: missing key 'format'");
+  const bool format1 = kv["format"] == kFormat1;
+  if (!format1 && kv["format"] != kFormat)
+    fail(path, "bad header: format '" + kv["format"] + "', expected '" + kFormat + "' (or the older '" + kFormat1 + "')");
   for (const auto &p : kv) {
     bool known = false;
     for (const char *k : keys) known = known || p.first == k;
+    for (const char *k : scheme_keys) known = known || (!format1 && p.first == k);
     if (!known) fail(path, "bad header: unknown key '" + p.first + "'");
   }
   for (const char *k : keys)
     if (!kv.count(k)) fail(path, std::string("bad header: missing key '") + k + "'");
-  if (kv["format"] != kFormat) fail(path, "bad header: format '" + kv["format"] + "', expected '" + kFormat + "'");
+  if (!format1)
+    for (const char *k : scheme_keys)
+      if (!kv.count(k)) fail(path, std::string("bad header: missing key '") + k + "'");
   const auto integer = [&](const char *k, long long lo) {
     const std::string &s = kv[k];
     long long v = 0;
@@ -161,6 +178,15 @@ std::vector<double> read_state(const std::string &path, StateHeader *header) {
   hd.mach = real("mach");
   hd.alpha_deg = real("alpha_deg");
   hd.gamma = real("gamma");
+  hd.has_scheme = !format1;
+  if (!format1) {
+    hd.muscl_order = int(integer("muscl_order", 1));
+    hd.limiter_k = real("limiter_k");
+    hd.entropy_fix = real("entropy_fix");
+    const std::string &v = kv["farfield_vortex"];
+    if (v != "0" && v != "1") fail(path, "bad header: farfield_vortex = '" + v + "', expected 0 or 1");
+    hd.farfield_vortex = v == "1";
+  }
   hd.grid_signature = kv["grid_signature"];
 
   std::vector<double> q;
@@ -196,6 +222,48 @@ std::vector<double> read_state(const std::string &path, StateHeader *header) {
     if (!trim(line).empty()) fail(path, "data after the 'end' line (wrong cell count?)");
   if (header) *header = hd;
   return q;
+}
+
+namespace {
+
+std::string number(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  // the shortest text that reads back the same (17 digits print 0.05 as 0.050000000000000003)
+  for (int digits = 1; digits <= 17; ++digits) {
+    char s[40];
+    std::snprintf(s, sizeof s, "%.*g", digits, v);
+    if (std::strtod(s, nullptr) == v) return s;
+  }
+  return buf;
+}
+
+bool same(double a, double b) { return std::abs(a - b) <= 1e-12 * std::max({1.0, std::abs(a), std::abs(b)}); }
+
+} // namespace
+
+std::string state_mismatch(const StateHeader &found, const StateHeader &expected) {
+  const auto differs = [](const std::string &what, const std::string &in_state, const std::string &here) {
+    return what + " is " + in_state + " in the state file, " + here + " in this run";
+  };
+  if (found.dim != expected.dim) return differs("the dimension", std::to_string(found.dim) + "D", std::to_string(expected.dim) + "D");
+  if (found.grid_signature != expected.grid_signature)
+    return differs("the grid", "'" + found.grid_signature + "'", "'" + expected.grid_signature + "'");
+  if (!same(found.mach, expected.mach)) return differs("-mach", number(found.mach), number(expected.mach));
+  if (!same(found.alpha_deg, expected.alpha_deg)) return differs("-alpha", number(found.alpha_deg), number(expected.alpha_deg));
+  if (!same(found.gamma, expected.gamma)) return differs("-gamma", number(found.gamma), number(expected.gamma));
+  if (!found.has_scheme)
+    return "the state file is of format 1 (an older sdeu), which does not record the scheme (-muscl_order, "
+           "-muscl_limiter_k, -flux_entropy_fix, -farfield_vortex)";
+  if (found.muscl_order != expected.muscl_order)
+    return differs("-muscl_order", std::to_string(found.muscl_order), std::to_string(expected.muscl_order));
+  if (!same(found.limiter_k, expected.limiter_k))
+    return differs("-muscl_limiter_k", number(found.limiter_k), number(expected.limiter_k));
+  if (!same(found.entropy_fix, expected.entropy_fix))
+    return differs("-flux_entropy_fix", number(found.entropy_fix), number(expected.entropy_fix));
+  if (found.farfield_vortex != expected.farfield_vortex)
+    return differs("-farfield_vortex", found.farfield_vortex ? "true" : "false", expected.farfield_vortex ? "true" : "false");
+  return "";
 }
 
 } // namespace sdeu

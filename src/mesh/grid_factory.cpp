@@ -113,7 +113,12 @@ Grid make_grid(const GridSpec &spec) {
     if (spec.smoothing_iterations >= 0) o.smoothing_iterations = spec.smoothing_iterations;
     grid = make_c_grid(foil, o);
   }
-  check_grid(grid);
+  try {
+    check_grid(grid);
+  } catch (const std::exception &e) {
+    if (spec.file.empty()) throw;
+    throw std::runtime_error("grid file '" + spec.file + "': " + e.what());
+  }
   if (spec.extrude > 0.0) grid = extrude_grid(grid, spec.extrude);
   if (spec.pitch_deg != 0.0) pitch_grid(grid, spec.pitch_deg, spec.pitch_axis);
   return grid;

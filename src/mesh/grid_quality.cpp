@@ -134,7 +134,8 @@ std::string cell_label(int dim, int i, int j, int k) {
   return os.str();
 }
 
-[[noreturn]] void fail(const std::string &msg) { throw std::runtime_error("check_grid: " + msg); }
+// the message in user terms (make_grid adds the grid file's name)
+[[noreturn]] void fail(const std::string &msg) { throw std::runtime_error("invalid grid: " + msg); }
 
 void check_structure(const Grid &g) {
   if (g.dim != 2 && g.dim != 3) fail("grid dim = " + std::to_string(g.dim) + ", must be 2 or 3");

@@ -34,9 +34,26 @@ expect_fail "alpha not a number" "option -alpha: '1.2x' is not a number" "$SDEU"
 expect_fail "pitch axis out of range" "option -pitch_axis = 7 is out of range" "$SDEU" lfd $SMALL -pitch_axis 7
 expect_fail "negative k_red" "option -lfd_k_red: -0.1 is out of range" "$SDEU" lfd $SMALL -lfd_k_red 0.1,-0.1
 expect_fail "unknown mode" "unknown motion mode 'twist'" "$SDEU" lfd $SMALL -lfd_modes pitch,twist -output_dir o1
-expect_fail "missing grid file" "nofile.xyz" "$SDEU" grid -grid_file nofile.xyz
+# grid-file errors name the file and the problem in user terms, no function of ours
+no_internal_names() { # NAME CMD...: the error message names no function of sdeu
+  local name="$1" out
+  shift
+  out=$("$@" 2>&1) || true
+  if echo "$out" | grep -Eq "read_plot3d|write_plot3d|check_grid|make_grid"; then
+    echo "FAIL $name: internal name in the message:"; echo "$out" | tail -3; failures=$((failures + 1))
+  else
+    echo "ok   $name: no internal names"
+  fi
+}
+expect_fail "missing grid file" "cannot open grid file 'nofile.xyz': No such file" "$SDEU" grid -grid_file nofile.xyz
+no_internal_names "missing grid file" "$SDEU" grid -grid_file nofile.xyz
 printf '1\n3 3\n0 1 2 0 1 2 0 1 x\n' > bad.xyz
-expect_fail "malformed grid file" "bad.xyz" "$SDEU" grid -grid_file bad.xyz
+expect_fail "malformed grid file" "grid file 'bad.xyz': token #12 \('x', line 3\) is not a number" \
+  "$SDEU" grid -grid_file bad.xyz
+no_internal_names "malformed grid file" "$SDEU" grid -grid_file bad.xyz
+printf '1\n3 3\n0 1 2 0 1 2 0 1\n' > short.xyz
+expect_fail "truncated grid file" "grid file 'short.xyz': 11 numbers do not fit a formatted Plot3D grid; multi-block 2D .* needs 21 numbers .10 too few: file truncated" \
+  "$SDEU" grid -grid_file short.xyz
 # a grid with an inverted cell: block 0 cell (1,1) folded
 python3 - <<'PY'
 ni, nj = 4, 4
@@ -48,7 +65,8 @@ with open("inverted.xyz", "w") as f:
     f.write(" ".join(str(xs[j][i]) for j in range(nj) for i in range(ni)) + "\n")
     f.write(" ".join(str(ys[j][i]) for j in range(nj) for i in range(ni)) + "\n")
 PY
-expect_fail "inverted cell" "block 0.*cell \([0-9],[0-9]\)" "$SDEU" grid -grid_file inverted.xyz
+expect_fail "inverted cell" "grid file 'inverted.xyz': invalid grid: block 0.*cell \([0-9],[0-9]\)" "$SDEU" grid -grid_file inverted.xyz
+no_internal_names "inverted cell" "$SDEU" grid -grid_file inverted.xyz
 expect_fail "unwritable output directory" "output directory" "$SDEU" grid $SMALL -output_dir /dev/null/out
 expect_fail "bad choice" "option -lfd_reuse: 'always' is not one of none, frequency, sweep" "$SDEU" lfd $SMALL -lfd_reuse always
 
@@ -62,7 +80,8 @@ check "partial results marked" "__import__('json').load(open('keep/steady.unconv
 # a parallel run is refused (the face loops are not distributed yet), not solved wrongly
 expect_fail "parallel run refused" "runs on one process" mpirun --allow-run-as-root -n 2 "$SDEU" steady $SMALL -output_dir par
 # the frequency domain refuses a state of another flow
-expect_fail "state of another flow" "steady state .* is for Mach 1.4" "$SDEU" lfd $SMALL -mach 1.5 -output_dir keep
+expect_fail "state of another flow" "steady state keep/steady.state .*-mach is 1.4 in the state file, 1.5 in this run" \
+  "$SDEU" lfd $SMALL -mach 1.5 -output_dir keep
 # a restart state with an unphysical cell (negative energy): the solve stops at
 # once and names the cell; a NaN in the state file is refused when read
 python3 - <<'PY'

@@ -12,9 +12,8 @@ failures=0
 expect_fail() {
   local name="$1" pattern="$2"
   shift 2
-  local out rc
-  out=$("$@" 2>&1)
-  rc=$?
+  local out rc=0
+  out=$("$@" 2>&1) || rc=$? # (safe under set -e)
   if [ $rc -eq 0 ]; then
     echo "FAIL $name: exit 0, expected failure"; echo "$out" | tail -5; failures=$((failures + 1))
   elif ! echo "$out" | grep -Eq -- "$pattern"; then
@@ -42,6 +41,20 @@ json() { python3 -c "import json,sys; j=json.load(open('$1')); print($2)"; }
 check() {
   local name="$1" cond="$2"
   if python3 -c "import sys; sys.exit(0 if ($cond) else 1)"; then echo "ok   $name"; else echo "FAIL $name: $cond"; failures=$((failures + 1)); fi
+}
+
+# fails_within NAME SECONDS PATTERN CMD...: like expect_fail, but also within SECONDS
+# of wall time (a check that must come before the solve, not after it)
+fails_within() {
+  local name="$1" seconds="$2" pattern="$3"
+  shift 3
+  local t0 t1 before=$failures
+  t0=$(date +%s.%N)
+  expect_fail "$name" "$pattern" "$@"
+  t1=$(date +%s.%N)
+  if [ $failures -eq $before ] && ! python3 -c "import sys; sys.exit(0 if $t1 - $t0 < $seconds else 1)"; then
+    echo "FAIL $name: took $(python3 -c "print('%.1f' % ($t1 - $t0))") s, more than $seconds s"; failures=$((failures + 1))
+  fi
 }
 
 finish() {
