@@ -59,21 +59,15 @@ printf -- '-unsteady_k_red 0.5\n-unsteady_mode plunge\n-lfd_k_red 0.5\n-steady_m
 expect_ok "case file with options of all sub-commands: lfd" "$SDEU" lfd all.opts $SMALL -output_dir s1 -lfd_write_vtk 0
 expect_ok "case file with options of all sub-commands: grid" "$SDEU" grid all.opts $SMALL -output_dir s1
 
-# --- a steady state of another scheme: refused, naming the field and both values
-for change in "-gamma 1.3:-gamma is 1.4 in the state file, 1.3 in this run" \
-              "-muscl_order 1:-muscl_order is 2 in the state file, 1 in this run" \
-              "-muscl_limiter_k 2:-muscl_limiter_k is 1 in the state file, 2 in this run" \
-              "-flux_entropy_fix 0.1:-flux_entropy_fix is 0.05 in the state file, 0.1 in this run" \
-              "-farfield_vortex true:-farfield_vortex is false in the state file, true in this run" \
-              "-alpha 1:-alpha is 0 in the state file, 1 in this run"; do
-  opt=${change%%:*}
-  expect_fail "lfd about a state of $opt" "${change#*:}" "$SDEU" lfd $SMALL -output_dir s1 -lfd_k_red 0.5 $opt
-done
-# unsteady checks its state by the same function (two fields suffice to show it is called)
-expect_fail "unsteady from a state of -gamma 1.3" "-gamma is 1.4 in the state file, 1.3 in this run" \
+# --- a steady state of another scheme: refused, naming the field and both
+# values (every field's message: test_output_files; here lfd and unsteady
+# are shown to check)
+expect_fail "lfd about a state of another limiter" "-muscl_limiter_k is 1 in the state file, 2 in this run" \
+  "$SDEU" lfd $SMALL -output_dir s1 -lfd_k_red 0.5 -muscl_limiter_k 2
+expect_fail "lfd about a state without the far-field vortex" "-farfield_vortex is false in the state file, true in this run" \
+  "$SDEU" lfd $SMALL -output_dir s1 -lfd_k_red 0.5 -farfield_vortex true
+expect_fail "unsteady from a state of another gamma" "-gamma is 1.4 in the state file, 1.3 in this run" \
   "$SDEU" unsteady $SMALL $UNSTEADY -output_dir s1 -gamma 1.3
-expect_fail "unsteady from a state of -farfield_vortex true" "-farfield_vortex is false in the state file, true in this run" \
-  "$SDEU" unsteady $SMALL $UNSTEADY -output_dir s1 -farfield_vortex true
 # a state file of format 1 (no scheme recorded) is refused with a clear message
 mkdir -p old
 sed -e 's/^format = sdeu-state 2/format = sdeu-state 1/' -e '/^muscl_order = /d' -e '/^limiter_k = /d' \

@@ -5,7 +5,9 @@
 # 0.5 %. Coarse parabolic arc at Mach 1.4, pitch about mid-chord, k_red 0.5.
 # (tests/cli/timedomain_long.sh does the three paper cases on the paper grids.)
 source "$(dirname "$0")/lib.bash"
-C="$SMALL -pitch_axis 0.5 -moment_axis 0.5 -output_dir o"
+# the motion options in a case file: steady does not take them on its command line
+printf -- '-pitch_axis 0.5\n-moment_axis 0.5\n-output_dir o\n' > td.opts
+C="td.opts $SMALL"
 expect_ok "steady" "$SDEU" steady $C
 expect_ok "lfd" "$SDEU" lfd $C -lfd_k_red 0.5 -lfd_modes pitch -lfd_write_vtk 0
 for n in 16 32 64; do
