@@ -64,8 +64,13 @@ expect_ok "case file with options of all sub-commands: grid" "$SDEU" grid all.op
 # are shown to check)
 expect_fail "lfd about a state of another limiter" "-muscl_limiter_k is 1 in the state file, 2 in this run" \
   "$SDEU" lfd $SMALL -output_dir s1 -lfd_k_red 0.5 -muscl_limiter_k 2
+# (the point vortex is a subsonic correction: a small subsonic C-grid for it)
+SUBSONIC="-grid_airfoil naca0012 -grid_ni 60 -grid_ni_wake 8 -grid_nj 12 -mach 0.5 -alpha 1 -quiet"
+expect_ok "steady without the far-field vortex" "$SDEU" steady $SUBSONIC -output_dir v0 -steady_write_vtk 0
 expect_fail "lfd about a state without the far-field vortex" "-farfield_vortex is false in the state file, true in this run" \
-  "$SDEU" lfd $SMALL -output_dir s1 -lfd_k_red 0.5 -farfield_vortex true
+  "$SDEU" lfd $SUBSONIC -output_dir v0 -lfd_k_red 0.5 -farfield_vortex true
+expect_fail "the far-field vortex in a supersonic stream" "point-vortex far field needs a subsonic free stream" \
+  "$SDEU" steady $SMALL -output_dir s2 -farfield_vortex true
 expect_fail "unsteady from a state of another gamma" "-gamma is 1.4 in the state file, 1.3 in this run" \
   "$SDEU" unsteady $SMALL $UNSTEADY -output_dir s1 -gamma 1.3
 # a state file of format 1 (no scheme recorded) is refused with a clear message
