@@ -23,11 +23,18 @@ PetscErrorCode read_steady_options(SteadyOptions *o, bool quiet) {
   PetscCall(opt::get_int("-steady_max_it", &o->max_it, 0, 100000));
   PetscCall(opt::get_real("-steady_rtol", &o->rtol, 0.0, 1.0));
   PetscCall(opt::get_real("-steady_atol", &o->atol, 0.0, 1e10));
-  PetscCall(opt::get_real("-steady_cfl_initial", &o->cfl_initial, 0.0, 1e20, true));
-  PetscCall(opt::get_real("-steady_cfl_max", &o->cfl_max, 0.0, 1e300, true));
-  PetscCall(opt::get_real("-steady_cfl_exponent", &o->cfl_exponent, 0.0, 10.0));
+  PetscCall(opt::get_real("-steady_cfl_initial", &o->cfl.initial, 0.0, 1e20, true));
+  PetscCall(opt::get_real("-steady_cfl_max", &o->cfl.max, 0.0, 1e300, true));
+  PetscCall(opt::get_real("-steady_cfl_exponent", &o->cfl.exponent, 0.0, 10.0));
+  PetscCall(opt::get_real("-steady_cfl_growth", &o->cfl.growth, 1.0, 1e3));
+  PetscCall(opt::get_bool("-steady_merit_steady", &o->steady_merit));
   PetscCall(opt::get_choice("-steady_jacobian", {"exact", "first_order"}, &jac));
   o->first_order_pc = jac == "first_order";
+  PetscCall(opt::get_bool("-steady_monitor_detail", &o->monitor_detail));
+  PetscCall(opt::get_int("-steady_grid_sequencing", &o->sequence_levels, 0, 10));
+  PetscCall(opt::get_real("-steady_sequence_rtol", &o->sequence_rtol, 0.0, 1.0));
+  // a restart is already on this grid: no coarse start
+  if (opt::has("-steady_restart")) o->sequence_levels = 0;
   o->quiet = quiet;
   PetscFunctionReturn(0);
 }

@@ -44,7 +44,12 @@ const std::vector<OptionInfo> &option_table() {
       {"-steady_cfl_initial", "C", "10", "initial pseudo-time CFL", kCmdSteady | kCmdRun},
       {"-steady_cfl_max", "C", "1e12", "largest CFL of the continuation", kCmdSteady | kCmdRun},
       {"-steady_cfl_exponent", "E", "1.5", "CFL grows as (r0/r)^E (switched evolution relaxation)", kCmdSteady | kCmdRun},
+      {"-steady_cfl_growth", "G", "2", "least CFL growth per full Newton step (recovers after damped steps)", kCmdSteady | kCmdRun},
+      {"-steady_merit_steady", "", "false", "line search on |R| instead of the pseudo-time step's residual", kCmdSteady | kCmdRun},
       {"-steady_jacobian", "exact|first_order", "first_order", "matrix the ILU preconditioner is built from", kCmdSteady | kCmdRun},
+      {"-steady_monitor_detail", "", "false", "print per step what limited it (guards, line search, linear solve, limiter)", kCmdSteady | kCmdRun},
+      {"-steady_grid_sequencing", "N", "3", "start on up to N coarser grids (every other node line, >= 1000 cells each)", kCmdSteady | kCmdRun},
+      {"-steady_sequence_rtol", "R", "1e-6", "residual ratio the coarse grids are solved to", kCmdSteady | kCmdRun},
       {"-steady_restart", "FILE", "", "start from a saved steady state", kCmdSteady | kCmdRun},
       {"-steady_write_vtk", "", "true", "write the mean flow as VTK", kCmdSteady | kCmdRun},
       // frequency domain

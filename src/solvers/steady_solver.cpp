@@ -1,5 +1,8 @@
 #include "solvers/steady_solver.hpp"
 
+#include "solvers/grid_sequencing.hpp"
+#include "solvers/newton_globalization.hpp"
+
 #include <cmath>
 #include <cstring>
 
@@ -30,9 +33,10 @@ template <int D> bool physical(const FlowProblem<D> &p, const std::vector<double
   return true;
 }
 
-// Largest ω ≤ 1 with |Δρ|/ρ and |Δp|/p at most `limit` (p linearised).
+// Largest ω ≤ 1 with |Δρ|/ρ and |Δp|/p at most `limit` (p linearised);
+// `worst`, if given, gets the cell that sets it.
 template <int D> double positivity_relaxation(const FlowProblem<D> &p, const std::vector<double> &q, const double *dq,
-                                              double limit) {
+                                              double limit, long *worst_cell = nullptr) {
   constexpr int NV = D + 2;
   double worst = 0.0;
   const double gm1 = p.scheme.gas.gamma - 1.0;
@@ -46,9 +50,72 @@ template <int D> double positivity_relaxation(const FlowProblem<D> &p, const std
     }
     dke -= ke / rho * d[kDensity];
     const double pr = gm1 * (s[NV - 1] - ke), dp = gm1 * (d[NV - 1] - dke);
-    worst = std::max({worst, std::abs(d[kDensity]) / rho, std::abs(dp) / pr});
+    const double change = std::max(std::abs(d[kDensity]) / rho, std::abs(dp) / pr);
+    if (change > worst) {
+      worst = change;
+      if (worst_cell) *worst_cell = long(c);
+    }
   }
   return worst > limit ? limit / worst : 1.0;
+}
+
+// Van Albada weight w_a = (b² + ε)/(a² + b² + 2ε) of the density slope on
+// both sides of every interior face (muscl.hpp), −1 where there is none: a
+// change by more than ½ between steps is a limiter switch.
+template <int D> std::vector<float> limiter_weights(const FlowProblem<D> &p, const double *q) {
+  constexpr int NV = D + 2;
+  std::vector<float> w(2 * p.conn.faces.size(), -1.0f);
+  for (std::size_t fi = 0; fi < p.conn.faces.size(); ++fi) {
+    const Face &f = p.conn.faces[fi];
+    if (f.cell[2] == kNoCell) continue;
+    const double eps = p.scheme.limiter_eps[fi][kDensity];
+    const double rL = q[NV * f.cell[1]], rR = q[NV * f.cell[2]];
+    if (f.cell[0] != kNoCell) {
+      const double a = rR - rL, b = rL - q[NV * f.cell[0]];
+      w[2 * fi] = float((b * b + eps) / (a * a + b * b + 2 * eps));
+    }
+    if (f.cell[3] != kNoCell) {
+      const double a = rL - rR, b = rR - q[NV * f.cell[3]];
+      w[2 * fi + 1] = float((b * b + eps) / (a * a + b * b + 2 * eps));
+    }
+  }
+  return w;
+}
+
+// -steady_monitor_detail: what limited the step (the guard, the line search),
+// what the linear solve reached against its forcing term, what the
+// linearisation predicted against the first trial, and how many limiter
+// weights switched (with the share of ‖R‖² in the cells next to them).
+template <int D>
+PetscErrorCode print_step_detail(MPI_Comm comm, const FlowProblem<D> &p, const LinearStep &lin, double omega_guard,
+                                 long guard_cell, double phi_first, const LineSearchResult &ls, StepLimit limit,
+                                 const std::vector<double> &q, const std::vector<double> &R, std::vector<float> *w_prev) {
+  constexpr int NV = D + 2;
+  PetscFunctionBeginUser;
+  std::vector<float> w = limiter_weights<D>(p, q.data());
+  std::vector<char> near(p.conn.cells, 0);
+  int switches = 0;
+  if (!w_prev->empty())
+    for (std::size_t k = 0; k < w.size(); ++k)
+      if (w[k] >= 0.0f && std::abs(w[k] - (*w_prev)[k]) > 0.5f) {
+        ++switches;
+        const Face &f = p.conn.faces[k / 2];
+        near[f.cell[1]] = near[f.cell[2]] = 1;
+      }
+  double r_all = 0.0, r_near = 0.0;
+  for (std::size_t c = 0; c < p.conn.cells; ++c)
+    for (int m = 0; m < NV; ++m) {
+      r_all += R[NV * c + m] * R[NV * c + m];
+      if (near[c]) r_near += R[NV * c + m] * R[NV * c + m];
+    }
+  w_prev->swap(w);
+  const CellIndex gi = guard_cell >= 0 ? p.conn.cell_index[guard_cell] : CellIndex{};
+  PetscCall(PetscPrintf(comm,
+                        "        ksp %s, eta %.1e: |A dq + R|/|R| %.2e; |R + J dq|/|R| %.2e, first trial %.2e; "
+                        "guard %.3f (cell i %d j %d), %d cuts: %s; %d limiter switches (%.0f %% of |R|^2)\n",
+                        KSPConvergedReasons[lin.reason], lin.eta, lin.achieved, lin.newton_model, phi_first,
+                        omega_guard, gi.i, gi.j, ls.cuts, step_limit_name(limit), switches, r_all > 0 ? 100.0 * r_near / r_all : 0.0));
+  PetscFunctionReturn(0);
 }
 
 } // namespace
@@ -77,6 +144,25 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
   PetscFunctionBeginUser;
   PetscCall(register_events(&ev));
   const double t_start = MPI_Wtime();
+  std::vector<double> R, Rtrial, qtrial(q.size());
+  long bad = -1;
+  // ‖R‖ of the state given (the free stream, usually): the reference of -steady_rtol and of the CFL law
+  const double r_given = residual_norm<D>(p, q.data(), R, &bad);
+  if (o.sequence_levels > 0 && coarsenable(p.grid, o.sequence_min_cells)) {
+    const FlowProblem<D> pc = coarse_problem<D>(p);
+    std::vector<double> qc = uniform_state<D>(pc.conn, pc.scheme.q_inf);
+    SteadyOptions oc = o;
+    oc.sequence_levels = o.sequence_levels - 1;
+    oc.rtol = o.sequence_rtol;
+    SteadyResult rc;
+    if (!o.quiet) PetscCall(PetscPrintf(comm, "  grid sequencing: coarse grid of %zu cells\n", pc.conn.cells));
+    PetscCall(solve_steady<D>(comm, pc, oc, qc, &rc));
+    // a coarse solve that did not converge still places the shocks better than the free stream
+    res->coarse = rc.coarse;
+    res->coarse.push_back({pc.conn.cells, rc.iterations, rc.linear_iterations, rc.r / rc.r0, rc.wall_seconds, rc.converged});
+    q = inject_state<D>(p, pc, qc);
+    if (!o.quiet) PetscCall(PetscPrintf(comm, "  grid sequencing: fine grid of %zu cells\n", p.conn.cells));
+  }
   PetscCall(KSPCreate(comm, &ksp));
   PetscCall(KSPSetOptionsPrefix(ksp, "steady_"));
   PetscCall(KSPSetType(ksp, KSPGMRES));
@@ -113,12 +199,11 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
                "the initial state is not physical in cell %zu (block %d, i %d, j %d, k %d): density %g, pressure %g",
                c, ci.block, ci.i, ci.j, ci.k, s0[kDensity], pr);
   }
-  std::vector<double> R, Rtrial, qtrial(q.size());
   std::vector<PetscScalar> diag(p.conn.cells);
-  long bad = -1;
   PetscCall(PetscLogEventBegin(ev.residual, 0, 0, 0, 0));
   double t0 = MPI_Wtime();
-  res->r0 = res->r = residual_norm<D>(p, q.data(), R, &bad);
+  res->r = residual_norm<D>(p, q.data(), R, &bad);
+  res->r0 = std::isfinite(r_given) ? std::max(r_given, res->r) : res->r;
   res->t_residual += MPI_Wtime() - t0;
   PetscCall(PetscLogEventEnd(ev.residual, 0, 0, 0, 0));
   PetscCheck(bad < 0, comm, PETSC_ERR_FP, "the initial state gives a non-finite residual in cell %ld", bad);
@@ -140,7 +225,10 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
   if (!o.quiet)
     PetscCall(PetscPrintf(comm, "  %4d %12.4e %10.3e %8s %9s %6s %6s %8.3f\n", 0, res->r, 1.0, "-", "-", "-", "-",
                           MPI_Wtime() - t_start));
-  double r_prev = res->r, cfl = o.cfl_initial;
+  double r_prev = res->r;
+  CflLaw cfl(o.cfl, res->r0);
+  std::vector<double> dq(q.size());
+  std::vector<float> w_prev; // limiter weights of the last state (-steady_monitor_detail)
   int rejected = 0;
   for (int it = 1;; ++it) {
     if (res->r <= o.rtol * res->r0 || res->r <= o.atol || res->r <= res->round_off_floor) {
@@ -155,7 +243,7 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
       break;
     }
     const std::vector<double> rad = spectral_radius<D>(p, q.data());
-    for (std::size_t c = 0; c < p.conn.cells; ++c) diag[c] = rad[c] / cfl;
+    for (std::size_t c = 0; c < p.conn.cells; ++c) diag[c] = rad[c] / cfl.cfl();
 
     PetscCall(PetscLogEventBegin(ev.assembly, 0, 0, 0, 0));
     t0 = MPI_Wtime();
@@ -188,14 +276,11 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
     res->t_ksp += MPI_Wtime() - t0;
     PetscCall(PetscLogEventEnd(ev.ksp, 0, 0, 0, 0));
     PetscInt lits;
-    KSPConvergedReason kr;
     PetscCall(KSPGetIterationNumber(ksp, &lits));
-    PetscCall(KSPGetConvergedReason(ksp, &kr));
     res->linear_iterations += int(lits);
 
     const PetscScalar *xx;
     PetscCall(VecGetArrayRead(x, &xx));
-    std::vector<double> dq(q.size());
     bool finite = true;
     for (std::size_t i = 0; i < dq.size(); ++i) {
       dq[i] = PetscRealPart(xx[i]);
@@ -203,53 +288,61 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
     }
     PetscCall(VecRestoreArrayRead(x, &xx));
 
-    // Trial steps: ω keeps ρ and p positive (≤ 50 % change; 20 % held the CFL
-    // for tens of steps while a shock moved), then is halved
-    // while the trial state is unphysical (a domain error) or its residual
-    // grows by more than 1.5×; a step that fails six cuts is rejected and
-    // the CFL cut to a quarter.
-    double omega = finite ? positivity_relaxation<D>(p, q, dq.data(), 0.5) : 0.0;
-    double r_trial = NAN;
-    bool accepted = false;
-    for (int cut = 0; finite && cut < 6; ++cut, omega *= 0.5) {
+    // The line search on the pseudo-time step's residual (newton_globalization.hpp):
+    // from the positivity guard's ω (≤ 50 % change of ρ and p; 20 % held the
+    // CFL for tens of steps while a shock moved), backtracking on
+    // φ(ω) = ‖R(q + ωΔq) + ω DΔq‖ with slope 2 Rᵀ(D + J)Δq from the KSP's operator.
+    LinearStep lin;
+    PetscCall(linear_step_model(ksp, x, R, diag.data(), NV, &lin));
+    long guard_cell = -1;
+    const double omega_guard = finite ? positivity_relaxation<D>(p, q, dq.data(), 0.5, &guard_cell) : 0.0;
+    double r_trial = NAN, phi_first = NAN;
+    const MeritFunction merit = [&](double omega, double *phi) {
+      PetscFunctionBeginUser;
       for (std::size_t i = 0; i < q.size(); ++i) qtrial[i] = q[i] + omega * dq[i];
-      if (!physical<D>(p, qtrial)) continue;
-      PetscCall(PetscLogEventBegin(ev.residual, 0, 0, 0, 0));
-      t0 = MPI_Wtime();
-      r_trial = residual_norm<D>(p, qtrial.data(), Rtrial, &bad);
-      res->t_residual += MPI_Wtime() - t0;
-      PetscCall(PetscLogEventEnd(ev.residual, 0, 0, 0, 0));
-      if (std::isfinite(r_trial) && r_trial <= 1.5 * res->r) {
-        accepted = true;
+      *phi = INFINITY;
+      if (physical<D>(p, qtrial)) {
+        PetscCall(PetscLogEventBegin(ev.residual, 0, 0, 0, 0));
+        t0 = MPI_Wtime();
+        r_trial = residual_norm<D>(p, qtrial.data(), Rtrial, &bad);
+        res->t_residual += MPI_Wtime() - t0;
+        PetscCall(PetscLogEventEnd(ev.residual, 0, 0, 0, 0));
+        if (std::isfinite(r_trial)) *phi = o.steady_merit ? r_trial : pseudo_time_merit(Rtrial, omega, lin.Ddq);
+      }
+      if (std::isnan(phi_first)) phi_first = *phi / res->r;
+      PetscFunctionReturn(0);
+    };
+    LineSearchResult ls;
+    PetscCall(merit_line_search(o.line_search, omega_guard, res->r, lin.slope, merit, &ls));
+    const StepLimit limit = !ls.accepted     ? StepLimit::Rejected
+                            : ls.cuts > 0    ? StepLimit::LineSearch
+                            : ls.omega < 1.0 ? StepLimit::Positivity
+                                             : StepLimit::Full;
+    if (o.monitor_detail) PetscCall(print_step_detail<D>(comm, p, lin, omega_guard, guard_cell, phi_first, ls, limit,
+                                                          ls.accepted ? qtrial : q, ls.accepted ? Rtrial : R, &w_prev));
+    const double cfl_used = cfl.cfl();
+    if (!ls.accepted) {
+      if (++rejected > 30 || cfl_used < 1e-3) {
+        char why[160];
+        std::snprintf(why, sizeof why, "no acceptable update at iteration %d even at CFL %g (linear solver: %s)", it,
+                      cfl_used, KSPConvergedReasons[lin.reason]);
+        res->reason = why;
         break;
       }
-    }
-    if (!accepted) {
-      PetscCheck(++rejected <= 30 && cfl > 1e-3, comm, PETSC_ERR_NOT_CONVERGED,
-                 "steady solve: no acceptable update at iteration %d even at CFL %g (linear solver: %s)", it, cfl,
-                 KSPConvergedReasons[kr]);
-      cfl *= 0.25;
+      cfl.rejected(res->r);
       --it;
       continue;
     }
-    const double cfl_used = cfl;
-    // switched evolution relaxation (Mulder & van Leer 1985): CFL_0 (‖R_0‖/‖R_n‖)^p,
-    // never below what earlier steps reached, at most ×10 per step; a step
-    // limited by the guards holds it, a strongly limited one halves it.
-    if (omega >= 1.0)
-      cfl = std::min(o.cfl_max, std::max(cfl, std::min(10.0 * cfl, o.cfl_initial * std::pow(res->r0 / r_trial, o.cfl_exponent))));
-    else if (omega < 0.1)
-      cfl = std::max(0.1 * o.cfl_initial, 0.5 * cfl);
+    cfl.accepted(limit, ls.omega, r_trial);
     q.swap(qtrial);
     R.swap(Rtrial);
     r_prev = res->r;
     res->r = r_trial;
     res->iterations = it;
-    res->history.push_back({it, res->r, cfl_used, omega, MPI_Wtime() - t_start, int(lits)});
+    res->history.push_back({it, res->r, cfl_used, ls.omega, MPI_Wtime() - t_start, int(lits)});
     if (!o.quiet)
       PetscCall(PetscPrintf(comm, "  %4d %12.4e %10.3e %8.2e %9.2e %6d %6.3f %8.3f\n", it, res->r, res->r / res->r0,
-                            res->r / r_prev, cfl_used,
-                            int(lits), omega, MPI_Wtime() - t_start));
+                            res->r / r_prev, cfl_used, int(lits), ls.omega, MPI_Wtime() - t_start));
   }
   res->wall_seconds = MPI_Wtime() - t_start;
   {

@@ -24,6 +24,7 @@
 
 #include "jacobian/jacobian_assembly.hpp"
 #include "solvers/flow_problem.hpp"
+#include "solvers/newton_globalization.hpp"
 
 namespace sdeu {
 
@@ -31,11 +32,24 @@ struct SteadyOptions {
   int max_it = 60;
   double rtol = 1e-12;  // on ‖R‖/‖R_0‖
   double atol = 1e-15;  // on ‖R‖ (round-off floor)
-  double cfl_initial = 10.0;
-  double cfl_max = 1e12;
-  double cfl_exponent = 1.5;
+  CflOptions cfl;
+  LineSearchOptions line_search;
+  bool steady_merit = false; // line search on ‖R‖ instead of the pseudo-time step's residual
   bool first_order_pc = true; // ILU of the first-order Jacobian preconditions GMRES on the exact one
   bool quiet = false;
+  bool monitor_detail = false;
+  // grid sequencing (grid_sequencing.hpp): at most this many coarser grids,
+  // each of at least sequence_min_cells, solved to sequence_rtol first
+  int sequence_levels = 3;
+  std::size_t sequence_min_cells = 1000;
+  double sequence_rtol = 1e-6;
+};
+
+struct CoarseLevel {
+  std::size_t cells;
+  int iterations, linear_iterations;
+  double residual_ratio, seconds;
+  bool converged;
 };
 
 struct SteadyIteration {
@@ -54,6 +68,7 @@ struct SteadyResult {
   double wall_seconds = 0.0, t_residual = 0.0, t_assembly = 0.0, t_pc_setup = 0.0, t_ksp = 0.0;
   std::string ksp_type, pc_type, mat_type;
   long worst_cell = -1; // cell of the largest residual at the end (diagnostics)
+  std::vector<CoarseLevel> coarse; // grid sequencing, coarsest first
 };
 
 // `after_setup`, if given, runs once the solver has read its options (the
