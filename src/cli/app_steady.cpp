@@ -31,6 +31,7 @@ PetscErrorCode read_steady_options(SteadyOptions *o, bool quiet) {
   PetscCall(opt::get_choice("-steady_jacobian", {"exact", "first_order"}, &jac));
   o->first_order_pc = jac == "first_order";
   PetscCall(opt::get_bool("-steady_monitor_detail", &o->monitor_detail));
+  PetscCall(opt::get_int("-steady_stall_window", &o->stall_window, 0, 100000));
   PetscCall(opt::get_int("-steady_grid_sequencing", &o->sequence_levels, 0, 10));
   PetscCall(opt::get_real("-steady_sequence_rtol", &o->sequence_rtol, 0.0, 1.0));
   // a restart is already on this grid: no coarse start
@@ -134,6 +135,18 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Stead
   j["linear_solver"] = res.ksp_type + " + " + res.pc_type + " (" + res.mat_type + ")";
   j["state_file"] = "steady.state";
   j["history"] = history_json<D>(res);
+  Json coarse = Json::array(); // grid sequencing, coarsest first
+  for (const CoarseLevel &c : res.coarse) {
+    Json l = Json::object();
+    l["cells"] = (unsigned long)c.cells;
+    l["nonlinear_iterations"] = c.iterations;
+    l["linear_iterations"] = c.linear_iterations;
+    l["residual_ratio"] = c.residual_ratio;
+    l["wall_seconds"] = c.seconds;
+    l["converged"] = c.converged;
+    coarse.push(l);
+  }
+  j["coarse_grids"] = coarse;
   if (res.worst_cell >= 0) {
     const CellIndex &w = p.conn.cell_index[res.worst_cell];
     Json jw = Json::object();

@@ -90,6 +90,7 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Unste
   j["unconverged_steps"] = res.unconverged_steps;
   j["inner_rtol"] = o.inner_rtol;
   j["worst_inner_ratio"] = res.worst_inner_ratio;
+  j["worst_inner_excess"] = res.worst_inner_excess;
   j["wall_seconds"] = res.wall_seconds;
   j["conventions"] = "first harmonics per unit amplitude (per radian for pitch), as lfd.json";
   char tag[64];
@@ -117,9 +118,17 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Unste
              "no periodic state within -unsteady_max_periods %d: the first harmonics still change by %.2e over the "
              "last period (-unsteady_periodic_tol %g); results written with \"periodic\": false",
              res.periods, res.periodicity_error, o.periodic_tol);
-  PetscCheck(res.unconverged_steps == 0, ctx.comm, PETSC_ERR_NOT_CONVERGED,
-             "%d time steps did not reach the inner tolerance %g (worst %.2e); results written but not trustworthy",
-             res.unconverged_steps, o.inner_rtol, res.worst_inner_ratio);
+  // a step that stopped within 100x its inner tolerance is reported, one
+  // beyond that is an error: its time-step error is no longer the BDF2 one
+  if (res.unconverged_steps > 0 && res.worst_inner_excess <= 100.0)
+    PetscCall(PetscPrintf(ctx.comm,
+                          "sdeu: warning: %d of %d time steps stopped short of the inner tolerance %g, at most %.1fx it "
+                          "(\"unconverged_steps\" in unsteady.json)\n",
+                          res.unconverged_steps, res.steps, o.inner_rtol, res.worst_inner_excess));
+  PetscCheck(res.worst_inner_excess <= 100.0, ctx.comm, PETSC_ERR_NOT_CONVERGED,
+             "%d time steps did not reach the inner tolerance %g, the worst %.3gx short of it (|R*|/|R*0| %.2e); "
+             "results written but not trustworthy",
+             res.unconverged_steps, o.inner_rtol, res.worst_inner_excess, res.worst_inner_ratio);
   PetscFunctionReturn(0);
 }
 

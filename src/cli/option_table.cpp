@@ -48,6 +48,7 @@ const std::vector<OptionInfo> &option_table() {
       {"-steady_merit_steady", "", "false", "line search on |R| instead of the pseudo-time step's residual", kCmdSteady | kCmdRun},
       {"-steady_jacobian", "exact|first_order", "first_order", "matrix the ILU preconditioner is built from", kCmdSteady | kCmdRun},
       {"-steady_monitor_detail", "", "false", "print per step what limited it (guards, line search, linear solve, limiter)", kCmdSteady | kCmdRun},
+      {"-steady_stall_window", "N", "30", "stop, reporting a stall, when |R| has not halved over N steps (0: never)", kCmdSteady | kCmdRun},
       {"-steady_grid_sequencing", "N", "3", "start on up to N coarser grids (every other node line, >= 1000 cells each)", kCmdSteady | kCmdRun},
       {"-steady_sequence_rtol", "R", "1e-6", "residual ratio the coarse grids are solved to", kCmdSteady | kCmdRun},
       {"-steady_restart", "FILE", "", "start from a saved steady state", kCmdSteady | kCmdRun},

@@ -223,7 +223,7 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
     PetscCall(PetscPrintf(comm, "  %4s %12s %10s %8s %9s %6s %6s %8s\n", "it", "|R|", "|R|/|R0|", "rate", "CFL", "lin",
                           "relax", "sec"));
   if (!o.quiet)
-    PetscCall(PetscPrintf(comm, "  %4d %12.4e %10.3e %8s %9s %6s %6s %8.3f\n", 0, res->r, 1.0, "-", "-", "-", "-",
+    PetscCall(PetscPrintf(comm, "  %4d %12.4e %10.3e %8s %9s %6s %6s %8.3f\n", 0, res->r, res->r / res->r0, "-", "-", "-", "-",
                           MPI_Wtime() - t_start));
   double r_prev = res->r;
   CflLaw cfl(o.cfl, res->r0);
@@ -242,6 +242,20 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
       res->reason = "maximum number of iterations reached";
       break;
     }
+    // A stall: ‖R‖ has not fallen below half its best of `stall_window`
+    // steps ago. Newton–PTC then wanders at a CFL the linearisation cannot
+    // follow; a flow without a steady state (shock buffet, shedding) looks
+    // the same, so the message says both.
+    if (o.stall_window > 0 && it >= o.stall_window + 2 &&
+        res->history[it - 2 - o.stall_window].best_residual <= 2.0 * res->history[it - 2].best_residual) {
+      char why[200];
+      std::snprintf(why, sizeof why,
+                    "stalled: |R| has not halved over the last %d steps (best |R|/|R0| %.2e); the flow may have no "
+                    "steady state here (try sdeu unsteady), or needs more pseudo time (-steady_max_it)",
+                    o.stall_window, res->history[it - 2].best_residual / res->r0);
+      res->reason = why;
+      break;
+    }
     const std::vector<double> rad = spectral_radius<D>(p, q.data());
     for (std::size_t c = 0; c < p.conn.cells; ++c) diag[c] = rad[c] / cfl.cfl();
 
@@ -253,11 +267,14 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
     PetscCall(PetscLogEventEnd(ev.assembly, 0, 0, 0, 0));
     PetscCall(KSPSetOperators(ksp, A, P ? P : A));
 
-    // inexact Newton: Eisenstat–Walker forcing η = 0.9 (‖R_n‖/‖R_{n−1}‖)², in [1e-12, 1e-2]
+    // inexact Newton: Eisenstat–Walker forcing η = 0.9 (‖R_n‖/‖R_{n−1}‖)², in [1e-12, 1e-2],
+    // and never below what the round-off floor needs (½ floor/‖R‖: a
+    // tighter solve buys digits R cannot show; on 720 × 120 the last step
+    // took 425 GMRES iterations at η 1e-12)
     if (!user_rtol) {
       const double ratio = it == 1 ? 1.0 : res->r / r_prev;
-      PetscCall(KSPSetTolerances(ksp, std::min(1e-2, std::max(1e-12, 0.9 * ratio * ratio)), 1e-300, PETSC_DEFAULT,
-                                 PETSC_DEFAULT));
+      const double eta = std::max({1e-12, 0.9 * ratio * ratio, 0.5 * res->round_off_floor / res->r});
+      PetscCall(KSPSetTolerances(ksp, std::min(1e-2, eta), 1e-300, PETSC_DEFAULT, PETSC_DEFAULT));
     }
     PetscScalar *bb;
     PetscCall(VecGetArray(b, &bb));
@@ -339,7 +356,8 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
     r_prev = res->r;
     res->r = r_trial;
     res->iterations = it;
-    res->history.push_back({it, res->r, cfl_used, ls.omega, MPI_Wtime() - t_start, int(lits)});
+    res->history.push_back({it, res->r, cfl_used, ls.omega, MPI_Wtime() - t_start, int(lits),
+                            std::min(res->r, res->history.empty() ? res->r : res->history.back().best_residual)});
     if (!o.quiet)
       PetscCall(PetscPrintf(comm, "  %4d %12.4e %10.3e %8.2e %9.2e %6d %6.3f %8.3f\n", it, res->r, res->r / res->r0,
                             res->r / r_prev, cfl_used, int(lits), ls.omega, MPI_Wtime() - t_start));

@@ -38,6 +38,7 @@ struct SteadyOptions {
   bool first_order_pc = true; // ILU of the first-order Jacobian preconditions GMRES on the exact one
   bool quiet = false;
   bool monitor_detail = false;
+  int stall_window = 30; // stop when ‖R‖ has not halved over this many steps (0: never)
   // grid sequencing (grid_sequencing.hpp): at most this many coarser grids,
   // each of at least sequence_min_cells, solved to sequence_rtol first
   int sequence_levels = 3;
@@ -56,6 +57,7 @@ struct SteadyIteration {
   int iteration;
   double residual, cfl, relaxation, seconds;
   int linear_iterations;
+  double best_residual; // the least ‖R‖ so far
 };
 
 struct SteadyResult {

@@ -4,6 +4,7 @@
 
 #include "jacobian/jacobian_assembly.hpp"
 #include "physics/surface.hpp"
+#include "solvers/newton_globalization.hpp"
 
 namespace sdeu {
 
@@ -179,6 +180,7 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
     const double atol = std::max(o.inner_atol, floor);
     int newton = 0, lin = 0;
     PetscCheck(std::isfinite(r0), comm, PETSC_ERR_FP, "non-finite residual at time step %d", n + 1);
+    std::vector<double> q_try(q_new.size());
     while (r > o.inner_rtol * r0 && r > atol && newton < o.inner_max_it) {
       PetscCall(assemble_flow_jacobian<D>(p.conn, p.scheme, g, q_new.data(), diag.data(), A));
       PetscCall(KSPSetOperators(ksp, A, A));
@@ -192,14 +194,40 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
       lin += int(its);
       const PetscScalar *xx;
       PetscCall(VecGetArrayRead(x, &xx));
-      for (std::size_t i = 0; i < q.size(); ++i) q_new[i] += PetscRealPart(xx[i]);
+      for (std::size_t i = 0; i < q.size(); ++i) dq[i] = PetscRealPart(xx[i]);
       PetscCall(VecRestoreArrayRead(x, &xx));
-      r = dual_residual(q_new);
+      // the steady solve's line search on ‖R*‖ (newton_globalization.hpp;
+      // D = 0: the time term is in R*); the full step nearly always passes
+      LinearStep step;
+      PetscCall(linear_step_model(ksp, x, R, nullptr, NV, &step));
+      const MeritFunction merit = [&](double w, double *phi) {
+        PetscFunctionBeginUser;
+        for (std::size_t i = 0; i < q.size(); ++i) q_try[i] = q_new[i] + w * dq[i];
+        *phi = dual_residual(q_try);
+        if (!std::isfinite(*phi)) *phi = INFINITY;
+        PetscFunctionReturn(0);
+      };
+      LineSearchResult ls;
+      PetscCall(merit_line_search(LineSearchOptions(), 1.0, r, step.slope, merit, &ls));
       ++newton;
-      PetscCheck(std::isfinite(r), comm, PETSC_ERR_FP, "non-finite residual at time step %d, Newton iteration %d",
-                 n + 1, newton);
+      if (!ls.accepted) { // R holds the last trial's residual: restore it
+        r = dual_residual(q_new);
+        break;
+      }
+      q_new.swap(q_try);
+      r = ls.phi;
     }
-    if (r > o.inner_rtol * r0 && r > atol) res->unconverged_steps++;
+    // how far from its tolerance the step ended (≤ 1: converged)
+    const double excess = std::min(r / (o.inner_rtol * r0), r / atol);
+    if (excess > 1.0) {
+      res->unconverged_steps++;
+      if (!o.quiet)
+        PetscCall(PetscPrintf(comm,
+                              "  warning: time step %d: the inner Newton stopped at |R*|/|R*0| = %.2e after %d "
+                              "iterations, %.1fx its tolerance (-unsteady_inner_rtol %g, -unsteady_inner_max_it %d)\n",
+                              n + 1, r / r0, newton, excess, o.inner_rtol, o.inner_max_it));
+    }
+    res->worst_inner_excess = std::max(res->worst_inner_excess, excess);
     res->worst_inner_ratio = std::max(res->worst_inner_ratio, r0 > 0 ? r / r0 : 0.0);
     res->newton_iterations += newton;
     res->linear_iterations += lin;

@@ -58,6 +58,8 @@ struct UnsteadyResult {
   int steps = 0, periods = 0, newton_iterations = 0, linear_iterations = 0, unconverged_steps = 0;
   bool periodic = true; // false: periodic_tol was set and not reached within max_periods
   double wall_seconds = 0.0, worst_inner_ratio = 0.0;
+  // largest ‖R*‖ at the end of a step over what its tolerance allows (≤ 1: every step converged)
+  double worst_inner_excess = 0.0;
 };
 
 template <int D>
