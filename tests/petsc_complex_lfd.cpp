@@ -43,7 +43,7 @@ Case parabolic_case(double moment_axis = 0.5) {
   o.quiet = true;
   SteadyResult r;
   EXPECT_EQ(solve_steady<2>(PETSC_COMM_WORLD, c.p, o, c.q, &r), 0);
-  EXPECT_TRUE(r.converged);
+  EXPECT_TRUE(r.converged) << r.reason << " after " << r.iterations << " steps, |R|/|R0| " << r.r / r.r0;
   return c;
 }
 

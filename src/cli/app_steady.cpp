@@ -27,6 +27,7 @@ PetscErrorCode read_steady_options(SteadyOptions *o, bool quiet) {
   PetscCall(opt::get_real("-steady_cfl_max", &o->cfl.max, 0.0, 1e300, true));
   PetscCall(opt::get_real("-steady_cfl_exponent", &o->cfl.exponent, 0.0, 10.0));
   PetscCall(opt::get_real("-steady_cfl_growth", &o->cfl.growth, 1.0, 1e3));
+  PetscCall(opt::get_real("-steady_cfl_cut_floor", &o->cfl.cut_floor, 1e-3, 1.0));
   PetscCall(opt::get_bool("-steady_merit_steady", &o->steady_merit));
   PetscCall(opt::get_choice("-steady_jacobian", {"exact", "first_order"}, &jac));
   o->first_order_pc = jac == "first_order";

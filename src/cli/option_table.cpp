@@ -45,6 +45,7 @@ const std::vector<OptionInfo> &option_table() {
       {"-steady_cfl_max", "C", "1e12", "largest CFL of the continuation", kCmdSteady | kCmdRun},
       {"-steady_cfl_exponent", "E", "1.5", "CFL grows as (r0/r)^E (switched evolution relaxation)", kCmdSteady | kCmdRun},
       {"-steady_cfl_growth", "G", "2", "least CFL growth per full Newton step (recovers after damped steps)", kCmdSteady | kCmdRun},
+      {"-steady_cfl_cut_floor", "F", "0.1", "a step the line search cut leaves at least F of the CFL", kCmdSteady | kCmdRun},
       {"-steady_merit_steady", "", "false", "line search on |R| instead of the pseudo-time step's residual", kCmdSteady | kCmdRun},
       {"-steady_jacobian", "exact|first_order", "first_order", "matrix the ILU preconditioner is built from", kCmdSteady | kCmdRun},
       {"-steady_monitor_detail", "", "false", "print per step what limited it (guards, line search, linear solve, limiter)", kCmdSteady | kCmdRun},

@@ -97,7 +97,7 @@ void CflLaw::accepted(StepLimit limit, double omega, double r) {
     // a guard that cut the step to a tenth: the pseudo-time step was too long
     if (omega < 0.1) restart(0.5 * cfl_, r);
     break;
-  case StepLimit::LineSearch: restart(std::max(0.1, omega) * cfl_, r); break;
+  case StepLimit::LineSearch: restart(std::max(o_.cut_floor, omega) * cfl_, r); break;
   case StepLimit::Rejected: rejected(r); break;
   }
 }

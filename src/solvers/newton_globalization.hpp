@@ -83,6 +83,7 @@ struct CflOptions {
   double exponent = 1.5;   // SER exponent p
   double growth = 2.0;     // least growth per full step
   double max_growth = 10.0;// most growth per step
+  double cut_floor = 0.1;  // a cut step leaves at least this fraction of the CFL
 };
 
 class CflLaw {

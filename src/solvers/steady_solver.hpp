@@ -2,13 +2,16 @@
 //
 //   (V/Δt_n + ∂R/∂q) Δq = −R(q_n),   q_{n+1} = q_n + ω Δq
 //
-// V/Δt per cell is the spectral radius over the CFL number; the CFL grows
-// as the residual falls (switched evolution relaxation, Mulder & van Leer
-// 1985: CFL_n = CFL_0 (‖R_0‖/‖R_n‖)^p, capped), so the start is robust
-// and the end is Newton's method on the exact Jacobian, converging
-// quadratically. ω keeps density and pressure positive (at most a 20 %
-// relative change per step, halved further while a trial state is not
-// physical or its residual is not finite: a domain error cuts the step back).
+// V/Δt per cell is the spectral radius over the CFL number. The
+// globalization (newton_globalization.hpp): ω starts from a positivity
+// guard (at most 50 % change of ρ and p) and is backtracked on the residual
+// of the pseudo-time step, ‖R(q + ωΔq) + ω (V/Δt)Δq‖; the CFL grows by
+// switched evolution relaxation (Mulder & van Leer 1985) or geometrically
+// after full steps, restarts lower after a cut step, so the end is Newton's
+// method on the exact Jacobian, converging quadratically. The solve starts
+// on coarser grids (grid_sequencing.hpp) when the grid halves, so shocks
+// reach their place there; a solve whose ‖R‖ does not halve in 30 steps
+// stops with a reason saying it stalled.
 //
 // The linear solver is a PETSc KSP with prefix -steady_: right-preconditioned
 // GMRES on the exact Jacobian (BAIJ), ILU(1) of the first-order Jacobian as

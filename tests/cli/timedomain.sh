@@ -18,6 +18,10 @@ if python3 "$(dirname "$0")/timedomain_check.py" o/lfd.json td16.json td32.json 
 else
   echo "FAIL time domain vs frequency domain"; failures=$((failures + 1))
 fi
+# a dual-time step short of its inner tolerance is reported per step, and
+# far from it (one Newton iteration: ~1e5x) the run fails
+expect_fail "inner Newton far from its tolerance" "time steps did not reach the inner tolerance" "$SDEU" unsteady $C \
+  -unsteady_k_red 0.5 -unsteady_amplitude 0.01 -unsteady_periods 1 -unsteady_steps_per_period 16 -unsteady_inner_max_it 1
 # marching to a periodic state: period by period until the first harmonics
 # change by at most 1e-6; the result is that of the same number of fixed periods
 TD="$SDEU unsteady $C -unsteady_k_red 0.5 -unsteady_amplitude 0.01 -unsteady_steps_per_period 16"
