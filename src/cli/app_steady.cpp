@@ -28,13 +28,18 @@ PetscErrorCode read_steady_options(SteadyOptions *o, bool quiet) {
   PetscCall(opt::get_real("-steady_cfl_exponent", &o->cfl.exponent, 0.0, 10.0));
   PetscCall(opt::get_real("-steady_cfl_growth", &o->cfl.growth, 1.0, 1e3));
   PetscCall(opt::get_real("-steady_cfl_cut_floor", &o->cfl.cut_floor, 1e-3, 1.0));
+  PetscCall(opt::get_real("-steady_cfl_fail_growth", &o->cfl.fail_growth, 0.0, 1e3));
   PetscCall(opt::get_bool("-steady_merit_steady", &o->steady_merit));
   PetscCall(opt::get_choice("-steady_jacobian", {"exact", "first_order"}, &jac));
   o->first_order_pc = jac == "first_order";
   PetscCall(opt::get_bool("-steady_monitor_detail", &o->monitor_detail));
+  PetscCall(opt::get_real("-steady_limiter_smoothing", &o->smoothing, 0.0, 100.0));
+  PetscCall(opt::get_int("-steady_smoothing_trigger", &o->smoothing_trigger, 0, 100000));
+  PetscCall(opt::get_real("-steady_smoothing_rtol", &o->smoothing_rtol, 0.0, 1.0));
   PetscCall(opt::get_int("-steady_stall_window", &o->stall_window, 0, 100000));
   PetscCall(opt::get_int("-steady_grid_sequencing", &o->sequence_levels, 0, 10));
   PetscCall(opt::get_real("-steady_sequence_rtol", &o->sequence_rtol, 0.0, 1.0));
+  PetscCall(opt::get_int("-steady_sequence_max_it", &o->sequence_max_it, 0, 100000));
   // a restart is already on this grid: no coarse start
   if (opt::has("-steady_restart")) o->sequence_levels = 0;
   o->quiet = quiet;
@@ -148,6 +153,7 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Stead
     coarse.push(l);
   }
   j["coarse_grids"] = coarse;
+  j["smoothed_limiter_iterations"] = res.smoothed_steps;
   if (res.worst_cell >= 0) {
     const CellIndex &w = p.conn.cell_index[res.worst_cell];
     Json jw = Json::object();

@@ -90,14 +90,20 @@ void CflLaw::accepted(StepLimit limit, double omega, double r) {
   switch (limit) {
   case StepLimit::Full: {
     const double ser = cfl_ref_ * std::pow(r_ref_ / r, o_.exponent);
-    cfl_ = std::min({o_.max, o_.max_growth * cfl_, std::max(o_.growth * cfl_, ser)});
+    double next = std::min({o_.max, o_.max_growth * cfl_, std::max(o_.growth * cfl_, ser)});
+    if (cfl_fail_ > 0.0 && r < 0.1 * r_fail_) cfl_fail_ = 0.0; // far from where it failed: forget it
+    if (cfl_fail_ > 0.0 && o_.fail_growth > 0.0) next = std::min(next, std::max(0.7 * cfl_fail_, o_.fail_growth * cfl_));
+    cfl_ = std::max(cfl_, next);
     break;
   }
   case StepLimit::Positivity:
     // a guard that cut the step to a tenth: the pseudo-time step was too long
     if (omega < 0.1) restart(0.5 * cfl_, r);
     break;
-  case StepLimit::LineSearch: restart(std::max(o_.cut_floor, omega) * cfl_, r); break;
+  case StepLimit::LineSearch:
+    failed(r);
+    restart(std::max(o_.cut_floor, omega) * cfl_, r);
+    break;
   case StepLimit::Rejected: rejected(r); break;
   }
 }

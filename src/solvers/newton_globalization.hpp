@@ -24,6 +24,10 @@
 // linear model held to ω of the step) and restarts the SER from there
 // (CFL_ref, R_ref: the SER from the start would lift it straight back to
 // where the model failed); a step the positivity guard limited holds it.
+// Past 0.7 of the CFL at which the last cut happened the CFL grows by 25 %
+// a step at most, until ‖R‖ has fallen tenfold since that cut: on shocked
+// cases the ×2 ramp otherwise ran into the failing CFL again every few
+// steps, each time wasting a step at ω ≈ 0.1 and restarting from a tenth.
 #pragma once
 
 #include <petscksp.h>
@@ -84,6 +88,7 @@ struct CflOptions {
   double growth = 2.0;     // least growth per full step
   double max_growth = 10.0;// most growth per step
   double cut_floor = 0.1;  // a cut step leaves at least this fraction of the CFL
+  double fail_growth = 1.25; // growth per step past 0.7 of the CFL of the last cut (0: no such limit)
 };
 
 class CflLaw {
@@ -93,12 +98,14 @@ public:
   // after an accepted step: the limit that acted, ω, and ‖R_{n+1}‖
   void accepted(StepLimit limit, double omega, double r);
   // after a rejected direction at ‖R_n‖ = r
-  void rejected(double r) { restart(0.25 * cfl_, r); }
+  void rejected(double r) { failed(r), restart(0.25 * cfl_, r); }
 
 private:
   void restart(double cfl, double r) { cfl_ = cfl_ref_ = cfl, r_ref_ = r; }
+  void failed(double r) { cfl_fail_ = cfl_, r_fail_ = r; }
   CflOptions o_;
   double cfl_, cfl_ref_, r_ref_;
+  double cfl_fail_ = 0.0, r_fail_ = 0.0; // the CFL of the last cut step and ‖R‖ then
 };
 
 } // namespace sdeu

@@ -118,6 +118,15 @@ PetscErrorCode print_step_detail(MPI_Comm comm, const FlowProblem<D> &p, const L
   PetscFunctionReturn(0);
 }
 
+// The problem with the van Albada ε of every face times s³ (K → sK in
+// muscl.hpp): a smoother limiter, for the continuation stage.
+template <int D> FlowProblem<D> smoothed_limiter_problem(const FlowProblem<D> &p, double s) {
+  FlowProblem<D> sp = p;
+  for (auto &eps : sp.scheme.limiter_eps)
+    for (int m = 0; m < D + 2; ++m) eps[m] *= s * s * s;
+  return sp;
+}
+
 } // namespace
 
 template <int D> double residual_norm(const FlowProblem<D> &p, const double *q, std::vector<double> &R, long *bad_cell) {
@@ -154,6 +163,7 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
     SteadyOptions oc = o;
     oc.sequence_levels = o.sequence_levels - 1;
     oc.rtol = o.sequence_rtol;
+    oc.max_it = o.sequence_max_it;
     SteadyResult rc;
     if (!o.quiet) PetscCall(PetscPrintf(comm, "  grid sequencing: coarse grid of %zu cells\n", pc.conn.cells));
     PetscCall(solve_steady<D>(comm, pc, oc, qc, &rc));
@@ -230,8 +240,36 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
   std::vector<double> dq(q.size());
   std::vector<float> w_prev; // limiter weights of the last state (-steady_monitor_detail)
   int rejected = 0;
+  // Limiter continuation: after `smoothing_trigger` steps the line search
+  // cut, the solve goes on with the smoother limiter of smoothed_limiter_problem
+  // (measured on the NACA 0012, Mach 0.8, α 4°: the trial residuals of the cut
+  // steps were 1.2–3.3 ‖R‖ with the guard inactive; K 5 instead of 1 converges
+  // in 35 steps where K 1 stalls, and from its solution K 1 takes 9 Newton
+  // steps). Once that problem is solved to smoothing_rtol the exact one is
+  // restored, so the converged state solves the exact discrete equations.
+  FlowProblem<D> smooth;
+  const FlowProblem<D> *cur = &p; // the problem being solved: p, or smooth for a while
+  int cut_steps = 0, stage_start = 0;
+  bool smoothed = false;
+  auto switch_problem = [&](const FlowProblem<D> *to, int it, const char *what) {
+    PetscFunctionBeginUser;
+    cur = to;
+    res->r = residual_norm<D>(*cur, q.data(), R, &bad);
+    stage_start = it - 1;
+    cfl = CflLaw(o.cfl, res->r0);
+    if (!o.quiet) PetscCall(PetscPrintf(comm, "  limiter continuation: %s, |R|/|R0| %.3e\n", what, res->r / res->r0));
+    PetscFunctionReturn(0);
+  };
   for (int it = 1;; ++it) {
-    if (res->r <= o.rtol * res->r0 || res->r <= o.atol || res->r <= res->round_off_floor) {
+    if (cur != &p && res->r <= o.smoothing_rtol * res->r0) PetscCall(switch_problem(&p, it, "released"));
+    if (cur == &p && !smoothed && o.smoothing > 1.0 && cut_steps >= o.smoothing_trigger) {
+      smoothed = true;
+      smooth = smoothed_limiter_problem<D>(p, o.smoothing);
+      char what[80];
+      std::snprintf(what, sizeof what, "limiter epsilon x %g after %d cut steps", std::pow(o.smoothing, 3), cut_steps);
+      PetscCall(switch_problem(&smooth, it, what));
+    }
+    if (cur == &p && (res->r <= o.rtol * res->r0 || res->r <= o.atol || res->r <= res->round_off_floor)) {
       res->converged = true;
       res->reason = res->r <= o.rtol * res->r0 ? "relative tolerance"
                     : res->r <= o.atol         ? "absolute tolerance"
@@ -246,7 +284,7 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
     // steps ago. Newton–PTC then wanders at a CFL the linearisation cannot
     // follow; a flow without a steady state (shock buffet, shedding) looks
     // the same, so the message says both.
-    if (o.stall_window > 0 && it >= o.stall_window + 2 &&
+    if (o.stall_window > 0 && it >= stage_start + o.stall_window + 2 &&
         res->history[it - 2 - o.stall_window].best_residual <= 2.0 * res->history[it - 2].best_residual) {
       char why[200];
       std::snprintf(why, sizeof why,
@@ -261,7 +299,7 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
 
     PetscCall(PetscLogEventBegin(ev.assembly, 0, 0, 0, 0));
     t0 = MPI_Wtime();
-    PetscCall(assemble_flow_jacobian<D>(p.conn, p.scheme, p.geom, q.data(), diag.data(), A));
+    PetscCall(assemble_flow_jacobian<D>(p.conn, cur->scheme, p.geom, q.data(), diag.data(), A));
     if (P) PetscCall(assemble_flow_jacobian<D>(p.conn, first_order, p.geom, q.data(), diag.data(), P));
     res->t_assembly += MPI_Wtime() - t0;
     PetscCall(PetscLogEventEnd(ev.assembly, 0, 0, 0, 0));
@@ -321,7 +359,7 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
       if (physical<D>(p, qtrial)) {
         PetscCall(PetscLogEventBegin(ev.residual, 0, 0, 0, 0));
         t0 = MPI_Wtime();
-        r_trial = residual_norm<D>(p, qtrial.data(), Rtrial, &bad);
+        r_trial = residual_norm<D>(*cur, qtrial.data(), Rtrial, &bad);
         res->t_residual += MPI_Wtime() - t0;
         PetscCall(PetscLogEventEnd(ev.residual, 0, 0, 0, 0));
         if (std::isfinite(r_trial)) *phi = o.steady_merit ? r_trial : pseudo_time_merit(Rtrial, omega, lin.Ddq);
@@ -351,6 +389,8 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
       continue;
     }
     cfl.accepted(limit, ls.omega, r_trial);
+    if (limit == StepLimit::LineSearch) ++cut_steps;
+    if (cur != &p) ++res->smoothed_steps;
     q.swap(qtrial);
     R.swap(Rtrial);
     r_prev = res->r;

@@ -41,12 +41,18 @@ struct SteadyOptions {
   bool first_order_pc = true; // ILU of the first-order Jacobian preconditions GMRES on the exact one
   bool quiet = false;
   bool monitor_detail = false;
+  // limiter continuation: ε × smoothing³ (≤ 1: off) after smoothing_trigger
+  // cut steps, until ‖R‖ ≤ smoothing_rtol ‖R_0‖; then the exact limiter
+  double smoothing = 5.0;
+  int smoothing_trigger = 3;
+  double smoothing_rtol = 1e-6;
   int stall_window = 30; // stop when ‖R‖ has not halved over this many steps (0: never)
   // grid sequencing (grid_sequencing.hpp): at most this many coarser grids,
   // each of at least sequence_min_cells, solved to sequence_rtol first
   int sequence_levels = 3;
   std::size_t sequence_min_cells = 1000;
-  double sequence_rtol = 1e-6;
+  double sequence_rtol = 1e-3; // enough to place the shocks; the last coarse steps cost the most GMRES iterations
+  int sequence_max_it = 60; // Newton steps on each coarse grid at most (100 helped none of the stalls)
 };
 
 struct CoarseLevel {
@@ -74,6 +80,7 @@ struct SteadyResult {
   std::string ksp_type, pc_type, mat_type;
   long worst_cell = -1; // cell of the largest residual at the end (diagnostics)
   std::vector<CoarseLevel> coarse; // grid sequencing, coarsest first
+  int smoothed_steps = 0;          // Newton steps with the smoothed limiter (limiter continuation)
 };
 
 // `after_setup`, if given, runs once the solver has read its options (the
