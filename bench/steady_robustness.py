@@ -9,7 +9,7 @@ Cases (the matrix of tests/cli/steady_robustness_long.sh):
   parabolic arc (cases/parabolic_m14.opts) at Mach 1.4 and 2.0 on its grid and twice as fine.
 --quick: the paper grids only. Each case once (the sweep is the point, not the last digit of a time);
 "steps" are the Newton steps on the grid asked for, "coarse" those of the grid-sequencing start
-(coarsest first, each a quarter of the cells). Results: <out>/steady_robustness.md and .json.
+(coarsest first, each a quarter of the cells), "of them smoothed" the steps of the limiter continuation. Results: <out>/steady_robustness.md and .json.
 Run it with --build of another build directory (e.g. of main) for the before/after comparison.
 """
 import argparse
@@ -72,7 +72,8 @@ def main():
     args = ap.parse_args()
     sdeu = os.path.join(args.build, "sdeu")
     os.makedirs(args.scratch, exist_ok=True)
-    header = ["case", "grid", "cells", "converged", "steps", "coarse steps", "linear its", "seconds", "|R|/|R0|"]
+    header = ["case", "grid", "cells", "converged", "steps", "of them smoothed", "coarse steps", "linear its", "seconds",
+              "|R|/|R0|"]
     rows, raw = [], []
     for label, grid, case, extra in cases(args.quick, args.fine2):
         j, wall, p = run(sdeu, args.scratch, case, extra)
@@ -81,7 +82,7 @@ def main():
             continue
         coarse = j.get("coarse_grids", [])
         row = [label, grid, j["cells"], "yes" if j["converged"] else "NO", j["nonlinear_iterations"],
-               "+".join(str(c["nonlinear_iterations"]) for c in coarse) or "-",
+               j.get("smoothed_limiter_iterations", "-"), "+".join(str(c["nonlinear_iterations"]) for c in coarse) or "-",
                j["linear_iterations"] + sum(c["linear_iterations"] for c in coarse), "%.2f" % j["wall_seconds"],
                "%.1e" % j["residual_ratio"]]
         rows.append(row)

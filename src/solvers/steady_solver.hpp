@@ -10,8 +10,10 @@
 // after full steps, restarts lower after a cut step, so the end is Newton's
 // method on the exact Jacobian, converging quadratically. The solve starts
 // on coarser grids (grid_sequencing.hpp) when the grid halves, so shocks
-// reach their place there; a solve whose ‖R‖ does not halve in 30 steps
-// stops with a reason saying it stalled.
+// reach their place there; after three steps the line search had to cut it
+// goes on with a smoother limiter (ε × 125) until that problem is solved,
+// then returns to the exact one (limiter continuation). A solve whose ‖R‖
+// does not halve in 30 steps stops with a reason saying it stalled.
 //
 // The linear solver is a PETSc KSP with prefix -steady_: right-preconditioned
 // GMRES on the exact Jacobian (BAIJ), ILU(1) of the first-order Jacobian as
