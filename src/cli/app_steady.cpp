@@ -23,11 +23,25 @@ PetscErrorCode read_steady_options(SteadyOptions *o, bool quiet) {
   PetscCall(opt::get_int("-steady_max_it", &o->max_it, 0, 100000));
   PetscCall(opt::get_real("-steady_rtol", &o->rtol, 0.0, 1.0));
   PetscCall(opt::get_real("-steady_atol", &o->atol, 0.0, 1e10));
-  PetscCall(opt::get_real("-steady_cfl_initial", &o->cfl_initial, 0.0, 1e20, true));
-  PetscCall(opt::get_real("-steady_cfl_max", &o->cfl_max, 0.0, 1e300, true));
-  PetscCall(opt::get_real("-steady_cfl_exponent", &o->cfl_exponent, 0.0, 10.0));
+  PetscCall(opt::get_real("-steady_cfl_initial", &o->cfl.initial, 0.0, 1e20, true));
+  PetscCall(opt::get_real("-steady_cfl_max", &o->cfl.max, 0.0, 1e300, true));
+  PetscCall(opt::get_real("-steady_cfl_exponent", &o->cfl.exponent, 0.0, 10.0));
+  PetscCall(opt::get_real("-steady_cfl_growth", &o->cfl.growth, 1.0, 1e3));
+  PetscCall(opt::get_real("-steady_cfl_cut_floor", &o->cfl.cut_floor, 1e-3, 1.0));
+  PetscCall(opt::get_real("-steady_cfl_fail_growth", &o->cfl.fail_growth, 0.0, 1e3));
+  PetscCall(opt::get_bool("-steady_merit_steady", &o->steady_merit));
   PetscCall(opt::get_choice("-steady_jacobian", {"exact", "first_order"}, &jac));
   o->first_order_pc = jac == "first_order";
+  PetscCall(opt::get_bool("-steady_monitor_detail", &o->monitor_detail));
+  PetscCall(opt::get_real("-steady_limiter_smoothing", &o->smoothing, 0.0, 100.0));
+  PetscCall(opt::get_int("-steady_smoothing_trigger", &o->smoothing_trigger, 0, 100000));
+  PetscCall(opt::get_real("-steady_smoothing_rtol", &o->smoothing_rtol, 0.0, 1.0));
+  PetscCall(opt::get_int("-steady_stall_window", &o->stall_window, 0, 100000));
+  PetscCall(opt::get_int("-steady_grid_sequencing", &o->sequence_levels, 0, 10));
+  PetscCall(opt::get_real("-steady_sequence_rtol", &o->sequence_rtol, 0.0, 1.0));
+  PetscCall(opt::get_int("-steady_sequence_max_it", &o->sequence_max_it, 0, 100000));
+  // a restart is already on this grid: no coarse start
+  if (opt::has("-steady_restart")) o->sequence_levels = 0;
   o->quiet = quiet;
   PetscFunctionReturn(0);
 }
@@ -127,6 +141,19 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Stead
   j["linear_solver"] = res.ksp_type + " + " + res.pc_type + " (" + res.mat_type + ")";
   j["state_file"] = "steady.state";
   j["history"] = history_json<D>(res);
+  Json coarse = Json::array(); // grid sequencing, coarsest first
+  for (const CoarseLevel &c : res.coarse) {
+    Json l = Json::object();
+    l["cells"] = (unsigned long)c.cells;
+    l["nonlinear_iterations"] = c.iterations;
+    l["linear_iterations"] = c.linear_iterations;
+    l["residual_ratio"] = c.residual_ratio;
+    l["wall_seconds"] = c.seconds;
+    l["converged"] = c.converged;
+    coarse.push(l);
+  }
+  j["coarse_grids"] = coarse;
+  j["smoothed_limiter_iterations"] = res.smoothed_steps;
   if (res.worst_cell >= 0) {
     const CellIndex &w = p.conn.cell_index[res.worst_cell];
     Json jw = Json::object();

@@ -2,13 +2,18 @@
 //
 //   (V/Δt_n + ∂R/∂q) Δq = −R(q_n),   q_{n+1} = q_n + ω Δq
 //
-// V/Δt per cell is the spectral radius over the CFL number; the CFL grows
-// as the residual falls (switched evolution relaxation, Mulder & van Leer
-// 1985: CFL_n = CFL_0 (‖R_0‖/‖R_n‖)^p, capped), so the start is robust
-// and the end is Newton's method on the exact Jacobian, converging
-// quadratically. ω keeps density and pressure positive (at most a 20 %
-// relative change per step, halved further while a trial state is not
-// physical or its residual is not finite: a domain error cuts the step back).
+// V/Δt per cell is the spectral radius over the CFL number. The
+// globalization (newton_globalization.hpp): ω starts from a positivity
+// guard (at most 50 % change of ρ and p) and is backtracked on the residual
+// of the pseudo-time step, ‖R(q + ωΔq) + ω (V/Δt)Δq‖; the CFL grows by
+// switched evolution relaxation (Mulder & van Leer 1985) or geometrically
+// after full steps, restarts lower after a cut step, so the end is Newton's
+// method on the exact Jacobian, converging quadratically. The solve starts
+// on coarser grids (grid_sequencing.hpp) when the grid halves, so shocks
+// reach their place there; after three steps the line search had to cut it
+// goes on with a smoother limiter (ε × 125) until that problem is solved,
+// then returns to the exact one (limiter continuation). A solve whose ‖R‖
+// does not halve in 30 steps stops with a reason saying it stalled.
 //
 // The linear solver is a PETSc KSP with prefix -steady_: right-preconditioned
 // GMRES on the exact Jacobian (BAIJ), ILU(1) of the first-order Jacobian as
@@ -24,6 +29,7 @@
 
 #include "jacobian/jacobian_assembly.hpp"
 #include "solvers/flow_problem.hpp"
+#include "solvers/newton_globalization.hpp"
 
 namespace sdeu {
 
@@ -31,17 +37,38 @@ struct SteadyOptions {
   int max_it = 60;
   double rtol = 1e-12;  // on ‖R‖/‖R_0‖
   double atol = 1e-15;  // on ‖R‖ (round-off floor)
-  double cfl_initial = 10.0;
-  double cfl_max = 1e12;
-  double cfl_exponent = 1.5;
+  CflOptions cfl;
+  LineSearchOptions line_search;
+  bool steady_merit = false; // line search on ‖R‖ instead of the pseudo-time step's residual
   bool first_order_pc = true; // ILU of the first-order Jacobian preconditions GMRES on the exact one
   bool quiet = false;
+  bool monitor_detail = false;
+  // limiter continuation: ε × smoothing³ (≤ 1: off) after smoothing_trigger
+  // cut steps, until ‖R‖ ≤ smoothing_rtol ‖R_0‖; then the exact limiter
+  double smoothing = 5.0;
+  int smoothing_trigger = 3;
+  double smoothing_rtol = 1e-6;
+  int stall_window = 30; // stop when ‖R‖ has not halved over this many steps (0: never)
+  // grid sequencing (grid_sequencing.hpp): at most this many coarser grids,
+  // each of at least sequence_min_cells, solved to sequence_rtol first
+  int sequence_levels = 3;
+  std::size_t sequence_min_cells = 1000;
+  double sequence_rtol = 1e-3; // enough to place the shocks; the last coarse steps cost the most GMRES iterations
+  int sequence_max_it = 60; // Newton steps on each coarse grid at most (100 helped none of the stalls)
+};
+
+struct CoarseLevel {
+  std::size_t cells;
+  int iterations, linear_iterations;
+  double residual_ratio, seconds;
+  bool converged;
 };
 
 struct SteadyIteration {
   int iteration;
   double residual, cfl, relaxation, seconds;
   int linear_iterations;
+  double best_residual; // the least ‖R‖ so far
 };
 
 struct SteadyResult {
@@ -54,6 +81,8 @@ struct SteadyResult {
   double wall_seconds = 0.0, t_residual = 0.0, t_assembly = 0.0, t_pc_setup = 0.0, t_ksp = 0.0;
   std::string ksp_type, pc_type, mat_type;
   long worst_cell = -1; // cell of the largest residual at the end (diagnostics)
+  std::vector<CoarseLevel> coarse; // grid sequencing, coarsest first
+  int smoothed_steps = 0;          // Newton steps with the smoothed limiter (limiter continuation)
 };
 
 // `after_setup`, if given, runs once the solver has read its options (the
