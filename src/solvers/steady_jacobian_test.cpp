@@ -2,8 +2,11 @@
 // The Newton loop is sdeu's (steady_solver.cpp), so an SNES is built here
 // only to hand PETSc the residual and the Jacobian at the current state;
 // SNESComputeJacobian then runs SNESTestJacobian (finite differences of the
-// residual against the assembled matrix) and prints ‖J − J_fd‖/‖J‖.
+// residual against the assembled matrix) and prints ‖J − J_fd‖/‖J‖. With
+// the far-field vortex the matrix carries its rank-one term too.
 #include "solvers/steady_solver.hpp"
+
+#include "jacobian/vortex_coupling.hpp"
 
 #include <petscdmshell.h>
 #include <petscsnes.h>
@@ -41,6 +44,24 @@ template <int D> PetscErrorCode snes_jacobian(SNES, Vec x, Mat J, Mat, void *ctx
   for (std::size_t i = 0; i < q.size(); ++i) q[i] = PetscRealPart(xx[i]);
   PetscCall(VecRestoreArrayRead(x, &xx));
   PetscCall(assemble_flow_jacobian<D>(p.conn, p.scheme, p.geom, q.data(), nullptr, J));
+  // the far-field vortex's rank-one term u wᵀ (vortex_coupling.hpp), which
+  // the solvers apply in the operator's product: entered densely here, so
+  // that PETSc compares the whole exact Jacobian
+  const RankOneTerm t = vortex_coupling<D>(p.conn, p.scheme, p.geom, q.data());
+  if (!t.empty()) {
+    std::vector<PetscInt> rows, cols;
+    for (std::size_t i = 0; i < t.u.size(); ++i) {
+      if (t.u[i] != 0.0) rows.push_back(PetscInt(i));
+      if (t.w[i] != 0.0) cols.push_back(PetscInt(i));
+    }
+    std::vector<PetscScalar> v(rows.size() * cols.size());
+    for (std::size_t r = 0; r < rows.size(); ++r)
+      for (std::size_t c = 0; c < cols.size(); ++c) v[r * cols.size() + c] = t.u[rows[r]] * t.w[cols[c]];
+    PetscCall(MatSetValues(J, PetscInt(rows.size()), rows.data(), PetscInt(cols.size()), cols.data(), v.data(),
+                           ADD_VALUES));
+    PetscCall(MatAssemblyBegin(J, MAT_FINAL_ASSEMBLY));
+    PetscCall(MatAssemblyEnd(J, MAT_FINAL_ASSEMBLY));
+  }
   PetscFunctionReturn(0);
 }
 
@@ -53,6 +74,8 @@ template <int D> PetscErrorCode test_steady_jacobian(MPI_Comm comm, const FlowPr
   SnesContext<D> ctx{&p};
   PetscFunctionBeginUser;
   PetscCall(create_flow_matrix(comm, p.conn, D + 2, "steady_", &J));
+  // the far-field vortex fills far-field rows densely (snes_jacobian)
+  if (p.scheme.vortex.on) PetscCall(MatSetOption(J, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_FALSE));
   PetscCall(MatCreateVecs(J, &x, &f));
   PetscScalar *xx;
   PetscCall(VecGetArray(x, &xx));

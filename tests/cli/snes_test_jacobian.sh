@@ -9,4 +9,13 @@ out=$("$SDEU" steady -grid_airfoil parabolic:0.03 -grid_ni 12 -grid_ni_airfoil 6
 echo "$out" | grep "||J - Jfd||_F/||J||_F ="
 ratio=$(echo "$out" | sed -n 's/.*||J - Jfd||_F\/||J||_F = \([^,]*\),.*/\1/p' | head -1)
 check "SNESTestJacobian relative difference $ratio < 1e-6" "float('${ratio:-nan}'.rstrip('.')) < 1e-6"
+# the same with the far-field point vortex (subsonic, lifting C-grid): the
+# matrix then includes the vortex's rank-one coupling of far-field and wall
+# cells, without which the difference is 1.5e-4 (measured)
+out=$("$SDEU" steady -grid_airfoil naca0012 -grid_ni 64 -grid_ni_wake 8 -grid_nj 8 -grid_le_spacing 0.01 \
+  -grid_te_spacing 0.02 -grid_wall_spacing 0.01 -mach 0.5 -alpha 2 \
+  -farfield_vortex true -quiet -output_dir v -steady_snes_test_jacobian 2>&1)
+echo "$out" | grep "||J - Jfd||_F/||J||_F ="
+ratio=$(echo "$out" | sed -n 's/.*||J - Jfd||_F\/||J||_F = \([^,]*\),.*/\1/p' | head -1)
+check "with the far-field vortex: relative difference $ratio < 1e-6" "float('${ratio:-nan}'.rstrip('.')) < 1e-6"
 finish
