@@ -27,13 +27,17 @@ bool coarsenable(const Grid &g, std::size_t min_cells);
 // The grid of every other node line of `g` (k kept for one-layer blocks).
 Grid coarsen(const Grid &g);
 
-// The coarse problem of `fine`: its grid coarsened, the same scheme with
-// the limiter scale of the coarse cells.
+// The coarse problem of `fine`: its grid coarsened, the same scheme with the
+// per-face data of the coarse grid (the limiter scale, the far-field
+// vortex's influence coefficients).
 template <int D> FlowProblem<D> coarse_problem(const FlowProblem<D> &fine) {
   FlowProblem<D> c = make_flow_problem<D>(coarsen(fine.grid), fine.flow);
   auto eps_coarse = std::move(c.scheme.limiter_eps);
+  auto vortex_coarse = std::move(c.scheme.vortex);
   c.scheme = fine.scheme;
   c.scheme.limiter_eps = std::move(eps_coarse);
+  c.scheme.vortex = std::move(vortex_coarse);
+  c.scheme.vortex.on = fine.scheme.vortex.on && !c.scheme.vortex.influence.empty();
   return c;
 }
 
