@@ -38,7 +38,7 @@ const std::vector<OptionInfo> &option_table() {
       {"-muscl_limiter_k", "K", "1", "van Albada epsilon = (K h)^3 (0: the paper's limiter exactly)", kCmdFlow},
       {"-farfield_vortex", "", "false", "point-vortex correction of the far-field state", kCmdFlow},
       // steady
-      {"-steady_max_it", "N", "60", "Newton iterations at most", kCmdSteady | kCmdRun},
+      {"-steady_max_it", "N", "150", "Newton iterations at most", kCmdSteady | kCmdRun},
       {"-steady_rtol", "R", "1e-12", "stop at residual norm ratio R", kCmdSteady | kCmdRun},
       {"-steady_atol", "A", "1e-15", "stop at residual norm A", kCmdSteady | kCmdRun},
       {"-steady_cfl_initial", "C", "10", "initial pseudo-time CFL", kCmdSteady | kCmdRun},
@@ -53,10 +53,10 @@ const std::vector<OptionInfo> &option_table() {
       {"-steady_limiter_smoothing", "S", "5", "continuation on a smoother limiter (K x S) when steps get cut (<= 1: off)", kCmdSteady | kCmdRun},
       {"-steady_smoothing_trigger", "N", "3", "line-search cut steps before the limiter continuation starts", kCmdSteady | kCmdRun},
       {"-steady_smoothing_rtol", "R", "1e-6", "residual ratio at which the smoothed limiter is released", kCmdSteady | kCmdRun},
-      {"-steady_stall_window", "N", "30", "stop, reporting a stall, when |R| has not halved over N steps (0: never)", kCmdSteady | kCmdRun},
+      {"-steady_stall_window", "N", "60", "stop, reporting a stall, when |R| has not halved over N steps (0: never)", kCmdSteady | kCmdRun},
       {"-steady_grid_sequencing", "N", "3", "start on up to N coarser grids (every other node line, >= 1000 cells each)", kCmdSteady | kCmdRun},
       {"-steady_sequence_rtol", "R", "1e-3", "residual ratio the coarse grids are solved to", kCmdSteady | kCmdRun},
-      {"-steady_sequence_max_it", "N", "60", "Newton steps on each coarse grid at most", kCmdSteady | kCmdRun},
+      {"-steady_sequence_max_it", "N", "150", "Newton steps on each coarse grid at most", kCmdSteady | kCmdRun},
       {"-steady_restart", "FILE", "", "start from a saved steady state", kCmdSteady | kCmdRun},
       {"-steady_write_vtk", "", "true", "write the mean flow as VTK", kCmdSteady | kCmdRun},
       // frequency domain

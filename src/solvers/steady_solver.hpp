@@ -34,7 +34,7 @@
 namespace sdeu {
 
 struct SteadyOptions {
-  int max_it = 60;
+  int max_it = 150; // the strong-shock cases need up to ~95 (bench/results/steady_robustness.md)
   double rtol = 1e-12;  // on ‖R‖/‖R_0‖
   double atol = 1e-15;  // on ‖R‖ (round-off floor)
   CflOptions cfl;
@@ -48,13 +48,13 @@ struct SteadyOptions {
   double smoothing = 5.0;
   int smoothing_trigger = 3;
   double smoothing_rtol = 1e-6;
-  int stall_window = 30; // stop when ‖R‖ has not halved over this many steps (0: never)
+  int stall_window = 60; // stop when ‖R‖ has not halved over this many steps (0: never); 30 stopped Mach 0.9 cases that converge
   // grid sequencing (grid_sequencing.hpp): at most this many coarser grids,
   // each of at least sequence_min_cells, solved to sequence_rtol first
   int sequence_levels = 3;
   std::size_t sequence_min_cells = 1000;
   double sequence_rtol = 1e-3; // enough to place the shocks; the last coarse steps cost the most GMRES iterations
-  int sequence_max_it = 60; // Newton steps on each coarse grid at most (100 helped none of the stalls)
+  int sequence_max_it = 150; // Newton steps on each coarse grid at most (Mach 0.9 needs ~80-115 there)
 };
 
 struct CoarseLevel {
