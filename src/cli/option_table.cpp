@@ -52,7 +52,7 @@ const std::vector<OptionInfo> &option_table() {
       {"-steady_monitor_detail", "", "false", "print per step what limited it (guards, line search, linear solve, limiter)", kCmdSteady | kCmdRun},
       {"-steady_limiter_smoothing", "S", "5", "continuation on a smoother limiter (K x S) when steps get cut (<= 1: off)", kCmdSteady | kCmdRun},
       {"-steady_smoothing_trigger", "N", "3", "line-search cut steps before the limiter continuation starts", kCmdSteady | kCmdRun},
-      {"-steady_smoothing_rtol", "R", "1e-6", "residual ratio at which the smoothed limiter is released", kCmdSteady | kCmdRun},
+      {"-steady_smoothing_rtol", "R", "1e-3", "residual ratio at which the smoothed limiter is released", kCmdSteady | kCmdRun},
       {"-steady_stall_window", "N", "60", "stop, reporting a stall, when |R| has not halved over N steps (0: never)", kCmdSteady | kCmdRun},
       {"-steady_grid_sequencing", "N", "3", "start on up to N coarser grids (every other node line, >= 1000 cells each)", kCmdSteady | kCmdRun},
       {"-steady_sequence_rtol", "R", "1e-3", "residual ratio the coarse grids are solved to", kCmdSteady | kCmdRun},

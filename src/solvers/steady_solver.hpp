@@ -47,7 +47,7 @@ struct SteadyOptions {
   // cut steps, until ‖R‖ ≤ smoothing_rtol ‖R_0‖; then the exact limiter
   double smoothing = 5.0;
   int smoothing_trigger = 3;
-  double smoothing_rtol = 1e-6;
+  double smoothing_rtol = 1e-3; // released earlier (1e-6) or later (1e-2): more steps at Mach 0.85-0.9 (bench/results/steady_robustness.md)
   int stall_window = 60; // stop when ‖R‖ has not halved over this many steps (0: never); 30 stopped Mach 0.9 cases that converge
   // grid sequencing (grid_sequencing.hpp): at most this many coarser grids,
   // each of at least sequence_min_cells, solved to sequence_rtol first
