@@ -1,0 +1,218 @@
+// The p-k and k (V-g) solutions of flutter_solver.hpp.
+#include "solvers/flutter_solver.hpp"
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace sdeu {
+
+namespace {
+
+using cplx = std::complex<double>;
+constexpr double kMinFrequency = 1e-3; // omega/omega_alpha below this: a static (divergence) root
+
+double clamp_damping(double re, double im) {
+  if (im < 1e-9) return re > 0 ? 10.0 : -10.0;
+  return std::clamp(2.0 * re / im, -10.0, 10.0);
+}
+
+bool outside(const GafTable &gaf, double k) { return k < gaf.k_min() - 1e-12 || k > gaf.k_max() + 1e-12; }
+
+// eigenvalues lambda of K_s^-1 [M_s + A(k)/(2 pi mu kb^2)] (k method)
+Eigen::Vector2cd vg_eigenvalues(const TypicalSection &s, const GafTable &gaf, double k_red) {
+  const double kb = 0.5 * k_red;
+  const Matrix2c a = section_aero_matrix(gaf.at(k_red));
+  const Matrix2c m = s.mass() + a / (2.0 * M_PI * s.mu * kb * kb);
+  Eigen::ComplexEigenSolver<Matrix2c> es(s.stiffness().inverse() * m, false);
+  return es.eigenvalues();
+}
+
+BranchPoint vg_point(const TypicalSection &s, const GafTable &gaf, double k_red, cplx lambda) {
+  BranchPoint b;
+  b.k_red = k_red;
+  b.frequency_ratio = 1.0 / std::sqrt(lambda.real());
+  b.damping = lambda.imag() / lambda.real();
+  b.reduced_speed = b.frequency_ratio / (0.5 * k_red);
+  b.speed_index = b.reduced_speed / std::sqrt(s.mu);
+  b.extrapolated = outside(gaf, k_red);
+  return b;
+}
+
+FlutterResult solve_k(const TypicalSection &s, const GafTable &gaf, const FlutterOptions &o) {
+  FlutterResult r;
+  r.method = "k";
+  const auto w = structural_frequencies(s);
+  const double ur_min = o.speed_min * std::sqrt(s.mu), ur_max = o.speed_max * std::sqrt(s.mu);
+  // k_red = 2 w / U_r: cover the sweep's speeds for frequencies 0.05 w_1 ... 2 w_2
+  const double k_hi = 4.0 * w[1] / ur_min, k_lo = 0.1 * w[0] / ur_max;
+  const int n = 8 * o.speeds;
+  std::vector<double> ks(n);
+  for (int i = 0; i < n; ++i) ks[i] = k_hi * std::pow(k_lo / k_hi, double(i) / (n - 1));
+  std::vector<std::vector<cplx>> lam(2);
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector2cd l = vg_eigenvalues(s, gaf, ks[i]);
+    if (i == 0) {
+      if (l(0).real() < l(1).real()) std::swap(l(0), l(1)); // branch 0: the lower frequency (larger lambda)
+    } else if (std::abs(l(0) - lam[0].back()) + std::abs(l(1) - lam[1].back()) >
+               std::abs(l(1) - lam[0].back()) + std::abs(l(0) - lam[1].back())) {
+      std::swap(l(0), l(1));
+    }
+    lam[0].push_back(l(0)), lam[1].push_back(l(1));
+  }
+  r.branches.resize(2);
+  for (int b = 0; b < 2; ++b) {
+    for (int i = 0; i < n; ++i) {
+      if (lam[b][i].real() <= 0) continue; // no real frequency
+      const BranchPoint p = vg_point(s, gaf, ks[i], lam[b][i]);
+      if (p.speed_index >= o.speed_min && p.speed_index <= o.speed_max) r.branches[b].push_back(p);
+    }
+    // upward g crossings as the speed grows (k falls): bisection in k
+    for (int i = 1; i < n; ++i) {
+      const cplx l0 = lam[b][i - 1], l1 = lam[b][i];
+      if (l0.real() <= 0 || l1.real() <= 0) continue;
+      const double g0 = l0.imag() / l0.real(), g1 = l1.imag() / l1.real();
+      if (!(g0 < 0 && g1 >= 0)) continue;
+      double klo = ks[i], khi = ks[i - 1]; // g(khi) < 0 <= g(klo)
+      cplx llo = l1, lhi = l0;
+      BranchPoint best = vg_point(s, gaf, klo, llo);
+      for (int it = 0; it < 200; ++it) {
+        const double km = 0.5 * (klo + khi);
+        const Eigen::Vector2cd l = vg_eigenvalues(s, gaf, km);
+        const cplx guess = 0.5 * (llo + lhi);
+        const cplx lm = std::abs(l(0) - guess) < std::abs(l(1) - guess) ? l(0) : l(1);
+        if (lm.imag() / lm.real() < 0) khi = km, lhi = lm;
+        else klo = km, llo = lm;
+        const BranchPoint a = vg_point(s, gaf, klo, llo), c = vg_point(s, gaf, khi, lhi);
+        best = a;
+        if (std::abs(a.speed_index - c.speed_index) < o.speed_tol * a.speed_index) break;
+      }
+      if (best.frequency_ratio < kMinFrequency) continue;
+      if (best.speed_index < o.speed_min || best.speed_index > o.speed_max) continue;
+      r.flutter.push_back({b, best.speed_index, best.reduced_speed, best.frequency_ratio, best.k_red, best.extrapolated});
+    }
+  }
+  return r;
+}
+
+FlutterResult solve_pk(const TypicalSection &s, const GafTable &gaf, const FlutterOptions &o) {
+  FlutterResult r;
+  r.method = "pk";
+  const auto w = structural_frequencies(s);
+  const double sq = std::sqrt(s.mu);
+  r.branches.resize(2);
+  for (int b = 0; b < 2; ++b) {
+    std::vector<cplx> ps;
+    std::vector<double> vs;
+    for (int i = 0; i < o.speeds; ++i) {
+      const double v = o.speed_min + (o.speed_max - o.speed_min) * i / std::max(1, o.speeds - 1);
+      cplx guess = ps.empty() ? cplx(0.0, w[b]) : ps.back();
+      if (ps.size() >= 2) guess = ps.back() + (ps.back() - ps[ps.size() - 2]) * (v - vs.back()) / (vs.back() - vs[vs.size() - 2]);
+      double k = 0;
+      cplx p;
+      try {
+        p = pk_eigenvalue(s, gaf, v * sq, guess, &k);
+      } catch (const std::exception &) {
+        break; // the branch is lost (no matched k): stop tracking it
+      }
+      BranchPoint bp;
+      bp.speed_index = v, bp.reduced_speed = v * sq, bp.frequency_ratio = p.imag(), bp.k_red = k;
+      bp.damping = clamp_damping(p.real(), p.imag());
+      bp.extrapolated = outside(gaf, k);
+      r.branches[b].push_back(bp);
+      // an upward zero crossing of Re p at a frequency > 0: bisection in speed
+      if (!ps.empty() && ps.back().real() <= 0 && p.real() > 0 && p.imag() > kMinFrequency &&
+          ps.back().imag() > kMinFrequency) {
+        double lo = vs.back(), hi = v;
+        cplx plo = ps.back(), phi = p;
+        while (hi - lo > o.speed_tol * hi) {
+          const double m = 0.5 * (lo + hi);
+          const cplx pm = pk_eigenvalue(s, gaf, m * sq, 0.5 * (plo + phi), nullptr);
+          if (pm.real() <= 0) lo = m, plo = pm;
+          else hi = m, phi = pm;
+        }
+        double kf = 0;
+        const cplx pf = pk_eigenvalue(s, gaf, lo * sq, plo, &kf);
+        r.flutter.push_back({b, lo, lo * sq, pf.imag(), kf, outside(gaf, kf)});
+      }
+      ps.push_back(p), vs.push_back(v);
+    }
+  }
+  return r;
+}
+
+} // namespace
+
+std::vector<double> structural_frequencies(const TypicalSection &s) {
+  const Eigen::Matrix2d m = s.mass().real(), k = s.stiffness().real();
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix2d> es(k, m);
+  std::vector<double> w = {std::sqrt(es.eigenvalues()(0)), std::sqrt(es.eigenvalues()(1))};
+  std::sort(w.begin(), w.end());
+  return w;
+}
+
+cplx pk_eigenvalue(const TypicalSection &s, const GafTable &gaf, double u_r, cplx p0, double *k_red) {
+  const Matrix2c minv = s.mass().inverse(), k = s.stiffness();
+  const double q = u_r * u_r / (2.0 * M_PI * s.mu);
+  cplx p = p0;
+  for (int it = 0; it < 200; ++it) {
+    const double kr = 2.0 * std::max(0.0, p.imag()) / u_r;
+    const Matrix2c a = section_aero_matrix(gaf.at(kr));
+    Eigen::Matrix4cd c = Eigen::Matrix4cd::Zero();
+    c.block<2, 2>(0, 2) = Matrix2c::Identity();
+    c.block<2, 2>(2, 0) = -minv * (k - q * a);
+    Eigen::ComplexEigenSolver<Eigen::Matrix4cd> es(c, false);
+    cplx best = es.eigenvalues()(0);
+    for (int j = 1; j < 4; ++j) {
+      const cplx e = es.eigenvalues()(j);
+      // e^{i w t}: the root of the aerodynamics at +k has Im p >= 0
+      const bool e_ok = e.imag() > -1e-9, b_ok = best.imag() > -1e-9;
+      if ((e_ok && !b_ok) || (e_ok == b_ok && std::abs(e - p) < std::abs(best - p))) best = e;
+    }
+    const double change = std::abs(best - p);
+    p = best;
+    if (change < 1e-12 * (1.0 + std::abs(p)) && it > 0) {
+      if (k_red) *k_red = 2.0 * std::max(0.0, p.imag()) / u_r;
+      return p;
+    }
+  }
+  throw std::runtime_error("p-k: no matched reduced frequency at U/(b w_alpha) = " + std::to_string(u_r));
+}
+
+double divergence_speed_index(const TypicalSection &s, const GafTable &gaf) {
+  const Eigen::Matrix2d a = section_aero_matrix(gaf.at(0.0)).real(), k = s.stiffness().real();
+  // det(K - q A) = det K - q (k11 a22 + k22 a11 - k12 a21 - k21 a12) + q^2 det A
+  const double c0 = k.determinant(), c2 = a.determinant();
+  const double c1 = -(k(0, 0) * a(1, 1) + k(1, 1) * a(0, 0) - k(0, 1) * a(1, 0) - k(1, 0) * a(0, 1));
+  std::vector<double> roots;
+  if (std::abs(c2) < 1e-14 * (std::abs(c1) + std::abs(c0))) {
+    if (c1 != 0) roots.push_back(-c0 / c1);
+  } else {
+    const double disc = c1 * c1 - 4.0 * c2 * c0;
+    if (disc >= 0) {
+      roots.push_back((-c1 + std::sqrt(disc)) / (2.0 * c2));
+      roots.push_back((-c1 - std::sqrt(disc)) / (2.0 * c2));
+    }
+  }
+  double best = -1;
+  for (double q : roots)
+    if (q > 0 && (best < 0 || q < best)) best = q;
+  return best < 0 ? -1.0 : std::sqrt(2.0 * M_PI * best); // V^2 = U_r^2/mu = 2 pi q
+}
+
+FlutterResult solve_flutter(const TypicalSection &s, const GafTable &gaf, const FlutterOptions &o) {
+  check_typical_section(s);
+  if (!(o.speed_min > 0 && o.speed_max > o.speed_min) || o.speeds < 3)
+    throw std::invalid_argument("flutter: speed range " + std::to_string(o.speed_min) + "," +
+                                std::to_string(o.speed_max) + " with " + std::to_string(o.speeds) +
+                                " points (need 0 < min < max, >= 3 points)");
+  FlutterResult r = o.method == FlutterMethod::PK ? solve_pk(s, gaf, o) : solve_k(s, gaf, o);
+  std::sort(r.flutter.begin(), r.flutter.end(), [](const auto &x, const auto &y) { return x.speed_index < y.speed_index; });
+  const double vd = divergence_speed_index(s, gaf);
+  r.divergence_speed_index = vd > 0 && vd <= o.speed_max ? vd : -1.0;
+  return r;
+}
+
+} // namespace sdeu
