@@ -8,7 +8,7 @@ project(sdeu LANGUAGES C CXX)
 # sub-commands) is built twice, against the real and the complex PETSc 3.18.
 # The two PETSc flavours share symbol names, so every executable links one:
 #   sdeu-real    : grid, steady, unsteady   (no complex arithmetic)
-#   sdeu-complex : lfd                      (complex amplitudes)
+#   sdeu-complex : lfd, flutter             (complex amplitudes)
 #   sdeu         : the command users call; it runs the right one of the two.
 
 set(CMAKE_CXX_STANDARD 17)
@@ -56,7 +56,7 @@ file(GLOB SDEU_PETSC_REAL_SOURCES CONFIGURE_DEPENDS
   src/cli/app_unsteady.cpp src/cli/app_summary.cpp)
 file(GLOB SDEU_PETSC_COMPLEX_SOURCES CONFIGURE_DEPENDS
   jacobian/shifted_operator.cpp src/solvers/lfd_*.cpp precond/frequency_sweep_solver.cpp precond/solution_space_guess.cpp
-  src/cli/app_lfd.cpp)
+  src/cli/app_lfd.cpp src/cli/app_flutter.cpp)
 
 function(sdeu_petsc_flavour flavour)
   set(pcdir ${PETSC_ARCH_DIR}/x86_64-linux-gnu-${flavour}/lib/pkgconfig)

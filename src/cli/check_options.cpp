@@ -37,13 +37,15 @@ unsigned command_bit(const std::string &command) {
   if (command == "lfd") return kCmdLfd | kCmdSteady;
   if (command == "unsteady") return kCmdUnsteady | kCmdSteady;
   if (command == "run" || command == "summary") return kCmdRun;
+  if (command == "flutter") return kCmdFlutter | kCmdLfd | kCmdSteady;
   return 0;
 }
 
 // "lfd, unsteady and run"
 std::string command_names(unsigned mask) {
   static const std::pair<unsigned, const char *> names[] = {
-      {kCmdGrid, "grid"}, {kCmdSteady, "steady"}, {kCmdLfd, "lfd"}, {kCmdUnsteady, "unsteady"}, {kCmdRun, "run"}};
+      {kCmdGrid, "grid"}, {kCmdSteady, "steady"}, {kCmdLfd, "lfd"}, {kCmdUnsteady, "unsteady"}, {kCmdRun, "run"},
+      {kCmdFlutter, "flutter"}};
   std::vector<std::string> list;
   for (const auto &n : names)
     if (mask & n.first) list.push_back(n.second);
@@ -62,7 +64,7 @@ PetscErrorCode check_command_line(const AppContext &ctx) {
   const unsigned allowed = command_bit(ctx.command) | command_bit(ctx.caller);
   // solver options (KSP, PC, ...) by their prefix
   static const std::pair<const char *, unsigned> solver_of[] = {
-      {"-steady_", kCmdSteady | kCmdRun}, {"-lfd_", kCmdLfd | kCmdRun}, {"-unsteady_", kCmdUnsteady}};
+      {"-steady_", kCmdSteady | kCmdRun}, {"-lfd_", kCmdLfd | kCmdRun | kCmdFlutter}, {"-unsteady_", kCmdUnsteady}};
   for (int i = 1; i < ctx.argc; ++i) {
     const OptionInfo *o = find_option(ctx.argv[i]);
     if (!o) {

@@ -2,7 +2,8 @@
 // the program built against the PETSc flavour it needs (the two flavours
 // share symbol names and cannot live in one executable):
 //   grid, steady, unsteady -> sdeu-real     (real arithmetic only)
-//   lfd                    -> sdeu-complex  (complex amplitudes)
+//   lfd, flutter           -> sdeu-complex  (complex amplitudes; flutter runs
+//                             the steady solve in sdeu-real as lfd does)
 //   run                    -> steady, then lfd, then the figures and summary
 #include <cstdio>
 #include <cstdlib>
@@ -27,7 +28,8 @@ void usage(std::FILE *out) {
                "  steady    mean flow by Newton-Krylov; writes steady.json, cp, state, VTK\n"
                "  lfd       linear frequency-domain loads (complex); writes lfd.json, cp, VTK\n"
                "  unsteady  nonlinear time-domain reference (dual time stepping)\n"
-               "  run       steady + lfd + figures and summary of a case\n\n"
+               "  run       steady + lfd + figures and summary of a case\n"
+               "  flutter   typical-section flutter from the GAFs over Mach (steady + lfd per Mach)\n\n"
                "A positional CASE.opts is read as a PETSc options file; options on the\n"
                "command line override it. Solver options take the prefixes -steady_,\n"
                "-lfd_ and -unsteady_ (e.g. -steady_pc_type lu, -lfd_ksp_monitor).\n\n"
@@ -71,7 +73,7 @@ int main(int argc, char **argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   const std::string dir = program_dir();
   if (cmd == "grid" || cmd == "steady" || cmd == "unsteady") return run_program(dir + "/sdeu-real", args);
-  if (cmd == "lfd") return run_program(dir + "/sdeu-complex", args);
+  if (cmd == "lfd" || cmd == "flutter") return run_program(dir + "/sdeu-complex", args);
   if (cmd == "run") {
     // run = steady (real) -> lfd (complex) -> figures; each stage its own
     // process, told that it is a stage of run (it accepts run's options)
@@ -87,7 +89,7 @@ int main(int argc, char **argv) {
     stage[0] = "summary";
     return run_program(dir + "/sdeu-real", stage);
   }
-  std::fprintf(stderr, "sdeu: unknown command '%s' (commands: grid, steady, lfd, unsteady, run; see sdeu --help)\n",
+  std::fprintf(stderr, "sdeu: unknown command '%s' (commands: grid, steady, lfd, unsteady, run, flutter; see sdeu --help)\n",
                cmd.c_str());
   return 2;
 }

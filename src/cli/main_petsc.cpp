@@ -97,6 +97,7 @@ int main(int argc, char **argv) {
     if (ctx.command == "grid") ierr = sdeu::app_grid(ctx);
 #if defined(PETSC_USE_COMPLEX)
     else if (ctx.command == "lfd") ierr = sdeu::app_lfd(ctx);
+    else if (ctx.command == "flutter") ierr = sdeu::app_flutter(ctx);
 #else
     else if (ctx.command == "steady") ierr = sdeu::app_steady(ctx);
     else if (ctx.command == "unsteady") ierr = sdeu::app_unsteady(ctx);

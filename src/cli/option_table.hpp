@@ -11,9 +11,9 @@
 namespace sdeu {
 
 enum CommandMask : unsigned {
-  kCmdGrid = 1u, kCmdSteady = 2u, kCmdLfd = 4u, kCmdUnsteady = 8u, kCmdRun = 16u,
-  kCmdFlow = kCmdSteady | kCmdLfd | kCmdUnsteady | kCmdRun,
-  kCmdAll = 31u,
+  kCmdGrid = 1u, kCmdSteady = 2u, kCmdLfd = 4u, kCmdUnsteady = 8u, kCmdRun = 16u, kCmdFlutter = 32u,
+  kCmdFlow = kCmdSteady | kCmdLfd | kCmdUnsteady | kCmdRun | kCmdFlutter,
+  kCmdAll = 63u,
 };
 
 struct OptionInfo {

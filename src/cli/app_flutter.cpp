@@ -1,0 +1,266 @@
+// `sdeu flutter`: flutter speed and frequency of a typical section (pitch-
+// plunge, solvers/flutter_model.hpp) from sdeu's GAFs, over Mach numbers.
+// Per Mach number M of -flutter_mach:
+//   1. the lfd sub-command itself (app_lfd) with -mach M, the modes
+//      plunge,pitch about the elastic axis x/c = (1 + a)/2 and the k list,
+//      in <output_dir>/mach_M; it runs `sdeu-real steady` first, as `sdeu lfd`
+//      does when steady.state is missing (ensure_steady_state);
+//   2. the flutter solution (solvers/flutter_solver.hpp) on the spline of
+//      lfd_gaf.txt; unless -flutter_k_red is given, the k interval holding
+//      k_f is refined (two more k at its thirds, a second lfd sweep) and the
+//      solution repeated on the merged list;
+// then flutter.json, summary.txt and the figures (scripts/plot_flutter.py).
+// A Mach number whose steady or lfd solve fails is reported and skipped.
+#include <sys/stat.h>
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "cli/app_common.hpp"
+#include "cli/options.hpp"
+#include "physics/theodorsen.hpp"
+#include "solvers/flutter_report.hpp"
+
+namespace sdeu {
+
+namespace {
+
+// the first sweep: dense at the low k of transonic flutter, up to the
+// apparent-mass range of the pitch branch at low speed
+const std::vector<double> kDefaultK = {0, 0.025, 0.05, 0.075, 0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0, 1.5, 2.0, 3.0};
+
+struct FlutterCase {
+  TypicalSection section;
+  FlutterOptions solve;
+  std::string method = "pk", aero = "sdeu";
+  std::vector<double> machs, k_red;
+  bool refine = true, plots = true;
+};
+
+PetscErrorCode read_flutter_options(FlutterCase *c) {
+  TypicalSection &s = c->section;
+  std::vector<double> damping, range;
+  PetscFunctionBeginUser;
+  PetscCall(opt::get_real("-flutter_a", &s.a, -4.0, 4.0));
+  PetscCall(opt::get_real("-flutter_xalpha", &s.x_alpha, -4.0, 4.0));
+  PetscCall(opt::get_real("-flutter_ralpha2", &s.r_alpha2, 0.0, 100.0, true));
+  PetscCall(opt::get_real("-flutter_omega_ratio", &s.omega_ratio, 0.0, 100.0, true));
+  PetscCall(opt::get_real("-flutter_mu", &s.mu, 0.0, 1e6, true));
+  PetscCall(opt::get_real_list("-flutter_damping", &damping, 0.0, 1.0));
+  PetscCheck(damping.empty() || damping.size() == 2, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
+             "option -flutter_damping takes g_h,g_alpha (got %zu values)", damping.size());
+  if (damping.size() == 2) s.g_h = damping[0], s.g_alpha = damping[1];
+  PetscCall(opt::get_choice("-flutter_method", {"pk", "k"}, &c->method));
+  PetscCall(opt::get_choice("-flutter_aero", {"sdeu", "theodorsen"}, &c->aero));
+  c->solve.method = c->method == "k" ? FlutterMethod::K : FlutterMethod::PK;
+  c->solve.speed_min = 0.05, c->solve.speed_max = 2.0, c->solve.speeds = 400;
+  PetscCall(opt::get_real_list("-flutter_speed_range", &range, 0.0, 1e3));
+  PetscCheck(range.empty() || (range.size() == 2 && range[0] > 0 && range[1] > range[0]), PETSC_COMM_WORLD,
+             PETSC_ERR_USER_INPUT, "option -flutter_speed_range takes VMIN,VMAX with 0 < VMIN < VMAX (speed index)");
+  if (range.size() == 2) c->solve.speed_min = range[0], c->solve.speed_max = range[1];
+  PetscCall(opt::get_int("-flutter_speeds", &c->solve.speeds, 3, 100000));
+  double mach = 0.5;
+  PetscCall(opt::get_real("-mach", &mach, 0.0, 10.0, true));
+  c->machs = {mach};
+  PetscCall(opt::get_real_list("-flutter_mach", &c->machs, 0.0, 10.0));
+  for (double m : c->machs) PetscCheck(m > 0, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "option -flutter_mach: Mach %g is not > 0", m);
+  c->k_red = kDefaultK;
+  c->refine = !opt::has("-flutter_k_red");
+  PetscCall(opt::get_real_list("-flutter_k_red", &c->k_red, 0.0, 50.0));
+  PetscCheck(c->k_red.size() >= 2, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
+             "option -flutter_k_red: at least 2 reduced frequencies are needed for the spline (got %zu)", c->k_red.size());
+  PetscCall(opt::get_bool("-flutter_refine", &c->refine));
+  PetscCall(opt::get_bool("-flutter_plots", &c->plots));
+  PetscCall(guarded(PETSC_COMM_WORLD, [&] { check_typical_section(s); }));
+  PetscFunctionReturn(0);
+}
+
+std::string list_text(const std::vector<double> &v) {
+  std::string s;
+  char buf[32];
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    std::snprintf(buf, sizeof buf, "%.10g", v[i]);
+    s += (i ? "," : "") + std::string(buf);
+  }
+  return s;
+}
+
+// The options one Mach number's stages see: in this process's options
+// database (for app_lfd) and on the steady stage's command line (ctx.argv,
+// read by ensure_steady_state).
+struct StageOptions {
+  std::vector<std::string> text;
+  std::vector<char *> argv;
+};
+
+PetscErrorCode set_stage_options(AppContext &ctx, const std::vector<std::pair<std::string, std::string>> &kv,
+                                 const std::vector<std::string> &base, StageOptions *so) {
+  PetscFunctionBeginUser;
+  so->text = base;
+  for (const auto &[k, v] : kv) {
+    PetscCall(PetscOptionsSetValue(nullptr, k.c_str(), v.c_str()));
+    so->text.push_back(k), so->text.push_back(v);
+  }
+  so->argv.clear();
+  for (auto &t : so->text) so->argv.push_back(const_cast<char *>(t.c_str()));
+  so->argv.push_back(nullptr);
+  ctx.argc = int(so->argv.size()) - 1;
+  ctx.argv = so->argv.data();
+  PetscFunctionReturn(0);
+}
+
+// One lfd sweep (and the steady solve before it when the state is missing)
+PetscErrorCode run_lfd(AppContext &ctx, const std::vector<double> &ks, const std::vector<std::string> &base,
+                       const std::vector<std::pair<std::string, std::string>> &common, StageOptions *so) {
+  auto kv = common;
+  kv.push_back({"-lfd_k_red", list_text(ks)});
+  PetscFunctionBeginUser;
+  PetscCall(set_stage_options(ctx, kv, base, so));
+  PetscCall(app_lfd(ctx));
+  PetscFunctionReturn(0);
+}
+
+std::string read_text(const std::string &path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// lfd_gaf.txt of the second sweep plus the data lines of the first
+void merge_gaf_files(const std::string &dir) {
+  std::string merged = read_text(dir + "/lfd_gaf.txt");
+  std::istringstream first(read_text(dir + "/lfd_gaf_first_sweep.txt"));
+  std::string line;
+  while (std::getline(first, line))
+    if (!line.empty() && line[0] != '#') merged += line + "\n";
+  write_file_atomically(dir + "/lfd_gaf.txt", merged);
+}
+
+// Theodorsen's incompressible GAFs (physics/theodorsen.hpp) on 301 points
+// of [0, the largest k of the list]: the reference of -flutter_aero theodorsen
+GafTable theodorsen_table(const FlutterCase &c) {
+  std::vector<double> ks;
+  std::vector<Matrix2c> qs;
+  const double k_max = *std::max_element(c.k_red.begin(), c.k_red.end());
+  for (int i = 0; i <= 300; ++i) {
+    const TheodorsenGaf g = theodorsen_gaf(k_max * i / 300.0, c.section.pitch_axis());
+    Matrix2c q;
+    q << g.q[0][0], g.q[0][1], g.q[1][0], g.q[1][1];
+    ks.push_back(k_max * i / 300.0), qs.push_back(q);
+  }
+  return GafTable(ks, qs);
+}
+
+PetscErrorCode flutter_at_mach(AppContext &ctx, const FlutterCase &c, double mach, const std::vector<std::string> &base,
+                               FlutterMachResult *out) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  StageOptions so;
+  char pa[32], mt[32];
+  std::snprintf(pa, sizeof pa, "%.10g", c.section.pitch_axis());
+  std::snprintf(mt, sizeof mt, "%.10g", mach);
+  const std::vector<std::pair<std::string, std::string>> common = {
+      {"-mach", mt}, {"-pitch_axis", pa}, {"-moment_axis", pa}, {"-lfd_modes", "plunge,pitch"},
+      {"-output_dir", ctx.output_dir}};
+  PetscFunctionBeginUser;
+  out->mach = mach;
+  out->k_red = c.k_red;
+  if (c.aero == "theodorsen") {
+    PetscCall(guarded(ctx.comm, [&] { out->result = solve_flutter(c.section, theodorsen_table(c), c.solve); }));
+    out->seconds_total = std::chrono::duration<double>(clock::now() - t0).count();
+    PetscFunctionReturn(0);
+  }
+  PetscCall(run_lfd(ctx, c.k_red, base, common, &so));
+  const std::string dir = ctx.output_dir;
+  PetscCall(guarded(ctx.comm, [&] { out->result = solve_flutter(c.section, read_gaf_file(dir + "/lfd_gaf.txt"), c.solve); }));
+  if (c.refine && !out->result.flutter.empty()) {
+    // the k interval of the list holding k_f, cut in thirds
+    const double kf = out->result.flutter.front().k_red;
+    std::vector<double> extra;
+    for (std::size_t i = 0; i + 1 < c.k_red.size(); ++i)
+      if (c.k_red[i] <= kf && kf <= c.k_red[i + 1]) {
+        const double h = c.k_red[i + 1] - c.k_red[i];
+        extra = {c.k_red[i] + h / 3.0, c.k_red[i] + 2.0 * h / 3.0};
+      }
+    if (!extra.empty()) {
+      out->speed_index_before_refinement = out->result.flutter.front().speed_index;
+      PetscCheck(std::rename((dir + "/lfd_gaf.txt").c_str(), (dir + "/lfd_gaf_first_sweep.txt").c_str()) == 0,
+                 ctx.comm, PETSC_ERR_FILE_WRITE, "cannot rename %s/lfd_gaf.txt", dir.c_str());
+      std::rename((dir + "/lfd.json").c_str(), (dir + "/lfd_first_sweep.json").c_str());
+      PetscCall(run_lfd(ctx, extra, base, common, &so));
+      PetscCall(guarded(ctx.comm, [&] {
+        merge_gaf_files(dir);
+        out->result = solve_flutter(c.section, read_gaf_file(dir + "/lfd_gaf.txt"), c.solve);
+      }));
+      out->k_red.insert(out->k_red.end(), extra.begin(), extra.end());
+    }
+  }
+  out->seconds_total = std::chrono::duration<double>(clock::now() - t0).count();
+  PetscFunctionReturn(0);
+}
+
+} // namespace
+
+PetscErrorCode app_flutter(AppContext &ctx) {
+  FlutterCase c;
+  std::vector<FlutterMachResult> results;
+  PetscFunctionBeginUser;
+  PetscCall(read_flutter_options(&c));
+  if (!opt::has("-lfd_write_vtk")) PetscCall(PetscOptionsSetValue(nullptr, "-lfd_write_vtk", "false"));
+  const std::string top = ctx.output_dir;
+  const std::vector<std::string> base(ctx.argv, ctx.argv + ctx.argc); // argv[0] and the user's options
+  char **user_argv = ctx.argv;
+  const int user_argc = ctx.argc;
+  if (!ctx.caller.size()) ctx.caller = "flutter"; // the stages accept flutter's options
+  for (double mach : c.machs) {
+    char tag[48];
+    std::snprintf(tag, sizeof tag, "/mach_%.4g", mach);
+    ctx.output_dir = top + tag;
+    FlutterMachResult r;
+    r.mach = mach;
+    if (!ctx.quiet) PetscCall(PetscPrintf(ctx.comm, "sdeu flutter: Mach %g in %s\n", mach, ctx.output_dir.c_str()));
+    const PetscErrorCode ierr = flutter_at_mach(ctx, c, mach, base, &r);
+    if (ierr) {
+      r.status = "failed (steady, lfd or flutter solve; see the messages above)";
+      r.result = FlutterResult{};
+      r.result.method = c.method;
+      PetscCall(PetscPrintf(ctx.comm, "sdeu flutter: Mach %g failed; going on with the other Mach numbers\n", mach));
+    } else if (!ctx.quiet) {
+      if (r.result.flutter.empty())
+        PetscCall(PetscPrintf(ctx.comm, "sdeu flutter: Mach %g: no flutter for speed index %g ... %g\n", mach,
+                              c.solve.speed_min, c.solve.speed_max));
+      else
+        PetscCall(PetscPrintf(ctx.comm, "sdeu flutter: Mach %g: V_f = %.5f, w_f/w_alpha = %.5f, k_f = %.5f (%.1f s)\n",
+                              mach, r.result.flutter.front().speed_index, r.result.flutter.front().frequency_ratio,
+                              r.result.flutter.front().k_red, r.seconds_total));
+      if (r.result.divergence_speed_index > 0)
+        PetscCall(PetscPrintf(ctx.comm, "sdeu flutter: Mach %g: divergence at V = %.5f\n", mach,
+                              r.result.divergence_speed_index));
+    }
+    results.push_back(r);
+  }
+  ctx.output_dir = top;
+  ctx.argv = user_argv, ctx.argc = user_argc;
+  PetscCall(write_json(ctx, "flutter.json", flutter_json(ctx.case_name, c.section, c.method, results)));
+  const std::string summary = flutter_summary(ctx.case_name, c.section, c.method, results);
+  PetscCall(guarded(ctx.comm, [&] { write_file_atomically(top + "/summary.txt", summary); }));
+  if (!ctx.quiet) PetscCall(PetscPrintf(ctx.comm, "\n%s", summary.c_str()));
+  if (c.plots) {
+    const std::string cmd = std::string("python3 '") + SDEU_SCRIPTS_DIR + "/plot_flutter.py' '" + top + "'";
+    const int rc = std::system(cmd.c_str());
+    PetscCheck(rc == 0, ctx.comm, PETSC_ERR_LIB, "plot_flutter.py failed (exit %d) on %s", WEXITSTATUS(rc), top.c_str());
+  }
+  bool any = false;
+  for (const auto &r : results) any = any || r.status == "ok";
+  PetscCheck(any, ctx.comm, PETSC_ERR_NOT_CONVERGED, "sdeu flutter: every Mach number failed");
+  PetscFunctionReturn(0);
+}
+
+} // namespace sdeu

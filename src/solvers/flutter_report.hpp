@@ -1,0 +1,29 @@
+// flutter.json and summary.txt of `sdeu flutter` (PETSc-free): the flutter
+// point of every Mach number, the branches (damping and frequency against
+// speed, for the V-g / V-f figures of scripts/plot_flutter.py) and the
+// Mach numbers whose steady or frequency-domain solve failed.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "io/json.hpp"
+#include "solvers/flutter_solver.hpp"
+
+namespace sdeu {
+
+struct FlutterMachResult {
+  double mach = 0;
+  std::string status = "ok"; // or what failed
+  FlutterResult result;
+  std::vector<double> k_red;          // the reduced frequencies computed
+  double speed_index_before_refinement = -1; // V_f on the first k list (< 0: none)
+  double seconds_lfd = 0, seconds_total = 0;
+};
+
+Json flutter_json(const std::string &case_name, const TypicalSection &s, const std::string &method,
+                  const std::vector<FlutterMachResult> &machs);
+std::string flutter_summary(const std::string &case_name, const TypicalSection &s, const std::string &method,
+                            const std::vector<FlutterMachResult> &machs);
+
+} // namespace sdeu
