@@ -117,12 +117,15 @@ PetscErrorCode set_stage_options(AppContext &ctx, const std::vector<std::pair<st
 
 // One lfd sweep (and the steady solve before it when the state is missing)
 PetscErrorCode run_lfd(AppContext &ctx, const std::vector<double> &ks, const std::vector<std::string> &base,
-                       const std::vector<std::pair<std::string, std::string>> &common, StageOptions *so) {
+                       const std::vector<std::pair<std::string, std::string>> &common, StageOptions *so,
+                       double *seconds) {
   auto kv = common;
   kv.push_back({"-lfd_k_red", list_text(ks)});
+  const auto t0 = std::chrono::steady_clock::now();
   PetscFunctionBeginUser;
   PetscCall(set_stage_options(ctx, kv, base, so));
   PetscCall(app_lfd(ctx));
+  *seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   PetscFunctionReturn(0);
 }
 
@@ -177,7 +180,7 @@ PetscErrorCode flutter_at_mach(AppContext &ctx, const FlutterCase &c, double mac
     out->seconds_total = std::chrono::duration<double>(clock::now() - t0).count();
     PetscFunctionReturn(0);
   }
-  PetscCall(run_lfd(ctx, c.k_red, base, common, &so));
+  PetscCall(run_lfd(ctx, c.k_red, base, common, &so, &out->seconds_lfd));
   const std::string dir = ctx.output_dir;
   PetscCall(guarded(ctx.comm, [&] { out->result = solve_flutter(c.section, read_gaf_file(dir + "/lfd_gaf.txt"), c.solve); }));
   if (c.refine && !out->result.flutter.empty()) {
@@ -194,7 +197,7 @@ PetscErrorCode flutter_at_mach(AppContext &ctx, const FlutterCase &c, double mac
       PetscCheck(std::rename((dir + "/lfd_gaf.txt").c_str(), (dir + "/lfd_gaf_first_sweep.txt").c_str()) == 0,
                  ctx.comm, PETSC_ERR_FILE_WRITE, "cannot rename %s/lfd_gaf.txt", dir.c_str());
       std::rename((dir + "/lfd.json").c_str(), (dir + "/lfd_first_sweep.json").c_str());
-      PetscCall(run_lfd(ctx, extra, base, common, &so));
+      PetscCall(run_lfd(ctx, extra, base, common, &so, &out->seconds_lfd));
       PetscCall(guarded(ctx.comm, [&] {
         merge_gaf_files(dir);
         out->result = solve_flutter(c.section, read_gaf_file(dir + "/lfd_gaf.txt"), c.solve);

@@ -186,7 +186,9 @@ PetscErrorCode app_lfd(AppContext &ctx) {
   LfdOptions o;
   bool vtk_output = true;
   PetscFunctionBeginUser;
-  PetscCall(PetscLogStageRegister("FrequencyDomain", &stage));
+  // registered once per process: sdeu flutter runs lfd once per Mach number
+  PetscCall(PetscLogStageGetId("FrequencyDomain", &stage));
+  if (stage < 0) PetscCall(PetscLogStageRegister("FrequencyDomain", &stage));
   PetscCall(PetscLogStagePush(stage));
   PetscCall(make_case_grid(ctx, &grid));
   PetscCall(read_flow_spec(&flow));

@@ -86,8 +86,8 @@ std::string flutter_summary(const std::string &case_name, const TypicalSection &
   std::snprintf(line, sizeof line, "typical section: a = %g, x_alpha = %g, r_alpha^2 = %g, w_h/w_alpha = %g, mu = %g, g_h = %g, g_alpha = %g\n",
                 s.a, s.x_alpha, s.r_alpha2, s.omega_ratio, s.mu, s.g_h, s.g_alpha);
   os << line;
-  os << "V_f = U_f/(b w_alpha sqrt(mu)); k_f = w c/U on the chord; dV: change of V_f from the k-list refinement\n\n";
-  os << "  Mach     V_f   U_f/(b w_a)  w_f/w_a     k_f  branch  V_div        dV   lfd s  total s  status\n";
+  os << "V_f = U_f/(b w_alpha sqrt(mu)); k_f = w c/U on the chord; dV: change of V_f from the k-list refinement; flow s: the steady and lfd solves\n\n";
+  os << "  Mach     V_f   U_f/(b w_a)  w_f/w_a     k_f  branch  V_div        dV  flow s  total s  status\n";
   for (const auto &m : machs) {
     const bool has = !m.result.flutter.empty();
     const FlutterPoint f = has ? m.result.flutter.front() : FlutterPoint{};
