@@ -7,8 +7,9 @@
 //      does when steady.state is missing (ensure_steady_state);
 //   2. the flutter solution (solvers/flutter_solver.hpp) on the spline of
 //      lfd_gaf.txt; unless -flutter_k_red is given, the k interval holding
-//      k_f is refined (two more k at its thirds, a second lfd sweep) and the
-//      solution repeated on the merged list;
+//      k_f is refined (two more k at its thirds, another lfd sweep) and the
+//      solution repeated on the merged list, until V_f changes by less than
+//      -flutter_refine_tol (at most 3 passes);
 // then flutter.json, summary.txt and the figures (scripts/plot_flutter.py).
 // A Mach number whose steady or lfd solve fails is reported and skipped.
 #include <sys/stat.h>
@@ -17,6 +18,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <cstdio>
 #include <fstream>
@@ -41,6 +43,7 @@ struct FlutterCase {
   std::string method = "pk", aero = "sdeu";
   std::vector<double> machs, k_red;
   bool refine = true, plots = true;
+  double refine_tol = 2e-3;
 };
 
 PetscErrorCode read_flutter_options(FlutterCase *c) {
@@ -76,6 +79,7 @@ PetscErrorCode read_flutter_options(FlutterCase *c) {
   PetscCheck(c->k_red.size() >= 2, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
              "option -flutter_k_red: at least 2 reduced frequencies are needed for the spline (got %zu)", c->k_red.size());
   PetscCall(opt::get_bool("-flutter_refine", &c->refine));
+  PetscCall(opt::get_real("-flutter_refine_tol", &c->refine_tol, 0.0, 1.0, true));
   PetscCall(opt::get_bool("-flutter_plots", &c->plots));
   PetscCall(guarded(PETSC_COMM_WORLD, [&] { check_typical_section(s); }));
   PetscFunctionReturn(0);
@@ -136,10 +140,10 @@ std::string read_text(const std::string &path) {
   return ss.str();
 }
 
-// lfd_gaf.txt of the second sweep plus the data lines of the first
+// lfd_gaf.txt of the last sweep plus the data lines of the earlier ones
 void merge_gaf_files(const std::string &dir) {
   std::string merged = read_text(dir + "/lfd_gaf.txt");
-  std::istringstream first(read_text(dir + "/lfd_gaf_first_sweep.txt"));
+  std::istringstream first(read_text(dir + "/lfd_gaf_previous.txt"));
   std::string line;
   while (std::getline(first, line))
     if (!line.empty() && line[0] != '#') merged += line + "\n";
@@ -183,27 +187,30 @@ PetscErrorCode flutter_at_mach(AppContext &ctx, const FlutterCase &c, double mac
   PetscCall(run_lfd(ctx, c.k_red, base, common, &so, &out->seconds_lfd));
   const std::string dir = ctx.output_dir;
   PetscCall(guarded(ctx.comm, [&] { out->result = solve_flutter(c.section, read_gaf_file(dir + "/lfd_gaf.txt"), c.solve); }));
-  if (c.refine && !out->result.flutter.empty()) {
-    // the k interval of the list holding k_f, cut in thirds
-    const double kf = out->result.flutter.front().k_red;
-    std::vector<double> extra;
-    for (std::size_t i = 0; i + 1 < c.k_red.size(); ++i)
-      if (c.k_red[i] <= kf && kf <= c.k_red[i + 1]) {
-        const double h = c.k_red[i + 1] - c.k_red[i];
-        extra = {c.k_red[i] + h / 3.0, c.k_red[i] + 2.0 * h / 3.0};
+  // refinement passes: the k interval holding k_f cut in thirds, until V_f
+  // changes by less than -flutter_refine_tol (relative) or after 3 passes
+  for (int pass = 0; c.refine && pass < 3 && !out->result.flutter.empty(); ++pass) {
+    const double kf = out->result.flutter.front().k_red, vf = out->result.flutter.front().speed_index;
+    std::vector<double> ks = out->k_red, extra;
+    std::sort(ks.begin(), ks.end());
+    for (std::size_t i = 0; i + 1 < ks.size(); ++i)
+      if (ks[i] <= kf && kf <= ks[i + 1]) {
+        const double h = ks[i + 1] - ks[i];
+        extra = {ks[i] + h / 3.0, ks[i] + 2.0 * h / 3.0};
       }
-    if (!extra.empty()) {
-      out->speed_index_before_refinement = out->result.flutter.front().speed_index;
-      PetscCheck(std::rename((dir + "/lfd_gaf.txt").c_str(), (dir + "/lfd_gaf_first_sweep.txt").c_str()) == 0,
-                 ctx.comm, PETSC_ERR_FILE_WRITE, "cannot rename %s/lfd_gaf.txt", dir.c_str());
-      std::rename((dir + "/lfd.json").c_str(), (dir + "/lfd_first_sweep.json").c_str());
-      PetscCall(run_lfd(ctx, extra, base, common, &so, &out->seconds_lfd));
-      PetscCall(guarded(ctx.comm, [&] {
-        merge_gaf_files(dir);
-        out->result = solve_flutter(c.section, read_gaf_file(dir + "/lfd_gaf.txt"), c.solve);
-      }));
-      out->k_red.insert(out->k_red.end(), extra.begin(), extra.end());
-    }
+    if (extra.empty()) break; // k_f outside the list: reported as extrapolated
+    out->speed_index_before_refinement = vf;
+    PetscCheck(std::rename((dir + "/lfd_gaf.txt").c_str(), (dir + "/lfd_gaf_previous.txt").c_str()) == 0,
+               ctx.comm, PETSC_ERR_FILE_WRITE, "cannot rename %s/lfd_gaf.txt", dir.c_str());
+    std::rename((dir + "/lfd.json").c_str(), (dir + "/lfd_sweep" + std::to_string(pass) + ".json").c_str());
+    PetscCall(run_lfd(ctx, extra, base, common, &so, &out->seconds_lfd));
+    PetscCall(guarded(ctx.comm, [&] {
+      merge_gaf_files(dir);
+      out->result = solve_flutter(c.section, read_gaf_file(dir + "/lfd_gaf.txt"), c.solve);
+    }));
+    out->k_red.insert(out->k_red.end(), extra.begin(), extra.end());
+    out->refinement_passes = pass + 1;
+    if (out->result.flutter.empty() || std::abs(out->result.flutter.front().speed_index - vf) < c.refine_tol * vf) break;
   }
   out->seconds_total = std::chrono::duration<double>(clock::now() - t0).count();
   PetscFunctionReturn(0);

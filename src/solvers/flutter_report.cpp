@@ -69,7 +69,8 @@ Json flutter_json(const std::string &case_name, const TypicalSection &s, const s
       br.push(jb);
     }
     e["branches"] = br;
-    e["seconds_lfd"] = m.seconds_lfd;
+    e["refinement_passes"] = m.refinement_passes;
+    e["seconds_flow"] = m.seconds_lfd;
     e["seconds_total"] = m.seconds_total;
     list.push(e);
   }
@@ -86,7 +87,7 @@ std::string flutter_summary(const std::string &case_name, const TypicalSection &
   std::snprintf(line, sizeof line, "typical section: a = %g, x_alpha = %g, r_alpha^2 = %g, w_h/w_alpha = %g, mu = %g, g_h = %g, g_alpha = %g\n",
                 s.a, s.x_alpha, s.r_alpha2, s.omega_ratio, s.mu, s.g_h, s.g_alpha);
   os << line;
-  os << "V_f = U_f/(b w_alpha sqrt(mu)); k_f = w c/U on the chord; dV: change of V_f from the k-list refinement; flow s: the steady and lfd solves\n\n";
+  os << "V_f = U_f/(b w_alpha sqrt(mu)); k_f = w c/U on the chord; dV: change of V_f in the last k-list refinement; flow s: the steady and lfd solves\n\n";
   os << "  Mach     V_f   U_f/(b w_a)  w_f/w_a     k_f  branch  V_div        dV  flow s  total s  status\n";
   for (const auto &m : machs) {
     const bool has = !m.result.flutter.empty();

@@ -17,7 +17,8 @@ struct FlutterMachResult {
   std::string status = "ok"; // or what failed
   FlutterResult result;
   std::vector<double> k_red;          // the reduced frequencies computed
-  double speed_index_before_refinement = -1; // V_f on the first k list (< 0: none)
+  double speed_index_before_refinement = -1; // V_f before the last refinement pass (< 0: none)
+  int refinement_passes = 0;
   double seconds_lfd = 0, seconds_total = 0;
 };
 

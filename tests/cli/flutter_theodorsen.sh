@@ -10,9 +10,10 @@
 # 1 + 0.77 t/c = 1.046 of the lift slope, less what the coarse grid's
 # dissipation takes off). Loads larger by 1 + e lower the flutter dynamic
 # pressure by about e, the speed by about e/2: about 2 %. Asserted: V_f within
-# 2 %, w_f within 3 % of the Theodorsen solution. A GAF conversion off by the
-# chord/semichord factor in one coupling term moves V_f by about 4 %
-# (tests/test_flutter.cpp), so it fails here.
+# 2 %, w_f within 3 % of the Theodorsen solution. Both runs share the GAF ->
+# section conversion (checked in tests/test_flutter.cpp); this test checks
+# sdeu's GAFs and how flutter asks for them: the modes plunge (per chord, up)
+# and pitch about x/c = (1 + a)/2, their order in lfd_gaf.txt, k on the chord.
 # Also: p-k and k (V-g) agree within 0.5 % on sdeu's GAFs; the default k list
 # with its refinement around k_f gives the same point as the explicit list; a
 # failing Mach number (here Mach 5: a supersonic C-grid case the far-field
@@ -50,7 +51,7 @@ need("speed index = reduced speed / sqrt(mu)", abs(pp["speed_index"] * 20 ** 0.5
 m = k["machs"]
 need("the failing Mach 5 is reported, Mach 0.2 kept", m[0]["status"] == "ok" and m[1]["status"] != "ok"
      and [q["mach"] for q in k["points"]] == [0.2])
-need("refinement added two k_red near k_f", len(m[0]["k_red_computed"]) == 19
+need("refinement added k_red near k_f", len(m[0]["k_red_computed"]) == 17 + 2 * m[0]["refinement_passes"] >= 19
      and abs(m[0]["speed_index_before_refinement"] / kp["speed_index"] - 1) < 0.01)
 need("V-g and boundary figures", __import__("os").path.exists("pk/flutter_vg_mach0.2.png")
      and __import__("os").path.exists("pk/flutter_boundary.png"))
