@@ -14,6 +14,10 @@
 # section conversion (checked in tests/test_flutter.cpp); this test checks
 # sdeu's GAFs and how flutter asks for them: the modes plunge (per chord, up)
 # and pitch about x/c = (1 + a)/2, their order in lfd_gaf.txt, k on the chord.
+# Checked by breaking them: the pitch axis at x/c = 1 + a fails the runs;
+# on this test's GAFs, plunge taken as positive down gives no flutter at all,
+# Q_plunge,pitch and Q_pitch,plunge halved give V_f +7 %, w_f -26 %. (A
+# transposed GAF matrix gives the same flutter determinant: not detectable.)
 # Also: p-k and k (V-g) agree within 0.5 % on sdeu's GAFs; the default k list
 # with its refinement around k_f gives the same point as the explicit list; a
 # failing Mach number (here Mach 5: a supersonic C-grid case the far-field
