@@ -223,6 +223,8 @@ PetscErrorCode app_flutter(AppContext &ctx) {
   std::vector<FlutterMachResult> results;
   PetscFunctionBeginUser;
   PetscCall(read_flutter_options(&c));
+  // a misspelled option is an error now, not after the first steady solve
+  PetscCall(check_options_used(ctx, nullptr));
   if (!opt::has("-lfd_write_vtk")) PetscCall(PetscOptionsSetValue(nullptr, "-lfd_write_vtk", "false"));
   const std::string top = ctx.output_dir;
   const std::vector<std::string> base(ctx.argv, ctx.argv + ctx.argc); // argv[0] and the user's options
@@ -267,6 +269,7 @@ PetscErrorCode app_flutter(AppContext &ctx) {
     const int rc = std::system(cmd.c_str());
     PetscCheck(rc == 0, ctx.comm, PETSC_ERR_LIB, "plot_flutter.py failed (exit %d) on %s", WEXITSTATUS(rc), top.c_str());
   }
+  PetscCall(check_options_used(ctx, nullptr, true));
   bool any = false;
   for (const auto &r : results) any = any || r.status == "ok";
   PetscCheck(any, ctx.comm, PETSC_ERR_NOT_CONVERGED, "sdeu flutter: every Mach number failed");

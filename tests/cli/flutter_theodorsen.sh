@@ -27,6 +27,10 @@ source "$(dirname "$0")/lib.bash"
 SEC="-flutter_a -0.2 -flutter_xalpha 0.1 -flutter_ralpha2 0.24 -flutter_omega_ratio 0.4 -flutter_mu 20 -quiet"
 GRID="-grid_airfoil naca0006 -grid_ni 120 -grid_ni_wake 16 -grid_nj 24 -farfield_vortex true"
 LFD="-lfd_jacobian compact -lfd_ksp_type fbcgs -lfd_stack_modes true -lfd_ilu_precision half"
+fails_within "a mass matrix that is not positive definite" 5 "ralpha2.*must exceed x_alpha\^2" \
+  "$SDEU" flutter $SEC -flutter_xalpha 0.6 -mach 0.2 -output_dir bad
+fails_within "a misspelled option, before any solve" 5 "unknown option -flutter_mahc; did you mean -flutter_mach" \
+  "$SDEU" flutter $SEC $GRID -flutter_mahc 0.3 -mach 0.2 -output_dir bad
 expect_ok "theodorsen reference" "$SDEU" flutter $SEC -mach 0.2 -output_dir theo -flutter_plots false \
   -flutter_aero theodorsen -flutter_speed_range 0.2,0.8
 expect_ok "sdeu p-k, explicit k list" "$SDEU" flutter $SEC $GRID $LFD -mach 0.2 -output_dir pk \
