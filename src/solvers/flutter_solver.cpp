@@ -21,14 +21,20 @@ double clamp_damping(double re, double im) {
 
 bool outside(const GafTable &gaf, double k) { return k < gaf.k_min() - 1e-12 || k > gaf.k_max() + 1e-12; }
 
-// eigenvalues lambda of K_s^-1 [M_s + A(k)/(2 pi mu kb^2)] (k method)
-Eigen::Vector2cd vg_eigenvalues(const TypicalSection &s, const GafTable &gaf, double k_red) {
+// eigenvalues lambda of K_s^-1 [M_s + A(k)/(2 pi mu kb^2)] (k method), and
+// their unit eigenvectors (the mode shapes, for following the branches)
+Eigen::Vector2cd vg_eigenvalues(const TypicalSection &s, const GafTable &gaf, double k_red,
+                                Matrix2c *vectors = nullptr) {
   const double kb = 0.5 * k_red;
   const Matrix2c a = section_aero_matrix(gaf.at(k_red));
   const Matrix2c m = s.mass() + a / (2.0 * M_PI * s.mu * kb * kb);
-  Eigen::ComplexEigenSolver<Matrix2c> es(s.stiffness().inverse() * m, false);
+  Eigen::ComplexEigenSolver<Matrix2c> es(s.stiffness().inverse() * m, vectors != nullptr);
+  if (vectors) *vectors = es.eigenvectors().colwise().normalized();
   return es.eigenvalues();
 }
+
+// modal assurance criterion |u^H v|^2 (unit vectors): 1 for the same shape
+double mac(const Eigen::Vector2cd &u, const Eigen::Vector2cd &v) { return std::norm(u.dot(v)); }
 
 BranchPoint vg_point(const TypicalSection &s, const GafTable &gaf, double k_red, cplx lambda) {
   BranchPoint b;
@@ -51,15 +57,17 @@ FlutterResult solve_k(const TypicalSection &s, const GafTable &gaf, const Flutte
   const int n = 8 * o.speeds;
   std::vector<double> ks(n);
   for (int i = 0; i < n; ++i) ks[i] = k_hi * std::pow(k_lo / k_hi, double(i) / (n - 1));
+  // branches followed by their mode shapes (MAC to the previous k), which
+  // stay apart where the two lambda pass close to each other
   std::vector<std::vector<cplx>> lam(2);
+  Matrix2c shapes, previous;
   for (int i = 0; i < n; ++i) {
-    Eigen::Vector2cd l = vg_eigenvalues(s, gaf, ks[i]);
-    if (i == 0) {
-      if (l(0).real() < l(1).real()) std::swap(l(0), l(1)); // branch 0: the lower frequency (larger lambda)
-    } else if (std::abs(l(0) - lam[0].back()) + std::abs(l(1) - lam[1].back()) >
-               std::abs(l(1) - lam[0].back()) + std::abs(l(0) - lam[1].back())) {
-      std::swap(l(0), l(1));
-    }
+    Eigen::Vector2cd l = vg_eigenvalues(s, gaf, ks[i], &shapes);
+    const bool swap = i == 0 ? l(0).real() < l(1).real() // branch 0: the lower frequency (larger lambda)
+                             : mac(previous.col(0), shapes.col(0)) + mac(previous.col(1), shapes.col(1)) <
+                                   mac(previous.col(0), shapes.col(1)) + mac(previous.col(1), shapes.col(0));
+    if (swap) std::swap(l(0), l(1)), shapes.col(0).swap(shapes.col(1));
+    previous = shapes;
     lam[0].push_back(l(0)), lam[1].push_back(l(1));
   }
   r.branches.resize(2);
