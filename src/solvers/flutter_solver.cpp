@@ -133,17 +133,22 @@ FlutterResult solve_pk(const TypicalSection &s, const GafTable &gaf, const Flutt
       // an upward zero crossing of Re p at a frequency > 0: bisection in speed
       if (!ps.empty() && ps.back().real() <= 0 && p.real() > 0 && p.imag() > kMinFrequency &&
           ps.back().imag() > kMinFrequency) {
-        double lo = vs.back(), hi = v;
+        double lo = vs.back(), hi = v, kf = k;
         cplx plo = ps.back(), phi = p;
-        while (hi - lo > o.speed_tol * hi) {
-          const double m = 0.5 * (lo + hi);
-          const cplx pm = pk_eigenvalue(s, gaf, m * sq, 0.5 * (plo + phi), nullptr);
-          if (pm.real() <= 0) lo = m, plo = pm;
-          else hi = m, phi = pm;
+        try {
+          while (hi - lo > o.speed_tol * hi) {
+            const double m = 0.5 * (lo + hi);
+            const cplx pm = pk_eigenvalue(s, gaf, m * sq, 0.5 * (plo + phi), nullptr);
+            if (pm.real() <= 0) lo = m, plo = pm;
+            else hi = m, phi = pm;
+          }
+          plo = pk_eigenvalue(s, gaf, lo * sq, plo, &kf);
+        } catch (const std::exception &) {
+          // no matched k inside the bracket: the crossing by linear interpolation of Re p
+          const double t = -plo.real() / (phi.real() - plo.real());
+          lo = lo + t * (hi - lo), plo = plo + t * (phi - plo), kf = 2.0 * plo.imag() / (lo * sq);
         }
-        double kf = 0;
-        const cplx pf = pk_eigenvalue(s, gaf, lo * sq, plo, &kf);
-        r.flutter.push_back({b, lo, lo * sq, pf.imag(), kf, outside(gaf, kf)});
+        r.flutter.push_back({b, lo, lo * sq, plo.imag(), kf, outside(gaf, kf)});
       }
       ps.push_back(p), vs.push_back(v);
     }
