@@ -1,10 +1,12 @@
 // Cost of the spatial discretization per cell: residual evaluation and
-// exact Jacobian blocks (forward AD over the face stencil), for the 2D path
+// exact Jacobian blocks (the chain rule through the face state, beside the
+// full forward AD over the face stencil it replaced), for the 2D path
 // and for the same grid extruded into one 3D layer (the 3D path the LANN
 // wing will take). Prints microseconds per cell and the 3D/2D ratio,
 // measured side by side in one run.
 //
 //   ./build/bench/bench_core_residual [ni nj]
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -43,13 +45,19 @@ template <int D> void measure(const Grid &grid, const char *label, double *res_u
   for (std::size_t i = 0; i < q.size(); ++i) q[i] *= 1.0 + 1e-3 * std::sin(0.37 * i); // not uniform
   double sink = 0.0;
   const double tr = seconds_per_call([&] { residual<D>(conn, s, geo, q.data(), R.data()); sink += R[0]; });
-  const double tj = seconds_per_call([&] {
-    for_each_face_jacobian<D>(conn, s, geo, q.data(), [&](std::size_t, const FaceJacobian<D> &J) { sink += J.dF[1](0, 0); });
-  });
+  auto take = [&](std::size_t, const FaceJacobian<D> &J) { sink += J.dF[1](0, 0); };
+  // the chain rule and the full-AD reference alternately, best of three each
+  double tj = 1e30, ta = 1e30;
+  for (int rep = 0; rep < 3; ++rep) {
+    tj = std::min(tj, seconds_per_call([&] { for_each_face_jacobian<D>(conn, s, geo, q.data(), take); }, 0.3));
+    ta = std::min(ta, seconds_per_call([&] { for_each_face_jacobian_full_ad<D>(conn, s, geo, q.data(), take); }, 0.3));
+  }
   *res_us = 1e6 * tr / conn.cells;
   *jac_us = 1e6 * tj / conn.cells;
-  std::printf("%-28s %8zu cells %8zu faces   residual %7.3f us/cell   Jacobian blocks %7.3f us/cell   (%g)\n", label,
-              conn.cells, conn.faces.size(), *res_us, *jac_us, sink * 0.0);
+  std::printf("%-28s %8zu cells %8zu faces   residual %7.3f us/cell   Jacobian blocks %7.3f us/cell"
+              "   (full AD %7.3f us/cell, %.2fx)%s\n",
+              label, conn.cells, conn.faces.size(), *res_us, *jac_us, 1e6 * ta / conn.cells, ta / tj,
+              sink == 12345.678 ? " " : "");
 }
 
 std::string cpu_model() {

@@ -2,7 +2,10 @@
 // kernel that makes the residual (physics/residual.hpp: MUSCL with the van
 // Albada limiter and its derivative, Roe with the Harten–Yee correction,
 // every boundary state). A face flux depends on its stencil (LL, L, R, RR);
-// one AD pass with 4·NV derivatives gives ∂F/∂q for all four cells.
+// the reference is one AD pass with 4·NV derivatives for all four cells; the
+// assembly takes the chain rule through the face state instead (Roe flux by
+// AD with 2·NV derivatives, times the reconstruction's derivatives by hand),
+// the same blocks to round-off at a fraction of the cost.
 //
 // R_L gets +F, R_R gets −F, so row L of ∂R/∂q gets +∂F/∂q_c and row R gets
 // −∂F/∂q_c for every stencil cell c. The callback receives the blocks; the
@@ -14,6 +17,7 @@
 #include <unsupported/Eigen/AutoDiff>
 #include <vector>
 
+#include "jacobian/muscl_jacobian.hpp"
 #include "physics/residual.hpp"
 
 namespace sdeu {
@@ -26,42 +30,129 @@ template <int D> struct FaceJacobian {
   State<double, D> F;       // the flux itself
 };
 
-// One AD pass per face. NC = 4 stencil cells for MUSCL; NC = 2 (L, R) for the
-// first-order scheme, whose flux does not see LL and RR: half the derivatives.
-template <int D, int NC, class Visit>
-void for_each_face_jacobian_nc(const Connectivity &conn, const Scheme<D> &s, const Geometry<double> &g, const double *q,
-                               Visit &&visit) {
+// One face by forward AD of the whole face kernel (face_flux), K·NV
+// derivatives: the stencil slots first .. first+K−1 (0..3 = LL, L, R, RR)
+// are seeded, the blocks of the others are zero. `outer`: the scheme sees LL
+// and RR (MUSCL); passed as constants where they are not seeded.
+template <int D, int K>
+void face_jacobian_by_ad(const Face &f, const Scheme<D> &s, const Geometry<double> &g, std::size_t fi,
+                         const double *q, double gamma, int first, bool outer, FaceJacobian<D> &J) {
   constexpr int NV = D + 2;
-  constexpr int first = NC == 4 ? 0 : 1; // stencil slots 0..3 = LL, L, R, RR
-  using Deriv = Eigen::Matrix<double, NC * NV, 1>;
+  using Deriv = Eigen::Matrix<double, K * NV, 1>;
   using AD = Eigen::AutoDiffScalar<Deriv>;
+  State<AD, D> st[4];
+  for (int k = 0; k < 4; ++k) {
+    if (f.cell[k] == kNoCell) continue;
+    const bool seeded = k >= first && k < first + K;
+    for (int m = 0; m < NV; ++m)
+      st[k][m] = seeded ? AD(q[NV * f.cell[k] + m], K * NV, (k - first) * NV + m) : AD(q[NV * f.cell[k] + m]);
+  }
+  const Point<AD> S{{AD(g.area[fi][0]), AD(g.area[fi][1]), AD(g.area[fi][2])}};
+  const AD gf(g.grid_flux[fi]);
+  const bool ll = outer && f.cell[0] != kNoCell, rr = outer && f.cell[3] != kNoCell;
+  const State<AD, D> F = face_flux<D, AD>(s, f.boundary, ll ? &st[0] : nullptr, st[1],
+                                          f.cell[2] != kNoCell ? &st[2] : nullptr, rr ? &st[3] : nullptr, S, gf,
+                                          s.limiter_eps[fi], promote_state<D, AD>(far_stream<D, double>(s, fi, gamma)));
+  for (int m = 0; m < NV; ++m) {
+    J.F[m] = F[m].value();
+    const Deriv &d = F[m].derivatives();
+    const bool empty = d.size() == 0; // a flux component independent of q
+    for (int k = 0; k < 4; ++k)
+      for (int n = 0; n < NV; ++n)
+        J.dF[k](m, n) = (empty || k < first || k >= first + K) ? 0.0 : d[(k - first) * NV + n];
+  }
+}
+
+// The stencil cells a face's blocks refer to: NC = 4 (MUSCL) all four, NC = 2
+// (first order) L and R only.
+template <int D, int NC> void set_face_cells(const Face &f, FaceJacobian<D> &J) {
+  J.cell = f.cell;
+  if (NC == 2) J.cell[0] = J.cell[3] = kNoCell;
+}
+
+// The reference: one AD pass per face through the whole face kernel, 4·NV
+// derivatives (NC = 4) or 2·NV (NC = 2, the first-order flux does not see LL
+// and RR). Kept for the tests and the bench, which hold the chain rule
+// below against it.
+template <int D, int NC, class Visit>
+void for_each_face_jacobian_full_ad_nc(const Connectivity &conn, const Scheme<D> &s, const Geometry<double> &g,
+                                       const double *q, Visit &&visit) {
   FaceJacobian<D> J;
   // Γ of the far-field vortex held at its value: these blocks are ∂F/∂q at
   // fixed Γ, the coupling through Γ is the rank-one term of vortex_coupling.hpp
   const double gamma = circulation<D, double>(conn, s, g, q);
   for (std::size_t fi = 0; fi < conn.faces.size(); ++fi) {
     const Face &f = conn.faces[fi];
-    State<AD, D> st[4];
-    for (int k = first; k < first + NC; ++k) {
-      if (f.cell[k] == kNoCell) continue;
-      for (int m = 0; m < NV; ++m) st[k][m] = AD(q[NV * f.cell[k] + m], NC * NV, (k - first) * NV + m);
-    }
-    const Point<AD> S{{AD(g.area[fi][0]), AD(g.area[fi][1]), AD(g.area[fi][2])}};
-    const AD gf(g.grid_flux[fi]);
-    const bool ll = NC == 4 && f.cell[0] != kNoCell, rr = NC == 4 && f.cell[3] != kNoCell;
-    const State<AD, D> F = face_flux<D, AD>(s, f.boundary, ll ? &st[0] : nullptr, st[1],
-                                            f.cell[2] != kNoCell ? &st[2] : nullptr, rr ? &st[3] : nullptr, S, gf,
-                                            s.limiter_eps[fi], promote_state<D, AD>(far_stream<D, double>(s, fi, gamma)));
-    J.cell = f.cell;
-    if (NC == 2) J.cell[0] = J.cell[3] = kNoCell;
-    for (int m = 0; m < NV; ++m) {
-      J.F[m] = F[m].value();
-      const Deriv &d = F[m].derivatives();
-      const bool empty = d.size() == 0; // a flux component independent of q
-      for (int k = 0; k < 4; ++k)
-        for (int n = 0; n < NV; ++n)
-          J.dF[k](m, n) = (empty || k < first || k >= first + NC) ? 0.0 : d[(k - first) * NV + n];
-    }
+    set_face_cells<D, NC>(f, J);
+    face_jacobian_by_ad<D, NC>(f, s, g, fi, q, gamma, NC == 4 ? 0 : 1, NC == 4, J);
+    visit(fi, J);
+  }
+}
+
+// An interior face by the chain rule: F = |S| F_Roe(q_left, q_right), the
+// face states of the reconstruction (muscl_jacobian.hpp),
+//
+//   ∂F/∂q_LL = A_l ∂q_left/∂q_LL,                ∂F/∂q_RR = A_r ∂q_right/∂q_RR,
+//   ∂F/∂q_L  = A_l ∂q_left/∂q_L + A_r ∂q_right/∂q_L,   likewise q_R,
+//
+// with A_l, A_r = ∂F/∂(q_left, q_right) from one AD pass of the Roe flux with
+// 2·NV derivatives (the reconstruction, whose derivatives are block diagonal,
+// stays out of the AD).
+template <int D, int NC>
+void interior_face_jacobian(const Face &f, const Scheme<D> &s, const Geometry<double> &g, std::size_t fi,
+                            const double *q, FaceJacobian<D> &J) {
+  constexpr int NV = D + 2;
+  using Deriv = Eigen::Matrix<double, 2 * NV, 1>;
+  using AD = Eigen::AutoDiffScalar<Deriv>;
+  const bool ll = NC == 4 && f.cell[0] != kNoCell, rr = NC == 4 && f.cell[3] != kNoCell;
+  const State<double, D> qL = load_state<D>(q, f.cell[1]), qR = load_state<D>(q, f.cell[2]);
+  State<double, D> qLL, qRR, q_left, q_right;
+  if (ll) qLL = load_state<D>(q, f.cell[0]);
+  if (rr) qRR = load_state<D>(q, f.cell[3]);
+  const State<double, D> &eps = s.limiter_eps[fi];
+  q_left = ll ? muscl_face_state<D>(qLL, qL, qR, s.muscl, eps) : muscl_face_state_one_sided<D>(qL, qR, s.muscl);
+  q_right = rr ? muscl_face_state<D>(qRR, qR, qL, s.muscl, eps) : muscl_face_state_one_sided<D>(qR, qL, s.muscl);
+  const MusclJacobian<D> left = ll ? muscl_face_state_jacobian<D>(qLL, qL, qR, s.muscl, eps)
+                                   : muscl_face_state_one_sided_jacobian<D>(s.muscl);
+  const MusclJacobian<D> right = rr ? muscl_face_state_jacobian<D>(qRR, qR, qL, s.muscl, eps)
+                                    : muscl_face_state_one_sided_jacobian<D>(s.muscl);
+
+  State<AD, D> a, b;
+  for (int m = 0; m < NV; ++m) a[m] = AD(q_left[m], 2 * NV, m), b[m] = AD(q_right[m], 2 * NV, NV + m);
+  const FaceFrame<D, double> fr = face_frame<D, double>(g.area[fi], g.grid_flux[fi]);
+  Vector<AD, D> n;
+  for (int d = 0; d < D; ++d) n[d] = AD(fr.n[d]);
+  const State<AD, D> F = roe_flux<D>(a, b, n, AD(fr.v_n), s.gas, s.roe);
+  VariableBlock<D> Al, Ar;
+  for (int m = 0; m < NV; ++m) {
+    J.F[m] = F[m].value() * fr.area;
+    const Deriv &d = F[m].derivatives();
+    for (int k = 0; k < NV; ++k) Al(m, k) = d[k] * fr.area, Ar(m, k) = d[NV + k] * fr.area;
+  }
+  if (ll) J.dF[0].noalias() = Al * left.dm;
+  else J.dF[0].setZero();
+  J.dF[1].noalias() = Al * left.d0 + Ar * right.dp;
+  J.dF[2].noalias() = Al * left.dp + Ar * right.d0;
+  if (rr) J.dF[3].noalias() = Ar * right.dm;
+  else J.dF[3].setZero();
+}
+
+// The face blocks, the same as the reference above to round-off: interior
+// faces by the chain rule, boundary faces (the wall extrapolation, mirror and
+// far-field states; few) by AD of the whole face kernel, seeding only the
+// cells their flux sees (L, and LL of a MUSCL wall).
+template <int D, int NC, class Visit>
+void for_each_face_jacobian_nc(const Connectivity &conn, const Scheme<D> &s, const Geometry<double> &g, const double *q,
+                               Visit &&visit) {
+  FaceJacobian<D> J;
+  const double gamma = circulation<D, double>(conn, s, g, q); // Γ held fixed, as above
+  for (std::size_t fi = 0; fi < conn.faces.size(); ++fi) {
+    const Face &f = conn.faces[fi];
+    set_face_cells<D, NC>(f, J);
+    if (f.cell[2] != kNoCell) interior_face_jacobian<D, NC>(f, s, g, fi, q, J);
+    else if (NC == 4 && f.boundary == int(BoundaryKind::Wall) && f.cell[0] != kNoCell)
+      face_jacobian_by_ad<D, 2>(f, s, g, fi, q, gamma, 0, true, J);
+    else face_jacobian_by_ad<D, 1>(f, s, g, fi, q, gamma, 1, NC == 4, J);
     visit(fi, J);
   }
 }
@@ -71,6 +162,13 @@ void for_each_face_jacobian(const Connectivity &conn, const Scheme<D> &s, const 
                             Visit &&visit) {
   if (s.muscl.order == Reconstruction::FirstOrder) for_each_face_jacobian_nc<D, 2>(conn, s, g, q, visit);
   else for_each_face_jacobian_nc<D, 4>(conn, s, g, q, visit);
+}
+
+template <int D, class Visit>
+void for_each_face_jacobian_full_ad(const Connectivity &conn, const Scheme<D> &s, const Geometry<double> &g,
+                                    const double *q, Visit &&visit) {
+  if (s.muscl.order == Reconstruction::FirstOrder) for_each_face_jacobian_full_ad_nc<D, 2>(conn, s, g, q, visit);
+  else for_each_face_jacobian_full_ad_nc<D, 4>(conn, s, g, q, visit);
 }
 
 // y = (∂R/∂q) v, matrix-free from the face blocks (for tests and checks).

@@ -234,3 +234,101 @@ TEST(JacobianCsr, CompactJacobianKeepsRowSumsOnTheCompactStencil) {
   check_compact<2>(make_case<2>(test_grids::curved_box_two_blocks(8), 0.6, true, 10));
   check_compact<3>(make_case<3>(test_grids::extrude(box_with_wall(8), 0.5), 0.8, false, 11));
 }
+
+// The chain rule through the face state (flux_jacobian.hpp: Roe flux by AD,
+// reconstruction derivatives by hand) against the full AD of the face kernel,
+// face by face and block by block, to round-off relative to the face's
+// largest entry: the same matrices as before.
+template <int D> void check_chain_rule(const Case<D> &c) {
+  constexpr int NV = D + 2;
+  const auto g = compute_geometry(c.conn, c.X.data(), c.Xdot.data());
+  std::vector<FaceJacobian<D>> ref;
+  for_each_face_jacobian_full_ad<D>(c.conn, c.s, g, c.q.data(),
+                                    [&](std::size_t, const FaceJacobian<D> &J) { ref.push_back(J); });
+  ASSERT_EQ(ref.size(), c.conn.faces.size());
+  double worst = 0.0;
+  std::size_t n_faces = 0;
+  for_each_face_jacobian<D>(c.conn, c.s, g, c.q.data(), [&](std::size_t fi, const FaceJacobian<D> &J) {
+    ++n_faces;
+    const FaceJacobian<D> &R = ref[fi];
+    EXPECT_EQ(J.cell, R.cell) << "face " << fi;
+    double scale = 0.0, err = 0.0, fscale = 0.0, ferr = 0.0;
+    for (int k = 0; k < 4; ++k) {
+      scale = std::max(scale, R.dF[k].cwiseAbs().maxCoeff());
+      err = std::max(err, (J.dF[k] - R.dF[k]).cwiseAbs().maxCoeff());
+    }
+    for (int m = 0; m < NV; ++m) fscale = std::max(fscale, std::abs(R.F[m])), ferr = std::max(ferr, std::abs(J.F[m] - R.F[m]));
+    EXPECT_LE(err, 1e-13 * scale) << "face " << fi << " (boundary " << c.conn.faces[fi].boundary << ")";
+    EXPECT_LE(ferr, 1e-14 * fscale) << "face " << fi;
+    worst = std::max(worst, err / std::max(scale, 1e-300));
+  });
+  EXPECT_EQ(n_faces, ref.size());
+  std::printf("  chain rule vs full AD: worst block error / face scale = %.2e over %zu faces\n", worst, n_faces);
+}
+
+TEST(JacobianChainRule, MatchesTheFullAdFaceByFace) {
+  check_chain_rule<2>(make_case<2>(box_with_wall(12), 0.8, false, 1));
+  check_chain_rule<2>(make_case<2>(box_with_wall(12), 1.4, false, 2));
+  check_chain_rule<2>(make_case<2>(box_with_wall(12), 0.7, true, 3));
+  check_chain_rule<2>(make_case<2>(test_grids::curved_box_two_blocks(8), 0.6, true, 10));
+  auto first = make_case<2>(box_with_wall(10), 0.8, false, 4);
+  first.s.muscl.order = Reconstruction::FirstOrder;
+  check_chain_rule<2>(first);
+  auto frozen = make_case<2>(box_with_wall(12), 0.8, true, 5);
+  frozen.s.muscl.frozen_limiter = true;
+  check_chain_rule<2>(frozen);
+  for (bool moving : {false, true}) {
+    auto c = make_case<2>(box_with_wall(12), 0.7, moving, 12);
+    FlowSpec f;
+    f.mach = 0.7;
+    f.alpha_deg = 0.05 * 180.0 / M_PI;
+    set_farfield_vortex<2>(c.s, c.conn, c.X, f);
+    check_chain_rule<2>(c);
+  }
+  check_chain_rule<3>(make_case<3>(test_grids::extrude(box_with_wall(8), 0.5), 0.8, false, 5));
+  check_chain_rule<3>(make_case<3>(test_grids::extrude(box_with_wall(8), 0.5), 1.4, true, 6));
+  auto frozen3 = make_case<3>(test_grids::extrude(box_with_wall(8), 0.5), 0.8, false, 7);
+  frozen3.s.muscl.frozen_limiter = true;
+  check_chain_rule<3>(frozen3);
+  auto first3 = make_case<3>(test_grids::extrude(box_with_wall(8), 0.5), 0.8, false, 8);
+  first3.s.muscl.order = Reconstruction::FirstOrder;
+  check_chain_rule<3>(first3);
+}
+
+// The reconstruction's derivatives by hand (muscl_jacobian.hpp) against AD of
+// muscl_face_state itself, on random differences from tiny (ε dominates) to
+// O(1) (the limiter at work), exact and frozen limiter.
+template <int D> void check_muscl_jacobian(bool frozen) {
+  constexpr int NV = D + 2;
+  using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, 3 * NV, 1>>;
+  MusclOptions opt;
+  opt.frozen_limiter = frozen;
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const double size = std::pow(10.0, -4.0 + 4.0 * (trial % 5) / 4.0);
+    State<double, D> q[3], eps;
+    State<AD, D> qa[3];
+    for (int m = 0; m < NV; ++m) eps[m] = 1e-5 * (1.0 + m);
+    for (int k = 0; k < 3; ++k)
+      for (int m = 0; m < NV; ++m) {
+        q[k][m] = 1.0 + m + size * u(rng);
+        qa[k][m] = AD(q[k][m], 3 * NV, k * NV + m);
+      }
+    const MusclJacobian<D> J = muscl_face_state_jacobian<D>(q[0], q[1], q[2], opt, eps);
+    const State<AD, D> f = muscl_face_state<D>(qa[0], qa[1], qa[2], opt, eps);
+    const VariableBlock<D> *blocks[3] = {&J.dm, &J.d0, &J.dp};
+    for (int k = 0; k < 3; ++k)
+      for (int m = 0; m < NV; ++m)
+        for (int n = 0; n < NV; ++n)
+          ASSERT_NEAR((*blocks[k])(m, n), f[m].derivatives()[k * NV + n], 1e-14)
+              << "trial " << trial << " cell " << k << " (" << m << ", " << n << ")";
+  }
+}
+
+TEST(JacobianChainRule, MusclDerivativesMatchAd) {
+  for (bool frozen : {false, true}) {
+    check_muscl_jacobian<2>(frozen);
+    check_muscl_jacobian<3>(frozen);
+  }
+}

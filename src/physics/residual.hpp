@@ -80,17 +80,31 @@ template <int D, class T> State<T, D> load_state(const T *q, int cell) {
 // `q_far` is the free-stream state the far-field condition sees at this face
 // (far_stream: the free stream, or with the point-vortex correction the
 // vortex's flow there); other faces ignore it.
+// The face's area |S|, unit normal n = S/|S| and normal grid speed v_n.
+template <int D, class T> struct FaceFrame {
+  T area;
+  Vector<T, D> n;
+  T v_n;
+};
+
+template <int D, class T> FaceFrame<D, T> face_frame(const Point<T> &S, const T &grid_flux) {
+  using std::sqrt;
+  FaceFrame<D, T> fr;
+  T a2 = S[0] * S[0];
+  for (int d = 1; d < D; ++d) a2 += S[d] * S[d];
+  fr.area = sqrt(a2);
+  for (int d = 0; d < D; ++d) fr.n[d] = S[d] / fr.area;
+  fr.v_n = grid_flux / fr.area;
+  return fr;
+}
+
 template <int D, class T, class Tq = T>
 State<T, D> face_flux(const Scheme<D> &s, int boundary, const State<Tq, D> *qLL, const State<Tq, D> &qL,
                       const State<Tq, D> *qR, const State<Tq, D> *qRR, const Point<T> &S, const T &grid_flux,
                       const State<double, D> &eps, const State<T, D> &q_far) {
-  using std::sqrt;
-  T a2 = S[0] * S[0];
-  for (int d = 1; d < D; ++d) a2 += S[d] * S[d];
-  const T area = sqrt(a2);
-  Vector<T, D> n;
-  for (int d = 0; d < D; ++d) n[d] = S[d] / area;
-  const T v_n = grid_flux / area;
+  const FaceFrame<D, T> fr = face_frame<D, T>(S, grid_flux);
+  const T &area = fr.area, &v_n = fr.v_n;
+  const Vector<T, D> &n = fr.n;
 
   auto promote = [](const State<Tq, D> &a) { return promote_state<D, T>(a); };
   State<T, D> q_left, q_right;
