@@ -120,20 +120,21 @@ void interior_face_jacobian(const Face &f, const Scheme<D> &s, const Geometry<do
   State<AD, D> a, b;
   for (int m = 0; m < NV; ++m) a[m] = AD(q_left[m], 2 * NV, m), b[m] = AD(q_right[m], 2 * NV, NV + m);
   const FaceFrame<D, double> fr = face_frame<D, double>(g.area[fi], g.grid_flux[fi]);
-  Vector<AD, D> n;
-  for (int d = 0; d < D; ++d) n[d] = AD(fr.n[d]);
-  const State<AD, D> F = roe_flux<D>(a, b, n, AD(fr.v_n), s.gas, s.roe);
+  const State<AD, D> F = roe_flux<D>(a, b, fr.n, fr.v_n, s.gas, s.roe); // n, v_n plain numbers
   VariableBlock<D> Al, Ar;
   for (int m = 0; m < NV; ++m) {
     J.F[m] = F[m].value() * fr.area;
     const Deriv &d = F[m].derivatives();
     for (int k = 0; k < NV; ++k) Al(m, k) = d[k] * fr.area, Ar(m, k) = d[NV + k] * fr.area;
   }
-  if (ll) J.dF[0].noalias() = Al * left.dm;
+  using M = MusclJacobian<D>;
+  if (ll) left.right_multiply(Al, M::kBehind, J.dF[0], false);
   else J.dF[0].setZero();
-  J.dF[1].noalias() = Al * left.d0 + Ar * right.dp;
-  J.dF[2].noalias() = Al * left.dp + Ar * right.d0;
-  if (rr) J.dF[3].noalias() = Ar * right.dm;
+  left.right_multiply(Al, M::kSelf, J.dF[1], false);
+  right.right_multiply(Ar, M::kAcross, J.dF[1], true);
+  left.right_multiply(Al, M::kAcross, J.dF[2], false);
+  right.right_multiply(Ar, M::kSelf, J.dF[2], true);
+  if (rr) right.right_multiply(Ar, M::kBehind, J.dF[3], false);
   else J.dF[3].setZero();
 }
 

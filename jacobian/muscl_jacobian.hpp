@@ -32,61 +32,93 @@ namespace sdeu {
 
 template <int D> using VariableBlock = Eigen::Matrix<double, D + 2, D + 2, Eigen::RowMajor>;
 
-// ∂f/∂qm, ∂f/∂q0, ∂f/∂qp of f = muscl_face_state(qm, q0, qp, opt, eps).
+// ∂f/∂q_c of f = muscl_face_state(qm, q0, qp, opt, eps) for the cells
+// c = 0, 1, 2 (qm, q0, qp), in its block-diagonal form: a number for ρ and
+// for ρE, a D×D block for the momentum.
 template <int D> struct MusclJacobian {
-  VariableBlock<D> dm, d0, dp;
+  enum Cell { kBehind = 0, kSelf = 1, kAcross = 2 };
+  double rho[3], energy[3];
+  Eigen::Matrix<double, D, D> mom[3];
+
+  VariableBlock<D> block(int c) const {
+    VariableBlock<D> B = VariableBlock<D>::Zero();
+    B(kDensity, kDensity) = rho[c];
+    B(energy_index<D>(), energy_index<D>()) = energy[c];
+    B.template block<D, D>(kMomentum, kMomentum) = mom[c];
+    return B;
+  }
+  // out (+)= A ∂f/∂q_c for an NV×NV block A, with the zeros left out
+  void right_multiply(const VariableBlock<D> &A, int c, VariableBlock<D> &out, bool add) const {
+    constexpr int E = energy_index<D>();
+    if (add) {
+      out.col(kDensity) += rho[c] * A.col(kDensity);
+      out.col(E) += energy[c] * A.col(E);
+      out.template middleCols<D>(kMomentum) += A.template middleCols<D>(kMomentum) * mom[c];
+    } else {
+      out.col(kDensity) = rho[c] * A.col(kDensity);
+      out.col(E) = energy[c] * A.col(E);
+      out.template middleCols<D>(kMomentum).noalias() = A.template middleCols<D>(kMomentum) * mom[c];
+    }
+  }
 };
 
+// f = q0 + ½ S(a, b): ∂f/∂qm = −½ S_b, ∂f/∂q0 = I + ½(S_b − S_a), ∂f/∂qp = ½ S_a.
 template <int D>
 MusclJacobian<D> muscl_face_state_jacobian(const State<double, D> &qm, const State<double, D> &q0,
                                            const State<double, D> &qp, const MusclOptions &opt,
                                            const State<double, D> &eps) {
-  MusclJacobian<D> J;
-  J.dm.setZero();
-  J.dp.setZero();
-  J.d0.setIdentity();
-  if (opt.order == Reconstruction::FirstOrder) return J;
-  // S_a, S_b of every variable, block diagonal (scalar ρ, ρE; D×D momentum)
-  VariableBlock<D> Sa = VariableBlock<D>::Zero(), Sb = VariableBlock<D>::Zero();
+  using J_t = MusclJacobian<D>;
+  J_t J;
+  auto set_scalar = [&](double *out, double Sa, double Sb) {
+    out[J_t::kBehind] = -0.5 * Sb, out[J_t::kSelf] = 1.0 + 0.5 * (Sb - Sa), out[J_t::kAcross] = 0.5 * Sa;
+  };
+  if (opt.order == Reconstruction::FirstOrder) {
+    set_scalar(J.rho, 0.0, 0.0), set_scalar(J.energy, 0.0, 0.0);
+    for (int c = 0; c < 3; ++c) J.mom[c].setZero();
+    J.mom[J_t::kSelf].setIdentity();
+    return J;
+  }
   for (int m : {int(kDensity), energy_index<D>()}) {
     const double a = qp[m] - q0[m], b = q0[m] - qm[m], e = eps[m], den = a * a + b * b + 2.0 * e;
+    double Sa, Sb;
     if (opt.frozen_limiter) {
-      Sa(m, m) = (b * b + e) / den;
-      Sb(m, m) = (a * a + e) / den;
+      Sa = (b * b + e) / den;
+      Sb = (a * a + e) / den;
     } else {
       const double N = a * b * b + a * a * b + e * (a + b);
-      Sa(m, m) = (b * b + 2.0 * a * b + e) / den - 2.0 * a * N / (den * den);
-      Sb(m, m) = (a * a + 2.0 * a * b + e) / den - 2.0 * b * N / (den * den);
+      Sa = (b * b + 2.0 * a * b + e) / den - 2.0 * a * N / (den * den);
+      Sb = (a * a + 2.0 * a * b + e) / den - 2.0 * b * N / (den * den);
     }
+    set_scalar(m == kDensity ? J.rho : J.energy, Sa, Sb);
   }
-  double a[D], b[D], aa = 0.0, bb = 0.0;
-  for (int d = 0; d < D; ++d) {
-    a[d] = qp[kMomentum + d] - q0[kMomentum + d], b[d] = q0[kMomentum + d] - qm[kMomentum + d];
-    aa += a[d] * a[d], bb += b[d] * b[d];
+  Eigen::Matrix<double, D, 1> a, b;
+  for (int d = 0; d < D; ++d) a[d] = qp[kMomentum + d] - q0[kMomentum + d], b[d] = q0[kMomentum + d] - qm[kMomentum + d];
+  const double e = eps[kMomentum], aa = a.squaredNorm(), bb = b.squaredNorm(), den = aa + bb + 2.0 * e;
+  const double wa = (bb + e) / den, wb = (aa + e) / den;
+  using Mat = Eigen::Matrix<double, D, D>;
+  Mat Sa = wa * Mat::Identity(), Sb = wb * Mat::Identity();
+  if (!opt.frozen_limiter) {
+    Sa.noalias() += (2.0 * wa / den) * (b - a) * a.transpose();
+    Sb.noalias() += (2.0 * wb / den) * (a - b) * b.transpose();
   }
-  const double e = eps[kMomentum], den = aa + bb + 2.0 * e, wa = (bb + e) / den, wb = (aa + e) / den;
-  for (int d = 0; d < D; ++d) {
-    Sa(kMomentum + d, kMomentum + d) = wa;
-    Sb(kMomentum + d, kMomentum + d) = wb;
-    if (opt.frozen_limiter) continue;
-    for (int k = 0; k < D; ++k) {
-      Sa(kMomentum + d, kMomentum + k) += 2.0 * wa / den * (b[d] - a[d]) * a[k];
-      Sb(kMomentum + d, kMomentum + k) += 2.0 * wb / den * (a[d] - b[d]) * b[k];
-    }
-  }
-  J.dp = 0.5 * Sa;
-  J.dm = -0.5 * Sb;
-  J.d0 += 0.5 * (Sb - Sa);
+  J.mom[J_t::kBehind] = -0.5 * Sb;
+  J.mom[J_t::kSelf] = Mat::Identity() + 0.5 * (Sb - Sa);
+  J.mom[J_t::kAcross] = 0.5 * Sa;
   return J;
 }
 
 // f = muscl_face_state_one_sided(q0, qp) = ½(q0 + qp) (MUSCL), q0 (first order).
 template <int D> MusclJacobian<D> muscl_face_state_one_sided_jacobian(const MusclOptions &opt) {
-  MusclJacobian<D> J;
-  J.dm.setZero();
+  using J_t = MusclJacobian<D>;
   const bool first = opt.order == Reconstruction::FirstOrder;
-  J.d0 = (first ? 1.0 : 0.5) * VariableBlock<D>::Identity();
-  J.dp = (first ? 0.0 : 0.5) * VariableBlock<D>::Identity();
+  const double self = first ? 1.0 : 0.5, across = first ? 0.0 : 0.5;
+  J_t J;
+  J.rho[J_t::kBehind] = J.energy[J_t::kBehind] = 0.0;
+  J.rho[J_t::kSelf] = J.energy[J_t::kSelf] = self;
+  J.rho[J_t::kAcross] = J.energy[J_t::kAcross] = across;
+  J.mom[J_t::kBehind].setZero();
+  J.mom[J_t::kSelf] = self * Eigen::Matrix<double, D, D>::Identity();
+  J.mom[J_t::kAcross] = across * Eigen::Matrix<double, D, D>::Identity();
   return J;
 }
 

@@ -317,11 +317,10 @@ template <int D> void check_muscl_jacobian(bool frozen) {
       }
     const MusclJacobian<D> J = muscl_face_state_jacobian<D>(q[0], q[1], q[2], opt, eps);
     const State<AD, D> f = muscl_face_state<D>(qa[0], qa[1], qa[2], opt, eps);
-    const VariableBlock<D> *blocks[3] = {&J.dm, &J.d0, &J.dp};
     for (int k = 0; k < 3; ++k)
       for (int m = 0; m < NV; ++m)
         for (int n = 0; n < NV; ++n)
-          ASSERT_NEAR((*blocks[k])(m, n), f[m].derivatives()[k * NV + n], 1e-14)
+          ASSERT_NEAR(J.block(k)(m, n), f[m].derivatives()[k * NV + n], 1e-14)
               << "trial " << trial << " cell " << k << " (" << m << ", " << n << ")";
   }
 }

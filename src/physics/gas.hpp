@@ -64,7 +64,7 @@ template <int D, class T> T sound_speed(const Primitive<T, D> &w, const Gas &gas
   return sqrt(T(gas.gamma) * w.p / w.rho);
 }
 
-template <int D, class T> T dot(const Vector<T, D> &a, const Vector<T, D> &b) {
+template <int D, class T, class Tb> T dot(const Vector<T, D> &a, const Vector<Tb, D> &b) {
   T s = a[0] * b[0];
   for (int d = 1; d < D; ++d) s += a[d] * b[d];
   return s;

@@ -26,8 +26,10 @@ struct RoeOptions {
 
 // Physical flux through a moving face of unit normal n, relative normal
 // velocity U = u·n − v_n.
-template <int D, class T>
-State<T, D> physical_flux(const State<T, D> &q, const Primitive<T, D> &w, const Vector<T, D> &n, const T &v_n) {
+// The face geometry (n, v_n) may be of a plainer scalar Tn than the states:
+// the Jacobian blocks differentiate with respect to the states only.
+template <int D, class T, class Tn = T>
+State<T, D> physical_flux(const State<T, D> &q, const Primitive<T, D> &w, const Vector<Tn, D> &n, const Tn &v_n) {
   const T un = dot<D>(w.u, n);
   const T U = un - v_n;
   State<T, D> f;
@@ -45,8 +47,8 @@ template <class T> T harten_yee_abs(const T &z, const T &delta) {
 }
 
 // Numerical flux per unit area: multiply by |S| for the face flux.
-template <int D, class T>
-State<T, D> roe_flux(const State<T, D> &qL, const State<T, D> &qR, const Vector<T, D> &n, const T &v_n,
+template <int D, class T, class Tn = T>
+State<T, D> roe_flux(const State<T, D> &qL, const State<T, D> &qR, const Vector<Tn, D> &n, const Tn &v_n,
                      const Gas &gas, const RoeOptions &opt) {
   using std::sqrt;
   const Primitive<T, D> wL = to_primitive<D>(qL, gas), wR = to_primitive<D>(qR, gas);
