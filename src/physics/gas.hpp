@@ -32,11 +32,11 @@ template <class T, int D> struct Primitive {
 template <int D, class T> T kinetic_energy_density(const State<T, D> &q) {
   T m2 = T(0.0);
   for (int d = 0; d < D; ++d) m2 += q[kMomentum + d] * q[kMomentum + d];
-  return T(0.5) * m2 / q[kDensity];
+  return 0.5 * m2 / q[kDensity];
 }
 
 template <int D, class T> T pressure(const State<T, D> &q, const Gas &gas) {
-  return T(gas.gamma - 1.0) * (q[energy_index<D>()] - kinetic_energy_density<D>(q));
+  return (gas.gamma - 1.0) * (q[energy_index<D>()] - kinetic_energy_density<D>(q));
 }
 
 template <int D, class T> Primitive<T, D> to_primitive(const State<T, D> &q, const Gas &gas) {
@@ -61,7 +61,7 @@ template <int D, class T> State<T, D> to_conserved(const Primitive<T, D> &w, con
 
 template <int D, class T> T sound_speed(const Primitive<T, D> &w, const Gas &gas) {
   using std::sqrt;
-  return sqrt(T(gas.gamma) * w.p / w.rho);
+  return sqrt(gas.gamma * w.p / w.rho);
 }
 
 template <int D, class T, class Tb> T dot(const Vector<T, D> &a, const Vector<Tb, D> &b) {

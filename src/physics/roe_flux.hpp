@@ -11,6 +11,9 @@
 // unit-normal form), a C¹ function so that Newton and the linearised
 // system (Eq. 22) see a differentiable flux.
 //
+// Constants multiply as plain doubles (0.5 * x, not T(0.5) * x): the same
+// numbers for every T, and for AD no product with a zero derivative vector.
+//
 // A pure function of its arguments, templated on the scalar: the residual
 // (double), Jacobian blocks and grid sensitivities (AD) and complex-step
 // checks all run this one code.
@@ -43,7 +46,7 @@ State<T, D> physical_flux(const State<T, D> &q, const Primitive<T, D> &w, const 
 template <class T> T harten_yee_abs(const T &z, const T &delta) {
   const T a = abs_value(z);
   if (value(a) >= value(delta)) return a;
-  return (z * z + delta * delta) / (T(2.0) * delta);
+  return (z * z + delta * delta) / (2.0 * delta);
 }
 
 // Numerical flux per unit area: multiply by |S| for the face flux.
@@ -66,7 +69,7 @@ State<T, D> roe_flux(const State<T, D> &qL, const State<T, D> &qR, const Vector<
   }
   const T rho = sL * sR;
   const T H = wgtL * HL + wgtR * HR;
-  const T c2 = T(gas.gamma - 1.0) * (H - T(0.5) * u2);
+  const T c2 = (gas.gamma - 1.0) * (H - 0.5 * u2);
   const T c = sqrt(c2);
   const T un = dot<D>(u, n);
   const T U = un - v_n;
@@ -76,14 +79,14 @@ State<T, D> roe_flux(const State<T, D> &qL, const State<T, D> &qR, const Vector<
   Vector<T, D> du;
   for (int d = 0; d < D; ++d) du[d] = wR.u[d] - wL.u[d];
   const T dun = dot<D>(du, n);
-  const T a_minus = (dp - rho * c * dun) / (T(2.0) * c2);
-  const T a_plus = (dp + rho * c * dun) / (T(2.0) * c2);
+  const T a_minus = (dp - rho * c * dun) / (2.0 * c2);
+  const T a_plus = (dp + rho * c * dun) / (2.0 * c2);
   const T a_entropy = drho - dp / c2;
 
   // Eq. 16 with |U| smoothed over 1 % of c: a kink of δ at U = 0 (stagnation
   // points, the wake, tangential far-field faces) would make R only piecewise
   // differentiable, and finite differences of it noisy.
-  const T delta = T(opt.entropy_fix) * (sqrt(U * U + T(1e-4) * c2) + c);
+  const T delta = opt.entropy_fix * (sqrt(U * U + 1e-4 * c2) + c);
   const T l_minus = harten_yee_abs(T(U - c), delta);
   const T l_zero = harten_yee_abs(U, delta);
   const T l_plus = harten_yee_abs(T(U + c), delta);
@@ -96,11 +99,11 @@ State<T, D> roe_flux(const State<T, D> &qL, const State<T, D> &qR, const Vector<
   for (int d = 0; d < D; ++d)
     diss[kMomentum + d] = am * (u[d] - c * n[d]) + ae * u[d] + ap * (u[d] + c * n[d]) +
                           l_zero * rho * (du[d] - dun * n[d]);
-  diss[energy_index<D>()] = am * (H - un * c) + ae * T(0.5) * u2 + ap * (H + un * c) +
+  diss[energy_index<D>()] = am * (H - un * c) + ae * 0.5 * u2 + ap * (H + un * c) +
                             l_zero * rho * (udu - un * dun);
 
   State<T, D> f;
-  for (int m = 0; m < D + 2; ++m) f[m] = T(0.5) * (fL[m] + fR[m] - diss[m]);
+  for (int m = 0; m < D + 2; ++m) f[m] = 0.5 * (fL[m] + fR[m] - diss[m]);
   return f;
 }
 
