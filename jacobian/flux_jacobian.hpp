@@ -172,6 +172,26 @@ void for_each_face_jacobian_full_ad(const Connectivity &conn, const Scheme<D> &s
   else for_each_face_jacobian_full_ad_nc<D, 4>(conn, s, g, q, visit);
 }
 
+// Adds a face's blocks into a block matrix whose NV×NV blocks are stored
+// column by column (the block CSR of jacobian_csr.hpp, PETSc's BAIJ): row L
+// gets +∂F/∂q_c, row R −∂F/∂q_c. `block(r, c)` points at coupling (r, c),
+// or is null to skip it.
+template <int D, class Block> void add_face_blocks(const FaceJacobian<D> &J, Block &&block) {
+  constexpr int NV = D + 2;
+  for (int side = 1; side <= 2; ++side) {
+    const int r = J.cell[side];
+    if (r == kNoCell) continue;
+    const double sign = side == 1 ? 1.0 : -1.0;
+    for (int k = 0; k < 4; ++k) {
+      if (J.cell[k] == kNoCell) continue;
+      auto *b = block(r, J.cell[k]);
+      if (!b) continue;
+      for (int m = 0; m < NV; ++m)
+        for (int n = 0; n < NV; ++n) b[n * NV + m] += sign * J.dF[k](m, n);
+    }
+  }
+}
+
 // y = (∂R/∂q) v, matrix-free from the face blocks (for tests and checks).
 template <int D>
 std::vector<double> jacobian_times(const Connectivity &conn, const Scheme<D> &s, const Geometry<double> &g,

@@ -75,12 +75,64 @@ PetscErrorCode flow_matrix_from_csr(MPI_Comm comm, const BlockCsr &J, const Pets
   PetscFunctionReturn(0);
 }
 
+// Straight into the value array of an assembled sequential BAIJ matrix of
+// block size NV, whose structure (block CSR, sorted columns, blocks stored
+// column by column) the first assembly has fixed: per face the L and R rows'
+// stencil blocks are found in the row (at most 1 + 4·dim columns) and added
+// to, without MatSetValuesBlocked's per-call copy into row-oriented order.
+// The same sums in the same order as the general path below.
+template <int D>
+PetscErrorCode assemble_into_baij(const Connectivity &conn, const Scheme<D> &s, const Geometry<double> &g,
+                                  const double *q, const PetscScalar *diag, Mat A) {
+  constexpr int NV = D + 2, NB = NV * NV;
+  PetscInt n = 0;
+  const PetscInt *ia = nullptr, *ja = nullptr;
+  PetscBool done = PETSC_FALSE;
+  PetscScalar *a = nullptr;
+  PetscFunctionBeginUser;
+  PetscCall(MatGetRowIJ(A, 0, PETSC_FALSE, PETSC_TRUE, &n, &ia, &ja, &done));
+  PetscCheck(done && n == PetscInt(conn.cells), PETSC_COMM_SELF, PETSC_ERR_PLIB,
+             "assemble_flow_jacobian: the BAIJ structure has %" PetscInt_FMT " block rows, the grid %zu cells", n,
+             conn.cells);
+  PetscCall(MatSeqBAIJGetArray(A, &a));
+  std::fill(a, a + std::size_t(ia[n]) * NB, PetscScalar(0.0));
+  bool missing = false;
+  auto block = [&](int r, int c) -> PetscScalar * {
+    const PetscInt *first = ja + ia[r], *last = ja + ia[r + 1], *p = std::lower_bound(first, last, PetscInt(c));
+    if (p == last || *p != c) return missing = true, nullptr;
+    return a + std::size_t(p - ja) * NB;
+  };
+  for_each_face_jacobian<D>(conn, s, g, q, [&](std::size_t, const FaceJacobian<D> &J) { add_face_blocks<D>(J, block); });
+  if (diag)
+    for (std::size_t c = 0; c < conn.cells && !missing; ++c) {
+      PetscScalar *b = block(int(c), int(c));
+      if (b)
+        for (int m = 0; m < NV; ++m) b[m * NV + m] += diag[c];
+    }
+  PetscCall(MatSeqBAIJRestoreArray(A, &a));
+  PetscCall(MatRestoreRowIJ(A, 0, PETSC_FALSE, PETSC_TRUE, &n, &ia, &ja, &done));
+  PetscCheck(!missing, PETSC_COMM_SELF, PETSC_ERR_PLIB,
+             "assemble_flow_jacobian: a stencil coupling outside the matrix's structure");
+  PetscFunctionReturn(0); // the caller's MatAssemblyEnd marks the values changed (new object state)
+}
+
 template <int D>
 PetscErrorCode assemble_flow_jacobian(const Connectivity &conn, const Scheme<D> &s, const Geometry<double> &g,
                                       const double *q, const PetscScalar *diag, Mat A) {
   constexpr int NV = D + 2;
   PetscErrorCode err = 0;
   PetscFunctionBeginUser;
+  PetscBool baij = PETSC_FALSE, assembled = PETSC_FALSE;
+  PetscInt bs = 0;
+  PetscCall(PetscObjectTypeCompare((PetscObject)A, MATSEQBAIJ, &baij));
+  PetscCall(MatAssembled(A, &assembled));
+  PetscCall(MatGetBlockSize(A, &bs));
+  if (baij && assembled && bs == NV) {
+    PetscCall(assemble_into_baij<D>(conn, s, g, q, diag, A));
+    PetscCall(MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY));
+    PetscCall(MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY));
+    PetscFunctionReturn(0);
+  }
   PetscCall(MatZeroEntries(A));
   // rows {L, R} × stencil columns, row-oriented 2·NV × 4·NV
   PetscScalar v[2 * NV * 4 * NV];

@@ -50,21 +50,12 @@ void assemble_flow_jacobian(const Connectivity &conn, const Scheme<D> &s, const 
   constexpr int NV = D + 2;
   if (J.nv != NV || J.rows() != conn.cells) throw std::logic_error("assemble_flow_jacobian: pattern of another grid");
   std::fill(J.val.begin(), J.val.end(), 0.0);
-  for_each_face_jacobian<D>(conn, s, g, q, [&](std::size_t, const FaceJacobian<D> &F) {
-    for (int side = 1; side <= 2; ++side) { // row L gets +∂F/∂q_c, row R −∂F/∂q_c
-      const int r = F.cell[side];
-      if (r == kNoCell) continue;
-      const double sign = side == 1 ? 1.0 : -1.0;
-      for (int k = 0; k < 4; ++k) {
-        if (F.cell[k] == kNoCell) continue;
-        const int pos = J.find(r, F.cell[k]);
-        if (pos < 0) throw std::logic_error("assemble_flow_jacobian: stencil cell outside the pattern");
-        double *b = J.val.data() + std::size_t(pos) * NV * NV;
-        for (int m = 0; m < NV; ++m)
-          for (int n = 0; n < NV; ++n) b[n * NV + m] += sign * F.dF[k](m, n);
-      }
-    }
-  });
+  auto block = [&](int r, int c) {
+    const int pos = J.find(r, c);
+    if (pos < 0) throw std::logic_error("assemble_flow_jacobian: stencil cell outside the pattern");
+    return J.val.data() + std::size_t(pos) * NV * NV;
+  };
+  for_each_face_jacobian<D>(conn, s, g, q, [&](std::size_t, const FaceJacobian<D> &F) { add_face_blocks<D>(F, block); });
 }
 
 template void assemble_flow_jacobian<2>(const Connectivity &, const Scheme<2> &, const Geometry<double> &,

@@ -1,9 +1,11 @@
-// The steady Newton–Krylov solver: convergence to round-off with the
+// The steady Newton–Krylov solver: the Jacobian assembly straight into the
+// BAIJ values against MatSetValuesBlocked, convergence to round-off with the
 // quadratic rate of an exact Jacobian, the lift slope of the parabolic arc
 // at Mach 1.4 against linear supersonic theory, direct factorizations giving
 // the same state as GMRES + ILU, and a real-arithmetic build.
 #include <cmath>
 
+#include "jacobian/jacobian_assembly.hpp"
 #include "mesh/grid_factory.hpp"
 #include "petsc_test_main.hpp"
 #include "solvers/steady_solver.hpp"
@@ -97,5 +99,40 @@ TEST(Steady, DirectSolversGiveTheSameState) {
     for (std::size_t i = 0; i < c.q.size(); ++i) d = std::max(d, std::abs(c.q[i] - ref.q[i])), s = std::max(s, std::abs(ref.q[i]));
     EXPECT_LT(d / s, 1e-10) << pkg;
     EXPECT_NEAR(c.loads.CL, ref.loads.CL, 1e-10) << pkg;
+  }
+}
+
+// Every assembly after the first writes straight into the BAIJ values
+// (jacobian_assembly.cpp); the first goes through MatSetValuesBlocked. Both
+// give the same matrix, bit for bit, for the MUSCL Jacobian and for the
+// first-order one (whose structure, set by its first assembly, is the
+// compact stencil), with the pseudo-time diagonal.
+TEST(Assembly, StraightIntoBaijEqualsMatSetValuesBlocked) {
+  FlowSpec f;
+  f.mach = 0.8;
+  f.alpha_deg = 1.25;
+  GridSpec gs = parabolic_grid();
+  FlowProblem<2> p = make_flow_problem<2>(make_grid(gs), f);
+  std::vector<double> q = uniform_state<2>(p.conn, p.scheme.q_inf), q2 = q;
+  for (std::size_t i = 0; i < q.size(); ++i) q[i] *= 1.0 + 0.02 * std::sin(0.37 * i), q2[i] *= 1.0 + 0.01 * std::cos(0.11 * i);
+  std::vector<PetscScalar> diag(p.conn.cells);
+  for (std::size_t c = 0; c < diag.size(); ++c) diag[c] = 0.1 + 0.01 * (c % 7);
+  for (bool first_order : {false, true}) {
+    Scheme<2> s = p.scheme;
+    if (first_order) s.muscl.order = Reconstruction::FirstOrder;
+    Mat A, B;
+    PetscCallVoid(create_flow_matrix(PETSC_COMM_WORLD, p.conn, 4, "test_", &A, MATBAIJ));
+    PetscCallVoid(create_flow_matrix(PETSC_COMM_WORLD, p.conn, 4, "test_", &B, MATBAIJ));
+    PetscCallVoid(assemble_flow_jacobian<2>(p.conn, s, p.geom, q.data(), diag.data(), A));   // general path
+    PetscCallVoid(assemble_flow_jacobian<2>(p.conn, s, p.geom, q2.data(), nullptr, B));     // general path
+    PetscCallVoid(assemble_flow_jacobian<2>(p.conn, s, p.geom, q.data(), diag.data(), B));  // straight in
+    PetscReal norm_a = 0.0, norm_d = 1.0;
+    PetscCallVoid(MatNorm(A, NORM_FROBENIUS, &norm_a));
+    PetscCallVoid(MatAXPY(B, -1.0, A, SAME_NONZERO_PATTERN));
+    PetscCallVoid(MatNorm(B, NORM_FROBENIUS, &norm_d));
+    EXPECT_GT(norm_a, 1.0);
+    EXPECT_EQ(norm_d, 0.0) << (first_order ? "first order" : "MUSCL");
+    PetscCallVoid(MatDestroy(&A));
+    PetscCallVoid(MatDestroy(&B));
   }
 }
