@@ -9,9 +9,9 @@
 // matrix, whose factorization preconditions it): one dot product and one
 // axpy per product. Both vectors by forward AD of the same face kernels.
 //
-// Grid motion moves Γ too (the wall normals and velocities):
-//   ∂Γ/∂x·x̃ and ∂Γ/∂ẋ·x̃ are gamma_motion(), and the motion source gains
-//   u·(∂Γ/∂x·x̃ + iω ∂Γ/∂ẋ·x̃).
+// Grid motion moves Γ too (the wall normals and velocities): motion_sources
+// (motion_sensitivity.hpp) takes ∂Γ/∂x·x̃ and ∂Γ/∂ẋ·x̃ from the wall faces'
+// ∂F/∂(S, g) it already has, and the motion source gains u·(∂Γ/∂x·x̃ + iω ∂Γ/∂ẋ·x̃).
 #pragma once
 
 #include <Eigen/Core>
