@@ -15,6 +15,12 @@ PetscErrorCode read_grid_spec(GridSpec *s) {
   PetscFunctionBeginUser;
   PetscCall(opt::get_string("-grid_airfoil", &s->airfoil));
   PetscCall(opt::get_string("-grid_file", &s->file));
+  PetscCall(opt::get_string("-grid_wing", &s->wing));
+  PetscCall(opt::get_int("-grid_nk", &s->nk, 3, 100000));
+  PetscCall(opt::get_int("-grid_nk_wing", &s->nk_wing, 2, 100000));
+  PetscCall(opt::get_real("-grid_span_farfield", &s->span_farfield, 0.0, 1e6, true));
+  PetscCall(opt::get_real("-grid_root_spacing", &s->root_spacing, 0.0, 1.0, true));
+  PetscCall(opt::get_real("-grid_tip_spacing", &s->tip_spacing, 0.0, 1.0, true));
   PetscCall(opt::get_int("-grid_ni", &s->ni, 4, 100000));
   PetscCall(opt::get_int("-grid_nj", &s->nj, 2, 100000));
   PetscCall(opt::get_int("-grid_ni_wake", &s->ni_wake, 1, 100000));

@@ -97,6 +97,12 @@ std::vector<double> surface_distribution(const AirfoilGeometry &g, int n, const 
     cnt[p] = std::max(1, int(std::floor(want[p])));
   }
   require(int(P) <= n, "too few surface cells (" + std::to_string(n) + ") for " + std::to_string(P) + " surface pieces");
+  if (o.equal_halves) { // lower and upper surface: n/2 cells each (pieces TE–LE, LE–TE)
+    require(P == 2 && n % 2 == 0, "equal_halves needs a sharp trailing edge and an even number of surface cells, got " +
+                                      std::to_string(n) + " cells in " + std::to_string(P) + " pieces");
+    want = {n / 2.0, n / 2.0};
+    cnt = {n / 2, n / 2};
+  }
   while (std::accumulate(cnt.begin(), cnt.end(), 0) < n) {
     std::size_t best = 0;
     for (std::size_t p = 1; p < P; ++p)

@@ -83,6 +83,9 @@ struct CGridOptions {
                                      // from the TE direction to the surface/wake normal
   double wake_control_length = 1.0;  // wall (orthogonality) control on the wake cut: full up to
                                      // this distance from the TE, cosine taper to 0 at twice it
+  bool equal_halves = false;         // (ni − 2·ni_wake)/2 cells on each side of the LE, so that
+                                     // surface node i faces node ni − i (the C-H tip sheet,
+                                     // chgrid.hpp); needs a sharp trailing edge
   int smoothing_iterations = 300;    // elliptic iteration cap; 0: algebraic grid only
   double smoothing_tolerance = 1e-5; // elliptic convergence (max move / local spacing)
   EllipticOptions elliptic;          // further smoothing settings (decay factors, relaxation,

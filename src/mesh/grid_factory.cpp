@@ -2,10 +2,12 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <sys/stat.h>
 
 #include "io/plot3d.hpp"
 #include "mesh/airfoil.hpp"
 #include "mesh/cgrid.hpp"
+#include "mesh/chgrid.hpp"
 #include "mesh/grid_quality.hpp"
 #include "mesh/hgrid.hpp"
 
@@ -80,11 +82,56 @@ void pitch_grid(Grid &g, double degrees, double x_axis) {
   }
 }
 
+std::string resolve_data_path(const std::string &path, const std::string &data_dir) {
+  struct stat st;
+  if (path.empty() || path[0] == '/' || ::stat(path.c_str(), &st) == 0) return path;
+  const std::string in_data = data_dir + "/" + path;
+  return ::stat(in_data.c_str(), &st) == 0 ? in_data : path;
+}
+
+namespace {
+
+// The 2D C-grid settings of the -grid_ options (a C-grid or a C-H slice).
+CGridOptions c_grid_options(const GridSpec &spec) {
+  CGridOptions o;
+  if (spec.ni > 0) o.ni = spec.ni;
+  if (spec.nj > 0) o.nj = spec.nj;
+  if (spec.ni_wake > 0) o.ni_wake = spec.ni_wake;
+  o.farfield = spec.farfield;
+  if (spec.wall_spacing > 0) o.wall_spacing = spec.wall_spacing;
+  if (spec.le_spacing > 0) o.le_spacing = spec.le_spacing;
+  if (spec.te_spacing > 0) o.te_spacing = spec.te_spacing;
+  if (spec.band_x0 >= 0) {
+    o.band_x0 = spec.band_x0;
+    o.band_x1 = spec.band_x1;
+    if (spec.band_spacing > 0) o.band_spacing = spec.band_spacing;
+  }
+  if (spec.smoothing_iterations >= 0) o.smoothing_iterations = spec.smoothing_iterations;
+  return o;
+}
+
+Grid make_wing_grid(const GridSpec &spec) {
+  const Wing wing = read_wing(resolve_data_path(spec.wing, spec.data_dir), spec.data_dir);
+  CHGridOptions o;
+  o.slice = c_grid_options(spec);
+  o.farfield = spec.farfield;
+  o.nk = spec.nk;
+  o.nk_wing = spec.nk_wing;
+  o.span_farfield = spec.span_farfield;
+  if (spec.root_spacing > 0) o.root_spacing = spec.root_spacing;
+  if (spec.tip_spacing > 0) o.tip_spacing = spec.tip_spacing;
+  return make_ch_grid(wing, o);
+}
+
+} // namespace
+
 Grid make_grid(const GridSpec &spec) {
   Grid grid;
   double tau = 0.0;
   if (!spec.file.empty()) {
     grid = read_plot3d(spec.file);
+  } else if (!spec.wing.empty()) {
+    grid = make_wing_grid(spec);
   } else if (is_parabolic_arc(spec.airfoil, &tau)) {
     HGridOptions o;
     o.thickness = tau;
@@ -97,21 +144,7 @@ Grid make_grid(const GridSpec &spec) {
     grid = make_parabolic_h_grid(o);
   } else {
     const AirfoilGeometry foil = make_airfoil(spec.airfoil, !spec.blunt_te, spec.data_dir);
-    CGridOptions o;
-    if (spec.ni > 0) o.ni = spec.ni;
-    if (spec.nj > 0) o.nj = spec.nj;
-    if (spec.ni_wake > 0) o.ni_wake = spec.ni_wake;
-    o.farfield = spec.farfield;
-    if (spec.wall_spacing > 0) o.wall_spacing = spec.wall_spacing;
-    if (spec.le_spacing > 0) o.le_spacing = spec.le_spacing;
-    if (spec.te_spacing > 0) o.te_spacing = spec.te_spacing;
-    if (spec.band_x0 >= 0) {
-      o.band_x0 = spec.band_x0;
-      o.band_x1 = spec.band_x1;
-      if (spec.band_spacing > 0) o.band_spacing = spec.band_spacing;
-    }
-    if (spec.smoothing_iterations >= 0) o.smoothing_iterations = spec.smoothing_iterations;
-    grid = make_c_grid(foil, o);
+    grid = make_c_grid(foil, c_grid_options(spec));
   }
   try {
     check_grid(grid);

@@ -1,5 +1,6 @@
 // The grid a case asks for: generated (C-grid around an airfoil, H-grid
-// around a parabolic arc) or read from a Plot3D file, then checked. The
+// around a parabolic arc, C-H grid around a wing) or read from a Plot3D
+// file, then checked. The
 // specification is a plain struct filled from the -grid_ options.
 #pragma once
 
@@ -12,6 +13,10 @@ namespace sdeu {
 struct GridSpec {
   std::string airfoil = "naca0012"; // naca00tt | nacaMPtt | naca64a010 | parabolic:TAU | Selig file
   std::string file;                 // Plot3D grid to read instead
+  std::string wing;                 // planform file (wing.hpp): C-H wing grid (chgrid.hpp)
+  int nk = 40, nk_wing = 28;        // C-H: spanwise cells, total and on the wing
+  double span_farfield = -1.0;      // C-H: y of the spanwise far field, root chords (< 0: default)
+  double root_spacing = -1.0, tip_spacing = -1.0; // C-H: spanwise cell sizes / semispan (< 0: default)
   int ni = -1;                      // −1: the generator's default
   int nj = 30;
   int ni_wake = 20;
@@ -39,5 +44,9 @@ Grid extrude_grid(const Grid &g2, double depth);
 void pitch_grid(Grid &g, double degrees, double x_axis);
 
 bool is_parabolic_arc(const std::string &airfoil, double *thickness = nullptr);
+
+// A data file as given when it exists, else under data_dir (so that case
+// files name shipped data, e.g. "lann/lann.wing", from any directory).
+std::string resolve_data_path(const std::string &path, const std::string &data_dir);
 
 } // namespace sdeu

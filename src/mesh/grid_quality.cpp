@@ -134,6 +134,10 @@ std::string cell_label(int dim, int i, int j, int k) {
   return os.str();
 }
 
+// Relative corner Jacobian accepted as a flat corner: round-off of an exactly
+// straight angle (|sin θ| of about 1e-16 per operation).
+constexpr double kFlatCorner = 1e-10;
+
 // the message in user terms (make_grid adds the grid file's name)
 [[noreturn]] void fail(const std::string &msg) { throw std::runtime_error("invalid grid: " + msg); }
 
@@ -239,10 +243,18 @@ void check_grid(const Grid &g) {
             const int a = n & 1, bb = (n >> 1) & 1, cc = (n >> 2) & 1;
             const V3 di = c.p[1 + 2 * bb + 4 * cc] - c.p[2 * bb + 4 * cc];
             const V3 dj = c.p[a + 2 + 4 * cc] - c.p[a + 4 * cc];
-            double jac;
-            if (g.dim == 3) jac = dot(di, cross(dj, c.p[a + 2 * bb + 4] - c.p[a + 2 * bb]));
-            else jac = di.x * dj.y - di.y * dj.x;
-            if (!(jac > 0.0)) {
+            double jac, scale;
+            if (g.dim == 3) {
+              const V3 dk = c.p[a + 2 * bb + 4] - c.p[a + 2 * bb];
+              jac = dot(di, cross(dj, dk));
+              scale = norm(di) * norm(dj) * norm(dk);
+            } else {
+              jac = di.x * dj.y - di.y * dj.x;
+              scale = norm(di) * norm(dj);
+            }
+            // a flat (180°) corner, zero to round-off, is valid: the leading
+            // edge of a C-H tip sheet has one in each of its two cells
+            if (!(jac > -kFlatCorner * scale) || !(scale > 0.0)) {
               std::ostringstream os;
               os.precision(17);
               os << block_label(g, b) << " cell " << cell_label(g.dim, i, j, k) << ": "

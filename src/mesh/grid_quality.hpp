@@ -15,7 +15,9 @@
 // coordinates, positive volumes, and positive corner Jacobians, i.e. in 2D the
 // cross product of the two edges meeting at each corner (a non-convex, dart
 // or bow-tie quad has a corner with a non-positive one), in 3D the triple
-// product of the three edges meeting at each corner.
+// product of the three edges meeting at each corner; a corner Jacobian that
+// is zero to round-off (a flat, 180° corner, above −1e-10 of the product of
+// the edge lengths) passes, a negative one does not.
 #pragma once
 
 #include "mesh/grid.hpp"
