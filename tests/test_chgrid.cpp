@@ -158,9 +158,9 @@ TEST(CHGrid, WallProjectedAreaIsTwiceThePlanform) {
   // included) each project exactly onto the planform, up to the leading edge's x
   // (the spline's minimum, within 1e-4 c of 0) and the spanwise faceting of the
   // stations' twist between defining sections (cos θ − 1 below 1e-3 at 2.5°):
-  // within 0.2 %.
+  // within 0.1 %.
   std::printf("wall projected area / (2 planform area) = %.6f\n", projected / (2.0 * planform));
-  EXPECT_NEAR(projected / (2.0 * planform), 1.0, 2e-3);
+  EXPECT_NEAR(projected / (2.0 * planform), 1.0, 1e-3);
 }
 
 TEST(CHGrid, FreeStreamPreserved) {

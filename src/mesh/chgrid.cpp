@@ -118,7 +118,19 @@ Grid make_ch_grid(const Wing &wing, const CHGridOptions &o) {
               std::to_string(ns) + " surface cells (need an even number >= 8)");
   require(o.nk_wing >= 2, "-grid_nk_wing " + std::to_string(o.nk_wing) + " < 2 (the tip cap and one more layer)");
   require(o.nk > o.nk_wing, "-grid_nk " + std::to_string(o.nk) + " must exceed -grid_nk_wing " + std::to_string(o.nk_wing));
-  require(o.farfield >= 10.0, "-grid_farfield " + number_text(o.farfield) + " < 10 root chords");
+  // Each slice's outer C lies farfield from its own mid-chord; with sweep the
+  // upstream boundary of an outboard slice comes closer to the root by the
+  // shift of the mid-chord line, and a surface point is up to half a chord
+  // from its mid-chord: a lower bound of the far field's distance from the wing.
+  double mid_lo = 1e300, mid_hi = -1e300, half_chord = 0.0;
+  for (const WingStation &st : wing.stations) {
+    mid_lo = std::min(mid_lo, st.x_le + 0.5 * st.chord);
+    mid_hi = std::max(mid_hi, st.x_le + 0.5 * st.chord);
+    half_chord = std::max(half_chord, 0.5 * st.chord);
+  }
+  const double clearance = o.farfield - (mid_hi - mid_lo + half_chord) / wing.root_chord();
+  require(clearance >= 10.0, "-grid_farfield " + number_text(o.farfield) + " puts the far field as close as " +
+                                 number_text(clearance) + " root chords to the wing (swept mid-chord line); need >= 10");
   require(o.sheet_decay > 0, "sheet_decay " + number_text(o.sheet_decay) + " <= 0");
   const double c_root = wing.root_chord(), span = wing.semispan() / c_root;
   const double y_far = o.span_farfield < 0 ? span + o.farfield : o.span_farfield;

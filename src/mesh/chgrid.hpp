@@ -17,7 +17,11 @@
 // units, scaled by the local chord and shifted to the local leading edge. All
 // spacings are fractions of the local chord and the far field radius is
 // farfield root chords at every station, so neighbouring slices differ as
-// little as their sections do. The surface cells are split evenly between
+// little as their sections do (with sweep the upstream far field of an
+// outboard slice is closer to the root: the far field is at least farfield
+// − (spread of the mid-chord x + half the largest chord) from the wing, which
+// make_ch_grid requires to be >= 10 root chords; LANN at 20: 18.56 measured).
+// The surface cells are split evenly between
 // the upper and the lower surface (CGridOptions::equal_halves), so that
 // surface node i faces node ni − i.
 //

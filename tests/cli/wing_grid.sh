@@ -32,4 +32,8 @@ expect_fail "unknown section" "missing.wing' line 2: section 'missing.dat': unkn
   "$SDEU" grid -grid_wing missing.wing -quiet
 expect_fail "odd surface cell count" "leaves 25 surface cells \(need an even number" \
   "$SDEU" grid -grid_wing lann/lann.wing -grid_ni 41 -grid_ni_wake 8 -quiet
+# the swept far field: at 11 root chords from each local mid-chord, the tip slice's upstream
+# boundary comes within 9.4 root chords of the root
+expect_fail "far field too close" "-grid_farfield 11 puts the far field as close as 9.35.* root chords" \
+  "$SDEU" grid -grid_wing lann/lann.wing -grid_farfield 11 -quiet
 finish

@@ -1,0 +1,45 @@
+// Grid sequencing (solvers/grid_sequencing) on the C-H wing grid: a LANN
+// grid whose wake and wing cell counts are divisible by 4 coarsens twice, each
+// coarse grid valid (check_grid: positive volumes, flat corners at the tip
+// sheet's leading edge), its wall patch halved onto the same wing and its tip
+// sheet and wake still matched as interior faces.
+#include "mesh/chgrid.hpp"
+#include "mesh/connectivity.hpp"
+#include "mesh/grid_quality.hpp"
+#include "petsc_test_main.hpp"
+#include "solvers/grid_sequencing.hpp"
+
+using namespace sdeu;
+
+TEST(CHGridSequencing, CoarseGridsValidWithHalvedPatches) {
+  const Wing w = read_wing(std::string(SDEU_DATA_DIR) + "/lann/lann.wing", SDEU_DATA_DIR);
+  CHGridOptions o;
+  o.slice.ni = 96;
+  o.slice.ni_wake = 12;
+  o.slice.nj = 16;
+  o.slice.le_spacing = 0.008;
+  o.slice.te_spacing = 0.02;
+  o.slice.wall_spacing = 0.008;
+  o.nk = 24;
+  o.nk_wing = 12;
+  Grid g = make_ch_grid(w, o);
+  int ni = 96, ni_wake = 12, nj = 16, nk = 24, nk_wing = 12;
+  for (int level = 1; level <= 2; ++level) {
+    ASSERT_TRUE(coarsenable(g, 100)) << "level " << level;
+    g = coarsen(g);
+    ni /= 2, ni_wake /= 2, nj /= 2, nk /= 2, nk_wing /= 2;
+    EXPECT_NO_THROW(check_grid(g)) << "level " << level;
+    const Connectivity conn = build_connectivity(g);
+    std::size_t wall = 0, sym = 0, far = 0;
+    for (std::size_t f = conn.interior_faces; f < conn.faces.size(); ++f) {
+      const int kind = conn.faces[f].boundary;
+      (kind == int(BoundaryKind::Wall) ? wall : kind == int(BoundaryKind::Symmetry) ? sym : far)++;
+    }
+    EXPECT_EQ(wall, std::size_t(ni - 2 * ni_wake) * nk_wing) << "level " << level;
+    EXPECT_EQ(sym, std::size_t(ni) * nj) << "level " << level;
+    // far field only on j-max, i-min, i-max and k-max: the cuts all matched
+    EXPECT_EQ(far, std::size_t(ni) * nk + 2 * std::size_t(nj) * nk + std::size_t(ni) * nj) << "level " << level;
+  }
+  // a third level would put the wall patch on the odd node lines ni_wake = 3, nk_wing = 3
+  EXPECT_FALSE(coarsenable(g, 1));
+}
