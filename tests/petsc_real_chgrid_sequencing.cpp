@@ -3,7 +3,7 @@
 // coarse grid valid (check_grid: positive volumes, flat corners at the tip
 // sheet's leading edge), its wall patch halved onto the same wing and its tip
 // sheet and wake still matched as interior faces.
-#include "mesh/chgrid.hpp"
+#include "lann_for_tests.hpp"
 #include "mesh/connectivity.hpp"
 #include "mesh/grid_quality.hpp"
 #include "petsc_test_main.hpp"
@@ -12,17 +12,7 @@
 using namespace sdeu;
 
 TEST(CHGridSequencing, CoarseGridsValidWithHalvedPatches) {
-  const Wing w = read_wing(std::string(SDEU_DATA_DIR) + "/lann/lann.wing", SDEU_DATA_DIR);
-  CHGridOptions o;
-  o.slice.ni = 96;
-  o.slice.ni_wake = 12;
-  o.slice.nj = 16;
-  o.slice.le_spacing = 0.008;
-  o.slice.te_spacing = 0.02;
-  o.slice.wall_spacing = 0.008;
-  o.nk = 24;
-  o.nk_wing = 12;
-  Grid g = make_ch_grid(w, o);
+  Grid g = make_ch_grid(test_grids::lann_wing(), test_grids::lann_options(96, 12, 16, 24, 12, 0.008, 0.02, 0.008));
   int ni = 96, ni_wake = 12, nj = 16, nk = 24, nk_wing = 12;
   for (int level = 1; level <= 2; ++level) {
     ASSERT_TRUE(coarsenable(g, 100)) << "level " << level;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "lann_for_tests.hpp"
 #include "mesh/chgrid.hpp"
 #include "mesh/connectivity.hpp"
 #include "mesh/geometry.hpp"
@@ -17,21 +18,10 @@ using namespace sdeu;
 
 namespace {
 
-const Wing &lann() {
-  static const Wing w = read_wing(std::string(SDEU_DATA_DIR) + "/lann/lann.wing", SDEU_DATA_DIR);
-  return w;
-}
+const Wing &lann() { return test_grids::lann_wing(); }
 
 CHGridOptions coarse_options() {
-  CHGridOptions o;
-  o.slice.ni = 40;
-  o.slice.ni_wake = 8;
-  o.slice.nj = 8;
-  o.slice.le_spacing = 0.01;
-  o.slice.te_spacing = 0.02;
-  o.slice.wall_spacing = 0.02;
-  o.nk = 10;
-  o.nk_wing = 6;
+  CHGridOptions o = test_grids::lann_options(40, 8, 8, 10, 6, 0.01, 0.02, 0.02);
   o.root_spacing = 0.1;
   o.tip_spacing = 0.05;
   return o;
