@@ -46,7 +46,10 @@
 // with the segment to sheet node ile − m, so that the up to three coarser
 // grids of grid sequencing (every other node line) pass check_grid too.
 // (Moving nodes further out bends the leading-edge j-line enough to make
-// cells there non-convex.)
+// cells there non-convex.) Grid sequencing needs even cell counts on every
+// level, the wall patch's ni_wake and nk_wing included: the paper's
+// 160 × 32 × 40 (ni_wake 20, nk_wing 28) coarsens twice, to 80 × 16 × 20 and
+// 40 × 8 × 10; a third level would need ni_wake 5 and nk_wing 7 halved.
 //
 // Spanwise stations on the wing: a two-sided distribution with cell size
 // h(η) = min(root_spacing + g·η, tip_spacing + g·(1 − η)) (η = y/semispan),
