@@ -28,6 +28,12 @@ find_package(MPI REQUIRED COMPONENTS C CXX)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 find_package(GTest REQUIRED)
+# CGNS grid and solution files (Debian libcgns-dev, CGNS 3.4 on HDF5). The
+# shared libcgns carries its own dependency on the serial HDF5, whose symbols
+# are versioned (HDF5_SERIAL_*), so it coexists with the MPI HDF5 that PETSc
+# links; nothing of sdeu calls HDF5 directly.
+find_path(CGNS_INCLUDE_DIR cgnslib.h REQUIRED)
+find_library(CGNS_LIBRARY cgns REQUIRED)
 
 set(PETSC_ARCH_DIR /usr/lib/petscdir/petsc3.18 CACHE PATH "PETSc 3.18 installation holding both flavours")
 
@@ -40,7 +46,8 @@ add_library(sdeu_core STATIC ${SDEU_CORE_SOURCES})
 # recovery calls (-fcx-limited-range; the factors are finite)
 set_source_files_properties(precond/block_ilu.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fcx-limited-range")
 target_include_directories(sdeu_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sdeu_core PUBLIC Eigen3::Eigen)
+target_link_libraries(sdeu_core PUBLIC Eigen3::Eigen ${CGNS_LIBRARY})
+target_include_directories(sdeu_core PUBLIC ${CGNS_INCLUDE_DIR})
 target_compile_definitions(sdeu_core PUBLIC SDEU_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   SDEU_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts")
 

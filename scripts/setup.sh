@@ -9,6 +9,8 @@ packages=(
   libsuitesparse-dev
   libopenmpi-dev openmpi-bin
   libgtest-dev
+  libcgns-dev                              # CGNS 3.4 (HDF5): grid and solution files
+  cgns-convert                             # cgnslist, cgnscheck (tests of the CGNS files)
   python3 python3-matplotlib               # figures
 )
 missing=()

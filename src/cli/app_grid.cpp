@@ -1,6 +1,8 @@
-// `sdeu grid`: make or read the grid, check it, write grid.xyz (Plot3D) and
+// `sdeu grid`: make or read the grid, check it, write grid.xyz (Plot3D),
+// grid.cgns (CGNS, with boundary conditions and 1-to-1 interfaces) and
 // grid.json (cells, volumes, skewness, aspect ratio, boundary faces).
 #include "cli/app_common.hpp"
+#include "io/cgns.hpp"
 #include "io/plot3d.hpp"
 #include "mesh/grid_quality.hpp"
 
@@ -16,15 +18,18 @@ PetscErrorCode app_grid(AppContext &ctx) {
   PetscCall(check_options_used(ctx, nullptr));
   PetscCall(prepare_output(ctx));
   Json j;
+  PetscMPIInt rank;
+  PetscCallMPI(MPI_Comm_rank(ctx.comm, &rank));
   PetscCall(guarded(ctx.comm, [&] {
     write_plot3d(grid, ctx.output_dir + "/grid.xyz");
+    if (rank == 0) write_cgns(grid, {}, ctx.output_dir + "/grid.cgns");
     j = grid_summary(grid);
   }));
   j["case"] = ctx.case_name;
   j["grid_file"] = "grid.xyz";
   PetscCall(write_json(ctx, "grid.json", j));
   if (!ctx.quiet)
-    PetscCall(PetscPrintf(ctx.comm, "sdeu grid: %s\n%s  written to %s/grid.xyz, grid.json\n", ctx.case_name.c_str(),
+    PetscCall(PetscPrintf(ctx.comm, "sdeu grid: %s\n%s  written to %s/grid.xyz, grid.cgns, grid.json\n", ctx.case_name.c_str(),
                           format_grid_quality(assess_grid(grid)).c_str(), ctx.output_dir.c_str()));
   PetscCall(PetscLogStagePop());
   PetscFunctionReturn(0);

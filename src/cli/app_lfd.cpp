@@ -1,7 +1,8 @@
 // `sdeu lfd`: first-harmonic loads of the small-disturbance Euler equations
 // in the frequency domain. Reads the steady state from <output_dir>/steady.state
 // (running `sdeu-real steady` with the same arguments first when it is
-// missing), writes lfd.json, lfd_cp_<mode>_k<k>.csv, lfd_gaf.txt and VTK of the
+// missing), writes lfd.json, lfd_cp_<mode>_k<k>.csv, lfd_gaf.txt, and VTK and
+// CGNS (lfd.cgns: the mean flow and solutions <mode>_k<k>_Re / _Im) of the
 // perturbation fields.
 #include <cmath>
 #include <cstdio>
@@ -10,6 +11,7 @@
 
 #include "cli/app_common.hpp"
 #include "cli/options.hpp"
+#include "io/cgns_fields.hpp"
 #include "io/csv.hpp"
 #include "io/vtk.hpp"
 #include "solvers/lfd_solver.hpp"
@@ -61,8 +63,10 @@ std::string k_tag(double k) {
 }
 
 template <int D>
-PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOptions &o, bool vtk_output) {
+PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOptions &o, bool vtk_output,
+                   bool cgns_output) {
   FlowProblem<D> p;
+  PetscMPIInt rank;
   std::vector<double> qbar;
   std::vector<LfdEntry> results;
   LfdSummary summary;
@@ -73,7 +77,7 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOp
     PetscCall(PetscPrintf(ctx.comm, "sdeu lfd: %s, %zu cells, Mach %g, alpha %g deg, %zu modes x %zu frequencies\n",
                           ctx.case_name.c_str(), p.conn.cells, flow.mach, flow.alpha_deg, o.modes.size(),
                           o.k_red.size()));
-  PetscCall(solve_lfd<D>(ctx.comm, p, qbar, o, vtk_output, &results, &summary,
+  PetscCall(solve_lfd<D>(ctx.comm, p, qbar, o, vtk_output || cgns_output, &results, &summary,
                          [&] { return check_options_used(ctx, "-lfd_"); }));
 
   Json j = Json::object();
@@ -116,6 +120,7 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOp
   j["wall_seconds"] = summary.seconds_total;
 
   PetscCall(prepare_output(ctx));
+  PetscCallMPI(MPI_Comm_rank(ctx.comm, &rank));
   PetscCall(guarded(ctx.comm, [&] {
     // GAF matrix Q_ij(k): generalized force in mode i due to unit motion in
     // mode j, per q∞ c (2D) or q∞ × span × chord (3D); the definition is
@@ -168,6 +173,21 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOp
         write_vtk(p.grid, fields, ctx.output_dir, "lfd_" + e.mode.substr(0, e.mode.find(':')) + "_k" + k_tag(e.k_red));
       }
     }
+    if (cgns_output && rank == 0) {
+      const Gas &gas = p.scheme.gas;
+      std::vector<CgnsSolution> sols = {
+          mean_flow_solution<D>("MeanFlow", qbar, gas, pressure<D>(p.scheme.q_inf, gas), p.axes.q_inf)};
+      for (const auto &e : results) {
+        // <mode>_k<k>; a mode name repeated before the ':' gets its index
+        std::string stem = e.mode.substr(0, e.mode.find(':'));
+        const auto same = std::count_if(o.modes.begin(), o.modes.end(),
+                                        [&](const std::string &m) { return m.substr(0, m.find(':')) == stem; });
+        if (same > 1) stem += std::to_string(std::find(o.modes.begin(), o.modes.end(), e.mode) - o.modes.begin());
+        for (auto &s : perturbation_solutions<D>(stem + "_k" + k_tag(e.k_red), e.field, qbar, gas, p.axes.q_inf))
+          sols.push_back(std::move(s));
+      }
+      write_cgns(p.grid, sols, ctx.output_dir + "/lfd.cgns");
+    }
   }));
   PetscCall(write_json(ctx, "lfd.json", j));
   if (!ctx.quiet)
@@ -184,7 +204,7 @@ PetscErrorCode app_lfd(AppContext &ctx) {
   Grid grid;
   FlowSpec flow;
   LfdOptions o;
-  bool vtk_output = true;
+  bool vtk_output = true, cgns_output = true;
   PetscFunctionBeginUser;
   // registered once per process: sdeu flutter runs lfd once per Mach number
   PetscCall(PetscLogStageGetId("FrequencyDomain", &stage));
@@ -194,9 +214,10 @@ PetscErrorCode app_lfd(AppContext &ctx) {
   PetscCall(read_flow_spec(&flow));
   PetscCall(read_lfd_options(&o, ctx.quiet));
   PetscCall(opt::get_bool("-lfd_write_vtk", &vtk_output));
+  PetscCall(opt::get_bool("-lfd_write_cgns", &cgns_output));
   PetscCall(ensure_steady_state(ctx));
-  if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, o, vtk_output));
-  else PetscCall(run<3>(ctx, std::move(grid), flow, o, vtk_output));
+  if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, o, vtk_output, cgns_output));
+  else PetscCall(run<3>(ctx, std::move(grid), flow, o, vtk_output, cgns_output));
   PetscCall(PetscLogStagePop());
   PetscCall(check_options_used(ctx, "-lfd_", true));
   PetscFunctionReturn(0);

@@ -1,12 +1,14 @@
 // `sdeu steady`: the mean flow. Writes steady.json (loads, convergence,
 // timing), steady_cp.csv (surface pressure), steady.state (read by lfd and
-// unsteady, and by -steady_restart), steady_history.csv and VTK for ParaView.
+// unsteady, and by -steady_restart), steady_history.csv, and VTK and CGNS
+// (steady.cgns, converged solves only) for ParaView.
 // An unconverged solve still writes its files, marked "converged": false,
 // and exits non-zero.
 #include <cmath>
 
 #include "cli/app_common.hpp"
 #include "cli/options.hpp"
+#include "io/cgns_fields.hpp"
 #include "io/csv.hpp"
 #include "io/state_file.hpp"
 #include "io/vtk.hpp"
@@ -98,8 +100,10 @@ template <int D> std::vector<CellField> flow_fields(const FlowProblem<D> &p, con
 }
 
 template <int D>
-PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const SteadyOptions &so, bool vtk_output) {
+PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const SteadyOptions &so, bool vtk_output,
+                   bool cgns_output) {
   FlowProblem<D> p;
+  PetscMPIInt rank;
   std::vector<double> q;
   SteadyResult res;
   PetscFunctionBeginUser;
@@ -172,6 +176,7 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Stead
     hist_rows.push_back({double(it.iteration), it.residual, it.residual / res.r0, it.cfl, double(it.linear_iterations), it.seconds});
 
   PetscCall(prepare_output(ctx));
+  PetscCallMPI(MPI_Comm_rank(ctx.comm, &rank));
   PetscCall(guarded(ctx.comm, [&] {
     const std::string dir = ctx.output_dir;
     const std::string note = res.converged ? "" : "NOT CONVERGED: " + res.reason;
@@ -182,6 +187,9 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Stead
       write_state(dir + "/steady.state", state_header(D, p.conn.cells, p.grid, flow), q);
     }
     if (vtk_output) write_vtk(p.grid, flow_fields<D>(p, q), dir, "steady");
+    if (cgns_output && res.converged && rank == 0)
+      write_cgns(p.grid, {mean_flow_solution<D>("FlowSolution", q, p.scheme.gas, pressure<D>(p.scheme.q_inf, p.scheme.gas), p.axes.q_inf)},
+                 dir + "/steady.cgns");
   }));
   PetscCall(write_json(ctx, res.converged ? "steady.json" : "steady.unconverged.json", j));
   if (!ctx.quiet)
@@ -201,7 +209,7 @@ PetscErrorCode app_steady(AppContext &ctx) {
   Grid grid;
   FlowSpec flow;
   SteadyOptions so;
-  bool vtk_output = true;
+  bool vtk_output = true, cgns_output = true;
   PetscFunctionBeginUser;
   PetscCall(PetscLogStageRegister("Steady", &stage));
   PetscCall(PetscLogStagePush(stage));
@@ -209,8 +217,9 @@ PetscErrorCode app_steady(AppContext &ctx) {
   PetscCall(read_flow_spec(&flow));
   PetscCall(read_steady_options(&so, ctx.quiet));
   PetscCall(opt::get_bool("-steady_write_vtk", &vtk_output));
-  if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, so, vtk_output));
-  else PetscCall(run<3>(ctx, std::move(grid), flow, so, vtk_output));
+  PetscCall(opt::get_bool("-steady_write_cgns", &cgns_output));
+  if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, so, vtk_output, cgns_output));
+  else PetscCall(run<3>(ctx, std::move(grid), flow, so, vtk_output, cgns_output));
   PetscCall(PetscLogStagePop());
   PetscCall(check_options_used(ctx, "-steady_", true));
   PetscFunctionReturn(0);

@@ -16,7 +16,7 @@ const std::vector<OptionInfo> &option_table() {
       {"-moment_axis", "X/C", "0.25", "moment reference point on the chord line", kCmdFlow},
       // grid
       {"-grid_airfoil", "SPEC", "naca0012", "naca0012 | nacaMPTT | naca64a010 | parabolic:TAU | Selig file", kCmdAll},
-      {"-grid_file", "FILE", "", "read a Plot3D grid instead of generating one", kCmdAll},
+      {"-grid_file", "FILE", "", "read a grid instead of generating one: CGNS (*.cgns) or Plot3D", kCmdAll},
       {"-grid_ni", "N", "180 (C) / 120 (H)", "cells along the C (wake + airfoil + wake), or per H block", kCmdAll},
       {"-grid_nj", "N", "30", "cells from the wall to the far field", kCmdAll},
       {"-grid_ni_wake", "N", "20", "C-grid: cells on each wake branch", kCmdAll},
@@ -59,6 +59,7 @@ const std::vector<OptionInfo> &option_table() {
       {"-steady_sequence_max_it", "N", "150", "Newton steps on each coarse grid at most", kCmdSteady | kCmdRun},
       {"-steady_restart", "FILE", "", "start from a saved steady state", kCmdSteady | kCmdRun},
       {"-steady_write_vtk", "", "true", "write the mean flow as VTK", kCmdSteady | kCmdRun},
+      {"-steady_write_cgns", "", "true", "write the mean flow as CGNS (steady.cgns)", kCmdSteady | kCmdRun},
       // frequency domain
       {"-lfd_k_red", "K1,K2,...", "0.1", "reduced frequencies omega c / U", kCmdLfd | kCmdRun},
       {"-lfd_modes", "M1,M2,...", "pitch", "pitch, plunge, flap, or mode files (file:PATH)", kCmdLfd | kCmdRun},
@@ -78,6 +79,7 @@ const std::vector<OptionInfo> &option_table() {
       {"-lfd_pseudo_cfl", "C", "5", "pseudo-time CFL of -lfd_pseudo_time", kCmdLfd | kCmdRun},
       {"-lfd_decay_radius", "R", "10", "blend deformation: wall distance where the grid stops moving", kCmdLfd | kCmdUnsteady | kCmdRun},
       {"-lfd_write_vtk", "", "true", "write the perturbation fields as VTK", kCmdLfd | kCmdRun},
+      {"-lfd_write_cgns", "", "true", "write the mean flow and perturbation fields as CGNS (lfd.cgns)", kCmdLfd | kCmdRun},
       {"-lfd_steady_command", "", "true", "lfd, unsteady: run the steady solve first when its state is missing", kCmdLfd | kCmdUnsteady | kCmdRun},
       // flutter of the typical section (solvers/flutter_model.hpp)
       {"-flutter_a", "A", "-0.5", "elastic axis, semichords aft of mid-chord (sets the lfd pitch axis x/c = (1 + a)/2)", kCmdFlutter},

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "io/cgns.hpp"
 #include "io/plot3d.hpp"
 #include "mesh/airfoil.hpp"
 #include "mesh/cgrid.hpp"
@@ -80,11 +81,16 @@ void pitch_grid(Grid &g, double degrees, double x_axis) {
   }
 }
 
+bool is_cgns_file(const std::string &path) {
+  const std::string ext = ".cgns";
+  return path.size() > ext.size() && path.compare(path.size() - ext.size(), ext.size(), ext) == 0;
+}
+
 Grid make_grid(const GridSpec &spec) {
   Grid grid;
   double tau = 0.0;
   if (!spec.file.empty()) {
-    grid = read_plot3d(spec.file);
+    grid = is_cgns_file(spec.file) ? read_cgns(spec.file) : read_plot3d(spec.file);
   } else if (is_parabolic_arc(spec.airfoil, &tau)) {
     HGridOptions o;
     o.thickness = tau;

@@ -11,7 +11,7 @@ namespace sdeu {
 
 struct GridSpec {
   std::string airfoil = "naca0012"; // naca00tt | nacaMPtt | naca64a010 | parabolic:TAU | Selig file
-  std::string file;                 // Plot3D grid to read instead
+  std::string file;                 // grid to read instead: CGNS (*.cgns) or Plot3D
   int ni = -1;                      // −1: the generator's default
   int nj = 30;
   int ni_wake = 20;
@@ -37,6 +37,9 @@ Grid extrude_grid(const Grid &g2, double depth);
 
 // Rigid nose-up rotation of every node about (x_axis, 0) in the chord–up plane.
 void pitch_grid(Grid &g, double degrees, double x_axis);
+
+// A -grid_file ending in .cgns is CGNS (io/cgns.hpp), anything else Plot3D.
+bool is_cgns_file(const std::string &path);
 
 bool is_parabolic_arc(const std::string &airfoil, double *thickness = nullptr);
 
