@@ -126,9 +126,16 @@ void write_zone(const CgnsFile &f, int B, const Grid &grid, int b, const std::ve
   for (const CgnsSolution &s : solutions) {
     int S = 0, F = 0;
     f.call(cg_sol_write(f.fn(), B, Z, s.name.c_str(), CGNS_ENUMV(CellCenter), &S), "writing solution " + s.name + " of " + zone);
-    for (const CellField &field : s.fields)
+    for (const CellField &field : s.fields) {
       f.call(cg_field_write(f.fn(), B, Z, S, CGNS_ENUMV(RealDouble), field.name.c_str(), field.values.data() + first_cell, &F),
              "writing field " + field.name + " of solution " + s.name + " of " + zone);
+      // SIDS: Mach and pressure coefficients are nondimensional parameters,
+      // not data normalized by the base's (unknown) reference state
+      if (field.name == "Mach" || field.name == "CoefPressure") {
+        f.call(cg_goto(f.fn(), B, "Zone_t", Z, "FlowSolution_t", S, "DataArray_t", F, "end"), "reaching field " + field.name);
+        f.call(cg_dataclass_write(CGNS_ENUMV(NondimensionalParameter)), "writing the data class of " + field.name);
+      }
+    }
   }
 }
 
