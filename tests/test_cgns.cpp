@@ -485,6 +485,13 @@ TEST(Cgns, UnsupportedContentIsNamed) {
     cg_boco_write(fn, 1, 1, "points", CGNS_ENUMV(BCWall), CGNS_ENUMV(PointList), 1, p, &n);
   });
   EXPECT_NE(error_of([&] { read_cgns(file); }).find("BC 'points' of zone 'C' is given as PointList"), std::string::npos);
+  edit([&](int fn) {
+    cgsize_t p[4] = {1, 1, 2, 2}, d[4] = {5, 5, 6, 6};
+    cg_conn_write(fn, 1, 1, "chimera", CGNS_ENUMV(Vertex), CGNS_ENUMV(Overset), CGNS_ENUMV(PointRange), 2, p, "C",
+                  CGNS_ENUMV(Structured), CGNS_ENUMV(PointListDonor), CGNS_ENUMV(Integer), 2, d, &n);
+  });
+  const std::string e0 = error_of([&] { read_cgns(file); });
+  EXPECT_NE(e0.find("zone 'C' has GridConnectivity_t 'chimera' (Overset"), std::string::npos) << e0;
   // a 1-to-1 record pairing nodes that lie apart: the wake cut's first faces with themselves reversed
   edit([&](int fn) {
     cgsize_t r[4] = {1, 1, 3, 1}, d[4] = {3, 1, 1, 1};
@@ -504,5 +511,30 @@ TEST(Cgns, UnsupportedContentIsNamed) {
   EXPECT_NE(e2.find("1-to-1 interface of block 0 ('C') (side jmin) with block 0 ('C'): face (0,0)"),
             std::string::npos) << e2;
   std::cout << "  " << e1 << "\n  " << e2 << "\n";
+  std::remove(file.c_str());
+}
+
+// Rind planes (ghost layers stored with the coordinates) are refused by name.
+TEST(Cgns, RindIsRefused) {
+  const std::string file = temp_path("rind.cgns");
+  int fn, B, Z, G, C, BC;
+  ASSERT_EQ(cg_open(file.c_str(), CG_MODE_WRITE, &fn), CG_OK);
+  ASSERT_EQ(cg_base_write(fn, "Base", 2, 2, &B), CG_OK);
+  cgsize_t size[6] = {3, 3, 2, 2, 0, 0};
+  ASSERT_EQ(cg_zone_write(fn, B, "ghosted", size, CGNS_ENUMV(Structured), &Z), CG_OK);
+  ASSERT_EQ(cg_grid_write(fn, B, Z, "GridCoordinates", &G), CG_OK);
+  ASSERT_EQ(cg_goto(fn, B, "Zone_t", Z, "GridCoordinates_t", G, "end"), CG_OK);
+  const int rind[4] = {1, 1, 0, 0};
+  ASSERT_EQ(cg_rind_write(rind), CG_OK) << cg_get_error();
+  std::vector<double> x(15), y(15);
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 5; ++i) x[i + 5 * j] = i - 1.0, y[i + 5 * j] = j;
+  ASSERT_EQ(cg_coord_write(fn, B, Z, CGNS_ENUMV(RealDouble), "CoordinateX", x.data(), &C), CG_OK) << cg_get_error();
+  ASSERT_EQ(cg_coord_write(fn, B, Z, CGNS_ENUMV(RealDouble), "CoordinateY", y.data(), &C), CG_OK);
+  cgsize_t p[4] = {1, 1, 3, 1};
+  ASSERT_EQ(cg_boco_write(fn, B, Z, "wall", CGNS_ENUMV(BCWall), CGNS_ENUMV(PointRange), 2, p, &BC), CG_OK);
+  ASSERT_EQ(cg_close(fn), CG_OK);
+  const std::string e = error_of([&] { read_cgns(file); });
+  EXPECT_NE(e.find("zone 'ghosted': GridCoordinates has rind planes"), std::string::npos) << e;
   std::remove(file.c_str());
 }

@@ -186,7 +186,7 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOp
         for (auto &s : perturbation_solutions<D>(stem + "_k" + k_tag(e.k_red), e.field, qbar, gas, p.axes.q_inf))
           sols.push_back(std::move(s));
       }
-      write_cgns(p.grid, sols, ctx.output_dir + "/lfd.cgns");
+      write_cgns(p.grid, sols, ctx.output_dir + "/lfd.cgns", &p.conn);
     }
   }));
   PetscCall(write_json(ctx, "lfd.json", j));

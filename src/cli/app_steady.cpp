@@ -187,9 +187,11 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Stead
       write_state(dir + "/steady.state", state_header(D, p.conn.cells, p.grid, flow), q);
     }
     if (vtk_output) write_vtk(p.grid, flow_fields<D>(p, q), dir, "steady");
-    if (cgns_output && res.converged && rank == 0)
-      write_cgns(p.grid, {mean_flow_solution<D>("FlowSolution", q, p.scheme.gas, pressure<D>(p.scheme.q_inf, p.scheme.gas), p.axes.q_inf)},
-                 dir + "/steady.cgns");
+    if (cgns_output && res.converged && rank == 0) {
+      const double p_inf = pressure<D>(p.scheme.q_inf, p.scheme.gas);
+      write_cgns(p.grid, {mean_flow_solution<D>("FlowSolution", q, p.scheme.gas, p_inf, p.axes.q_inf)},
+                 dir + "/steady.cgns", &p.conn);
+    }
   }));
   PetscCall(write_json(ctx, res.converged ? "steady.json" : "steady.unconverged.json", j));
   if (!ctx.quiet)

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "io/vtk.hpp"
+#include "mesh/connectivity.hpp"
 #include "mesh/grid.hpp"
 
 namespace sdeu {
@@ -61,7 +62,9 @@ Grid read_cgns(const std::string &path);
 // path + ".tmp" and renames it onto path: an existing file is replaced only
 // by a complete new one. Throws naming the path, a field or a solution name
 // (empty, longer than 32 characters, repeated, wrong size, not finite).
-void write_cgns(const Grid &grid, const std::vector<CgnsSolution> &solutions, const std::string &path);
+// `conn`: the grid's connectivity if the caller has it (else it is built).
+void write_cgns(const Grid &grid, const std::vector<CgnsSolution> &solutions, const std::string &path,
+                const Connectivity *conn = nullptr);
 
 // The FlowSolution_t nodes of the file (those of its first zone; every zone
 // has them), each field's values gathered over the zones into global cell

@@ -141,11 +141,16 @@ void write_zone(const CgnsFile &f, int B, const Grid &grid, int b, const std::ve
 
 } // namespace
 
-void write_cgns(const Grid &grid, const std::vector<CgnsSolution> &solutions, const std::string &path) {
+void write_cgns(const Grid &grid, const std::vector<CgnsSolution> &solutions, const std::string &path,
+                const Connectivity *conn) {
   if (grid.blocks.empty()) throw std::runtime_error("CGNS file '" + path + "': the grid has no blocks");
   check_solutions(grid, solutions, path);
-  const Connectivity conn = build_connectivity(grid);
-  const BlockFaces faces = block_faces(grid, conn);
+  Connectivity built;
+  if (!conn) {
+    built = build_connectivity(grid);
+    conn = &built;
+  }
+  const BlockFaces faces = block_faces(grid, *conn);
   const std::vector<std::string> names = zone_names(grid);
   const std::string tmp = path + ".tmp";
   try {
