@@ -1,5 +1,6 @@
 #include "mesh/grid_factory.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <stdexcept>
 
@@ -83,7 +84,10 @@ void pitch_grid(Grid &g, double degrees, double x_axis) {
 
 bool is_cgns_file(const std::string &path) {
   const std::string ext = ".cgns";
-  return path.size() > ext.size() && path.compare(path.size() - ext.size(), ext.size(), ext) == 0;
+  if (path.size() <= ext.size()) return false;
+  for (std::size_t n = 0; n < ext.size(); ++n)
+    if (std::tolower(static_cast<unsigned char>(path[path.size() - ext.size() + n])) != ext[n]) return false;
+  return true;
 }
 
 Grid make_grid(const GridSpec &spec) {

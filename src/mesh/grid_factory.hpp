@@ -38,7 +38,7 @@ Grid extrude_grid(const Grid &g2, double depth);
 // Rigid nose-up rotation of every node about (x_axis, 0) in the chord–up plane.
 void pitch_grid(Grid &g, double degrees, double x_axis);
 
-// A -grid_file ending in .cgns is CGNS (io/cgns.hpp), anything else Plot3D.
+// A -grid_file ending in .cgns (any case) is CGNS (io/cgns.hpp), anything else Plot3D.
 bool is_cgns_file(const std::string &path);
 
 bool is_parabolic_arc(const std::string &airfoil, double *thickness = nullptr);
