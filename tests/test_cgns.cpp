@@ -486,6 +486,14 @@ TEST(Cgns, UnsupportedContentIsNamed) {
   });
   EXPECT_NE(error_of([&] { read_cgns(file); }).find("BC 'points' of zone 'C' is given as PointList"), std::string::npos);
   edit([&](int fn) {
+    cgsize_t p[4] = {1, 13, 61, 13};
+    cg_boco_write(fn, 1, 1, "lost", CGNS_ENUMV(FamilySpecified), CGNS_ENUMV(PointRange), 2, p, &n);
+    cg_goto(fn, 1, "Zone_t", 1, "ZoneBC_t", 1, "BC_t", n, "end");
+    cg_famname_write("Nowhere");
+  });
+  EXPECT_NE(error_of([&] { read_cgns(file); }).find("BC 'lost' of zone 'C' names family 'Nowhere', which the base does not have"),
+            std::string::npos);
+  edit([&](int fn) {
     cgsize_t p[4] = {1, 1, 2, 2}, d[4] = {5, 5, 6, 6};
     cg_conn_write(fn, 1, 1, "chimera", CGNS_ENUMV(Vertex), CGNS_ENUMV(Overset), CGNS_ENUMV(PointRange), 2, p, "C",
                   CGNS_ENUMV(Structured), CGNS_ENUMV(PointListDonor), CGNS_ENUMV(Integer), 2, d, &n);

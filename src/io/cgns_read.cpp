@@ -148,18 +148,21 @@ struct Reader {
     char fam[33], name[33];
     f.call(cg_goto(f.fn(), B, "Zone_t", Z, "ZoneBC_t", 1, "BC_t", BC, "end"), "reaching BC " + bc + " of " + zone(b));
     if (cg_famname_read(fam) != CG_OK) fail("BC '" + bc + "' of " + zone(b) + " is FamilySpecified but names no family");
+    // CGNS 4 writers may give the family as a path, /Base/Family
+    std::string family = fam;
+    if (family.find('/') != std::string::npos) family = family.substr(family.rfind('/') + 1);
     int nfam = 0;
     f.call(cg_nfamilies(f.fn(), B, &nfam), "counting families");
     for (int F = 1; F <= nfam; ++F) {
       int nboco = 0, ngeo = 0;
       f.call(cg_family_read(f.fn(), B, F, name, &nboco, &ngeo), "reading family " + std::to_string(F));
-      if (std::string(name) != fam) continue;
-      if (nboco < 1) fail("family '" + std::string(fam) + "' of BC '" + bc + "' of " + zone(b) + " has no FamilyBC_t");
+      if (std::string(name) != family) continue;
+      if (nboco < 1) fail("family '" + family + "' of BC '" + bc + "' of " + zone(b) + " has no FamilyBC_t");
       CGNS_ENUMT(BCType_t) type;
-      f.call(cg_fambc_read(f.fn(), B, F, 1, name, &type), "reading the FamilyBC_t of family " + std::string(fam));
+      f.call(cg_fambc_read(f.fn(), B, F, 1, name, &type), "reading the FamilyBC_t of family " + family);
       return type;
     }
-    fail("BC '" + bc + "' of " + zone(b) + " names family '" + fam + "', which the base does not have");
+    fail("BC '" + bc + "' of " + zone(b) + " names family '" + family + "', which the base does not have");
   }
 
   void read_bcs(int b, const Block &blk, std::vector<BoundaryPatch> &patches) {
