@@ -16,7 +16,7 @@ const std::vector<OptionInfo> &option_table() {
       {"-moment_axis", "X/C", "0.25", "moment reference point on the chord line", kCmdFlow},
       // grid
       {"-grid_airfoil", "SPEC", "naca0012", "naca0012 | nacaMPTT | naca64a010 | parabolic:TAU | Selig file", kCmdAll},
-      {"-grid_file", "FILE", "", "read a Plot3D grid instead of generating one", kCmdAll},
+      {"-grid_file", "FILE", "", "read a grid instead of generating one: CGNS (*.cgns) or Plot3D", kCmdAll},
       {"-grid_wing", "FILE", "", "planform file (y x_le z_le chord twist_deg section per line): C-H wing grid", kCmdAll},
       {"-grid_nk", "N", "40", "C-H grid: spanwise cells, root to spanwise far field", kCmdAll},
       {"-grid_nk_wing", "N", "28", "C-H grid: spanwise cells on the wing (the last one is the tip cap)", kCmdAll},
@@ -65,6 +65,7 @@ const std::vector<OptionInfo> &option_table() {
       {"-steady_sequence_max_it", "N", "150", "Newton steps on each coarse grid at most", kCmdSteady | kCmdRun},
       {"-steady_restart", "FILE", "", "start from a saved steady state", kCmdSteady | kCmdRun},
       {"-steady_write_vtk", "", "true", "write the mean flow as VTK", kCmdSteady | kCmdRun},
+      {"-steady_write_cgns", "", "true", "write the mean flow as CGNS (steady.cgns)", kCmdSteady | kCmdRun},
       // frequency domain
       {"-lfd_k_red", "K1,K2,...", "0.1", "reduced frequencies omega c / U", kCmdLfd | kCmdRun},
       {"-lfd_modes", "M1,M2,...", "pitch", "pitch, plunge, flap, or mode files (file:PATH)", kCmdLfd | kCmdRun},
@@ -84,6 +85,7 @@ const std::vector<OptionInfo> &option_table() {
       {"-lfd_pseudo_cfl", "C", "5", "pseudo-time CFL of -lfd_pseudo_time", kCmdLfd | kCmdRun},
       {"-lfd_decay_radius", "R", "10", "blend deformation: wall distance where the grid stops moving", kCmdLfd | kCmdUnsteady | kCmdRun},
       {"-lfd_write_vtk", "", "true", "write the perturbation fields as VTK", kCmdLfd | kCmdRun},
+      {"-lfd_write_cgns", "", "true", "write the mean flow and perturbation fields as CGNS (lfd.cgns)", kCmdLfd | kCmdRun},
       {"-lfd_steady_command", "", "true", "lfd, unsteady: run the steady solve first when its state is missing", kCmdLfd | kCmdUnsteady | kCmdRun},
       // flutter of the typical section (solvers/flutter_model.hpp)
       {"-flutter_a", "A", "-0.5", "elastic axis, semichords aft of mid-chord (sets the lfd pitch axis x/c = (1 + a)/2)", kCmdFlutter},

@@ -1,9 +1,11 @@
 #include "mesh/grid_factory.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <stdexcept>
 #include <sys/stat.h>
 
+#include "io/cgns.hpp"
 #include "io/plot3d.hpp"
 #include "mesh/airfoil.hpp"
 #include "mesh/cgrid.hpp"
@@ -82,6 +84,14 @@ void pitch_grid(Grid &g, double degrees, double x_axis) {
   }
 }
 
+bool is_cgns_file(const std::string &path) {
+  const std::string ext = ".cgns";
+  if (path.size() <= ext.size()) return false;
+  for (std::size_t n = 0; n < ext.size(); ++n)
+    if (std::tolower(static_cast<unsigned char>(path[path.size() - ext.size() + n])) != ext[n]) return false;
+  return true;
+}
+
 std::string resolve_data_path(const std::string &path, const std::string &data_dir) {
   struct stat st;
   if (path.empty() || path[0] == '/' || ::stat(path.c_str(), &st) == 0) return path;
@@ -129,7 +139,7 @@ Grid make_grid(const GridSpec &spec) {
   Grid grid;
   double tau = 0.0;
   if (!spec.file.empty()) {
-    grid = read_plot3d(spec.file);
+    grid = is_cgns_file(spec.file) ? read_cgns(spec.file) : read_plot3d(spec.file);
   } else if (!spec.wing.empty()) {
     grid = make_wing_grid(spec);
   } else if (is_parabolic_arc(spec.airfoil, &tau)) {
