@@ -201,10 +201,9 @@ template <int D> std::vector<double> residual_of(const Grid &g, const std::vecto
   FlowSpec flow;
   flow.mach = 0.7;
   flow.alpha_deg = 2.0;
-  // the van Albada ε of a face scales with its L cell (set_limiter_scale),
-  // and reversing a block's index swaps L and R; with K = 0 every face has
-  // the floor ε, and the scheme is the same on both grids
-  flow.limiter_k = 0.0;
+  // the default limiter scale K: the van Albada ε of a face comes from the
+  // mean volume of its two cells (set_limiter_scale), so reversing a block's
+  // index, which swaps L and R, leaves the scheme unchanged
   const Scheme<D> s = make_scheme<D>(flow, conn, geo.volume);
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-0.05, 0.05);

@@ -34,9 +34,11 @@ template <int D> struct Scheme {
   FarFieldVortex vortex;                      // 2D far-field point vortex (farfield_vortex.hpp)
 };
 
-// ε_f = max((K h)³ q_ref², floor) with h = V^(1/dim) of the face's L cell and
-// q_ref = (ρ∞, a∞ρ∞ per momentum component, e∞): one fixed number per face
-// and variable, from the reference grid.
+// ε_f = max((K h)³ q_ref², floor) with h = V̄^(1/dim), V̄ the mean volume of the
+// face's two cells (the L cell at a boundary), and q_ref = (ρ∞, a∞ρ∞ per
+// momentum component, e∞): one fixed number per face and variable, from the
+// reference grid. Symmetric in L and R, so the discrete equations do not depend
+// on the index orientation of a block (a CGNS grid's blocks come in any).
 template <int D> void set_limiter_scale(Scheme<D> &s, const Connectivity &conn, const std::vector<double> &volume) {
   s.limiter_eps.resize(conn.faces.size());
   State<double, D> qref;
@@ -44,7 +46,10 @@ template <int D> void set_limiter_scale(Scheme<D> &s, const Connectivity &conn, 
   for (int d = 0; d < D; ++d) qref[kMomentum + d] = 1.0;
   qref[energy_index<D>()] = s.q_inf[energy_index<D>()];
   for (std::size_t f = 0; f < conn.faces.size(); ++f) {
-    const double h = std::pow(std::abs(volume[conn.faces[f].cell[1]]), 1.0 / conn.dim);
+    const Face &fc = conn.faces[f];
+    const double v = fc.cell[2] == kNoCell ? std::abs(volume[fc.cell[1]])
+                                           : 0.5 * (std::abs(volume[fc.cell[1]]) + std::abs(volume[fc.cell[2]]));
+    const double h = std::pow(v, 1.0 / conn.dim);
     const double kh3 = std::pow(s.muscl.limiter_k * h, 3);
     for (int m = 0; m < D + 2; ++m) s.limiter_eps[f][m] = std::max(kh3 * qref[m] * qref[m], s.muscl.epsilon_floor);
   }
