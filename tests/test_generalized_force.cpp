@@ -12,8 +12,13 @@
 //    at rest under a uniform p0 ≠ p∞, Q_ij = 0 when i or j is rigid, and
 //    between two surface modes Q_ij = −(p0 − p∞) ∂²A/∂ξ_i∂ξ_j / q∞, A the
 //    area the wall encloses.
+// On wings of several span stations (test_grids::wing_from_airfoil): the
+// first two on a swept, tapered wing whose surface modes bend along the
+// span; and a constant-section wing carrying the 2D state has the 2D GAF
+// matrix (per q∞ × span × chord), every pair, in phase and in quadrature.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -22,6 +27,7 @@
 #include "mesh/grid_factory.hpp"
 #include "mesh/mode_kinematics.hpp"
 #include "solvers/flow_problem.hpp"
+#include "wing_grids_for_tests.hpp"
 
 using namespace sdeu;
 
@@ -45,14 +51,18 @@ void surface_mode(int which, const double *x, double up, double *d) {
   d[1] = which == 0 ? 0.3 * x[0] * x[0] - 0.1 * std::cos(2 * M_PI * x[0]) : 0.2 * std::sin(3 * x[0]) + 0.4 * up;
 }
 
-template <int D> std::string write_mode_file(const FlowProblem<D> &p, int which) {
+// `bend`: the 3D modes vary along the span as (1 + bend·y), a bending-like
+// shape (0: the same shape at every station)
+template <int D> std::string write_mode_file(const FlowProblem<D> &p, int which, double bend) {
   const int up = up_axis<D>();
-  const std::string path = ::testing::TempDir() + "gaf_mode" + std::to_string(which) + "_" + std::to_string(D) + "d.txt";
+  const std::string path = ::testing::TempDir() + "gaf_mode" + std::to_string(which) + "_" + std::to_string(D) + "d_" +
+                           std::to_string(p.conn.nodes) + "_" + std::to_string(bend) + ".txt";
   FILE *f = std::fopen(path.c_str(), "w");
   for (int n : wall_nodes(p.conn)) {
     const double *x = &p.X[3 * n];
     double d[2];
     surface_mode(which, x, x[up], d);
+    if (D == 3) d[0] *= 1 + bend * x[1], d[1] *= 1 + bend * x[1];
     if (D == 2) std::fprintf(f, "%.17g %.17g %.17g %.17g\n", x[0], x[1], d[0], d[1]);
     else std::fprintf(f, "%.17g %.17g %.17g %.17g 0 %.17g\n", x[0], x[1], x[2], d[0], d[1]);
   }
@@ -68,18 +78,25 @@ template <int D> State<double, D> rest_state(double p, const Gas &gas) {
   return to_conserved<D>(w, gas);
 }
 
-template <int D> GafCase<D> make_case() {
+GridSpec case_grid_spec() {
   GridSpec g;
   g.ni = 60;
   g.ni_wake = 10;
   g.nj = 10;
+  return g;
+}
+
+// The NACA 0012 case: 2D, its one-layer extrusion (D = 3), or on `wing` (a
+// 3D grid made from the same airfoil grid) with modes varying by `bend`.
+template <int D> GafCase<D> make_case(const Grid *wing = nullptr, double bend = 0.0) {
+  GridSpec g = case_grid_spec();
   if (D == 3) g.extrude = 0.5;
   FlowSpec f;
   f.mach = 0.7;
   f.alpha_deg = kAlpha;
   f.moment_axis = kPitchAxis;
   GafCase<D> c;
-  c.p = make_flow_problem<D>(make_grid(g), f);
+  c.p = make_flow_problem<D>(wing ? *wing : make_grid(g), f);
   c.p_inf = pressure<D>(c.p.scheme.q_inf, c.p.scheme.gas);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1, 1);
@@ -93,8 +110,8 @@ template <int D> GafCase<D> make_case() {
     for (int m = 0; m < NV; ++m) c.q.push_back(qc[m]);
   }
   for (std::size_t i = 0; i < c.q.size(); ++i) c.dq.push_back(0.01 * u(rng)), c.dq2.push_back(0.01 * u(rng));
-  const std::vector<std::string> names = {"pitch", "plunge", "flap", "file:" + write_mode_file(c.p, 0),
-                                          "file:" + write_mode_file(c.p, 1)};
+  const std::vector<std::string> names = {"pitch", "plunge", "flap", "file:" + write_mode_file(c.p, 0, bend),
+                                          "file:" + write_mode_file(c.p, 1, bend)};
   for (const auto &name : names) c.modes.push_back(parse_mode(name, kPitchAxis, kHinge));
   c.dX = grid_perturbations(c.p.conn, c.p.X, c.modes, DeformationOptions{});
   for (const auto &pt : surface_pressure<D, double>(c.p.conn, c.p.scheme, c.p.geom, c.p.X.data(), c.q.data(), 1.0))
@@ -185,9 +202,7 @@ template <class T> class GeneralizedForce : public ::testing::Test {};
 using Dims = ::testing::Types<std::integral_constant<int, 2>, std::integral_constant<int, 3>>;
 TYPED_TEST_SUITE(GeneralizedForce, Dims);
 
-TYPED_TEST(GeneralizedForce, RigidModeIdentities) {
-  constexpr int D = TypeParam::value;
-  const GafCase<D> c = make_case<D>();
+template <int D> void check_rigid_mode_identities(const GafCase<D> &c) {
   const double ca = std::cos(c.p.axes.alpha), sa = std::sin(c.p.axes.alpha);
   for (std::size_t j = 0; j < c.modes.size(); ++j)
     for (int part = 0; part < 2; ++part) {
@@ -199,9 +214,7 @@ TYPED_TEST(GeneralizedForce, RigidModeIdentities) {
     }
 }
 
-TYPED_TEST(GeneralizedForce, TangentOfTheGaugeWorkAlongTheKinematics) {
-  constexpr int D = TypeParam::value;
-  const GafCase<D> c = make_case<D>();
+template <int D> void check_gauge_work_tangent(const GafCase<D> &c) {
   const double e = 1e-6;
   for (std::size_t j = 0; j < c.modes.size(); ++j) {
     const LoadTangent<D> t = displacement_tangent(c, j, &c.dq), r = rate_tangent(c, j, &c.dq2);
@@ -224,6 +237,12 @@ TYPED_TEST(GeneralizedForce, TangentOfTheGaugeWorkAlongTheKinematics) {
       EXPECT_NEAR(r.generalized_force[i], fr, 1e-7 * (1 + std::abs(fr))) << what << " (rate)";
     }
   }
+}
+
+TYPED_TEST(GeneralizedForce, RigidModeIdentities) { check_rigid_mode_identities(make_case<TypeParam::value>()); }
+
+TYPED_TEST(GeneralizedForce, TangentOfTheGaugeWorkAlongTheKinematics) {
+  check_gauge_work_tangent(make_case<TypeParam::value>());
 }
 
 TYPED_TEST(GeneralizedForce, AmbientPressureDoesNoWork) {
@@ -266,6 +285,48 @@ TYPED_TEST(GeneralizedForce, AmbientPressureDoesNoWork) {
   EXPECT_GT(std::abs(d2), 5e-4); // not 0 = 0
   EXPECT_NEAR(Q(3, 4), -(p0 - c.p_inf) / c.p.axes.q_inf * d2, 1e-10) << "Q_file0,file1";
   EXPECT_NEAR(Q(4, 3), Q(3, 4), 1e-12);
+}
+
+// A wing of several span stations (test_grids::wing_from_airfoil): swept,
+// tapered, with dihedral, its surface modes bending along the span (the
+// shapes × (1 + 0.8 y)): the rigid-mode identities and the tangent of the
+// gauge work along the nested kinematics hold as on the extrusion.
+TEST(GeneralizedForceWing, SweptTaperedWingWithSpanwiseModes) {
+  test_grids::Planform pf;
+  pf.sweep = 0.6, pf.taper = 0.4, pf.dihedral = 0.05;
+  const Grid wing = test_grids::wing_from_airfoil(make_grid(case_grid_spec()), test_grids::uneven_span(), pf);
+  const GafCase<3> c = make_case<3>(&wing, 0.8);
+  check_rigid_mode_identities(c);
+  check_gauge_work_tangent(c);
+}
+
+// A constant-section wing of unevenly spaced stations carrying the 2D state
+// and the 2D modes: per q∞ × span × chord its GAF matrix is the 2D one (per
+// q∞ × chord), in phase and in quadrature, every pair: 3D GAF = 2D GAF × span.
+TEST(GeneralizedForceWing, ConstantSectionWingHasThe2DMatrix) {
+  const GafCase<2> c2 = make_case<2>();
+  const Grid wing = test_grids::wing_from_airfoil(make_grid(case_grid_spec()), test_grids::uneven_span());
+  GafCase<3> c3 = make_case<3>(&wing, 0.0);
+  EXPECT_EQ(c3.p.axes.span, 1.0);
+  c3.q = test_grids::state_on_wing(c2.p.conn, c3.p.conn, c2.q);
+  c3.dq = test_grids::state_on_wing(c2.p.conn, c3.p.conn, c2.dq);
+  c3.dq2 = test_grids::state_on_wing(c2.p.conn, c3.p.conn, c2.dq2);
+  ASSERT_EQ(c3.faces.size(), 4 * c2.faces.size());
+  double largest = 0.0;
+  for (std::size_t j = 0; j < c2.modes.size(); ++j)
+    for (int part = 0; part < 2; ++part) {
+      const LoadTangent<2> t2 = part == 0 ? displacement_tangent(c2, j, &c2.dq) : rate_tangent(c2, j, &c2.dq2);
+      const LoadTangent<3> t3 = part == 0 ? displacement_tangent(c3, j, &c3.dq) : rate_tangent(c3, j, &c3.dq2);
+      const std::string what = c2.modes[j].name + (part == 0 ? " Re" : " Im");
+      EXPECT_NEAR(t3.CL, t2.CL, 1e-12 * (1 + std::abs(t2.CL))) << what;
+      EXPECT_NEAR(t3.CM, t2.CM, 1e-12 * (1 + std::abs(t2.CM))) << what;
+      for (std::size_t i = 0; i < c2.modes.size(); ++i) {
+        const double q2 = t2.generalized_force[i];
+        largest = std::max(largest, std::abs(q2));
+        EXPECT_NEAR(t3.generalized_force[i], q2, 1e-12 * (1 + std::abs(q2))) << "Q_" << c2.modes[i].name << "," << what;
+      }
+    }
+  EXPECT_GT(largest, 0.1); // loads that are there
 }
 
 } // namespace
