@@ -10,6 +10,7 @@
 
 #include "cli/app_common.hpp"
 #include "cli/options.hpp"
+#include "cli/wing_sections.hpp"
 #include "io/csv.hpp"
 #include "io/vtk.hpp"
 #include "solvers/lfd_solver.hpp"
@@ -61,7 +62,8 @@ std::string k_tag(double k) {
 }
 
 template <int D>
-PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOptions &o, bool vtk_output) {
+PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOptions &o, bool vtk_output,
+                   const std::vector<double> &etas) {
   FlowProblem<D> p;
   std::vector<double> qbar;
   std::vector<LfdEntry> results;
@@ -92,6 +94,18 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOp
   Json modes = Json::array();
   for (const auto &m : o.modes) modes.push(m);
   j["modes"] = modes;
+  // a wing: sections and wall c_p about the mean flow the solve linearized
+  std::vector<double> wall_cp;
+  WingSurface wing;
+  if (D == 3)
+    PetscCall(guarded(ctx.comm, [&] {
+      const auto sp = surface_pressure<D, double>(p.conn, p.scheme, p.geom, p.X.data(), qbar.data(), p.axes.q_inf);
+      wing = make_wing_surface(p.conn, p.X, sp, etas, &wall_cp);
+    }));
+  if (!wing.sections.empty()) {
+    j["sections"] = section_geometry_json(wing, flow.moment_axis);
+    j["sections_conventions"] = kSectionConventions;
+  }
   Json list = Json::array();
   for (const auto &e : results) {
     Json r = Json::object();
@@ -103,6 +117,13 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOp
     Json q = Json::array();
     for (const auto &z : e.generalized_force) q.push(complex_json(z));
     r["generalized_force"] = q;
+    if (!wing.sections.empty()) {
+      const std::size_t jm = std::find(o.modes.begin(), o.modes.end(), e.mode) - o.modes.begin();
+      PetscCall(guarded(ctx.comm, [&] {
+        r["sections"] = lfd_sections_json(wing, p.X, summary.grid_perturbation.at(jm), summary.modes.at(jm), wall_cp,
+                                          e.cp, p.axes.alpha, flow.moment_axis);
+      }));
+    }
     r["linear_iterations"] = e.linear_iterations;
     r["true_residual"] = e.true_residual;
     r["guess_residual"] = e.guess_residual;
@@ -151,6 +172,14 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOp
       const std::string stem = "lfd_cp_" + e.mode.substr(0, e.mode.find(':')) + "_k" + k_tag(e.k_red);
       write_csv(ctx.output_dir + "/" + stem + ".csv", {"x", D == 2 ? "y" : "z", "cp_mean", "cp_re", "cp_im"}, rows,
                 "first-harmonic surface pressure per unit mode amplitude, mode " + e.mode + ", k_red " + k_tag(e.k_red));
+      const std::string tag = e.mode.substr(0, e.mode.find(':')) + "_k" + k_tag(e.k_red);
+      const std::string what = "first harmonic per unit mode amplitude, mode " + e.mode + ", k_red " + k_tag(e.k_red);
+      if (D == 3)
+        write_csv(ctx.output_dir + "/lfd_surface_cp_" + tag + ".csv", surface_cp_columns(true),
+                  surface_cp_rows(wing, wall_cp, &e.cp), "wall-face c_p, " + what);
+      if (!wing.sections.empty())
+        write_csv(ctx.output_dir + "/lfd_sections_" + tag + ".csv", section_cp_columns(true),
+                  section_cp_rows(wing, p.X, wall_cp, &e.cp), "c_p along the spanwise sections, " + what);
       if (vtk_output && !e.field.empty()) {
         CellField fr{"q_re", 1, {}}, fi{"q_im", 1, {}};
         std::vector<CellField> fields;
@@ -184,6 +213,7 @@ PetscErrorCode app_lfd(AppContext &ctx) {
   Grid grid;
   FlowSpec flow;
   LfdOptions o;
+  std::vector<double> etas; // -wing_stations
   bool vtk_output = true;
   PetscFunctionBeginUser;
   // registered once per process: sdeu flutter runs lfd once per Mach number
@@ -191,12 +221,13 @@ PetscErrorCode app_lfd(AppContext &ctx) {
   if (stage < 0) PetscCall(PetscLogStageRegister("FrequencyDomain", &stage));
   PetscCall(PetscLogStagePush(stage));
   PetscCall(make_case_grid(ctx, &grid));
+  PetscCall(read_wing_stations(ctx.comm, grid.dim, &etas)); // before any solve: a bad station costs seconds
   PetscCall(read_flow_spec(&flow));
   PetscCall(read_lfd_options(&o, ctx.quiet));
   PetscCall(opt::get_bool("-lfd_write_vtk", &vtk_output));
   PetscCall(ensure_steady_state(ctx));
-  if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, o, vtk_output));
-  else PetscCall(run<3>(ctx, std::move(grid), flow, o, vtk_output));
+  if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, o, vtk_output, etas));
+  else PetscCall(run<3>(ctx, std::move(grid), flow, o, vtk_output, etas));
   PetscCall(PetscLogStagePop());
   PetscCall(check_options_used(ctx, "-lfd_", true));
   PetscFunctionReturn(0);

@@ -7,6 +7,7 @@
 
 #include "cli/app_common.hpp"
 #include "cli/options.hpp"
+#include "cli/wing_sections.hpp"
 #include "io/csv.hpp"
 #include "io/state_file.hpp"
 #include "io/vtk.hpp"
@@ -98,7 +99,8 @@ template <int D> std::vector<CellField> flow_fields(const FlowProblem<D> &p, con
 }
 
 template <int D>
-PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const SteadyOptions &so, bool vtk_output) {
+PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const SteadyOptions &so, bool vtk_output,
+                   const std::vector<double> &etas) {
   FlowProblem<D> p;
   std::vector<double> q;
   SteadyResult res;
@@ -108,6 +110,13 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Stead
   if (!ctx.quiet)
     PetscCall(PetscPrintf(ctx.comm, "sdeu steady: %s, %zu cells, Mach %g, alpha %g deg\n", ctx.case_name.c_str(),
                           p.conn.cells, flow.mach, flow.alpha_deg));
+  // a wing: the sections cut before the solve (a station that cuts nothing costs no solve)
+  WingSurface wing;
+  if (D == 3)
+    PetscCall(guarded(ctx.comm, [&] {
+      wing = make_wing_surface(p.conn, p.X, surface_pressure<D, double>(p.conn, p.scheme, p.geom, p.X.data(), q.data(),
+                                                                         p.axes.q_inf), etas);
+    }));
   PetscCall(solve_steady<D>(ctx.comm, p, so, q, &res, [&] { return check_options_used(ctx, "-steady_"); }));
 
   // PETSc's finite-difference check of the Jacobian, at the final (shocked, limited) state
@@ -165,8 +174,15 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Stead
   }
 
   std::vector<std::vector<double>> cp_rows;
-  for (const auto &pt : surface_pressure<D, double>(p.conn, p.scheme, p.geom, p.X.data(), q.data(), p.axes.q_inf))
-    cp_rows.push_back({pt.x, D == 2 ? pt.y : pt.z, pt.cp});
+  const auto sp = surface_pressure<D, double>(p.conn, p.scheme, p.geom, p.X.data(), q.data(), p.axes.q_inf);
+  for (const auto &pt : sp) cp_rows.push_back({pt.x, D == 2 ? pt.y : pt.z, pt.cp});
+  // a wing: section c_p and loads at the stations, the wall c_p for planform plots
+  std::vector<double> wall_cp;
+  for (const auto &pt : sp) wall_cp.push_back(pt.cp);
+  if (!wing.sections.empty()) {
+    j["sections"] = steady_sections_json(wing, p.X, wall_cp, p.axes.alpha, flow.moment_axis);
+    j["sections_conventions"] = kSectionConventions;
+  }
   std::vector<std::vector<double>> hist_rows;
   for (const auto &it : res.history)
     hist_rows.push_back({double(it.iteration), it.residual, it.residual / res.r0, it.cfl, double(it.linear_iterations), it.seconds});
@@ -176,6 +192,12 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Stead
     const std::string dir = ctx.output_dir;
     const std::string note = res.converged ? "" : "NOT CONVERGED: " + res.reason;
     write_csv(dir + "/steady_cp.csv", {"x", D == 2 ? "y" : "z", "cp"}, cp_rows, note);
+    if (D == 3)
+      write_csv(dir + "/steady_surface_cp.csv", surface_cp_columns(false), surface_cp_rows(wing, wall_cp, nullptr),
+                "steady c_p at the wall-face centres; upper: 1 on the upper surface");
+    if (!wing.sections.empty())
+      write_csv(dir + "/steady_sections.csv", section_cp_columns(false), section_cp_rows(wing, p.X, wall_cp, nullptr),
+                "steady c_p along the spanwise sections (cut-segment midpoints, face c_p); x_c local chord fraction");
     write_csv(dir + "/steady_history.csv", {"iteration", "residual", "ratio", "cfl", "linear_iterations", "seconds"},
               hist_rows, note);
     if (res.converged) {
@@ -201,16 +223,18 @@ PetscErrorCode app_steady(AppContext &ctx) {
   Grid grid;
   FlowSpec flow;
   SteadyOptions so;
+  std::vector<double> etas; // -wing_stations
   bool vtk_output = true;
   PetscFunctionBeginUser;
   PetscCall(PetscLogStageRegister("Steady", &stage));
   PetscCall(PetscLogStagePush(stage));
   PetscCall(make_case_grid(ctx, &grid));
+  PetscCall(read_wing_stations(ctx.comm, grid.dim, &etas)); // before any solve: a bad station costs seconds
   PetscCall(read_flow_spec(&flow));
   PetscCall(read_steady_options(&so, ctx.quiet));
   PetscCall(opt::get_bool("-steady_write_vtk", &vtk_output));
-  if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, so, vtk_output));
-  else PetscCall(run<3>(ctx, std::move(grid), flow, so, vtk_output));
+  if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, so, vtk_output, etas));
+  else PetscCall(run<3>(ctx, std::move(grid), flow, so, vtk_output, etas));
   PetscCall(PetscLogStagePop());
   PetscCall(check_options_used(ctx, "-steady_", true));
   PetscFunctionReturn(0);

@@ -8,6 +8,7 @@
 
 #include "cli/app_common.hpp"
 #include "cli/options.hpp"
+#include "cli/wing_sections.hpp"
 #include "io/csv.hpp"
 #include "solvers/unsteady_solver.hpp"
 
@@ -41,7 +42,8 @@ PetscErrorCode read_unsteady_options(UnsteadyOptions *o, double *amplitude_input
 }
 
 template <int D>
-PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const UnsteadyOptions &o, double amp_in) {
+PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const UnsteadyOptions &o, double amp_in,
+                   const std::vector<double> &etas) {
   FlowProblem<D> p;
   std::vector<double> qbar;
   UnsteadyResult res;
@@ -90,8 +92,21 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Unste
   std::snprintf(tag, sizeof tag, "unsteady_%s_k%.4g", o.mode.c_str(), o.k_red);
   std::vector<std::vector<double>> rows;
   for (std::size_t k = 0; k < res.t.size(); ++k) rows.push_back({res.t[k], res.a[k], res.CL[k], res.CD[k], res.CM[k]});
+  // a wing: the time-domain c_p (mean, first harmonic) along the sections
+  WingSurface wing;
+  if (D == 3 && !etas.empty())
+    PetscCall(guarded(ctx.comm, [&] {
+      const auto sp = surface_pressure<D, double>(p.conn, p.scheme, p.geom, p.X.data(), qbar.data(), p.axes.q_inf);
+      wing = make_wing_surface(p.conn, p.X, sp, etas);
+      if (wing.faces.size() != res.cp1.size())
+        throw std::runtime_error("unsteady sections: the time-domain c_p is not on the mean grid's wall faces");
+    }));
   PetscCall(prepare_output(ctx));
   PetscCall(guarded(ctx.comm, [&] {
+    if (!wing.sections.empty())
+      write_csv(ctx.output_dir + "/" + tag + "_sections.csv", section_cp_columns(true),
+                section_cp_rows(wing, p.X, res.cp_mean, &res.cp1),
+                "time domain, last period: mean and first harmonic of c_p along the spanwise sections");
     write_csv(ctx.output_dir + "/" + tag + "_history.csv", {"t", "a", "CL", "CD", "CM"}, rows,
               "time in chord / a_inf; a: mode amplitude (radians for pitch)");
     std::vector<std::vector<double>> cp_rows;
@@ -132,16 +147,18 @@ PetscErrorCode app_unsteady(AppContext &ctx) {
   Grid grid;
   FlowSpec flow;
   UnsteadyOptions o;
+  std::vector<double> etas; // -wing_stations
   double amp = 1.0;
   PetscFunctionBeginUser;
   PetscCall(PetscLogStageRegister("TimeDomain", &stage));
   PetscCall(PetscLogStagePush(stage));
   PetscCall(make_case_grid(ctx, &grid));
+  PetscCall(read_wing_stations(ctx.comm, grid.dim, &etas)); // before any solve: a bad station costs seconds
   PetscCall(read_flow_spec(&flow));
   PetscCall(read_unsteady_options(&o, &amp, ctx.quiet));
   PetscCall(ensure_steady_state(ctx));
-  if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, o, amp));
-  else PetscCall(run<3>(ctx, std::move(grid), flow, o, amp));
+  if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, o, amp, etas));
+  else PetscCall(run<3>(ctx, std::move(grid), flow, o, amp, etas));
   PetscCall(PetscLogStagePop());
   PetscCall(check_options_used(ctx, "-unsteady_", true));
   PetscFunctionReturn(0);

@@ -46,6 +46,8 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
   }
   PetscCall(PetscLogEventEnd(ev_source, 0, 0, 0, 0));
   summary->seconds_source = MPI_Wtime() - t0;
+  summary->modes = modes;
+  summary->grid_perturbation = dX;
 
   // virtual displacements of the modes at the wall faces and their second
   // variations, for the generalized forces (mesh/mode_kinematics.hpp)

@@ -51,6 +51,10 @@ struct LfdSummary {
   double seconds_assembly = 0.0, seconds_source = 0.0, seconds_total = 0.0;
   std::string solver;
   std::vector<double> cp_x, cp_y, cp_mean; // surface points and steady c_p
+  // the modes and their grid perturbations x̃ (order of LfdOptions::modes),
+  // for output that follows material points (wing sections)
+  std::vector<MotionMode> modes;
+  std::vector<std::vector<double>> grid_perturbation;
 };
 
 template <int D>

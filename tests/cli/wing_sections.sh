@@ -1,0 +1,116 @@
+#!/usr/bin/env bash
+# Wing sections through the programs (src/cli/wing_sections.hpp): the 2D
+# NACA 0012 case (Mach 0.6, α 1.5°, coarse C-grid) against the same case on
+# its one-layer 3D extrusion (-grid_extrude: the 2D problem on the 3D path),
+# stations y/s = 0.5 (between the k-planes) and 1 (on one).
+#  * steady: the section c_p at every cut segment is the 2D face c_p, and the
+#    section c_l, c_d, c_m (per local chord, moment about the local chord line
+#    at x/c = moment_axis) are the 2D C_L, C_D, C_M about the same point, per
+#    the same chord;
+#  * lfd (pitch and plunge, k 0.2): the section first harmonics c̃_l, c̃_m are
+#    the 2D C̃_L, C̃_M, and the section c_p harmonics the 2D ones.
+# The two runs are separate nonlinear and linear solves (steady to the round-
+# off floor, lfd to -lfd_rtol 1e-10), so they agree to the solver tolerance:
+# asserted 1e-8 of the magnitude (steady) and 1e-6 (lfd), against loads of
+# order 0.1–10.
+# Also: the planform and section files and the figures of scripts/plot_wing.py
+# exist, and bad stations are refused naming the value.
+set -euo pipefail
+source "$(dirname "$0")/lib.bash"
+# -muscl_limiter_k 0: the limiter's ε = (K h)³ takes h from the cell volume, which on the 3D path
+# includes the extrusion depth, so with K > 0 the two discretizations differ (by 2e-4 in c_L here)
+GRID="-grid_airfoil naca0012 -grid_ni 100 -grid_ni_wake 14 -grid_nj 16 -grid_farfield 15 -quiet -mach 0.6 -alpha 1.5
+  -muscl_limiter_k 0"
+# -lfd_deformation rigid: the blended grid perturbation weighs the wall nodes by 3D distances on
+# the 3D path, a different (equally valid) interior motion, which moves the pitch loads by 4e-5
+LFD="-lfd_k_red 0.2 -lfd_modes pitch,plunge -pitch_axis 0.25 -lfd_rtol 1e-10 -lfd_write_vtk 0 -lfd_deformation rigid"
+expect_ok "3D steady with sections" "$SDEU" steady $GRID -grid_extrude 0.2 -wing_stations 0.5,1 -steady_write_vtk 0 \
+  -output_dir d3
+# the 2D moment axis: the section's reference point (the chord of the closed
+# NACA 0012 is not exactly 1)
+XR=$(json d3/steady.json "j['sections'][0]['x_moment_reference']")
+expect_ok "2D steady" "$SDEU" steady $GRID -moment_axis "$XR" -steady_write_vtk 0 -output_dir d2
+expect_ok "3D lfd" "$SDEU" lfd $GRID -grid_extrude 0.2 -wing_stations 0.5,1 $LFD -output_dir d3
+expect_ok "2D lfd" "$SDEU" lfd $GRID -moment_axis "$XR" $LFD -output_dir d2
+cat > compare.py <<'PY'
+import csv, json, sys
+def table(path):
+    rows = [l for l in open(path) if not l.startswith('#')]
+    r = list(csv.DictReader(rows))
+    return [{k: float(v) for k, v in x.items()} for x in r]
+s3, s2 = json.load(open('d3/steady.json')), json.load(open('d2/steady.json'))
+bad = 0
+def close(what, a, b, tol):
+    global bad
+    ok = abs(a - b) <= tol
+    print('%s %-34s %.12g vs %.12g (diff %.2e, tol %.1e)' % ('ok  ' if ok else 'FAIL', what, a, b, abs(a - b), tol))
+    bad += not ok
+assert [s['eta'] for s in s3['sections']] == [0.5, 1.0]
+for s in s3['sections']:
+    c = s['chord']
+    close('steady cl*c eta %g' % s['eta'], s['cl'] * c, s2['CL'], 1e-8 * abs(s2['CL']))
+    close('steady cd*c eta %g' % s['eta'], s['cd'] * c, s2['CD'], 1e-8 * abs(s2['CL']))
+    close('steady cm*c^2 eta %g' % s['eta'], s['cm'] * c * c, s2['CM'], 1e-8 * abs(s2['CL']))
+# section c_p against the 2D wall c_p at the same face centres
+cp2 = {(round(r['x'], 12), round(r['y'], 12)): r['cp'] for r in table('d2/steady_cp.csv')}
+sec = table('d3/steady_sections.csv')
+worst = max(abs(r['cp'] - cp2[(round(r['x'], 12), round(r['z'], 12))]) for r in sec)
+n = len(sec)
+close('steady section cp, %d points' % n, worst, 0.0, 1e-8)
+assert n == 2 * len(cp2), (n, len(cp2))
+# x/c of the section rows: x over the chord from the leading edge
+c0 = s3['sections'][0]
+close('x_c of the last row', sec[-1]['x_c'], (sec[-1]['x'] - c0['x_le']) / c0['chord'], 1e-10)
+# lfd
+l3, l2 = json.load(open('d3/lfd.json')), json.load(open('d2/lfd.json'))
+for r3 in l3['results']:
+    r2 = [r for r in l2['results'] if r['mode'] == r3['mode'] and r['k_red'] == r3['k_red']][0]
+    scale = abs(complex(*r2['CL']))
+    for s in r3['sections']:
+        c = [g['chord'] for g in l3['sections'] if g['eta'] == s['eta']][0]
+        for part in (0, 1):
+            close('%s cl%s*c eta %g' % (r3['mode'], 're im'.split()[part], s['eta']), s['cl'][part] * c,
+                  r2['CL'][part], 1e-6 * scale)
+            close('%s cm%s*c^2 eta %g' % (r3['mode'], 're im'.split()[part], s['eta']), s['cm'][part] * c * c,
+                  r2['CM'][part], 1e-6 * scale)
+    h2 = {(round(r['x'], 12), round(r['y'], 12)): r for r in table('d2/lfd_cp_%s_k0.2.csv' % r3['mode'])}
+    sec = table('d3/lfd_sections_%s_k0.2.csv' % r3['mode'])
+    hs = max(abs(complex(r['cp_re'], r['cp_im'])) for r in h2.values())
+    worst = max(max(abs(r['cp_re'] - h2[(round(r['x'], 12), round(r['z'], 12))]['cp_re']),
+                    abs(r['cp_im'] - h2[(round(r['x'], 12), round(r['z'], 12))]['cp_im'])) for r in sec)
+    close('%s section cp harmonic (of max %.3g)' % (r3['mode'], hs), worst, 0.0, 1e-6 * hs)
+sys.exit(1 if bad else 0)
+PY
+expect_ok "sections equal the 2D answer" python3 compare.py
+python3 compare.py | sed 's/^/     /'
+for f in steady_surface_cp.csv steady_sections.csv lfd_surface_cp_pitch_k0.2.csv lfd_sections_plunge_k0.2.csv; do
+  check "d3/$f written" "__import__('os').path.getsize('d3/$f') > 0"
+done
+check "2D writes no wing files" "not __import__('glob').glob('d2/*section*') + __import__('glob').glob('d2/*surface_cp*')"
+expect_ok "wing figures" python3 "$SRC/scripts/plot_wing.py" d3
+for f in wing_sections_steady.png wing_sections_pitch_k0.2.png; do
+  check "d3/$f drawn" "__import__('os').path.getsize('d3/$f') > 10000"
+done
+# one layer has no planform: the contour plot says so; on a made-up swept,
+# tapered planform (a c_p file of that layout) it is drawn
+check "no planform contours of one layer" "'one span station' in __import__('subprocess').run(['python3', '$SRC/scripts/plot_wing.py', 'd3'], capture_output=True, text=True).stdout"
+mkdir -p plan
+python3 - <<'PY'
+import math
+with open('plan/steady_surface_cp.csv', 'w') as f:
+    f.write('# made-up wall c_p of a swept tapered wing\nx,y,z,upper,cp\n')
+    for k in range(20):
+        y = (k + 0.5) / 20
+        for i in range(40):
+            for up in (1, 0):
+                xc = (i + 0.5) / 40
+                x = 0.5 * y + (1 - 0.5 * y) * xc
+                cp = -0.6 * math.exp(-20 * (xc - 0.3 - 0.2 * y) ** 2) if up else 0.2 * xc
+                f.write('%.9g,%.9g,0,%d,%.9g\n' % (x, y, up, cp))
+PY
+expect_ok "planform contours" python3 "$SRC/scripts/plot_wing.py" plan
+check "plan/wing_cp_upper.png drawn" "__import__('os').path.getsize('plan/wing_cp_upper.png') > 10000"
+expect_fail "station out of range" "wing_stations.*1.5" "$SDEU" steady $GRID -grid_extrude 0.2 -wing_stations 0.5,1.5 \
+  -output_dir bad
+expect_fail "stations on a 2D grid" "wing_stations.*2D" "$SDEU" steady $GRID -wing_stations 0.5 -output_dir bad
+finish
