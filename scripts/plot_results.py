@@ -13,6 +13,7 @@ and writes into OUTPUT_DIR (figures in the style of Kreiselmaier & Laschka 2000)
     cp_<mode>_k<k>.png       Re/Im of the first-harmonic c_p, with the steady c_p
     cp_<mode>_all.png        all frequencies of a mode overlaid (when more than one)
     convergence.png          steady residual history, linear iterations per lfd solve
+    wing_*.png               3D: planform c_p contours and c_p at the wing stations (plot_wing.py)
 
 Reference curves (--reference, repeatable) are JSON files
     {"label": str, "mode": "pitch", "k_red": [...], "CL": [[re, im], ...], "CM": [[re, im], ...]}
@@ -55,7 +56,8 @@ def _import_matplotlib():
         if (os.path.exists(system) and os.path.realpath(system) != here
                 and not os.environ.get("SDEU_PLOT_REEXEC")):
             os.environ["SDEU_PLOT_REEXEC"] = "1"
-            os.execv(system, [system, os.path.abspath(__file__)] + sys.argv[1:])
+            # the script that was run (plot_wing.py imports this module)
+            os.execv(system, [system, os.path.abspath(sys.argv[0])] + sys.argv[1:])
         sys.stderr.write("%s: error: matplotlib is not available for %s "
                          "(install Debian's python3-matplotlib)\n" % (PROG, sys.executable))
         sys.exit(2)
@@ -296,6 +298,11 @@ class Plotter:
         finally:
             self.plt.close(fig)
         self.written.append(path)
+
+    def report(self):
+        print("wrote %d figure(s):" % len(self.written))
+        for w in self.written:
+            print("  " + w)
 
     def skip(self, name, why):
         self.skipped.append((name, why))
@@ -738,9 +745,15 @@ def main(argv):
     # 4. convergence
     plot_convergence(P, hist, hist_src, steady_hdr, lfd, pseudo, cond)
 
-    print("wrote %d figure(s):" % len(P.written))
-    for w in P.written:
-        print("  " + w)
+    # 5. a wing: planform c_p contours and the station c_p (scripts/plot_wing.py)
+    if glob.glob(os.path.join(outdir, "steady_surface_cp.csv")) or glob.glob(os.path.join(outdir, "*_sections*.csv")):
+        import plot_wing
+        try:
+            plot_wing.plot_wing(P, outdir)
+        except (InputError, plot_wing.pr.InputError) as e:  # the module, also when this file runs as __main__
+            fail(str(e), 3)
+
+    P.report()
     return 0
 
 
