@@ -8,11 +8,14 @@
 #    at x/c = moment_axis) are the 2D C_L, C_D, C_M about the same point, per
 #    the same chord;
 #  * lfd (pitch and plunge, k 0.2): the section first harmonics c̃_l, c̃_m are
-#    the 2D C̃_L, C̃_M, and the section c_p harmonics the 2D ones.
+#    the 2D C̃_L, C̃_M, and the section c_p harmonics the 2D ones;
+#  * unsteady (a short march): the section rows hold the time-domain face c_p.
 # The two runs are separate nonlinear and linear solves (steady to the round-
 # off floor, lfd to -lfd_rtol 1e-10), so they agree to the solver tolerance:
-# asserted 1e-8 of the magnitude (steady) and 1e-6 (lfd), against loads of
-# order 0.1–10.
+# asserted 1e-10 of the lift (steady) and 1e-9 (lfd), c_p 1e-10 (the CSVs'
+# 12 digits); measured 1e-12 and 7e-13. With the limiter's default K the two
+# paths differ by 8e-4 in c_L, with the blended deformation by 4e-5 in the
+# pitch c̃_L (see GRID, LFD): discretization differences, not the sections'.
 # Also: the planform and section files and the figures of scripts/plot_wing.py
 # exist, and bad stations are refused naming the value.
 set -euo pipefail
@@ -32,6 +35,8 @@ XR=$(json d3/steady.json "j['sections'][0]['x_moment_reference']")
 expect_ok "2D steady" "$SDEU" steady $GRID -moment_axis "$XR" -steady_write_vtk 0 -output_dir d2
 expect_ok "3D lfd" "$SDEU" lfd $GRID -grid_extrude 0.2 -wing_stations 0.5,1 $LFD -output_dir d3
 expect_ok "2D lfd" "$SDEU" lfd $GRID -moment_axis "$XR" $LFD -output_dir d2
+expect_ok "3D unsteady (8 steps)" "$SDEU" unsteady $GRID -grid_extrude 0.2 -wing_stations 0.5,1 -unsteady_k_red 0.2 \
+  -unsteady_amplitude 0.01 -unsteady_periods 1 -unsteady_steps_per_period 8 -output_dir d3
 cat > compare.py <<'PY'
 import csv, json, sys
 def table(path):
@@ -48,16 +53,25 @@ def close(what, a, b, tol):
 assert [s['eta'] for s in s3['sections']] == [0.5, 1.0]
 for s in s3['sections']:
     c = s['chord']
-    close('steady cl*c eta %g' % s['eta'], s['cl'] * c, s2['CL'], 1e-8 * abs(s2['CL']))
-    close('steady cd*c eta %g' % s['eta'], s['cd'] * c, s2['CD'], 1e-8 * abs(s2['CL']))
-    close('steady cm*c^2 eta %g' % s['eta'], s['cm'] * c * c, s2['CM'], 1e-8 * abs(s2['CL']))
+    close('steady cl*c eta %g' % s['eta'], s['cl'] * c, s2['CL'], 1e-10 * abs(s2['CL']))
+    close('steady cd*c eta %g' % s['eta'], s['cd'] * c, s2['CD'], 1e-10 * abs(s2['CL']))
+    close('steady cm*c^2 eta %g' % s['eta'], s['cm'] * c * c, s2['CM'], 1e-10 * abs(s2['CL']))
+def at(faces, r, up='y'):
+    """the face row whose centre is the section row's point (the 2D (x, y) is the 3D (x, z))"""
+    m = min(faces, key=lambda q: (q['x'] - r['x']) ** 2 + (q[up] - r['z']) ** 2)
+    assert abs(m['x'] - r['x']) + abs(m[up] - r['z']) < 1e-12, (m, r)
+    return m
 # section c_p against the 2D wall c_p at the same face centres
-cp2 = {(round(r['x'], 12), round(r['y'], 12)): r['cp'] for r in table('d2/steady_cp.csv')}
+cp2 = table('d2/steady_cp.csv')
 sec = table('d3/steady_sections.csv')
-worst = max(abs(r['cp'] - cp2[(round(r['x'], 12), round(r['z'], 12))]) for r in sec)
+worst = max(abs(r['cp'] - at(cp2, r)['cp']) for r in sec)
 n = len(sec)
-close('steady section cp, %d points' % n, worst, 0.0, 1e-8)
+close('steady section cp, %d points' % n, worst, 0.0, 1e-10)
 assert n == 2 * len(cp2), (n, len(cp2))
+# time domain: the section rows carry the face values of its c_p file
+uf, us = table('d3/unsteady_pitch_k0.2_cp.csv'), table('d3/unsteady_pitch_k0.2_sections.csv')
+worst = max(max(abs(r[c] - at(uf, r, 'z')[c]) for c in ('cp_mean', 'cp_re', 'cp_im')) for r in us)
+close('unsteady section cp, %d points' % len(us), worst, 0.0, 0.0)
 # x/c of the section rows: x over the chord from the leading edge
 c0 = s3['sections'][0]
 close('x_c of the last row', sec[-1]['x_c'], (sec[-1]['x'] - c0['x_le']) / c0['chord'], 1e-10)
@@ -70,15 +84,14 @@ for r3 in l3['results']:
         c = [g['chord'] for g in l3['sections'] if g['eta'] == s['eta']][0]
         for part in (0, 1):
             close('%s cl%s*c eta %g' % (r3['mode'], 're im'.split()[part], s['eta']), s['cl'][part] * c,
-                  r2['CL'][part], 1e-6 * scale)
+                  r2['CL'][part], 1e-9 * scale)
             close('%s cm%s*c^2 eta %g' % (r3['mode'], 're im'.split()[part], s['eta']), s['cm'][part] * c * c,
-                  r2['CM'][part], 1e-6 * scale)
-    h2 = {(round(r['x'], 12), round(r['y'], 12)): r for r in table('d2/lfd_cp_%s_k0.2.csv' % r3['mode'])}
+                  r2['CM'][part], 1e-9 * scale)
+    h2 = table('d2/lfd_cp_%s_k0.2.csv' % r3['mode'])
     sec = table('d3/lfd_sections_%s_k0.2.csv' % r3['mode'])
-    hs = max(abs(complex(r['cp_re'], r['cp_im'])) for r in h2.values())
-    worst = max(max(abs(r['cp_re'] - h2[(round(r['x'], 12), round(r['z'], 12))]['cp_re']),
-                    abs(r['cp_im'] - h2[(round(r['x'], 12), round(r['z'], 12))]['cp_im'])) for r in sec)
-    close('%s section cp harmonic (of max %.3g)' % (r3['mode'], hs), worst, 0.0, 1e-6 * hs)
+    hs = max(abs(complex(r['cp_re'], r['cp_im'])) for r in h2)
+    worst = max(max(abs(r[c] - at(h2, r)[c]) for c in ('cp_re', 'cp_im')) for r in sec)
+    close('%s section cp harmonic (of max %.3g)' % (r3['mode'], hs), worst, 0.0, 1e-10 * hs)
 sys.exit(1 if bad else 0)
 PY
 expect_ok "sections equal the 2D answer" python3 compare.py
