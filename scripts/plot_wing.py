@@ -79,26 +79,27 @@ def plot_planform_cp(P, surf, dcp, cond, steady_hdr):
                "no planform to contour")
         return
     plt = P.plt
-    tri = mtri.Triangulation(x, y)
-    # drop the triangles that bridge outside the planform (longer than a few
-    # face spacings): a swept tapered wing is not convex in (x, y) near the tip
-    pts = np.column_stack([x, y])
-    t = tri.triangles
-    edge = np.max(np.stack([np.linalg.norm(pts[t[:, a]] - pts[t[:, b]], axis=1)
-                            for a, b in ((0, 1), (1, 2), (2, 0))]), axis=0)
-    tri.set_mask(edge > 6.0 * np.median(edge))
+    # planform rows: the first and last face centre of each span row (the
+    # outline), interpolated in y between rows
+    rows = {}
+    for xk, yk in zip(x, y):
+        key = round(float(yk), 9)
+        lo_x, hi_x = rows.get(key, (xk, xk))
+        rows[key] = (min(lo_x, xk), max(hi_x, xk))
+    ys = np.array(sorted(rows))
+    le = np.interp(y, ys, [rows[v][0] for v in ys])
+    te = np.interp(y, ys, [rows[v][1] for v in ys])
+    # triangulated in the chord fraction and span fraction, where the faces
+    # form a near-regular lattice (in (x, y) a swept, tapered wing with few
+    # span rows gives slivers across the rows), drawn in (x, y)
+    frac = (x - le) / np.where(te > le, te - le, 1.0)
+    span = (y - ys[0]) / max(ys[-1] - ys[0], 1e-300)
+    tri = mtri.Triangulation(x, y, mtri.Triangulation(frac, span).triangles)
     lo, hi = np.floor(cp.min() / dcp) * dcp, np.ceil(cp.max() / dcp) * dcp
     levels = np.arange(lo, hi + 0.5 * dcp, dcp)
     fig, ax = plt.subplots(figsize=(8, 6.5))
     cs = ax.tricontour(tri, cp, levels=levels, cmap="jet", linewidths=0.8)
     fig.colorbar(cs, ax=ax, label="$c_p$ (lines every %.3g)" % dcp)
-    # planform outline: the first and last face centre of each span row
-    rows = {}
-    for xi, yi in zip(x, y):
-        key = round(float(yi), 9)
-        lo_x, hi_x = rows.get(key, (xi, xi))
-        rows[key] = (min(lo_x, xi), max(hi_x, xi))
-    ys = sorted(rows)
     ax.plot([rows[v][0] for v in ys], ys, "k-", lw=0.8)
     ax.plot([rows[v][1] for v in ys], ys, "k-", lw=0.8)
     for eta in sorted({float(e) for e in (s.get("eta") for s in (steady_hdr or {}).get("sections", []) or [])
