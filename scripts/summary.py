@@ -249,6 +249,45 @@ def k_key(k):
 
 # ----------------------------------------------------------------------------
 
+def read_sections(steady_path, lfd_path):
+    """Wing sections (3D runs): the steady ones of steady.json and the lfd first
+    harmonics per result of lfd.json, or None."""
+    out = {"steady": [], "lfd": []}
+    if steady_path and os.path.exists(steady_path):
+        for n, sec in enumerate(load_json(steady_path).get("sections") or []):
+            w = "sections[%d]." % n
+            out["steady"].append({k: num(sec.get(k), steady_path, w + k) for k in
+                                  ("eta", "y", "chord", "x_le", "twist_deg", "cl", "cd", "cm")})
+    if lfd_path and os.path.exists(lfd_path):
+        for n, r in enumerate(load_json(lfd_path).get("results") or []):
+            for m, sec in enumerate(r.get("sections") or []):
+                w = "results[%d].sections[%d]." % (n, m)
+                out["lfd"].append({"mode": str(r.get("mode")), "k_red": num(r.get("k_red"), lfd_path, "k_red"),
+                                   "eta": num(sec.get("eta"), lfd_path, w + "eta"),
+                                   "cl": pair(sec.get("cl"), lfd_path, w + "cl"),
+                                   "cm": pair(sec.get("cm"), lfd_path, w + "cm")})
+    return out if out["steady"] or out["lfd"] else None
+
+
+def render_sections(ws):
+    """Lines of the wing-section block of summary.txt."""
+    L = ["", "WING SECTIONS  per unit span and local chord; cm nose-up about x/c = moment_axis of the local chord",
+         "            line (steady_sections.csv, lfd_sections_<mode>_k<k>.csv: c_p along them)"]
+    if ws["steady"]:
+        rows = [[f(e["eta"], "%.4g"), f(e["y"], "%.5g"), f(e["chord"], "%.5g"), f(e["x_le"], "%.5g"),
+                 f(e["twist_deg"], "%.3f"), f(e["cl"], "%.5f"), f(e["cd"], "%.5f"), f(e["cm"], "%.5f")]
+                for e in ws["steady"]]
+        L += ["  " + l for l in table(["y/s", "y", "chord", "x_le", "twist deg", "cl", "cd", "cm"], rows,
+                                      ["r"] * 8)]
+    if ws["lfd"]:
+        rows = [[f(e["k_red"], "%.4g"), e["mode"], f(e["eta"], "%.4g"), fx(e["cl"][0]), fx(e["cl"][1]),
+                 fx(e["cm"][0]), fx(e["cm"][1])]
+                for e in sorted(ws["lfd"], key=lambda e: (e["k_red"], e["mode"], e["eta"]))]
+        L += ["  " + l for l in table(["k_red", "mode", "y/s", "Re cl", "Im cl", "Re cm", "Im cm"], rows,
+                                      ["r", "l", "r", "r", "r", "r", "r"])]
+    return L
+
+
 def build(outdir):
     """Read everything -> (summary dict, exit code)."""
     steady, steady_path, stale_ok = read_steady(outdir)
@@ -371,6 +410,7 @@ def build(outdir):
         },
         "unsteady": compare(unsteady) if unsteady else None,
         "pseudo_time": compare(pseudo) if ps_hdr is not None else None,
+        "wing_sections": read_sections(steady_path, p_lfd),
         "timings": timings,
         "warnings": warnings,
     }
@@ -463,6 +503,8 @@ def render(s):
         L += ["  " + l for l in table(["k_red", "mode", "Re CL", "Im CL", "Re CM", "Im CM", "|dCL| lfd",
                                        "|dCM| lfd", "period err" if key == "unsteady" else "its"],
                                       rows, ["r", "l"] + ["r"] * 7)]
+    if s.get("wing_sections"):
+        L += render_sections(s["wing_sections"])
     L.append("")
     t = s["timings"]
     if t:

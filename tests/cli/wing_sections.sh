@@ -123,6 +123,11 @@ with open('plan/steady_surface_cp.csv', 'w') as f:
 PY
 expect_ok "planform contours" python3 "$SRC/scripts/plot_wing.py" plan
 check "plan/wing_cp_upper.png drawn" "__import__('os').path.getsize('plan/wing_cp_upper.png') > 10000"
+expect_ok "summary" python3 "$SRC/scripts/summary.py" d3
+check "summary.txt lists the sections (2 modes x 2 stations)" "[open('d3/summary.txt').read().split('WING SECTIONS')[1].split('TIMINGS')[0].count(' %s ' % m) for m in ('pitch', 'plunge')] == [2, 2]"
+expect_ok "3D steady, -wing_stations none" "$SDEU" steady $GRID -grid_extrude 0.2 -wing_stations none -steady_write_vtk 0 \
+  -output_dir none3
+check "none: no sections, the wall c_p still" "'sections' not in __import__('json').load(open('none3/steady.json')) and not __import__('os').path.exists('none3/steady_sections.csv') and __import__('os').path.exists('none3/steady_surface_cp.csv')"
 expect_fail "station out of range" "wing_stations.*1.5" "$SDEU" steady $GRID -grid_extrude 0.2 -wing_stations 0.5,1.5 \
   -output_dir bad
 expect_fail "stations on a 2D grid" "wing_stations.*2D" "$SDEU" steady $GRID -wing_stations 0.5 -output_dir bad
