@@ -482,7 +482,7 @@ def render(s):
         if lf["generalized_aerodynamic_forces"]:
             L.append("")
             L.append("  generalized aerodynamic forces Q_ij(k): force in mode i (row) due to unit motion j (column),")
-            L.append("  gauge loads per q_inf c (definition in lfd_gaf.txt and the README)")
+            L.append("  gauge loads per q_inf A, A = c (2D) or span x chord (3D) (definition in lfd_gaf.txt, README)")
             for blk in lf["generalized_aerodynamic_forces"]:
                 hdr = ["k = %s" % f(blk["k_red"], "%.4g")] + ["j = " + m for m in blk["columns"]]
                 rows = [["i = " + r] + [cz(z) for z in q] for r, q in zip(blk["rows"], blk["Q"])]

@@ -14,6 +14,8 @@
 //    state, the section c_l, c_d, c_m equal the 2D C_L, C_D, C_M of
 //    integrate_loads, and the first harmonics of section_load_harmonic (pitch,
 //    a flow perturbation, in phase and in quadrature) the 2D load_tangent's;
+//  * the span integral of the section c_l c, c_d c is the wing's C_L, C_D
+//    (midpoint rule per face row, exact), on the swept, tapered, twisted wing;
 //  * section_load_harmonic against central differences of section_loads;
 //  * bad stations are refused, naming η.
 #include <gtest/gtest.h>
@@ -279,6 +281,47 @@ TEST(WingSection, SectionLoadsOfTheFlowCodeEqualThe2DLoads) {
     EXPECT_NEAR(H.cm.real() * s.chord * s.chord, re2.CM, 1e-11 * scale);
     EXPECT_NEAR(H.cm.imag() * s.chord * s.chord, im2.CM, 1e-11 * scale);
   }
+}
+
+// The section force per unit span at y is Σ c_p,f N_seg(y), N_seg linear in y
+// within a face row (the cut's end points are), so the midpoint rule over
+// each row integrates it exactly, and ∫ N_seg dy over a face is its area
+// vector's x and z parts (a face with edges at constant y is ruled in y):
+// the span integral of c_l c, c_d c is the wing's C_L, C_D × span of
+// integrate_loads, to round-off, also with sweep, taper, dihedral and twist.
+TEST(WingSection, SpanIntegralOfSectionLoadsIsTheWingLoad) {
+  Planform pf;
+  pf.sweep = 0.6, pf.taper = 0.5, pf.dihedral = 0.1, pf.twist_deg = 3.0;
+  FlowSpec f;
+  f.mach = 0.7;
+  f.alpha_deg = 2.0;
+  const FlowProblem<3> p = make_flow_problem<3>(wing_from_airfoil(airfoil_grid(), kSpan, pf), f);
+  std::vector<double> q;
+  for (std::size_t c = 0; c < p.conn.cells; ++c) {
+    const Point<double> x = cell_centroid(p.conn, c, p.X.data());
+    Primitive<double, 3> w = to_primitive<3>(p.scheme.q_inf, p.scheme.gas);
+    w.p *= 1 + 0.05 * std::sin(3 * x[0] - x[1]) + 0.03 * std::cos(2 * x[2] + x[1]);
+    w.u[2] += 0.04 * std::sin(x[0] + 2 * x[1]);
+    const auto qc = to_conserved<3>(w, p.scheme.gas);
+    for (int m = 0; m < 5; ++m) q.push_back(qc[m]);
+  }
+  const Loads<double> L = integrate_loads<3, double>(p.conn, p.scheme, p.geom, p.X.data(), q.data(), p.axes);
+  const auto sp = surface_pressure<3, double>(p.conn, p.scheme, p.geom, p.X.data(), q.data(), p.axes.q_inf);
+  std::vector<std::size_t> faces;
+  std::vector<double> cp;
+  for (const auto &pt : sp) faces.push_back(pt.face), cp.push_back(pt.cp);
+  double cl = 0.0, cd = 0.0;
+  for (std::size_t k = 0; k + 1 < kSpan.size(); ++k) {
+    const double ym = 0.5 * (kSpan[k] + kSpan[k + 1]), dy = kSpan[k] - kSpan[k + 1];
+    const WingSection s = cut_wing_section(p.conn, p.X, faces, ym);
+    const double ref[2] = {0.0, 0.0};
+    const SectionLoads<double> Ls = section_loads<double>(s, p.X.data(), cp, p.axes.alpha, ref);
+    cl += Ls.cl * s.chord * dy, cd += Ls.cd * s.chord * dy;
+  }
+  EXPECT_EQ(p.axes.span, 1.0);
+  EXPECT_GT(std::abs(L.CL), 0.01);
+  EXPECT_NEAR(cl, L.CL, 1e-12 * std::abs(L.CL));
+  EXPECT_NEAR(cd, L.CD, 1e-12 * std::abs(L.CL));
 }
 
 TEST(WingSection, HarmonicAgainstCentralDifferences) {
