@@ -18,7 +18,9 @@ and writes:
     wing_sections_steady.png       steady c_p at each station (Fig. 10/11, top)
     wing_sections_<mode>_k<k>.png  Re and Im of the first-harmonic c_p at each station,
                                    with the steady c_p, for the k_red nearest --k_red
-                                   (0.204, the paper's) of each mode (Figs. 10, 11)
+                                   (0.204, the paper's) of each mode (Figs. 10, 11), and
+                                   the time domain's (unsteady_<mode>_k<k>_sections.csv,
+                                   mean and first harmonic) as markers when present
 Headless (Agg).  Exit status: 0 on success (missing inputs skip their figure),
 2 on usage errors, 3 on a malformed input file.
 """
@@ -142,8 +144,10 @@ def plot_sections_steady(P, sec, cond, steady_hdr):
     P.save(fig, "wing_sections_steady.png")
 
 
-def plot_sections_harmonic(P, sec, stem, ktxt, cond, unit, lfd_hdr):
+def plot_sections_harmonic(P, sec, stem, ktxt, cond, unit, lfd_hdr, tdom=None):
+    """`tdom`: the time domain's section c_p at the same mode and k_red, drawn as markers."""
     st = stations(sec)
+    ts = stations(tdom) if tdom else {}
     etas = sorted(st)
     fig, axes = P.plt.subplots(3, len(etas), figsize=(5.2 * len(etas), 9.5), squeeze=False, sharex=True)
     for col, eta in enumerate(etas):
@@ -154,6 +158,10 @@ def plot_sections_harmonic(P, sec, stem, ktxt, cond, unit, lfd_hdr):
                 pts = st[eta][side]
                 ax.plot([p[0] for p in pts], [sec[key][i] for _, i in pts], style, color=color, lw=1.3,
                         marker=".", ms=2.5, label=side)
+                tp = ts.get(eta, {}).get(side, [])
+                if tp:
+                    ax.plot([p[0] for p in tp], [tdom[key][i] for _, i in tp], "o", mfc="none", color=color,
+                            ms=3.5, mew=0.7, label=side + ", time domain")
             ax.invert_yaxis()
             ax.axhline(0.0, color="k", lw=0.5)
             ax.grid(True, alpha=0.3)
@@ -201,8 +209,11 @@ def plot_wing(P, outdir, k_target=0.204, dcp=0.025):
         P.skip("wing_sections_<mode>_k<k>.png", "no lfd_sections_*.csv")
     for stem, items in sorted(per_mode.items()):
         kval, ktxt, path = min(items, key=lambda t: abs(t[0] - k_target))
-        sec = read_table(path, ["eta", "x_c", "upper", "cp_mean", "cp_re", "cp_im"])
-        plot_sections_harmonic(P, sec, stem, ktxt, cond, pr.unit_of(stem), lfd_hdr)
+        names = ["eta", "x_c", "upper", "cp_mean", "cp_re", "cp_im"]
+        sec = read_table(path, names)
+        p_td = os.path.join(outdir, "unsteady_%s_k%s_sections.csv" % (stem, ktxt))
+        tdom = read_table(p_td, names) if os.path.exists(p_td) else None
+        plot_sections_harmonic(P, sec, stem, ktxt, cond, pr.unit_of(stem), lfd_hdr, tdom)
 
 
 def main(argv):
