@@ -1,7 +1,8 @@
 // `sdeu lfd`: first-harmonic loads of the small-disturbance Euler equations
 // in the frequency domain. Reads the steady state from <output_dir>/steady.state
 // (running `sdeu-real steady` with the same arguments first when it is
-// missing), writes lfd.json, lfd_cp_<mode>_k<k>.csv, lfd_gaf.txt and VTK of the
+// missing), writes lfd.json, lfd_cp_<mode>_k<k>.csv, lfd_gaf.txt, and VTK and
+// CGNS (lfd.cgns: the mean flow and solutions <mode>_k<k>_Re / _Im) of the
 // perturbation fields.
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include "cli/app_common.hpp"
 #include "cli/options.hpp"
 #include "cli/wing_sections.hpp"
+#include "io/cgns_fields.hpp"
 #include "io/csv.hpp"
 #include "io/vtk.hpp"
 #include "solvers/lfd_solver.hpp"
@@ -63,8 +65,9 @@ std::string k_tag(double k) {
 
 template <int D>
 PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOptions &o, bool vtk_output,
-                   const std::vector<double> &etas) {
+                   bool cgns_output, const std::vector<double> &etas) {
   FlowProblem<D> p;
+  PetscMPIInt rank;
   std::vector<double> qbar;
   std::vector<LfdEntry> results;
   LfdSummary summary;
@@ -75,7 +78,7 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOp
     PetscCall(PetscPrintf(ctx.comm, "sdeu lfd: %s, %zu cells, Mach %g, alpha %g deg, %zu modes x %zu frequencies\n",
                           ctx.case_name.c_str(), p.conn.cells, flow.mach, flow.alpha_deg, o.modes.size(),
                           o.k_red.size()));
-  PetscCall(solve_lfd<D>(ctx.comm, p, qbar, o, vtk_output, &results, &summary,
+  PetscCall(solve_lfd<D>(ctx.comm, p, qbar, o, vtk_output || cgns_output, &results, &summary,
                          [&] { return check_options_used(ctx, "-lfd_"); }));
 
   Json j = Json::object();
@@ -137,6 +140,7 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOp
   j["wall_seconds"] = summary.seconds_total;
 
   PetscCall(prepare_output(ctx));
+  PetscCallMPI(MPI_Comm_rank(ctx.comm, &rank));
   PetscCall(guarded(ctx.comm, [&] {
     // GAF matrix Q_ij(k): generalized force in mode i due to unit motion in
     // mode j, per q∞ c (2D) or q∞ × span × chord (3D); the definition is
@@ -197,6 +201,21 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOp
         write_vtk(p.grid, fields, ctx.output_dir, "lfd_" + e.mode.substr(0, e.mode.find(':')) + "_k" + k_tag(e.k_red));
       }
     }
+    if (cgns_output && rank == 0) {
+      const Gas &gas = p.scheme.gas;
+      std::vector<CgnsSolution> sols = {
+          mean_flow_solution<D>("MeanFlow", qbar, gas, pressure<D>(p.scheme.q_inf, gas), p.axes.q_inf)};
+      for (const auto &e : results) {
+        // <mode>_k<k>; a mode name repeated before the ':' gets its index
+        std::string stem = e.mode.substr(0, e.mode.find(':'));
+        const auto same = std::count_if(o.modes.begin(), o.modes.end(),
+                                        [&](const std::string &m) { return m.substr(0, m.find(':')) == stem; });
+        if (same > 1) stem += std::to_string(std::find(o.modes.begin(), o.modes.end(), e.mode) - o.modes.begin());
+        for (auto &s : perturbation_solutions<D>(stem + "_k" + k_tag(e.k_red), e.field, qbar, gas, p.axes.q_inf))
+          sols.push_back(std::move(s));
+      }
+      write_cgns(p.grid, sols, ctx.output_dir + "/lfd.cgns", &p.conn);
+    }
   }));
   PetscCall(write_json(ctx, "lfd.json", j));
   if (!ctx.quiet)
@@ -214,7 +233,7 @@ PetscErrorCode app_lfd(AppContext &ctx) {
   FlowSpec flow;
   LfdOptions o;
   std::vector<double> etas; // -wing_stations
-  bool vtk_output = true;
+  bool vtk_output = true, cgns_output = true;
   PetscFunctionBeginUser;
   // registered once per process: sdeu flutter runs lfd once per Mach number
   PetscCall(PetscLogStageGetId("FrequencyDomain", &stage));
@@ -225,9 +244,10 @@ PetscErrorCode app_lfd(AppContext &ctx) {
   PetscCall(read_flow_spec(&flow));
   PetscCall(read_lfd_options(&o, ctx.quiet));
   PetscCall(opt::get_bool("-lfd_write_vtk", &vtk_output));
+  PetscCall(opt::get_bool("-lfd_write_cgns", &cgns_output));
   PetscCall(ensure_steady_state(ctx));
-  if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, o, vtk_output, etas));
-  else PetscCall(run<3>(ctx, std::move(grid), flow, o, vtk_output, etas));
+  if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, o, vtk_output, cgns_output, etas));
+  else PetscCall(run<3>(ctx, std::move(grid), flow, o, vtk_output, cgns_output, etas));
   PetscCall(PetscLogStagePop());
   PetscCall(check_options_used(ctx, "-lfd_", true));
   PetscFunctionReturn(0);

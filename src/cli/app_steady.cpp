@@ -1,6 +1,7 @@
 // `sdeu steady`: the mean flow. Writes steady.json (loads, convergence,
 // timing), steady_cp.csv (surface pressure), steady.state (read by lfd and
-// unsteady, and by -steady_restart), steady_history.csv and VTK for ParaView.
+// unsteady, and by -steady_restart), steady_history.csv, and VTK and CGNS
+// (steady.cgns, converged solves only) for ParaView.
 // An unconverged solve still writes its files, marked "converged": false,
 // and exits non-zero.
 #include <cmath>
@@ -8,6 +9,7 @@
 #include "cli/app_common.hpp"
 #include "cli/options.hpp"
 #include "cli/wing_sections.hpp"
+#include "io/cgns_fields.hpp"
 #include "io/csv.hpp"
 #include "io/state_file.hpp"
 #include "io/vtk.hpp"
@@ -100,8 +102,9 @@ template <int D> std::vector<CellField> flow_fields(const FlowProblem<D> &p, con
 
 template <int D>
 PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const SteadyOptions &so, bool vtk_output,
-                   const std::vector<double> &etas) {
+                   bool cgns_output, const std::vector<double> &etas) {
   FlowProblem<D> p;
+  PetscMPIInt rank;
   std::vector<double> q;
   SteadyResult res;
   PetscFunctionBeginUser;
@@ -188,6 +191,7 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Stead
     hist_rows.push_back({double(it.iteration), it.residual, it.residual / res.r0, it.cfl, double(it.linear_iterations), it.seconds});
 
   PetscCall(prepare_output(ctx));
+  PetscCallMPI(MPI_Comm_rank(ctx.comm, &rank));
   PetscCall(guarded(ctx.comm, [&] {
     const std::string dir = ctx.output_dir;
     const std::string note = res.converged ? "" : "NOT CONVERGED: " + res.reason;
@@ -204,6 +208,11 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Stead
       write_state(dir + "/steady.state", state_header(D, p.conn.cells, p.grid, flow), q);
     }
     if (vtk_output) write_vtk(p.grid, flow_fields<D>(p, q), dir, "steady");
+    if (cgns_output && res.converged && rank == 0) {
+      const double p_inf = pressure<D>(p.scheme.q_inf, p.scheme.gas);
+      write_cgns(p.grid, {mean_flow_solution<D>("FlowSolution", q, p.scheme.gas, p_inf, p.axes.q_inf)},
+                 dir + "/steady.cgns", &p.conn);
+    }
   }));
   PetscCall(write_json(ctx, res.converged ? "steady.json" : "steady.unconverged.json", j));
   if (!ctx.quiet)
@@ -224,7 +233,7 @@ PetscErrorCode app_steady(AppContext &ctx) {
   FlowSpec flow;
   SteadyOptions so;
   std::vector<double> etas; // -wing_stations
-  bool vtk_output = true;
+  bool vtk_output = true, cgns_output = true;
   PetscFunctionBeginUser;
   PetscCall(PetscLogStageRegister("Steady", &stage));
   PetscCall(PetscLogStagePush(stage));
@@ -233,8 +242,9 @@ PetscErrorCode app_steady(AppContext &ctx) {
   PetscCall(read_flow_spec(&flow));
   PetscCall(read_steady_options(&so, ctx.quiet));
   PetscCall(opt::get_bool("-steady_write_vtk", &vtk_output));
-  if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, so, vtk_output, etas));
-  else PetscCall(run<3>(ctx, std::move(grid), flow, so, vtk_output, etas));
+  PetscCall(opt::get_bool("-steady_write_cgns", &cgns_output));
+  if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, so, vtk_output, cgns_output, etas));
+  else PetscCall(run<3>(ctx, std::move(grid), flow, so, vtk_output, cgns_output, etas));
   PetscCall(PetscLogStagePop());
   PetscCall(check_options_used(ctx, "-steady_", true));
   PetscFunctionReturn(0);
