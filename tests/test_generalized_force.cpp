@@ -307,7 +307,7 @@ TEST(GeneralizedForceWing, ConstantSectionWingHasThe2DMatrix) {
   const GafCase<2> c2 = make_case<2>();
   const Grid wing = test_grids::wing_from_airfoil(make_grid(case_grid_spec()), test_grids::uneven_span());
   GafCase<3> c3 = make_case<3>(&wing, 0.0);
-  EXPECT_EQ(c3.p.axes.span, 1.0);
+  // the reference area of this wing: span 1 × chord 1 (per q∞ × span × chord)
   c3.q = test_grids::state_on_wing(c2.p.conn, c3.p.conn, c2.q);
   c3.dq = test_grids::state_on_wing(c2.p.conn, c3.p.conn, c2.dq);
   c3.dq2 = test_grids::state_on_wing(c2.p.conn, c3.p.conn, c2.dq2);

@@ -220,13 +220,24 @@ TwoProblems two_problems() {
   return t;
 }
 
+// Loads per q∞ and unit reference length and area (the defaults of LoadAxes):
+// the forces and moments per unit span themselves, whatever reference
+// geometry a flow problem would choose.
+template <int D> LoadAxes unit_axes(const FlowProblem<D> &p) {
+  LoadAxes a;
+  a.alpha = p.axes.alpha;
+  a.moment_axis = p.flow.moment_axis;
+  a.q_inf = p.axes.q_inf;
+  return a;
+}
+
 } // namespace
 
 TEST(WingSection, SectionLoadsOfTheFlowCodeEqualThe2DLoads) {
   const TwoProblems t = two_problems();
   const FlowProblem<3> &p = t.p3;
-  const Loads<double> L2 = integrate_loads<2, double>(t.p2.conn, t.p2.scheme, t.p2.geom, t.p2.X.data(), t.q2.data(),
-                                                      t.p2.axes);
+  const LoadAxes ax2 = unit_axes(t.p2);
+  const Loads<double> L2 = integrate_loads<2, double>(t.p2.conn, t.p2.scheme, t.p2.geom, t.p2.X.data(), t.q2.data(), ax2);
   const auto sp = surface_pressure<3, double>(p.conn, p.scheme, p.geom, p.X.data(), t.q3.data(), p.axes.q_inf);
   std::vector<std::size_t> faces;
   std::vector<double> cp;
@@ -257,8 +268,8 @@ TEST(WingSection, SectionLoadsOfTheFlowCodeEqualThe2DLoads) {
   double dref2[3];
   const double ref2[3] = {p.flow.moment_axis, 0.0, 0.0};
   body_point_displacement(pitch, 2, ref2, dref2);
-  const auto re2 = load_tangent<2>(t.p2.conn, t.p2.scheme, t.p2.axes, t.p2.X, t.q2, &t.dq2, &dX2, nullptr, {}, dref2);
-  const auto im2 = load_tangent<2>(t.p2.conn, t.p2.scheme, t.p2.axes, t.p2.X, t.q2, &t.dq2, nullptr, &dX2, {});
+  const auto re2 = load_tangent<2>(t.p2.conn, t.p2.scheme, ax2, t.p2.X, t.q2, &t.dq2, &dX2, nullptr, {}, dref2);
+  const auto im2 = load_tangent<2>(t.p2.conn, t.p2.scheme, ax2, t.p2.X, t.q2, &t.dq2, nullptr, &dX2, {});
   const auto re3 = load_tangent<3>(p.conn, p.scheme, p.axes, p.X, t.q3, &t.dq3, &dX3, nullptr, {});
   const auto im3 = load_tangent<3>(p.conn, p.scheme, p.axes, p.X, t.q3, &t.dq3, nullptr, &dX3, {});
   std::vector<std::complex<double>> cp1;
@@ -305,7 +316,8 @@ TEST(WingSection, SpanIntegralOfSectionLoadsIsTheWingLoad) {
     const auto qc = to_conserved<3>(w, p.scheme.gas);
     for (int m = 0; m < 5; ++m) q.push_back(qc[m]);
   }
-  const Loads<double> L = integrate_loads<3, double>(p.conn, p.scheme, p.geom, p.X.data(), q.data(), p.axes);
+  // per q∞ and unit reference area: the wing's force over its span of 1
+  const Loads<double> L = integrate_loads<3, double>(p.conn, p.scheme, p.geom, p.X.data(), q.data(), unit_axes(p));
   const auto sp = surface_pressure<3, double>(p.conn, p.scheme, p.geom, p.X.data(), q.data(), p.axes.q_inf);
   std::vector<std::size_t> faces;
   std::vector<double> cp;
@@ -318,7 +330,6 @@ TEST(WingSection, SpanIntegralOfSectionLoadsIsTheWingLoad) {
     const SectionLoads<double> Ls = section_loads<double>(s, p.X.data(), cp, p.axes.alpha, ref);
     cl += Ls.cl * s.chord * dy, cd += Ls.cd * s.chord * dy;
   }
-  EXPECT_EQ(p.axes.span, 1.0);
   EXPECT_GT(std::abs(L.CL), 0.01);
   EXPECT_NEAR(cl, L.CL, 1e-12 * std::abs(L.CL));
   EXPECT_NEAR(cd, L.CD, 1e-12 * std::abs(L.CL));
