@@ -17,7 +17,8 @@
 # paths differ by 8e-4 in c_L, with the blended deformation by 4e-5 in the
 # pitch c̃_L (see GRID, LFD): discretization differences, not the sections'.
 # Also: the planform and section files and the figures of scripts/plot_wing.py
-# exist, and bad stations are refused naming the value.
+# exist, the LANN wing's sections (below), and bad stations are refused
+# naming the value.
 set -euo pipefail
 source "$(dirname "$0")/lib.bash"
 # -muscl_limiter_k 0: the limiter's ε = (K h)³ takes h from the cell volume, which on the 3D path
@@ -128,6 +129,32 @@ check "summary.txt lists the sections (2 modes x 2 stations)" "[open('d3/summary
 expect_ok "3D steady, -wing_stations none" "$SDEU" steady $GRID -grid_extrude 0.2 -wing_stations none -steady_write_vtk 0 \
   -output_dir none3
 check "none: no sections, the wall c_p still" "'sections' not in __import__('json').load(open('none3/steady.json')) and not __import__('os').path.exists('none3/steady_sections.csv') and __import__('os').path.exists('none3/steady_surface_cp.csv')"
+# the LANN wing on a coarse C-H grid (cases/lann_m082.opts): the cuts at the
+# two stations of the test, which are defining sections, have that section's
+# chord and leading edge (in root chords: 0.80618, 0.46902 at y/s = 0.325;
+# 0.61090, 0.93807 at 0.65) and twist (1.58°, 0.42°). The grid's slices are
+# elsewhere, so the cut interpolates between two neighbouring lofted slices
+# (chord, leading edge to 0.2 %); the twist is read off the leading-edge node,
+# within a surface cell (~0.002 c) of the true leading edge: ≤ 0.12°.
+expect_ok "LANN coarse steady" "$SDEU" steady "$SRC/cases/lann_m082.opts" -grid_ni 64 -grid_ni_wake 8 -grid_nj 12 \
+  -grid_nk 16 -grid_nk_wing 10 -steady_write_vtk 0 -steady_write_cgns 0 -quiet -output_dir lann
+cat > lann.py <<'PY'
+import json, sys
+ref = {0.325: (0.80618, 0.46902, 1.58), 0.65: (0.61090, 0.93807, 0.42)}
+bad = 0
+for s in json.load(open('lann/steady.json'))['sections']:
+    c, x, t = ref[s['eta']]
+    for what, a, b, tol in (('chord', s['chord'], c, 2e-3 * c), ('x_le', s['x_le'], x, 2e-3 * c),
+                            ('twist_deg', s['twist_deg'], t, 0.12)):
+        ok = abs(a - b) <= tol
+        bad += not ok
+        print('%s y/s %g %-9s %.5f vs %.5f (tol %.4f)' % ('ok  ' if ok else 'FAIL', s['eta'], what, a, b, tol))
+sys.exit(bad)
+PY
+expect_ok "LANN sections: chord, leading edge, twist of the defining sections" python3 lann.py
+python3 lann.py | sed 's/^/     /'
+expect_ok "LANN figures" python3 "$SRC/scripts/plot_wing.py" lann
+check "lann/wing_cp_upper.png drawn" "__import__('os').path.getsize('lann/wing_cp_upper.png') > 10000"
 expect_fail "station out of range" "wing_stations.*1.5" "$SDEU" steady $GRID -grid_extrude 0.2 -wing_stations 0.5,1.5 \
   -output_dir bad
 expect_fail "stations on a 2D grid" "wing_stations.*2D" "$SDEU" steady $GRID -wing_stations 0.5 -output_dir bad
