@@ -65,7 +65,7 @@ std::string k_tag(double k) {
 
 template <int D>
 PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOptions &o, bool vtk_output,
-                   bool cgns_output, const std::vector<double> &etas) {
+                   bool cgns_output, const WingStations &stations) {
   FlowProblem<D> p;
   PetscMPIInt rank;
   std::vector<double> qbar;
@@ -103,7 +103,7 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOp
   if (D == 3)
     PetscCall(guarded(ctx.comm, [&] {
       const auto sp = surface_pressure<D, double>(p.conn, p.scheme, p.geom, p.X.data(), qbar.data(), p.axes.q_inf);
-      wing = make_wing_surface(p.conn, p.X, sp, etas, &wall_cp);
+      wing = make_wing_surface(p.conn, p.X, sp, stations, &wall_cp);
     }));
   if (!wing.sections.empty()) {
     j["sections"] = section_geometry_json(wing, flow.moment_axis);
@@ -232,7 +232,7 @@ PetscErrorCode app_lfd(AppContext &ctx) {
   Grid grid;
   FlowSpec flow;
   LfdOptions o;
-  std::vector<double> etas; // -wing_stations
+  WingStations stations; // -wing_stations
   bool vtk_output = true, cgns_output = true;
   PetscFunctionBeginUser;
   // registered once per process: sdeu flutter runs lfd once per Mach number
@@ -240,14 +240,14 @@ PetscErrorCode app_lfd(AppContext &ctx) {
   if (stage < 0) PetscCall(PetscLogStageRegister("FrequencyDomain", &stage));
   PetscCall(PetscLogStagePush(stage));
   PetscCall(make_case_grid(ctx, &grid));
-  PetscCall(read_wing_stations(ctx.comm, grid.dim, &etas)); // before any solve: a bad station costs seconds
+  PetscCall(read_wing_stations(ctx.comm, grid.dim, &stations)); // before any solve: a bad station costs seconds
   PetscCall(read_flow_spec(&flow));
   PetscCall(read_lfd_options(&o, ctx.quiet));
   PetscCall(opt::get_bool("-lfd_write_vtk", &vtk_output));
   PetscCall(opt::get_bool("-lfd_write_cgns", &cgns_output));
   PetscCall(ensure_steady_state(ctx));
-  if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, o, vtk_output, cgns_output, etas));
-  else PetscCall(run<3>(ctx, std::move(grid), flow, o, vtk_output, cgns_output, etas));
+  if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, o, vtk_output, cgns_output, stations));
+  else PetscCall(run<3>(ctx, std::move(grid), flow, o, vtk_output, cgns_output, stations));
   PetscCall(PetscLogStagePop());
   PetscCall(check_options_used(ctx, "-lfd_", true));
   PetscFunctionReturn(0);

@@ -102,7 +102,7 @@ template <int D> std::vector<CellField> flow_fields(const FlowProblem<D> &p, con
 
 template <int D>
 PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const SteadyOptions &so, bool vtk_output,
-                   bool cgns_output, const std::vector<double> &etas) {
+                   bool cgns_output, const WingStations &stations) {
   FlowProblem<D> p;
   PetscMPIInt rank;
   std::vector<double> q;
@@ -118,7 +118,7 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Stead
   if (D == 3)
     PetscCall(guarded(ctx.comm, [&] {
       wing = make_wing_surface(p.conn, p.X, surface_pressure<D, double>(p.conn, p.scheme, p.geom, p.X.data(), q.data(),
-                                                                         p.axes.q_inf), etas);
+                                                                         p.axes.q_inf), stations);
     }));
   PetscCall(solve_steady<D>(ctx.comm, p, so, q, &res, [&] { return check_options_used(ctx, "-steady_"); }));
 
@@ -232,19 +232,19 @@ PetscErrorCode app_steady(AppContext &ctx) {
   Grid grid;
   FlowSpec flow;
   SteadyOptions so;
-  std::vector<double> etas; // -wing_stations
+  WingStations stations; // -wing_stations
   bool vtk_output = true, cgns_output = true;
   PetscFunctionBeginUser;
   PetscCall(PetscLogStageRegister("Steady", &stage));
   PetscCall(PetscLogStagePush(stage));
   PetscCall(make_case_grid(ctx, &grid));
-  PetscCall(read_wing_stations(ctx.comm, grid.dim, &etas)); // before any solve: a bad station costs seconds
+  PetscCall(read_wing_stations(ctx.comm, grid.dim, &stations)); // before any solve: a bad station costs seconds
   PetscCall(read_flow_spec(&flow));
   PetscCall(read_steady_options(&so, ctx.quiet));
   PetscCall(opt::get_bool("-steady_write_vtk", &vtk_output));
   PetscCall(opt::get_bool("-steady_write_cgns", &cgns_output));
-  if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, so, vtk_output, cgns_output, etas));
-  else PetscCall(run<3>(ctx, std::move(grid), flow, so, vtk_output, cgns_output, etas));
+  if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, so, vtk_output, cgns_output, stations));
+  else PetscCall(run<3>(ctx, std::move(grid), flow, so, vtk_output, cgns_output, stations));
   PetscCall(PetscLogStagePop());
   PetscCall(check_options_used(ctx, "-steady_", true));
   PetscFunctionReturn(0);

@@ -43,7 +43,7 @@ PetscErrorCode read_unsteady_options(UnsteadyOptions *o, double *amplitude_input
 
 template <int D>
 PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const UnsteadyOptions &o, double amp_in,
-                   const std::vector<double> &etas) {
+                   const WingStations &stations) {
   FlowProblem<D> p;
   std::vector<double> qbar;
   UnsteadyResult res;
@@ -94,10 +94,10 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Unste
   for (std::size_t k = 0; k < res.t.size(); ++k) rows.push_back({res.t[k], res.a[k], res.CL[k], res.CD[k], res.CM[k]});
   // a wing: the time-domain c_p (mean, first harmonic) along the sections
   WingSurface wing;
-  if (D == 3 && !etas.empty())
+  if (D == 3 && !stations.eta.empty())
     PetscCall(guarded(ctx.comm, [&] {
       const auto sp = surface_pressure<D, double>(p.conn, p.scheme, p.geom, p.X.data(), qbar.data(), p.axes.q_inf);
-      wing = make_wing_surface(p.conn, p.X, sp, etas);
+      wing = make_wing_surface(p.conn, p.X, sp, stations);
       if (wing.faces.size() != res.cp1.size())
         throw std::runtime_error("unsteady sections: the time-domain c_p is not on the mean grid's wall faces");
     }));
@@ -147,18 +147,18 @@ PetscErrorCode app_unsteady(AppContext &ctx) {
   Grid grid;
   FlowSpec flow;
   UnsteadyOptions o;
-  std::vector<double> etas; // -wing_stations
+  WingStations stations; // -wing_stations
   double amp = 1.0;
   PetscFunctionBeginUser;
   PetscCall(PetscLogStageRegister("TimeDomain", &stage));
   PetscCall(PetscLogStagePush(stage));
   PetscCall(make_case_grid(ctx, &grid));
-  PetscCall(read_wing_stations(ctx.comm, grid.dim, &etas)); // before any solve: a bad station costs seconds
+  PetscCall(read_wing_stations(ctx.comm, grid.dim, &stations)); // before any solve: a bad station costs seconds
   PetscCall(read_flow_spec(&flow));
   PetscCall(read_unsteady_options(&o, &amp, ctx.quiet));
   PetscCall(ensure_steady_state(ctx));
-  if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, o, amp, etas));
-  else PetscCall(run<3>(ctx, std::move(grid), flow, o, amp, etas));
+  if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, o, amp, stations));
+  else PetscCall(run<3>(ctx, std::move(grid), flow, o, amp, stations));
   PetscCall(PetscLogStagePop());
   PetscCall(check_options_used(ctx, "-unsteady_", true));
   PetscFunctionReturn(0);

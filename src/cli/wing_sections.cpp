@@ -1,6 +1,7 @@
 #include "cli/wing_sections.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <stdexcept>
 
 #include "cli/options.hpp"
@@ -10,11 +11,13 @@
 
 namespace sdeu {
 
-PetscErrorCode read_wing_stations(MPI_Comm comm, int dim, std::vector<double> *eta) {
+PetscErrorCode read_wing_stations(MPI_Comm comm, int dim, WingStations *stations) {
+  std::vector<double> *eta = &stations->eta;
   PetscFunctionBeginUser;
   eta->clear();
   if (dim == 3) *eta = {0.325, 0.65};
-  if (!opt::has("-wing_stations")) PetscFunctionReturn(0);
+  stations->given = opt::has("-wing_stations");
+  if (!stations->given) PetscFunctionReturn(0);
   PetscCheck(dim == 3, comm, PETSC_ERR_USER_INPUT,
              "-wing_stations: the grid is 2D; spanwise sections need a 3D (wing) grid");
   std::vector<std::string> words;
@@ -34,7 +37,7 @@ const char *const kSectionConventions =
     "chord line (LE: the cut point farthest from the TE, TE: the cut point of largest x)";
 
 WingSurface make_wing_surface(const Connectivity &conn, const std::vector<double> &X,
-                              const std::vector<SurfacePoint<double>> &sp, const std::vector<double> &etas,
+                              const std::vector<SurfacePoint<double>> &sp, const WingStations &stations,
                               std::vector<double> *cp) {
   WingSurface w;
   if (cp) cp->clear();
@@ -44,7 +47,14 @@ WingSurface make_wing_surface(const Connectivity &conn, const std::vector<double
     w.upper.push_back(face_area_vector(conn, conn.faces[pt.face], X.data())[2] < 0.0);
     if (cp) cp->push_back(pt.cp);
   }
-  for (double eta : etas) w.sections.push_back(cut_wing_section(conn, X, w.faces, eta));
+  for (double eta : stations.eta) {
+    try {
+      w.sections.push_back(cut_wing_section(conn, X, w.faces, eta));
+    } catch (const std::runtime_error &e) {
+      if (stations.given) throw;
+      std::fprintf(stderr, "sdeu: note: no wing section at the default station y/s = %g: %s\n", eta, e.what());
+    }
+  }
   return w;
 }
 

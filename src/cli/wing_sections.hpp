@@ -30,7 +30,11 @@ namespace sdeu {
 
 // -wing_stations η1,η2,...: on a 3D grid default 0.325,0.65 (the LANN
 // stations), "none" for no sections; on a 2D grid none, and an error if given.
-PetscErrorCode read_wing_stations(MPI_Comm comm, int dim, std::vector<double> *eta);
+struct WingStations {
+  std::vector<double> eta;
+  bool given = false; // on the command line or in the case: a station that cannot be cut is an error
+};
+PetscErrorCode read_wing_stations(MPI_Comm comm, int dim, WingStations *stations);
 
 // The wall faces (order of surface_pressure), their centres and sides, and
 // the sections.
@@ -43,8 +47,11 @@ struct WingSurface {
 
 // From the wall points of surface_pressure on the mean grid; also their
 // c_p (the steady c_p, or the mean flow's about which lfd linearizes) in *cp.
+// A default station that cannot be cut (a 3D grid without a wing: no wall,
+// a wall that does not reach it) is left out with a note on stderr; a
+// station asked for is an error, naming it.
 WingSurface make_wing_surface(const Connectivity &conn, const std::vector<double> &X,
-                              const std::vector<SurfacePoint<double>> &sp, const std::vector<double> &etas,
+                              const std::vector<SurfacePoint<double>> &sp, const WingStations &stations,
                               std::vector<double> *cp = nullptr);
 
 // What the JSON files say about the section loads' conventions.
