@@ -9,6 +9,7 @@
 
 #include <cmath>
 
+#include "grids3d_for_tests.hpp"
 #include "grids_for_tests.hpp"
 #include "mesh/geometry.hpp"
 #include "mesh/motion_modes.hpp"
@@ -116,13 +117,7 @@ TEST(GeometricConservation, UniformFlowStaysUniformOnADeformingGrid2D) {
 }
 
 // 3D: the extruded grid (-grid_extrude, one cell layer) under the same
-// blended pitch, moving in its plane: the side faces stay planar
-// parallelograms, and the grid fluxes are exact swept volumes again. (A
-// motion that twists faces is not covered: the mean node velocity times the
-// area vector is not the swept volume of a face whose velocity varies over
-// it; with the smooth twisting motion dX = (0.4 sin(1.3y + 0.5z),
-// 0.3 sin 0.9x, 0.5 cos(0.7x + 0.4y)(0.2 + z)) on this grid R*(q∞) is
-// 1e-6 of the time term, not round-off.)
+// blended pitch, moving in its plane.
 TEST(GeometricConservation, UniformFlowStaysUniformOnADeformingExtrudedGrid3D) {
   const std::vector<double> X2 = gather_coordinates(test_grids::curved_box(10, 2.0, 0.15)), dX2 = blended_pitch(10);
   Grid grid = test_grids::extrude(test_grids::curved_box(10, 2.0, 0.15), 0.7);
@@ -143,5 +138,23 @@ TEST(GeometricConservation, UniformFlowStaysUniformOnADeformingExtrudedGrid3D) {
   EXPECT_LT(m.worst_defect, 1e-13);
   EXPECT_LT(m.worst_deviation, 1e-13);
   const March bad = march_uniform_flow<3>(conn, X, dX, true);
+  EXPECT_GT(bad.worst_defect, 1e-5);
+}
+
+// 3D with non-planar faces: the multi-layer jittered block under the smooth
+// motion that twists every face (grids3d_for_tests.hpp). The swept volumes
+// of the bilinear faces are exact, so the GCL holds to round-off here too;
+// the instantaneous ẋ·S does not.
+TEST(GeometricConservation, UniformFlowStaysUniformOnATwistingGrid3D) {
+  const Grid grid = test_grids::twisted_block(5, 4, 4);
+  const Connectivity conn = build_connectivity(grid);
+  const std::vector<double> X = gather_coordinates(grid), dX = test_grids::twisting_motion(X);
+  const March m = march_uniform_flow<3>(conn, X, dX, false, 16, 1);
+  std::printf("  twisting 3D grid: max |dV|/V per step %.3e, defect %.2e, deviation %.2e\n", m.worst_volume_change,
+              m.worst_defect, m.worst_deviation);
+  EXPECT_GT(m.worst_volume_change, 1e-3);
+  EXPECT_LT(m.worst_defect, 1e-12);
+  EXPECT_LT(m.worst_deviation, 1e-12);
+  const March bad = march_uniform_flow<3>(conn, X, dX, true, 16, 1);
   EXPECT_GT(bad.worst_defect, 1e-5);
 }

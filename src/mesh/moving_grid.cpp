@@ -9,22 +9,19 @@ BdfCoefficients bdf_coefficients(bool bdf2, double dt) {
 }
 
 std::vector<double> swept_volumes(const Connectivity &conn, const std::vector<double> &X0, const std::vector<double> &X1) {
+  // δV_f = ∫₀¹ g_f(X(t), Ẋ) dt with X(t) = X0 + t Ẋ, Ẋ = X1 − X0: g_f (geometry.hpp)
+  // is the exact rate of the volume swept by the bilinear face, and a
+  // polynomial of degree 2 in t (degree 1 in 2D), so Simpson's rule gives the
+  // exact volume swept by the face; Σ_f δV_f = V(X1) − V(X0) for every cell.
   std::vector<double> dV(conn.faces.size());
-  std::vector<double> Xm(X0.size());
-  for (std::size_t i = 0; i < X0.size(); ++i) Xm[i] = 0.5 * (X0[i] + X1[i]);
-  const int nn = conn.face_nodes();
+  std::vector<double> Xm(X0.size()), Xdot(X0.size());
+  for (std::size_t i = 0; i < X0.size(); ++i) Xm[i] = 0.5 * (X0[i] + X1[i]), Xdot[i] = X1[i] - X0[i];
   for (std::size_t fi = 0; fi < conn.faces.size(); ++fi) {
     const Face &f = conn.faces[fi];
-    const Point<double> S0 = face_area_vector(conn, f, X0.data()), S1 = face_area_vector(conn, f, X1.data());
-    const Point<double> Sm = face_area_vector(conn, f, Xm.data());
-    double v[3] = {0, 0, 0};
-    for (int a = 0; a < nn; ++a)
-      for (int d = 0; d < 3; ++d) v[d] += (X1[3 * f.node[a] + d] - X0[3 * f.node[a] + d]) / nn;
-    // S(t) is linear in t in 2D (then Simpson = trapezoid, exact) and
-    // quadratic in 3D: Simpson's rule integrates it exactly.
-    double s = 0.0;
-    for (int d = 0; d < 3; ++d) s += v[d] * (S0[d] + 4.0 * Sm[d] + S1[d]) / 6.0;
-    dV[fi] = s;
+    auto rate = [&](const std::vector<double> &X) {
+      return face_grid_flux(conn, f, face_area_vector(conn, f, X.data()), X.data(), Xdot.data());
+    };
+    dV[fi] = (rate(X0) + 4.0 * rate(Xm) + rate(X1)) / 6.0;
   }
   return dV;
 }

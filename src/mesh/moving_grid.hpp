@@ -8,14 +8,12 @@
 // faces sweep between time levels, (3δV_f^{n+1} − δV_f^n)/(2Δt) (the first
 // step BDF1, δV_f^1/Δt). Where Σ_f δV_f^{n+1} = V^{n+1} − V^n for every cell,
 // the discrete geometric conservation law (Thomas & Lombard 1979) holds: a
-// uniform flow satisfies R* = 0 and stays uniform. δV_f = v̄_f · ∫S_f dt, v̄_f
-// the mean velocity of the face's nodes (S(t) linear in t in 2D, quadratic in
-// 3D, integrated exactly by Simpson's rule): the exact swept area of an edge
-// in 2D, and the exact swept volume in 3D while a face stays a planar
-// parallelogram (an extruded 2D grid moving in its plane), so the GCL holds
-// to round-off there (tests/test_moving_grid.cpp). A 3D motion that twists
-// faces varies the velocity over a face, and v̄_f·S_f is not its swept
-// volume: the GCL then holds to truncation error only.
+// uniform flow satisfies R* = 0 and stays uniform. δV_f is the exact volume
+// swept by the (bilinear, in 3D) face as its nodes move linearly from x^n to
+// x^{n+1}: the time integral of the exact face grid flux of geometry.hpp, a
+// quadratic in t that Simpson's rule integrates exactly. So the GCL holds to
+// round-off on any deforming grid, 2D or 3D (tests/test_moving_grid.cpp,
+// tests/test_gcl3d.cpp).
 #pragma once
 
 #include <vector>
