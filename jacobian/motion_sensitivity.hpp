@@ -147,7 +147,7 @@ template <int D> struct LoadTangent {
 };
 
 // The generalized forces (mesh/mode_kinematics.hpp)
-//   Q_i = Σ_f [ δG_f · h_i(f) + Ḡ_f · H_i(f) ] / (q∞ A),  G_f = F_f − p∞ S_f,
+//   Q_i = Σ_f [ δG_f · h_i(f) + Ḡ_f · H_i(f) ] / (q∞ S_ref c_ref),  G_f = F_f − p∞ S_f,
 // δG_f the tangent of the gauge face load along the direction (it includes
 // −p∞ δS_f of the moving normals). `mode_weights[i]` holds h_i at each wall
 // face (D values per face, order of surface_pressure); `second_variation`,
@@ -185,7 +185,7 @@ LoadTangent<D> load_tangent(const Connectivity &conn, const Scheme<D> &s, const 
       dG[D * k + d] = tangent(F[d]) - p_inf * tangent(g.area[fi][d]);
     }
   }
-  const double qA = axes.q_inf * (D == 3 ? axes.span : 1.0);
+  const double qA = axes.q_inf * axes.ref_area * axes.ref_chord; // work per q∞ S_ref c_ref
   for (std::size_t i = 0; i < mode_weights.size(); ++i) {
     const std::vector<double> &h = mode_weights[i];
     const std::vector<double> *H = second_variation ? &(*second_variation)[i] : nullptr;

@@ -78,6 +78,10 @@ template <int D> GafCase<D> make_case() {
   f.mach = 0.7;
   f.alpha_deg = kAlpha;
   f.moment_axis = kPitchAxis;
+  // the unit chord and (3D) the depth as reference, as the kinematics below
+  // take the axes in x (the wall's x-extent is the NACA 0012's 1.0089)
+  f.ref_chord = 1.0;
+  if (D == 3) f.ref_area = 0.5;
   GafCase<D> c;
   c.p = make_flow_problem<D>(make_grid(g), f);
   c.p_inf = pressure<D>(c.p.scheme.q_inf, c.p.scheme.gas);
@@ -125,7 +129,7 @@ double gauge_work(const GafCase<D> &c, const std::vector<double> &X, const std::
     const Vector<double, D> F = wall_force<D, double>(c.p.scheme, c.p.conn.faces[c.faces[k]], g, c.faces[k], q.data());
     for (int d = 0; d < D; ++d) W += (F[d] - c.p_inf * g.area[c.faces[k]][d]) * h[D * k + d];
   }
-  return W / (c.p.axes.q_inf * (D == 3 ? c.p.axes.span : 1.0));
+  return W / (c.p.axes.q_inf * c.p.axes.ref_area * c.p.axes.ref_chord);
 }
 
 // The body moved to amplitude e in mode j along the nested-frame map
@@ -237,7 +241,7 @@ TYPED_TEST(GeneralizedForce, AmbientPressureDoesNoWork) {
   for (std::size_t j = 0; j < nm; ++j)
     for (std::size_t i = 0; i < nm; ++i) EXPECT_NEAR(Q(i, j), 0.0, 1e-13) << c.modes[i].name << ", " << c.modes[j].name;
   // a uniform overpressure p0 − p∞ does work only through the enclosed area
-  const double p0 = 1.5 * c.p_inf, scale = (p0 - c.p_inf) / (c.p.axes.q_inf * (D == 3 ? c.p.axes.span : 1.0));
+  const double p0 = 1.5 * c.p_inf, scale = (p0 - c.p_inf) / (c.p.axes.q_inf * c.p.axes.ref_area * c.p.axes.ref_chord);
   c.q = uniform_state<D>(c.p.conn, rest_state<D>(p0, c.p.scheme.gas));
   for (std::size_t j = 0; j < nm; ++j)
     for (std::size_t i = 0; i < nm; ++i)
@@ -258,7 +262,7 @@ TYPED_TEST(GeneralizedForce, AmbientPressureDoesNoWork) {
         for (int n = 0; n < nn; ++n) xc += X[3 * c.p.conn.faces[fi].node[n] + d] / nn;
         A -= 0.5 * g.area[fi][d] * xc;
       }
-    return A / (D == 3 ? c.p.axes.span : 1.0);
+    return A / (c.p.axes.ref_area / c.p.axes.ref_chord); // per unit span
   };
   EXPECT_NEAR(area(0, 0), 0.0822, 0.002); // NACA 0012: 0.685 t c²
   const double h = 0.01;

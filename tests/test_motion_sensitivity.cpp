@@ -8,6 +8,7 @@
 #include <cmath>
 #include <random>
 
+#include "grids3d_for_tests.hpp"
 #include "grids_for_tests.hpp"
 #include "jacobian/motion_sensitivity.hpp"
 #include "physics/flow_conditions.hpp"
@@ -67,6 +68,44 @@ std::vector<double> axpy(const std::vector<double> &x, double a, const std::vect
   std::vector<double> z(x);
   for (std::size_t i = 0; i < z.size(); ++i) z[i] += a * y[i];
   return z;
+}
+
+// The 3D motion source along the perturbation d against central differences
+// of the residual (∂R/∂x·d, ∂R/∂ẋ·d) and of the volumes ((∂V/∂x·d) q), at a
+// random state near the free stream; returns the scheme used.
+Scheme<3> expect_3d_motion_source_matches_fd(const Connectivity &conn, const std::vector<double> &X,
+                                             const std::vector<double> &d, unsigned seed) {
+  Scheme<3> s;
+  s.q_inf = free_stream_state<3>(0.7, 0.03, 0.02, s.gas);
+  set_limiter_scale<3>(s, conn, compute_geometry(conn, X.data()).volume);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> q(conn.cells * 5);
+  for (std::size_t i = 0; i < conn.cells; ++i)
+    for (int m = 0; m < 5; ++m) q[5 * i + m] = s.q_inf[m] * (1 + 0.05 * u(rng)) + (m > 0 && m < 4 ? 0.03 * u(rng) : 0.0);
+  const MotionSource S = motion_sources<3>(conn, s, X, q, {d})[0];
+  auto R = [&](const std::vector<double> &Xa, const std::vector<double> *Xdot) {
+    const auto g = compute_geometry(conn, Xa.data(), Xdot ? Xdot->data() : nullptr);
+    std::vector<double> r(q.size());
+    residual<3>(conn, s, g, q.data(), r.data());
+    return r;
+  };
+  const double e = 1e-6;
+  std::vector<double> fd(q.size());
+  const auto Xp = axpy(X, e, d), Xm = axpy(X, -e, d);
+  const auto Rp = R(Xp, nullptr), Rm = R(Xm, nullptr);
+  for (std::size_t i = 0; i < fd.size(); ++i) fd[i] = (Rp[i] - Rm[i]) / (2 * e);
+  EXPECT_LT(rel_error(S.dR_dx, fd), 1e-7);
+  const std::vector<double> zero(X.size(), 0.0), vp = axpy(zero, e, d), vm = axpy(zero, -e, d);
+  const auto Sp = R(X, &vp), Sm = R(X, &vm);
+  for (std::size_t i = 0; i < fd.size(); ++i) fd[i] = (Sp[i] - Sm[i]) / (2 * e);
+  EXPECT_LT(rel_error(S.dR_dxdot, fd), 1e-7);
+  for (std::size_t cell = 0; cell < conn.cells; ++cell) {
+    const double dV = (cell_volume(conn, cell, Xp.data()) - cell_volume(conn, cell, Xm.data())) / (2 * e);
+    for (int k = 0; k < 5; ++k) fd[5 * cell + k] = dV * q[5 * cell + k];
+  }
+  EXPECT_LT(rel_error(S.dV_q, fd), 1e-7);
+  return s;
 }
 
 } // namespace
@@ -129,31 +168,11 @@ TEST(MotionSource, AllModesInOnePassAndIn3D) {
   g3.patches[2].kind = BoundaryKind::Wall;
   const Connectivity conn = build_connectivity(g3);
   const std::vector<double> X = gather_coordinates(g3);
-  Scheme<3> s;
-  s.q_inf = free_stream_state<3>(0.7, 0.03, 0.02, s.gas);
-  set_limiter_scale<3>(s, conn, compute_geometry(conn, X.data()).volume);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1, 1);
-  std::vector<double> q(conn.cells * 5), d(X.size());
-  for (std::size_t i = 0; i < conn.cells; ++i)
-    for (int m = 0; m < 5; ++m) q[5 * i + m] = s.q_inf[m] * (1 + 0.05 * u(rng)) + (m > 0 && m < 4 ? 0.03 * u(rng) : 0.0);
+  std::vector<double> d(X.size());
   for (auto &v : d) v = 0.01 * u(rng);
-  const MotionSource S = motion_sources<3>(conn, s, X, q, {d})[0];
-  auto R = [&](const std::vector<double> &Xa, const std::vector<double> *Xdot) {
-    const auto g = compute_geometry(conn, Xa.data(), Xdot ? Xdot->data() : nullptr);
-    std::vector<double> r(q.size());
-    residual<3>(conn, s, g, q.data(), r.data());
-    return r;
-  };
-  const double e = 1e-6;
-  std::vector<double> fd(q.size());
-  const auto Rp = R(axpy(X, e, d), nullptr), Rm = R(axpy(X, -e, d), nullptr);
-  for (std::size_t i = 0; i < fd.size(); ++i) fd[i] = (Rp[i] - Rm[i]) / (2 * e);
-  EXPECT_LT(rel_error(S.dR_dx, fd), 1e-7);
-  const std::vector<double> zero(X.size(), 0.0), vp = axpy(zero, e, d), vm = axpy(zero, -e, d);
-  const auto Sp = R(X, &vp), Sm = R(X, &vm);
-  for (std::size_t i = 0; i < fd.size(); ++i) fd[i] = (Sp[i] - Sm[i]) / (2 * e);
-  EXPECT_LT(rel_error(S.dR_dxdot, fd), 1e-7);
+  expect_3d_motion_source_matches_fd(conn, X, d, 5);
 }
 
 TEST(MotionSource, FreeStreamIsNotDisturbedByGridMotion) {
@@ -175,6 +194,36 @@ TEST(MotionSource, FreeStreamIsNotDisturbedByGridMotion) {
     EXPECT_LT(dx, 1e-13) << name;                 // perturbed metrics still close: Σ S̃_f = 0
     EXPECT_LT(dt, 1e-13 * (1 + scale)) << name;   // linearised GCL: Σ x̃_f·S̄_f = Ṽ
   }
+}
+
+// 3D, non-planar faces (the jittered multi-layer block, a wall on j-min):
+// the motion source against central differences of the residual along a
+// smooth twisting deformation, and (no wall) the lfd motion source
+// b = −[∂R/∂x·x̃ + iω(∂R/∂ẋ·x̃ + (∂V/∂x·x̃)q̄)] of a uniform flow is zero:
+// the exact bilinear-face grid flux makes the linearised GCL exact.
+TEST(MotionSource, NonPlanar3DGrid) {
+  Grid grid = test_grids::twisted_block(5, 4, 4);
+  grid.patches[0].kind = BoundaryKind::Wall;
+  const Connectivity conn = build_connectivity(grid);
+  const std::vector<double> X = gather_coordinates(grid), d = test_grids::twisting_motion(X, 0.1);
+  const Scheme<3> s = expect_3d_motion_source_matches_fd(conn, X, d, 6);
+
+  // uniform flow, far field all round
+  const Grid open = test_grids::twisted_block(5, 4, 4);
+  const Connectivity c2 = build_connectivity(open);
+  const auto q0 = uniform_state<3>(c2, s.q_inf);
+  const MotionSource U = motion_sources<3>(c2, s, X, q0, {d})[0];
+  double scale = 0.0, dx = 0.0, dt = 0.0;
+  for (std::size_t i = 0; i < U.dR_dx.size(); ++i) {
+    scale = std::max(scale, std::abs(U.dR_dxdot[i]));
+    dx = std::max(dx, std::abs(U.dR_dx[i]));
+    dt = std::max(dt, std::abs(U.dR_dxdot[i] + U.dV_q[i]));
+  }
+  std::printf("  uniform flow, twisting deformation: |dR/dx x~| %.2e, |dR/dxdot x~ + dV q| %.2e (terms %.2e)\n", dx,
+              dt, scale);
+  EXPECT_GT(scale, 1e-3);
+  EXPECT_LT(dx, 1e-12);
+  EXPECT_LT(dt, 1e-12 * (1 + scale));
 }
 
 // c_L, c_D and c_M along each direction the frequency domain uses: δq, δx,

@@ -46,6 +46,8 @@ PetscErrorCode read_flow_spec(FlowSpec *s) {
   PetscCall(opt::get_real("-alpha", &s->alpha_deg, -30.0, 30.0));
   PetscCall(opt::get_real("-gamma", &s->gamma, 1.0, 5.0 / 3.0 + 1e-12, true));
   PetscCall(opt::get_real("-moment_axis", &s->moment_axis, -10.0, 10.0));
+  PetscCall(opt::get_real("-ref_chord", &s->ref_chord, 0.0, 1e12, true));
+  PetscCall(opt::get_real("-ref_area", &s->ref_area, 0.0, 1e24, true));
   PetscCall(opt::get_real("-flux_entropy_fix", &s->entropy_fix, 0.0, 0.5));
   PetscCall(opt::get_int("-muscl_order", &s->muscl_order, 1, 2));
   PetscCall(opt::get_real("-muscl_limiter_k", &s->limiter_k, 0.0, 1e3));

@@ -10,6 +10,7 @@
 
 #include "cli/app_common.hpp"
 #include "cli/options.hpp"
+#include "cli/reference_json.hpp"
 #include "io/csv.hpp"
 #include "io/vtk.hpp"
 #include "solvers/lfd_solver.hpp"
@@ -82,8 +83,9 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOp
   j["alpha_deg"] = flow.alpha_deg;
   j["pitch_axis"] = o.pitch_axis;
   j["moment_axis"] = flow.moment_axis;
-  j["k_red_definition"] = "omega c / U_inf, c = chord";
-  j["conventions"] = "first harmonics per unit mode amplitude (pitch per radian nose-up, plunge per chord up); "
+  put_reference(j, p.ref, p.axes);
+  j["k_red_definition"] = "omega c_ref / U_inf";
+  j["conventions"] = "first harmonics per unit mode amplitude (pitch per radian nose-up, plunge per c_ref up); "
                      "Re in phase with the motion, Im with its rate; CM nose-up about moment_axis";
   j["deformation"] = o.deformation.kind == Deformation::Rigid ? "rigid" : "blend";
   j["limiter"] = o.frozen_limiter ? "frozen" : "linearized";

@@ -7,6 +7,7 @@
 
 #include "cli/app_common.hpp"
 #include "cli/options.hpp"
+#include "cli/reference_json.hpp"
 #include "io/csv.hpp"
 #include "io/state_file.hpp"
 #include "io/vtk.hpp"
@@ -120,6 +121,7 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Stead
   j["mach"] = flow.mach;
   j["alpha_deg"] = flow.alpha_deg;
   j["moment_axis"] = flow.moment_axis;
+  put_reference(j, p.ref, p.axes);
   j["CL"] = L.CL;
   j["CD"] = L.CD;
   j["CM"] = L.CM;

@@ -8,6 +8,7 @@
 
 #include "cli/app_common.hpp"
 #include "cli/options.hpp"
+#include "cli/reference_json.hpp"
 #include "io/csv.hpp"
 #include "solvers/unsteady_solver.hpp"
 
@@ -59,8 +60,9 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Unste
   j["mode"] = o.mode;
   j["k_red"] = o.k_red;
   j["amplitude"] = amp_in;
-  j["amplitude_units"] = o.mode == "plunge" ? "chord" : "deg";
+  j["amplitude_units"] = o.mode == "plunge" ? "c_ref" : "deg";
   j["mach"] = flow.mach;
+  put_reference(j, p.ref, p.axes);
   j["alpha_deg"] = flow.alpha_deg;
   j["CL"] = Json::pair(res.CL1.real(), res.CL1.imag());
   j["CM"] = Json::pair(res.CM1.real(), res.CM1.imag());

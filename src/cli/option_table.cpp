@@ -13,7 +13,9 @@ const std::vector<OptionInfo> &option_table() {
       {"-mach", "M", "0.5", "free-stream Mach number (> 0)", kCmdFlow},
       {"-alpha", "DEG", "0", "mean angle of attack, degrees", kCmdFlow},
       {"-gamma", "G", "1.4", "ratio of specific heats", kCmdFlow},
-      {"-moment_axis", "X/C", "0.25", "moment reference point on the chord line", kCmdFlow},
+      {"-moment_axis", "X/C", "0.25", "moment reference point: c_ref from the root leading edge", kCmdFlow},
+      {"-ref_chord", "C", "root chord (2D: 1)", "reference chord c_ref of C_M and k_red, grid units", kCmdFlow},
+      {"-ref_area", "S", "half-wing planform (2D: c_ref)", "reference area S_ref of the coefficients, grid units", kCmdFlow},
       // grid
       {"-grid_airfoil", "SPEC", "naca0012", "naca0012 | nacaMPTT | naca64a010 | parabolic:TAU | Selig file", kCmdAll},
       {"-grid_file", "FILE", "", "read a Plot3D grid instead of generating one", kCmdAll},
@@ -60,9 +62,9 @@ const std::vector<OptionInfo> &option_table() {
       {"-steady_restart", "FILE", "", "start from a saved steady state", kCmdSteady | kCmdRun},
       {"-steady_write_vtk", "", "true", "write the mean flow as VTK", kCmdSteady | kCmdRun},
       // frequency domain
-      {"-lfd_k_red", "K1,K2,...", "0.1", "reduced frequencies omega c / U", kCmdLfd | kCmdRun},
+      {"-lfd_k_red", "K1,K2,...", "0.1", "reduced frequencies omega c_ref / U", kCmdLfd | kCmdRun},
       {"-lfd_modes", "M1,M2,...", "pitch", "pitch, plunge, flap, or mode files (file:PATH)", kCmdLfd | kCmdRun},
-      {"-pitch_axis", "X/C", "0.25", "pitch axis on the chord line", kCmdLfd | kCmdUnsteady | kCmdRun},
+      {"-pitch_axis", "X/C", "0.25", "spanwise pitch axis: c_ref from the root leading edge", kCmdLfd | kCmdUnsteady | kCmdRun},
       {"-flap_hinge", "X/C", "0.75", "trailing-edge flap hinge", kCmdLfd | kCmdUnsteady | kCmdRun},
       {"-lfd_deformation", "blend|rigid", "blend", "grid perturbation: smooth blending or rigid motion", kCmdLfd | kCmdUnsteady | kCmdRun},
       {"-lfd_limiter", "linearized|frozen", "linearized", "limiter perturbation: exact or frozen (paper)", kCmdLfd | kCmdRun},
@@ -76,7 +78,7 @@ const std::vector<OptionInfo> &option_table() {
       {"-lfd_jacobian", "exact|first_order|compact", "exact", "matrix the ILU preconditioner is built from (+ i omega V); compact: the exact one on the face-neighbour stencil", kCmdLfd | kCmdRun},
       {"-lfd_pseudo_time", "", "false", "march the SDEu in pseudo time (LU-SSOR), the paper's method", kCmdLfd | kCmdRun},
       {"-lfd_pseudo_cfl", "C", "5", "pseudo-time CFL of -lfd_pseudo_time", kCmdLfd | kCmdRun},
-      {"-lfd_decay_radius", "R", "10", "blend deformation: wall distance where the grid stops moving", kCmdLfd | kCmdUnsteady | kCmdRun},
+      {"-lfd_decay_radius", "R", "10", "blend deformation: wall distance (c_ref) where the grid stops moving", kCmdLfd | kCmdUnsteady | kCmdRun},
       {"-lfd_write_vtk", "", "true", "write the perturbation fields as VTK", kCmdLfd | kCmdRun},
       {"-lfd_steady_command", "", "true", "lfd, unsteady: run the steady solve first when its state is missing", kCmdLfd | kCmdUnsteady | kCmdRun},
       // flutter of the typical section (solvers/flutter_model.hpp)

@@ -8,11 +8,12 @@ ModeLinearPart mode_linear_part(const MotionMode &m, int dim) {
   const int up = dim == 2 ? 1 : 2;
   ModeLinearPart l;
   switch (m.kind) {
-  case ModeKind::Pitch: // x̃ = (up, −(x − x_p)): nose-up rotation about (x_p, 0)
+  case ModeKind::Pitch: // x̃ = (up − up_p, −(x − x_p)): nose-up rotation about (x_p, up_p)
     l.present = true;
     l.G[0][up] = 1.0;
     l.G[up][0] = -1.0;
     l.axis[0] = m.pitch_axis;
+    l.axis[up] = m.pitch_axis_up;
     break;
   case ModeKind::Flap: // ũp = −(x − x_h) aft of the hinge: a shear, G² = 0
     l.present = true;

@@ -5,8 +5,9 @@
 // Generalized force in mode i: the virtual work of the gauge wall loads,
 //   Q_i(q, ξ) = Σ_f G_f(q, x(ξ)) · ∂x_f/∂ξ_i(ξ) / (q∞ A),   G_f = F_f − p∞ S_f,
 // F_f the momentum part of the wall-face flux (p_w S_f plus the Roe
-// dissipation, physics/loads.hpp), S_f pointing into the body, A the
-// reference area (c = 1 in 2D, span × chord in 3D). The ambient p∞ is taken
+// dissipation, physics/loads.hpp), S_f pointing into the body, A = S_ref c_ref
+// (mesh/reference_geometry.hpp; 1 in 2D), so that with rotations per radian
+// and translations per c_ref every Q is a coefficient like C_M and C_L. The ambient p∞ is taken
 // off because it acts on both sides of the skin: it does no work on the
 // structure. Linearised about (q̄, ξ = 0) along mode j:
 //   Q_ij = Σ_f [ δ_j G_f · h_i(f) + Ḡ_f · H_ij(f) ] / (q∞ A),
@@ -48,7 +49,7 @@
 //  * Q_pitch(ξ) is C_M about the pitch axis moving with the body, so with
 //    -pitch_axis = -moment_axis, Q_pitch,j = C̃_M of mode j (C_M's reference
 //    point moves by x̃_j(a_p) too).
-//  * Q_plunge(ξ) = F_up/(q∞A) (the p∞ S_f sum to zero on a closed wall), so
+//  * Q_plunge(ξ) = F_up c_ref/(q∞A) (the p∞ S_f sum to zero on a closed wall), so
 //    Q_plunge,j = δ(C_L cos α + C_D sin α), C̃_L at α = 0.
 //  * among plunge and file modes H = 0 (also flap–flap: a shear is linear),
 //    Q_ij is the tangent of Σ_f G_f·h_i with h_i fixed.

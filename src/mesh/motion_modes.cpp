@@ -1,6 +1,6 @@
 #include "mesh/motion_modes.hpp"
 
-#include "simd/simd.hpp"
+#include "mesh/kd_tree.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -38,6 +38,11 @@ MotionMode read_mode_file(MotionMode m) {
     for (int d = 0; d < 3; ++d) m.displacements.push_back(d < nd ? v[nd + d] : 0.0);
   }
   if (m.points.empty()) throw std::runtime_error("mode file '" + m.file + "' has no points");
+  try {
+    m.shape = SurfaceInterpolant(m.points, m.displacements);
+  } catch (const std::exception &e) {
+    throw std::runtime_error("mode file '" + m.file + "': " + e.what());
+  }
   return m;
 }
 
@@ -60,29 +65,29 @@ MotionMode parse_mode(const std::string &name, double pitch_axis, double flap_hi
   return m;
 }
 
+MotionMode parse_mode(const std::string &name, const ReferenceGeometry &ref, double pitch_axis, double flap_hinge) {
+  MotionMode m = parse_mode(name, ref.station(pitch_axis), ref.station(flap_hinge));
+  m.pitch_axis_up = ref.z_le;
+  m.plunge_scale = ref.chord;
+  return m;
+}
+
 void mode_displacement(const MotionMode &m, int dim, const double *p, double *d) {
   const int up = dim == 2 ? 1 : 2;
   d[0] = d[1] = d[2] = 0.0;
   switch (m.kind) {
   case ModeKind::Pitch:
-    d[0] = p[up];
+    d[0] = p[up] - m.pitch_axis_up;
     d[up] = -(p[0] - m.pitch_axis);
     break;
-  case ModeKind::Plunge: d[up] = 1.0; break;
+  case ModeKind::Plunge: d[up] = m.plunge_scale; break;
   case ModeKind::Flap:
     if (p[0] > m.flap_hinge) d[up] = -(p[0] - m.flap_hinge);
     break;
-  case ModeKind::File: {
-    std::size_t best = 0;
-    double bd = 1e300;
-    for (std::size_t k = 0; k < m.points.size() / 3; ++k) {
-      double r2 = 0.0;
-      for (int c = 0; c < 3; ++c) r2 += std::pow(p[c] - m.points[3 * k + c], 2);
-      if (r2 < bd) bd = r2, best = k;
-    }
-    for (int c = 0; c < 3; ++c) d[c] = m.displacements[3 * best + c];
+  case ModeKind::File:
+    m.shape.evaluate(p, d);
+    if (dim == 2) d[2] = 0.0;
     break;
-  }
   }
 }
 
@@ -96,48 +101,6 @@ std::vector<int> wall_nodes(const Connectivity &conn) {
     if (on[n]) out.push_back(int(n));
   return out;
 }
-
-namespace {
-
-using simd::v4d;
-
-// w_k = 1/r_k³ from the point (x, y, z) to every wall node; returns Σ w_k and
-// the least r_k² (four wall nodes per vector operation)
-SDEU_MULTIVERSION double blend_weights(double x, double y, double z, const double *wx, const double *wy,
-                                       const double *wz, std::size_t nw, double *w, double *dmin2) {
-  v4d acc = {0.0, 0.0, 0.0, 0.0}, mn = {1e300, 1e300, 1e300, 1e300};
-  std::size_t k = 0;
-  for (; k + 4 <= nw; k += 4) {
-    const v4d dx = x - simd::load4(wx + k), dy = y - simd::load4(wy + k), dz = z - simd::load4(wz + k);
-    const v4d r2 = dx * dx + dy * dy + dz * dz;
-    mn = r2 < mn ? r2 : mn;
-    v4d r;
-    for (int l = 0; l < 4; ++l) r[l] = std::sqrt(r2[l]);
-    const v4d wk = 1.0 / (r2 * r);
-    simd::store4(w + k, wk);
-    acc += wk;
-  }
-  double sum = simd::sum(acc), m = std::min(std::min(mn[0], mn[1]), std::min(mn[2], mn[3]));
-  for (; k < nw; ++k) {
-    const double dx = x - wx[k], dy = y - wy[k], dz = z - wz[k], r2 = dx * dx + dy * dy + dz * dz;
-    m = std::min(m, r2);
-    w[k] = 1.0 / (r2 * std::sqrt(r2));
-    sum += w[k];
-  }
-  *dmin2 = m;
-  return sum;
-}
-
-SDEU_MULTIVERSION double dot(const double *a, const double *b, std::size_t n) {
-  v4d acc = {0.0, 0.0, 0.0, 0.0};
-  std::size_t k = 0;
-  for (; k + 4 <= n; k += 4) acc += simd::load4(a + k) * simd::load4(b + k);
-  double s = simd::sum(acc);
-  for (; k < n; ++k) s += a[k] * b[k];
-  return s;
-}
-
-} // namespace
 
 std::vector<std::vector<double>> grid_perturbations(const Connectivity &conn, const std::vector<double> &X,
                                                    const std::vector<MotionMode> &modes, const DeformationOptions &opt) {
@@ -165,24 +128,43 @@ std::vector<std::vector<double>> grid_perturbations(const Connectivity &conn, co
     for (std::size_t j = 0; j < nm; ++j)
       for (int c = 0; c < 3; ++c) dX[j][3 * wn[k] + c] = wd[3 * (nm * k + j) + c];
   }
-  // inverse-distance (1/r³) blend of the wall displacements, faded to zero
-  // at the decay radius; the weights are shared by all modes. The wall
-  // nodes and their displacements are kept as separate arrays, so that the
-  // weights of a node and their sums over the wall are vector loops.
-  const std::size_t nw = wn.size(), ne = 3 * nm;
-  std::vector<double> wx(nw), wy(nw), wz(nw), wdisp(ne * nw), w(nw);
-  for (std::size_t k = 0; k < nw; ++k) {
-    wx[k] = X[3 * wn[k]], wy[k] = X[3 * wn[k] + 1], wz[k] = X[3 * wn[k] + 2];
-    for (std::size_t e = 0; e < ne; ++e) wdisp[e * nw + k] = wd[ne * k + e];
-  }
+  // Franke–Little blend of the k nearest wall nodes' displacements, faded to
+  // zero at the decay radius; the weights are shared by all modes
+  std::vector<double> wxyz(3 * wn.size());
+  for (std::size_t k = 0; k < wn.size(); ++k)
+    for (int c = 0; c < 3; ++c) wxyz[3 * k + c] = X[3 * wn[k] + c];
+  const KdTree tree(wxyz);
+  const int kq = int(std::min<std::size_t>(kBlendNeighbours + 1, wn.size()));
+  std::vector<std::pair<double, int>> near;
+  std::vector<double> acc(3 * nm);
   for (std::size_t n = 0; n < conn.nodes; ++n) {
-    if (is_wall[n]) continue;
-    const double x = X[3 * n], y = X[3 * n + 1], z = X[3 * n + 2];
-    double dmin2;
-    const double wsum = blend_weights(x, y, z, wx.data(), wy.data(), wz.data(), nw, w.data(), &dmin2);
-    const double s = std::min(1.0, std::sqrt(dmin2) / opt.decay_radius);
+    if (is_wall[n] || tree.distance2_to_bounds(&X[3 * n]) >= opt.decay_radius * opt.decay_radius) continue;
+    tree.nearest(&X[3 * n], kq, &near);
+    const double d0 = std::sqrt(near[0].first);
+    const double s = std::min(1.0, d0 / opt.decay_radius);
     const double phi = 1.0 - 3.0 * s * s + 2.0 * s * s * s;
-    for (std::size_t e = 0; e < ne; ++e) dX[e / 3][3 * n + e % 3] = phi * dot(w.data(), &wdisp[e * nw], nw) / wsum;
+    if (phi == 0.0) continue;
+    if (d0 == 0.0) { // on the wall of another block (a duplicate node of an interface)
+      for (std::size_t e = 0; e < 3 * nm; ++e) dX[e / 3][3 * n + e % 3] = wd[3 * nm * near[0].second + e];
+      continue;
+    }
+    // R: the (k+1)-th nearest; with no more than k wall nodes in all, any R
+    // beyond the farthest that is continuous in p (twice the farthest)
+    const bool all = int(wn.size()) <= kBlendNeighbours;
+    const double R = all ? 2.0 * std::sqrt(near.back().first) : std::sqrt(near.back().first);
+    const int used = all ? kq : kq - 1;
+    // all k + 1 at the same distance (a centre of symmetry) leave every
+    // weight zero: their limit there is the plain mean
+    const bool tie = std::sqrt(near[0].first) >= R;
+    double wsum = 0.0;
+    std::fill(acc.begin(), acc.end(), 0.0);
+    for (int i = 0; i < used; ++i) {
+      const double r = std::sqrt(near[i].first), t = std::max(0.0, R - r) / (R * r), w = tie ? 1.0 : t * t;
+      wsum += w;
+      const double *src = &wd[3 * nm * near[i].second];
+      for (std::size_t e = 0; e < 3 * nm; ++e) acc[e] += w * src[e];
+    }
+    for (std::size_t e = 0; e < 3 * nm; ++e) dX[e / 3][3 * n + e % 3] = phi * acc[e] / wsum;
   }
   return dX;
 }

@@ -14,7 +14,9 @@ struct FlowSpec {
   double mach = 0.5;
   double alpha_deg = 0.0;
   double gamma = 1.4;
-  double moment_axis = 0.25; // x/c of the moment reference point
+  double moment_axis = 0.25; // moment reference point, c_ref from the root leading edge
+  double ref_chord = 0.0;    // c_ref, S_ref; ≤ 0: from the grid (mesh/reference_geometry.hpp)
+  double ref_area = 0.0;
   double entropy_fix = 0.05; // δ1 of Eq. 16
   int muscl_order = 2;
   double limiter_k = 1.0;

@@ -5,12 +5,14 @@
 // same function of (q, x, ẋ) as the residual, and the frequency domain gets
 // their first harmonics by differentiating this code.
 //
-// Coefficients per unit span, chord c = 1, q∞ = ½ρ∞U∞² = ½M² (ρ∞ = a∞ = 1):
-//   C_L = F·e_lift / q∞,  C_D = F·e_drag / q∞  (e_drag along the free stream)
-//   C_M = moment about (x_m, 0), positive nose-up (clockwise in the x–y
-//         plane with x downstream and y up), / (q∞ c²)
+// Coefficients on the reference geometry (mesh/reference_geometry.hpp: S_ref,
+// c_ref; 2D: per unit span, S_ref = c_ref = 1 by default), q∞ = ½ρ∞U∞² = ½M²
+// (ρ∞ = a∞ = 1):
+//   C_L = F·e_lift / (q∞ S_ref),  C_D = F·e_drag / (q∞ S_ref)  (e_drag along the free stream)
+//   C_M = moment about (x_m, up_m), positive nose-up (clockwise in the x–y
+//         plane with x downstream and y up), / (q∞ S_ref c_ref)
 // In 3D the lift axis is z and the span y; the same formulas hold in the x–z
-// plane, per reference area span × chord.
+// plane, the moment about the spanwise axis through (x_m, z_m).
 #pragma once
 
 #include <type_traits>
@@ -39,9 +41,10 @@ template <class T> struct Loads {
 
 struct LoadAxes {
   double alpha = 0.0;       // radians: lift ⟂ and drag ∥ to the free stream
-  double moment_axis = 0.25;
+  double moment_axis = 0.25; // x of the moment reference point (grid units)
   double q_inf = 0.5;       // dynamic pressure, ½M²
-  double span = 1.0;        // reference span (3D: area = span × chord)
+  double ref_area = 1.0;    // S_ref (2D: c_ref × unit span)
+  double ref_chord = 1.0;   // c_ref
   double reference_up = 0.0; // "up" coordinate of the moment reference point
 };
 
@@ -85,10 +88,10 @@ Loads<T> integrate_loads(const Connectivity &conn, const Scheme<D> &s, const Geo
   }
   const double ca = std::cos(axes.alpha), sa = std::sin(axes.alpha);
   Loads<T> L;
-  const T qS = T(axes.q_inf * (D == 3 ? axes.span : 1.0));
+  const T qS = T(axes.q_inf * axes.ref_area);
   L.CL = (Fy * T(ca) - Fx * T(sa)) / qS;
   L.CD = (Fx * T(ca) + Fy * T(sa)) / qS;
-  L.CM = -Mz / qS;
+  L.CM = -Mz / (qS * T(axes.ref_chord));
   return L;
 }
 

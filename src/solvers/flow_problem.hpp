@@ -4,10 +4,12 @@
 // solver → loads → output).
 #pragma once
 
+#include <cmath>
 #include <vector>
 
 #include "mesh/connectivity.hpp"
 #include "mesh/geometry.hpp"
+#include "mesh/reference_geometry.hpp"
 #include "physics/flow_conditions.hpp"
 #include "physics/loads.hpp"
 
@@ -21,29 +23,43 @@ template <int D> struct FlowProblem {
   Geometry<double> geom;   // metrics of the mean grid at rest
   Scheme<D> scheme;
   FlowSpec flow;
+  ReferenceGeometry ref; // c_ref, S_ref, root leading edge: from the grid once
   LoadAxes axes;
 
   std::size_t unknowns() const { return conn.cells * NV; }
 };
 
-template <int D> FlowProblem<D> make_flow_problem(Grid grid, const FlowSpec &flow) {
+// The load axes of the reference geometry: coefficients on S_ref and c_ref,
+// the moment about the spanwise axis through the station moment_axis.
+inline LoadAxes load_axes(const FlowSpec &flow, const ReferenceGeometry &ref) {
+  LoadAxes a;
+  a.alpha = degrees_to_radians(flow.alpha_deg);
+  a.moment_axis = ref.station(flow.moment_axis);
+  a.reference_up = ref.z_le;
+  a.q_inf = 0.5 * flow.mach * flow.mach;
+  a.ref_area = ref.area;
+  a.ref_chord = ref.chord;
+  return a;
+}
+
+// `ref`, if given, is used instead of the grid's own (a coarse grid of grid
+// sequencing keeps the fine grid's reference).
+template <int D>
+FlowProblem<D> make_flow_problem(Grid grid, const FlowSpec &flow, const ReferenceGeometry *ref = nullptr) {
   FlowProblem<D> p;
   p.grid = std::move(grid);
   p.conn = build_connectivity(p.grid);
   p.X = gather_coordinates(p.grid);
   p.geom = compute_geometry(p.conn, p.X.data());
-  p.scheme = make_scheme<D>(flow, p.conn, p.geom.volume);
+  p.ref = ref ? *ref : make_reference_geometry(p.conn, p.X, flow.ref_chord, flow.ref_area);
+  // the limiter's ε ∝ (K h)³ with h in c_ref (the grids' chords): the scheme
+  // does not depend on the grid's length unit
+  std::vector<double> vol(p.geom.volume);
+  for (double &v : vol) v /= std::pow(p.ref.chord, D);
+  p.scheme = make_scheme<D>(flow, p.conn, vol);
   if (flow.farfield_vortex) set_farfield_vortex<D>(p.scheme, p.conn, p.X, flow);
   p.flow = flow;
-  p.axes.alpha = degrees_to_radians(flow.alpha_deg);
-  p.axes.moment_axis = flow.moment_axis;
-  p.axes.q_inf = 0.5 * flow.mach * flow.mach;
-  if (D == 3) {
-    // reference span of a one-layer extrusion: its depth
-    double ymin = 1e300, ymax = -1e300;
-    for (std::size_t n = 0; n < p.conn.nodes; ++n) ymin = std::min(ymin, p.X[3 * n + 1]), ymax = std::max(ymax, p.X[3 * n + 1]);
-    p.axes.span = ymax - ymin;
-  }
+  p.axes = load_axes(flow, p.ref);
   return p;
 }
 

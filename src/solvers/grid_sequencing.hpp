@@ -31,7 +31,7 @@ Grid coarsen(const Grid &g);
 // per-face data of the coarse grid (the limiter scale, the far-field
 // vortex's influence coefficients).
 template <int D> FlowProblem<D> coarse_problem(const FlowProblem<D> &fine) {
-  FlowProblem<D> c = make_flow_problem<D>(coarsen(fine.grid), fine.flow);
+  FlowProblem<D> c = make_flow_problem<D>(coarsen(fine.grid), fine.flow, &fine.ref);
   auto eps_coarse = std::move(c.scheme.limiter_eps);
   auto vortex_coarse = std::move(c.scheme.vortex);
   c.scheme = fine.scheme;

@@ -30,13 +30,16 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
   double t0 = MPI_Wtime();
   PetscCall(PetscLogEventBegin(ev_source, 0, 0, 0, 0));
   try {
-    for (const auto &name : o.modes) modes.push_back(parse_mode(name, o.pitch_axis, o.flap_hinge));
-    dX = grid_perturbations(p.conn, p.X, modes, o.deformation);
+    for (const auto &name : o.modes) modes.push_back(parse_mode(name, p.ref, o.pitch_axis, o.flap_hinge));
+    DeformationOptions deformation = o.deformation;
+    deformation.decay_radius *= p.ref.chord; // given in c_ref
+    dX = grid_perturbations(p.conn, p.X, modes, deformation);
     source = motion_sources<D>(p.conn, p.scheme, p.X, qbar, dX);
     for (std::size_t j = 0; j < modes.size(); ++j) {
       // the moment axis moves with the body in rigid-body and flap modes; a
       // surface mode from a file has no body motion to carry it: axis fixed
-      const double ref[3] = {p.axes.moment_axis, 0.0, 0.0};
+      double ref[3] = {p.axes.moment_axis, 0.0, 0.0};
+      ref[up_axis<D>()] = p.axes.reference_up;
       std::array<double, 3> d;
       body_point_displacement(modes[j], D, ref, d.data());
       dref.push_back(d);
@@ -119,7 +122,7 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
   std::vector<SolveStats> st(nm);
   for (std::size_t ik = 0; ik < o.k_red.size(); ++ik) {
     const double k = o.k_red[ik];
-    const double omega = k * p.flow.mach; // ω c/a∞ with U∞ = M∞ a∞, c = 1
+    const double omega = p.ref.omega(k, p.flow.mach); // k = ω c_ref/U∞, ω in a∞ per grid length
     PetscCall(solver.set_frequency(omega, int(o.k_red.size() - ik)));
     // the right-hand sides of all modes, then their solves (one preconditioner)
     const double t_freq = MPI_Wtime();

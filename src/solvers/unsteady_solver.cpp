@@ -31,12 +31,14 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
   MotionMode mode;
   std::vector<double> dX;
   try {
-    mode = parse_mode(o.mode, o.pitch_axis, o.flap_hinge);
-    dX = grid_perturbation(p.conn, p.X, mode, o.deformation);
+    mode = parse_mode(o.mode, p.ref, o.pitch_axis, o.flap_hinge);
+    DeformationOptions deformation = o.deformation;
+    deformation.decay_radius *= p.ref.chord; // given in c_ref
+    dX = grid_perturbation(p.conn, p.X, mode, deformation);
   } catch (const std::exception &e) {
     SETERRQ(comm, PETSC_ERR_USER_INPUT, "%s", e.what());
   }
-  const double omega = o.k_red * p.flow.mach;
+  const double omega = p.ref.omega(o.k_red, p.flow.mach); // k = ω c_ref/U∞
   PetscCheck(omega > 0.0, comm, PETSC_ERR_USER_INPUT, "-unsteady_k_red must be positive, got %g", o.k_red);
   const double period = 2.0 * M_PI / omega, dt = period / o.steps_per_period;
   auto grid_at = [&](int n) {
@@ -46,6 +48,7 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
     return X;
   };
   double ref[3] = {p.axes.moment_axis, 0.0, 0.0}, dref[3] = {0.0, 0.0, 0.0};
+  ref[up_axis<D>()] = p.axes.reference_up;
   if (mode.kind != ModeKind::File) mode_displacement(mode, D, ref, dref); // as in lfd_solver.cpp
 
   PetscCall(KSPCreate(comm, &ksp));
