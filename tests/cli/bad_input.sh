@@ -32,6 +32,8 @@ expect_fail "Mach negative" "option -mach = -0.5 is out of range" "$SDEU" steady
 expect_fail "Mach NaN" "option -mach: 'nan' is not a finite number" "$SDEU" steady $SMALL -mach nan
 expect_fail "alpha not a number" "option -alpha: '1.2x' is not a number" "$SDEU" steady $SMALL -alpha 1.2x
 expect_fail "pitch axis out of range" "option -pitch_axis = 7 is out of range" "$SDEU" lfd $SMALL -pitch_axis 7
+expect_fail "zero reference chord" "option -ref_chord = 0 is out of range" "$SDEU" steady $SMALL -ref_chord 0
+expect_fail "negative reference area" "option -ref_area = -2 is out of range" "$SDEU" steady $SMALL -ref_area -2
 expect_fail "negative k_red" "option -lfd_k_red: -0.1 is out of range" "$SDEU" lfd $SMALL -lfd_k_red 0.1,-0.1
 expect_fail "unknown mode" "unknown motion mode 'twist'" "$SDEU" lfd $SMALL -lfd_modes pitch,twist -output_dir o1
 # grid-file errors name the file and the problem in user terms, no function of ours
