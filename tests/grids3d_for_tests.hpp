@@ -2,7 +2,8 @@
 // whose interior nodes are moved at random, so that no face is planar (the
 // case where the mean-velocity grid flux of a planar face is not exact, and
 // where an extruded one-layer grid shows nothing), and a smooth motion field
-// that twists the faces.
+// that twists the faces. And a grid in other units: any grid scaled and
+// shifted, the one-layer parabolic-arc wing of the 3D reference tests.
 #pragma once
 
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "mesh/grid.hpp"
+#include "mesh/grid_factory.hpp"
 
 namespace sdeu::test_grids {
 
@@ -52,6 +54,30 @@ inline std::vector<double> twisting_motion(const std::vector<double> &X, double 
     d[3 * n + 2] = scale * 0.5 * std::cos(0.7 * x + 0.4 * y) * (0.2 + z);
   }
   return d;
+}
+
+// x ↦ scale·x + shift for every node
+inline void scale_and_shift(Grid &g, double scale, const double shift[3]) {
+  for (auto &b : g.blocks)
+    for (std::size_t n = 0; n < b.node_count(); ++n) {
+      b.x[n] = scale * b.x[n] + shift[0];
+      b.y[n] = scale * b.y[n] + shift[1];
+      b.z[n] = scale * b.z[n] + shift[2];
+    }
+}
+
+// the 3 % parabolic arc (H-grid, 40 × 12 cells per block), one layer of
+// depth 0.6 chords, scaled and shifted
+inline Grid arc_wing(double scale, const double shift[3]) {
+  GridSpec g;
+  g.airfoil = "parabolic:0.03";
+  g.ni = 40;
+  g.ni_airfoil = 20;
+  g.nj = 12;
+  g.extrude = 0.6;
+  Grid grid = make_grid(g);
+  scale_and_shift(grid, scale, shift);
+  return grid;
 }
 
 } // namespace sdeu::test_grids

@@ -12,7 +12,7 @@
 #include <cstdio>
 #include <random>
 
-#include "mesh/grid_factory.hpp"
+#include "grids3d_for_tests.hpp"
 #include "petsc_test_main.hpp"
 #include "solvers/lfd_solver.hpp"
 #include "solvers/steady_solver.hpp"
@@ -27,30 +27,13 @@ struct Case {
   Loads<double> L;
 };
 
-Grid wing_grid(double scale, const double shift[3]) {
-  GridSpec g;
-  g.airfoil = "parabolic:0.03";
-  g.ni = 40;
-  g.ni_airfoil = 20;
-  g.nj = 12;
-  g.extrude = 0.6;
-  Grid grid = make_grid(g);
-  for (auto &b : grid.blocks)
-    for (std::size_t n = 0; n < b.node_count(); ++n) {
-      b.x[n] = scale * b.x[n] + shift[0];
-      b.y[n] = scale * b.y[n] + shift[1];
-      b.z[n] = scale * b.z[n] + shift[2];
-    }
-  return grid;
-}
-
 Case solve_case(double scale, const double shift[3]) {
   FlowSpec f;
   f.mach = 1.4;
   f.alpha_deg = 1.0;
   f.moment_axis = 0.4;
   Case c;
-  c.p = make_flow_problem<3>(wing_grid(scale, shift), f);
+  c.p = make_flow_problem<3>(test_grids::arc_wing(scale, shift), f);
   c.q = uniform_state<3>(c.p.conn, c.p.scheme.q_inf);
   SteadyOptions o;
   o.quiet = true;

@@ -7,7 +7,7 @@
 
 #include <random>
 
-#include "mesh/grid_factory.hpp"
+#include "grids3d_for_tests.hpp"
 #include "solvers/flow_problem.hpp"
 
 using namespace sdeu;
@@ -21,12 +21,8 @@ Grid section_grid(int dim, double scale = 1.0, const double *shift = nullptr) {
   g.nj = 8;
   if (dim == 3) g.extrude = 0.5;
   Grid grid = make_grid(g);
-  for (auto &b : grid.blocks)
-    for (std::size_t n = 0; n < b.node_count(); ++n) {
-      b.x[n] = scale * b.x[n] + (shift ? shift[0] : 0.0);
-      b.y[n] = scale * b.y[n] + (shift ? shift[1] : 0.0);
-      b.z[n] = scale * b.z[n] + (shift ? shift[2] : 0.0);
-    }
+  const double none[3] = {0.0, 0.0, 0.0};
+  test_grids::scale_and_shift(grid, scale, shift ? shift : none);
   return grid;
 }
 
