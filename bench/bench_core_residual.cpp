@@ -40,7 +40,7 @@ template <int D> void measure(const Grid &grid, const char *label, double *res_u
   const Connectivity conn = build_connectivity(grid);
   const auto X = gather_coordinates(grid);
   const auto geo = compute_geometry(conn, X.data());
-  const Scheme<D> s = make_scheme<D>(f, conn, geo.volume);
+  const Scheme<D> s = make_scheme<D>(f, conn, X);
   std::vector<double> q = uniform_state<D>(conn, s.q_inf), R(q.size());
   for (std::size_t i = 0; i < q.size(); ++i) q[i] *= 1.0 + 1e-3 * std::sin(0.37 * i); // not uniform
   double sink = 0.0;

@@ -204,7 +204,7 @@ template <int D> std::vector<double> residual_of(const Grid &g, const std::vecto
   // the default limiter scale K: the van Albada ε of a face comes from the
   // mean volume of its two cells (set_limiter_scale), so reversing a block's
   // index, which swaps L and R, leaves the scheme unchanged
-  const Scheme<D> s = make_scheme<D>(flow, conn, geo.volume);
+  const Scheme<D> s = make_scheme<D>(flow, conn, X);
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-0.05, 0.05);
   std::vector<double> q(conn.cells * (D + 2)), R(q.size());

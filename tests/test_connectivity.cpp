@@ -63,7 +63,7 @@ TEST(Connectivity, ConservationAcrossTheWakeCut) {
   const auto geo = compute_geometry(c, X.data());
   FlowSpec f;
   f.mach = 0.7;
-  const Scheme<2> sch = make_scheme<2>(f, c, geo.volume);
+  const Scheme<2> sch = make_scheme<2>(f, c, X);
   std::mt19937 rng(4);
   std::uniform_real_distribution<double> u(0.9, 1.1);
   std::vector<double> q = uniform_state<2>(c, sch.q_inf), R(q.size());

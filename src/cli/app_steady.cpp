@@ -10,6 +10,7 @@
 #include "cli/options.hpp"
 #include "cli/wing_sections.hpp"
 #include "io/cgns_fields.hpp"
+#include "cli/reference_json.hpp"
 #include "io/csv.hpp"
 #include "io/state_file.hpp"
 #include "io/vtk.hpp"
@@ -132,6 +133,7 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Stead
   j["mach"] = flow.mach;
   j["alpha_deg"] = flow.alpha_deg;
   j["moment_axis"] = flow.moment_axis;
+  put_reference(j, p.ref, p.axes);
   j["CL"] = L.CL;
   j["CD"] = L.CD;
   j["CM"] = L.CM;

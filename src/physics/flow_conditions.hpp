@@ -14,7 +14,9 @@ struct FlowSpec {
   double mach = 0.5;
   double alpha_deg = 0.0;
   double gamma = 1.4;
-  double moment_axis = 0.25; // x/c of the moment reference point
+  double moment_axis = 0.25; // moment reference point, c_ref from the root leading edge
+  double ref_chord = 0.0;    // c_ref, S_ref; ≤ 0: from the grid (mesh/reference_geometry.hpp)
+  double ref_area = 0.0;
   double entropy_fix = 0.05; // δ1 of Eq. 16
   int muscl_order = 2;
   double limiter_k = 1.0;
@@ -23,14 +25,17 @@ struct FlowSpec {
 
 inline double degrees_to_radians(double deg) { return deg * M_PI / 180.0; }
 
-template <int D> Scheme<D> make_scheme(const FlowSpec &f, const Connectivity &conn, const std::vector<double> &volume) {
+// X: node coordinates of the reference grid (3 per node); length_unit: c_ref
+// in grid units (the limiter scale, set_limiter_scale).
+template <int D>
+Scheme<D> make_scheme(const FlowSpec &f, const Connectivity &conn, const std::vector<double> &X, double length_unit = 1.0) {
   Scheme<D> s;
   s.gas.gamma = f.gamma;
   s.roe.entropy_fix = f.entropy_fix;
   s.muscl.order = f.muscl_order == 1 ? Reconstruction::FirstOrder : Reconstruction::Muscl;
   s.muscl.limiter_k = f.limiter_k;
   s.q_inf = free_stream_state<D>(f.mach, degrees_to_radians(f.alpha_deg), 0.0, s.gas);
-  set_limiter_scale<D>(s, conn, volume);
+  set_limiter_scale<D>(s, conn, X, length_unit);
   return s;
 }
 

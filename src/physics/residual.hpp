@@ -34,12 +34,18 @@ template <int D> struct Scheme {
   FarFieldVortex vortex;                      // 2D far-field point vortex (farfield_vortex.hpp)
 };
 
-// ε_f = max((K h)³ q_ref², floor) with h = V̄^(1/dim), V̄ the mean volume of the
-// face's two cells (the L cell at a boundary), and q_ref = (ρ∞, a∞ρ∞ per
-// momentum component, e∞): one fixed number per face and variable, from the
-// reference grid. Symmetric in L and R, so the discrete equations do not depend
-// on the index orientation of a block (a CGNS grid's blocks come in any).
-template <int D> void set_limiter_scale(Scheme<D> &s, const Connectivity &conn, const std::vector<double> &volume) {
+// ε_f = max((K h_f)³ q_ref², floor), q_ref = (ρ∞, a∞ρ∞ per momentum
+// component, e∞): one fixed number per face and variable, from the reference
+// grid. h_f is the spacing of the grid line the face's reconstruction runs
+// along (Eq. 17): the distance between the centroids of L and R (twice the
+// distance from L's centroid to the face centre at a boundary), in units of
+// `length_unit` (c_ref) so that the scheme does not depend on the grid's
+// length unit. Symmetric in L and R, so the discrete equations do not depend
+// on the index orientation of a block (CGNS blocks come in any); and the same
+// on an extruded grid as in 2D (the spanwise layer depth does not enter the
+// in-plane faces), so a constant-section wing is the 2D scheme exactly.
+template <int D>
+void set_limiter_scale(Scheme<D> &s, const Connectivity &conn, const std::vector<double> &X, double length_unit) {
   s.limiter_eps.resize(conn.faces.size());
   State<double, D> qref;
   qref[kDensity] = 1.0;
@@ -47,9 +53,19 @@ template <int D> void set_limiter_scale(Scheme<D> &s, const Connectivity &conn, 
   qref[energy_index<D>()] = s.q_inf[energy_index<D>()];
   for (std::size_t f = 0; f < conn.faces.size(); ++f) {
     const Face &fc = conn.faces[f];
-    const double v = fc.cell[2] == kNoCell ? std::abs(volume[fc.cell[1]])
-                                           : 0.5 * (std::abs(volume[fc.cell[1]]) + std::abs(volume[fc.cell[2]]));
-    const double h = std::pow(v, 1.0 / conn.dim);
+    const Point<double> cL = cell_centroid(conn, std::size_t(fc.cell[1]), X.data());
+    Point<double> cR{{0.0, 0.0, 0.0}};
+    double scale = 1.0;
+    if (fc.cell[2] != kNoCell) {
+      cR = cell_centroid(conn, std::size_t(fc.cell[2]), X.data());
+    } else { // the face centre, and twice the distance to it
+      for (int a = 0; a < conn.face_nodes(); ++a)
+        for (int d = 0; d < 3; ++d) cR[d] += X[3 * fc.node[a] + d] / conn.face_nodes();
+      scale = 2.0;
+    }
+    double h2 = 0.0;
+    for (int d = 0; d < 3; ++d) h2 += (cR[d] - cL[d]) * (cR[d] - cL[d]);
+    const double h = scale * std::sqrt(h2) / length_unit;
     const double kh3 = std::pow(s.muscl.limiter_k * h, 3);
     for (int m = 0; m < D + 2; ++m) s.limiter_eps[f][m] = std::max(kh3 * qref[m] * qref[m], s.muscl.epsilon_floor);
   }
