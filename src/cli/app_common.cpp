@@ -35,6 +35,9 @@ PetscErrorCode read_grid_spec(GridSpec *s) {
   PetscCall(opt::get_bool("-grid_blunt_te", &s->blunt_te));
   PetscCall(opt::get_int("-grid_smoothing_iterations", &s->smoothing_iterations, 0, 1000000));
   PetscCall(opt::get_real("-grid_extrude", &s->extrude, 0.0, 1e6));
+  PetscCall(opt::get_int("-grid_extrude_nk", &s->extrude_layers, 1, 100000));
+  PetscCheck(s->extrude_layers == 1 || s->extrude > 0.0, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
+             "option -grid_extrude_nk %d needs -grid_extrude DEPTH (the depth the layers divide)", s->extrude_layers);
   PetscCall(opt::get_real("-grid_pitch", &s->pitch_deg, -30.0, 30.0));
   PetscCall(opt::get_real("-grid_pitch_axis", &s->pitch_axis, -2.0, 3.0));
   PetscFunctionReturn(0);

@@ -32,6 +32,7 @@ const std::vector<OptionInfo> &option_table() {
       {"-grid_pitch", "DEG", "0", "rotate the whole grid nose-up (a rigid incidence change)", kCmdAll},
       {"-grid_pitch_axis", "X/C", "0.25", "axis of -grid_pitch", kCmdAll},
       {"-grid_extrude", "DEPTH", "0", "extrude the 2D grid into one 3D cell layer of this depth", kCmdAll},
+      {"-grid_extrude_nk", "N", "1", "-grid_extrude into N layers, symmetry planes at both ends", kCmdAll},
       // discretization
       {"-flux_entropy_fix", "DELTA1", "0.05", "Harten-Yee entropy correction delta_1 (Eq. 16)", kCmdFlow},
       {"-muscl_order", "1|2", "2", "1: first order; 2: MUSCL with van Albada", kCmdFlow},

@@ -31,23 +31,25 @@ bool is_parabolic_arc(const std::string &airfoil, double *thickness) {
   return true;
 }
 
-Grid extrude_grid(const Grid &g2, double depth) {
+Grid extrude_grid(const Grid &g2, double depth, int layers) {
   if (g2.dim != 2) throw std::runtime_error("only a 2D grid can be extruded");
   if (!(depth > 0.0)) throw std::runtime_error("extrusion depth must be positive");
+  if (layers < 1) throw std::runtime_error("extrusion into " + std::to_string(layers) + " layers: at least one is needed");
   Grid g;
   g.dim = 3;
   for (std::size_t bi = 0; bi < g2.blocks.size(); ++bi) {
     const Block &b2 = g2.blocks[bi];
     Block b;
     b.name = b2.name;
-    b.resize(b2.ni, b2.nj, 1);
-    for (int k = 0; k <= 1; ++k)
+    b.resize(b2.ni, b2.nj, layers);
+    for (int k = 0; k <= layers; ++k)
       for (int j = 0; j <= b2.nj; ++j)
         for (int i = 0; i <= b2.ni; ++i) {
           // 3D axes: x chord, y span, z up. The 2D y becomes z, and k runs
           // along −y so that (i, j, k) stays right-handed.
           b.x[b.node(i, j, k)] = b2.x[b2.node(i, j)];
-          b.y[b.node(i, j, k)] = -k * depth;
+          // k = layers is exactly −depth (the span of the loads' reference area)
+          b.y[b.node(i, j, k)] = k == layers ? -depth : -k * (depth / layers);
           b.z[b.node(i, j, k)] = b2.y[b2.node(i, j)];
         }
     g.blocks.push_back(b);
@@ -57,13 +59,13 @@ Grid extrude_grid(const Grid &g2, double depth) {
   for (const auto &p : g2.patches) {
     BoundaryPatch q = p;
     q.lo = {p.lo[0], 0};
-    q.hi = {p.hi[0], 1};
+    q.hi = {p.hi[0], layers};
     g.patches.push_back(q);
   }
   // a 2D grid read without patches keeps its j-min wall convention
   if (g2.patches.empty())
     for (std::size_t bi = 0; bi < g2.blocks.size(); ++bi)
-      g.patches.push_back({int(bi), BlockSide::JMin, {0, 0}, {g2.blocks[bi].ni, 1}, BoundaryKind::Wall});
+      g.patches.push_back({int(bi), BlockSide::JMin, {0, 0}, {g2.blocks[bi].ni, layers}, BoundaryKind::Wall});
   return g;
 }
 
@@ -119,7 +121,7 @@ Grid make_grid(const GridSpec &spec) {
     if (spec.file.empty()) throw;
     throw std::runtime_error("grid file '" + spec.file + "': " + e.what());
   }
-  if (spec.extrude > 0.0) grid = extrude_grid(grid, spec.extrude);
+  if (spec.extrude > 0.0) grid = extrude_grid(grid, spec.extrude, spec.extrude_layers);
   if (spec.pitch_deg != 0.0) pitch_grid(grid, spec.pitch_deg, spec.pitch_axis);
   return grid;
 }

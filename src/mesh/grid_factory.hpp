@@ -21,7 +21,8 @@ struct GridSpec {
   double band_x0 = -1.0, band_x1 = -1.0, band_spacing = -1.0;
   bool blunt_te = false;
   int smoothing_iterations = -1;
-  double extrude = 0.0; // > 0: one 3D layer of this depth (the 2D case on the 3D path)
+  double extrude = 0.0; // > 0: a 3D extrusion of this depth (the 2D case on the 3D path)
+  int extrude_layers = 1; // cell layers over the depth
   double pitch_deg = 0.0;   // rotate the whole grid nose-up about (pitch_axis, 0)
   double pitch_axis = 0.25;
   std::string data_dir = SDEU_DATA_DIR;
@@ -30,10 +31,11 @@ struct GridSpec {
 // Builds and checks the grid; throws std::runtime_error naming the problem.
 Grid make_grid(const GridSpec &spec);
 
-// One cell layer along the span (3D axes: x chord, y span, z up; the 2D y
-// becomes z) with slip walls on both k faces: the 2D problem solved by the
-// 3D code.
-Grid extrude_grid(const Grid &g2, double depth);
+// `layers` equal cell layers along the span over `depth` (3D axes: x chord,
+// y span, z up; the 2D y becomes z) with symmetry planes on both k faces: a
+// constant-section wing between two symmetry planes, whose solution is the
+// 2D one, solved by the 3D code.
+Grid extrude_grid(const Grid &g2, double depth, int layers = 1);
 
 // Rigid nose-up rotation of every node about (x_axis, 0) in the chord–up plane.
 void pitch_grid(Grid &g, double degrees, double x_axis);
