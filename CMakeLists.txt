@@ -33,7 +33,7 @@ set(PETSC_ARCH_DIR /usr/lib/petscdir/petsc3.18 CACHE PATH "PETSc 3.18 installati
 
 # --- PETSc-free core --------------------------------------------------------
 file(GLOB SDEU_CORE_SOURCES CONFIGURE_DEPENDS
-  src/mesh/*.cpp src/physics/*.cpp src/io/*.cpp src/cli/option_table.cpp src/solvers/flutter_*.cpp jacobian/jacobian_csr.cpp precond/block_ilu.cpp)
+  src/mesh/*.cpp src/physics/*.cpp src/io/*.cpp src/cli/option_table.cpp src/solvers/flutter_*.cpp jacobian/jacobian_csr.cpp jacobian/block_product.cpp precond/block_ilu.cpp)
 add_library(sdeu_core STATIC ${SDEU_CORE_SOURCES})
 # the block ILU's triangular solves are the hottest loops of a frequency
 # sweep: vectorized, and complex products without the C99 Annex G inf/nan

@@ -1,9 +1,6 @@
 #include "jacobian/shifted_operator.hpp"
 
-#include "simd/simd.hpp"
-
-#include <algorithm>
-#include <cstring>
+#include "jacobian/block_product.hpp"
 
 namespace sdeu {
 
@@ -29,94 +26,6 @@ PetscErrorCode shell_destroy(Mat A) {
   PetscCall(MatShellGetContext(A, &c));
   delete c;
   PetscFunctionReturn(0);
-}
-
-// y_b = Σ_c J_bc x_c + iσ V_b x_b for every block row b and each of the m
-// stacked vectors (`stride` doubles apart); x, y interleaved (re, im)
-template <int NV>
-void mult_blocks(std::size_t nb, const int *row, const int *col, const double *val, const double *vol,
-                 double sigma, const double *x, double *y, int m, std::size_t stride, int nv_runtime = NV) {
-  const int nv = NV > 0 ? NV : nv_runtime;
-  double yr[8], yi[8];
-  for (std::size_t b = 0; b < nb; ++b)
-    for (int r = 0; r < m; ++r) {
-      const double *xr_ = x + r * stride;
-      for (int q = 0; q < nv; ++q) yr[q] = yi[q] = 0.0;
-      for (int k = row[b]; k < row[b + 1]; ++k) {
-        const double *a = val + std::size_t(k) * nv * nv;
-        const double *xc = xr_ + 2 * std::size_t(col[k]) * nv;
-        for (int q = 0; q < nv; ++q)
-          for (int n = 0; n < nv; ++n) {
-            yr[q] += a[n * nv + q] * xc[2 * n];
-            yi[q] += a[n * nv + q] * xc[2 * n + 1];
-          }
-      }
-      const double w = sigma * vol[b];
-      const double *xb = xr_ + 2 * b * nv;
-      double *yb = y + r * stride + 2 * b * nv;
-      for (int q = 0; q < nv; ++q) {
-        yb[2 * q] = yr[q] - w * xb[2 * q + 1];
-        yb[2 * q + 1] = yi[q] + w * xb[2 * q];
-      }
-    }
-}
-
-// The 4×4 (2D) case with four-wide vectors over the rows of a block: the
-// blocks are column-major (jacobian_csr.hpp), so column n of a block times
-// the scalar x_n (re, im broadcast) is one vector product each; per block
-// row the real and imaginary sums are interleaved into y once. NR stacked
-// vectors at a time: each block is loaded once for all of them (the product
-// is bound by the bytes of J streamed from memory).
-template <int NR>
-SDEU_INLINE void mult_rows4(std::size_t nb, const int *row, const int *col, const double *val, const double *vol,
-                            double sigma, const double *x, double *y, std::size_t stride) {
-  using simd::v4d;
-  for (std::size_t b = 0; b < nb; ++b) {
-    v4d yr[NR], yi[NR];
-#pragma GCC unroll 4
-    for (int r = 0; r < NR; ++r) yr[r] = v4d{0.0, 0.0, 0.0, 0.0}, yi[r] = yr[r];
-    for (int k = row[b]; k < row[b + 1]; ++k) {
-      const double *a = val + std::size_t(k) * 16;
-      v4d an[4];
-#pragma GCC unroll 4
-      for (int n = 0; n < 4; ++n) an[n] = simd::load4(a + 4 * n);
-#pragma GCC unroll 4
-      for (int r = 0; r < NR; ++r) {
-        const double *xc = x + r * stride + 8 * std::size_t(col[k]);
-#pragma GCC unroll 4
-        for (int n = 0; n < 4; ++n) {
-          yr[r] += an[n] * xc[2 * n];
-          yi[r] += an[n] * xc[2 * n + 1];
-        }
-      }
-    }
-    const double w = sigma * vol[b];
-#pragma GCC unroll 4
-    for (int r = 0; r < NR; ++r) {
-      const double *xb = x + r * stride + 8 * b;
-      double *yb = y + r * stride + 8 * b;
-      for (int m = 0; m < 4; ++m) {
-        yb[2 * m] = yr[r][m] - w * xb[2 * m + 1];
-        yb[2 * m + 1] = yi[r][m] + w * xb[2 * m];
-      }
-    }
-  }
-}
-
-// Compiled for x86-64-v3 (AVX2, FMA) and the baseline; the loader picks.
-SDEU_MULTIVERSION void mult_blocks4(std::size_t nb, const int *row, const int *col, const double *val,
-                                    const double *vol, double sigma, const double *x, double *y, int nrhs,
-                                    std::size_t stride) {
-  for (int r = 0; r < nrhs;) { // up to four stacked vectors per pass over J
-    const double *xs = x + r * stride;
-    double *ys = y + r * stride;
-    switch (std::min(nrhs - r, 4)) {
-    case 4: mult_rows4<4>(nb, row, col, val, vol, sigma, xs, ys, stride), r += 4; break;
-    case 3: mult_rows4<3>(nb, row, col, val, vol, sigma, xs, ys, stride), r += 3; break;
-    case 2: mult_rows4<2>(nb, row, col, val, vol, sigma, xs, ys, stride), r += 2; break;
-    default: mult_rows4<1>(nb, row, col, val, vol, sigma, xs, ys, stride), r += 1;
-    }
-  }
 }
 
 } // namespace
@@ -179,13 +88,7 @@ PetscErrorCode ShiftedOperator::apply(double sigma, Vec x, Vec y) const {
   PetscCall(VecGetLocalSize(x, &len));
   const int m = int(len / (PetscInt(nb) * J_.nv)); // stacked vectors
   const std::size_t stride = 2 * nb * J_.nv;      // doubles per vector
-  const int *row = J_.row.data(), *col = J_.col.data();
-  const double *val = J_.val.data(), *vol = volume_.data();
-  switch (J_.nv) {
-  case 4: mult_blocks4(nb, row, col, val, vol, sigma, xd, yd, m, stride); break;
-  case 5: mult_blocks<5>(nb, row, col, val, vol, sigma, xd, yd, m, stride); break;
-  default: mult_blocks<0>(nb, row, col, val, vol, sigma, xd, yd, m, stride, J_.nv);
-  }
+  shifted_product(J_, volume_.data(), sigma, xd, yd, m, stride);
   if (!rank_one_.empty()) // y += u (wᵀx), x complex, u and w real
     for (int r = 0; r < m; ++r) {
       const double *xr = xd + r * stride;

@@ -27,6 +27,7 @@ using simd::v8i;
 // A factor block is stored planar by columns: for each column n, its nv
 // real parts, then its nv imaginary parts (a(m, n) at [2·nv·n + m] and
 // [2·nv·n + nv + m]), as S (double, float or bfloat16).
+// 5×5 blocks (3D) keep rows 0–3 and row 4 apart (slot() below).
 // The triangular solves keep their work vector planar as well (per cell and
 // right-hand side: nv real parts, then nv imaginary parts), so a block column
 // times a scalar is one short SIMD vector operation with no shuffles: the
@@ -148,6 +149,98 @@ template <class S, class W> SDEU_INLINE void diag_n(int nv, const S *a, W *y, in
   }
 }
 
+// --- the 5×5 (3D) blocks ------------------------------------------------------
+// Ten values per column do not fill whole eight-wide vectors, so a 5×5
+// block is stored with its rows 0–3 and its row 4 apart (50 values, no
+// padding): for each column n the eight values [Re a(0..3, n); Im a(0..3, n)]
+// (the 4×4 kernel's column vector), then row 4 as [Re a(4, 0..4); Im a(4, 0..4)].
+// Rows 0–3 are the 4×4 kernel's column products; row 4 is a complex dot
+// product over the five columns, lane-wise accumulated over the whole block
+// row and summed across lanes once per cell. The factorization's work row
+// uses the same layout (slot), so a finished row is rounded into storage as it is.
+// Position of part p (0 real, 1 imaginary) of a(m, n) in a planar block:
+template <int NV> SDEU_INLINE int slot(int nv, int n, int p, int m) {
+  if constexpr (NV == 5) return m < 4 ? 8 * n + 4 * p + m : 40 + 5 * p + n;
+  else return 2 * nv * n + nv * p + m;
+}
+// Storage is padded by this many values past the last block (and the float
+// work vector past its last cell): the row-4 loads read eight values where
+// five count, the three others masked to zero.
+constexpr std::size_t kOverread = 8;
+
+SDEU_INLINE v8f first5(v8f v) { // lanes 5–7 cleared (bitwise: safe for any bits there)
+  return (v8f)((v8i)v & v8i{-1, -1, -1, -1, -1, 0, 0, 0});
+}
+SDEU_INLINE float lane_sum(v8f v) {
+  simd::v4f lo, hi;
+  std::memcpy(&lo, &v, sizeof lo);
+  std::memcpy(&hi, reinterpret_cast<const char *>(&v) + sizeof lo, sizeof hi);
+  const simd::v4f s = lo + hi;
+  return (s[0] + s[2]) + (s[1] + s[3]);
+}
+
+// y ← y − Σ_p A_p x_{col p} (Assign false) over the blocks [p0, p1) of a
+// block row, or y ← A y (Assign true, p1 = p0 + 1: the inverted diagonal),
+// float arithmetic, x and y planar per cell [Re 0..4; Im 0..4]. Per block
+// and right-hand side: ten multiply-adds on rows 0–3, four on row 4.
+template <bool Assign, class S>
+SDEU_INLINE void row5(const S *F, const int *col, int p0, int p1, const float *y, std::size_t cell, float *yi,
+                      int nrhs, std::size_t stride) {
+  for (int r = 0; r < nrhs; ++r) {
+    v8f t = {}, u = {}, P = {}, Q = {};
+    for (int p = p0; p < p1; ++p) {
+      const S *a = F + 50 * std::size_t(p);
+      const float *x = Assign ? yi + stride * r : y + cell * col[p] + stride * r;
+#pragma GCC unroll 5
+      for (int n = 0; n < 5; ++n) {
+        const v8f c = load8(a + 8 * n);
+        t += c * x[n], u += c * x[5 + n];
+      }
+      const v8f X = first5(load8(x)), Xi = first5(load8(x + 5)), a4 = load8(a + 40), b4 = first5(load8(a + 45));
+      P += a4 * X - b4 * Xi, Q += a4 * Xi + b4 * X;
+    }
+    const v8f v = t + rotate_j(u); // [Re (A x)(0..3); Im (A x)(0..3)]
+    const float re4 = lane_sum(P), im4 = lane_sum(Q);
+    float *z = yi + stride * r;
+    if constexpr (Assign) {
+      for (int m = 0; m < 4; ++m) z[m] = v[m], z[5 + m] = v[4 + m];
+      z[4] = re4, z[9] = im4;
+    } else {
+      for (int m = 0; m < 4; ++m) z[m] -= v[m], z[5 + m] -= v[4 + m];
+      z[4] -= re4, z[9] -= im4;
+    }
+  }
+}
+
+// the same in double (double factors): rows 0–3 four-wide, row 4 scalar
+template <bool Assign>
+SDEU_INLINE void row5(const double *F, const int *col, int p0, int p1, const double *y, std::size_t cell, double *yi,
+                      int nrhs, std::size_t stride) {
+  for (int r = 0; r < nrhs; ++r) {
+    v4d tr = {0.0, 0.0, 0.0, 0.0}, ti = tr;
+    double r4 = 0.0, i4 = 0.0;
+    for (int p = p0; p < p1; ++p) {
+      const double *a = F + 50 * std::size_t(p);
+      const double *x = Assign ? yi + stride * r : y + cell * col[p] + stride * r;
+#pragma GCC unroll 5
+      for (int n = 0; n < 5; ++n) {
+        const v4d ar = load4(a + 8 * n), ai = load4(a + 8 * n + 4);
+        const double xr = x[n], xi = x[5 + n];
+        tr += ar * xr - ai * xi, ti += ar * xi + ai * xr;
+        r4 += a[40 + n] * xr - a[45 + n] * xi, i4 += a[40 + n] * xi + a[45 + n] * xr;
+      }
+    }
+    double *z = yi + stride * r;
+    if constexpr (Assign) {
+      for (int m = 0; m < 4; ++m) z[m] = tr[m], z[5 + m] = ti[m];
+      z[4] = r4, z[9] = i4;
+    } else {
+      for (int m = 0; m < 4; ++m) z[m] -= tr[m], z[5 + m] -= ti[m];
+      z[4] -= r4, z[9] -= i4;
+    }
+  }
+}
+
 // in place inverse of a complex nv×nv block by Gauss–Jordan with partial
 // pivoting; false when singular (no usable pivot)
 template <int NV> bool invert_block(int nvr, std::complex<double> *A) {
@@ -198,6 +291,27 @@ template <int NV, bool Sub, class S> SDEU_INLINE void planar_times(int nvr, cons
       if constexpr (Sub) store4(C + 8 * n, load4(C + 8 * n) - cr), store4(C + 8 * n + 4, load4(C + 8 * n + 4) - ci);
       else store4(C + 8 * n, cr), store4(C + 8 * n + 4, ci);
     }
+  } else if constexpr (NV == 5) { // rows 0–3 four-wide, row 4 scalar (layout: slot<5>)
+    v4d ar[5], ai[5];
+    double r4[5], i4[5];
+    for (int k = 0; k < 5; ++k)
+      ar[k] = load4(A + 8 * k), ai[k] = load4(A + 8 * k + 4), r4[k] = A[40 + k], i4[k] = A[45 + k];
+    for (int n = 0; n < 5; ++n) {
+      v4d cr = {0.0, 0.0, 0.0, 0.0}, ci = cr;
+      double sr = 0.0, si = 0.0;
+      for (int k = 0; k < 5; ++k) {
+        const double br = double(B[slot<5>(5, n, 0, k)]), bi = double(B[slot<5>(5, n, 1, k)]);
+        cr += ar[k] * br - ai[k] * bi, ci += ar[k] * bi + ai[k] * br;
+        sr += r4[k] * br - i4[k] * bi, si += r4[k] * bi + i4[k] * br;
+      }
+      if constexpr (Sub) {
+        store4(C + 8 * n, load4(C + 8 * n) - cr), store4(C + 8 * n + 4, load4(C + 8 * n + 4) - ci);
+        C[40 + n] -= sr, C[45 + n] -= si;
+      } else {
+        store4(C + 8 * n, cr), store4(C + 8 * n + 4, ci);
+        C[40 + n] = sr, C[45 + n] = si;
+      }
+    }
   } else {
     const int nv = nvr;
     for (int n = 0; n < nv; ++n) {
@@ -243,11 +357,11 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
       const double *a = Jp.block(k);
       double *w = W.data() + std::size_t(pb) * (at[lump ? lump[k] : k] - p0);
       for (int c = 0; c < nv; ++c)
-        for (int m = 0; m < nv; ++m) w[2 * nv * c + m] += a[c * nv + m];
+        for (int m = 0; m < nv; ++m) w[slot<NV>(nv, c, 0, m)] += a[c * nv + m];
     }
     double *Wd = W.data() + std::size_t(pb) * (diag[i] - p0);
     if (relax != 0.0) std::fill(drop.begin(), drop.end(), 0.0);
-    for (int m = 0; m < nv; ++m) Wd[2 * nv * m + nv + m] += sigma * volume[perm[i]];
+    for (int m = 0; m < nv; ++m) Wd[slot<NV>(nv, m, 1, m)] += sigma * volume[perm[i]];
     for (int p = p0; p < diag[i]; ++p) { // L part, ascending columns k < i
       const int k = col[p];
       double *Wp = W.data() + std::size_t(pb) * (p - p0);
@@ -262,10 +376,11 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
     if (relax != 0.0) // relaxed modified ILU: ω × the fill dropped from the row onto its diagonal block
       for (int e = 0; e < pb; ++e) Wd[e] += relax * drop[e];
     for (int m = 0; m < nv; ++m) // row-major interleaved for the inversion
-      for (int c = 0; c < nv; ++c) D[m * nv + c] = cd(Wd[2 * nv * c + m], Wd[2 * nv * c + nv + m]);
+      for (int c = 0; c < nv; ++c) D[m * nv + c] = cd(Wd[slot<NV>(nv, c, 0, m)], Wd[slot<NV>(nv, c, 1, m)]);
     if (!invert_block<NV>(nv, D.data())) return perm[i];
     for (int m = 0; m < nv; ++m)
-      for (int c = 0; c < nv; ++c) Wd[2 * nv * c + m] = D[m * nv + c].real(), Wd[2 * nv * c + nv + m] = D[m * nv + c].imag();
+      for (int c = 0; c < nv; ++c)
+        Wd[slot<NV>(nv, c, 0, m)] = D[m * nv + c].real(), Wd[slot<NV>(nv, c, 1, m)] = D[m * nv + c].imag();
     S *out = F + std::size_t(pb) * p0; // the row's blocks are contiguous, in the layout of W
     for (std::size_t e = 0; e < std::size_t(pb) * len; ++e) out[e] = S(W[e]);
     for (int p = p0; p < p1; ++p) pos[col[p]] = -1;
@@ -290,13 +405,20 @@ SDEU_MULTIVERSION void solve_rows(int nvr, std::size_t n, const std::vector<int>
       const cd *bi = b[r] + std::size_t(nv) * perm[i];
       for (int m = 0; m < nv; ++m) yi[stride * r + m] = W(bi[m].real()), yi[stride * r + nv + m] = W(bi[m].imag());
     }
-    for (int p = row[i]; p < diag[i]; ++p) {
-      if constexpr (NV == 4) sub4(F + 2 * std::size_t(nb2) * p, y + cell * col[p], yi, nrhs, stride);
-      else sub_n(nv, F + 2 * std::size_t(nb2) * p, y + cell * col[p], yi, nrhs, stride);
-    }
+    if constexpr (NV == 5) row5<false>(F, col.data(), row[i], diag[i], y, cell, yi, nrhs, stride);
+    else
+      for (int p = row[i]; p < diag[i]; ++p) {
+        if constexpr (NV == 4) sub4(F + 2 * std::size_t(nb2) * p, y + cell * col[p], yi, nrhs, stride);
+        else sub_n(nv, F + 2 * std::size_t(nb2) * p, y + cell * col[p], yi, nrhs, stride);
+      }
   }
   for (std::size_t i = n; i-- > 0;) { // U x = y, the diagonal blocks stored inverted
     W *yi = y + cell * i;
+    if constexpr (NV == 5) {
+      row5<false>(F, col.data(), diag[i] + 1, row[i + 1], y, cell, yi, nrhs, stride);
+      row5<true>(F, col.data(), diag[i], diag[i] + 1, y, cell, yi, nrhs, stride);
+      continue;
+    }
     for (int p = diag[i] + 1; p < row[i + 1]; ++p) {
       if constexpr (NV == 4) sub4(F + 2 * std::size_t(nb2) * p, y + cell * col[p], yi, nrhs, stride);
       else sub_n(nv, F + 2 * std::size_t(nb2) * p, y + cell * col[p], yi, nrhs, stride);
@@ -393,8 +515,8 @@ void BlockIlu::analyse(const BlockCsr &Jp, int levels, const std::vector<int> &p
   f16_.clear();
   switch (storage_) {
   case IluStorage::Double: f64_.assign(values, 0.0); break;
-  case IluStorage::Single: f32_.assign(values, 0.0f); break;
-  case IluStorage::Half: f16_.assign(values, Bf16(0.0)); break;
+  case IluStorage::Single: f32_.assign(values + kOverread, 0.0f); break;
+  case IluStorage::Half: f16_.assign(values + kOverread, Bf16(0.0)); break;
   }
 }
 
@@ -428,6 +550,7 @@ void BlockIlu::factor_any(const BlockCsr &Jp, const std::vector<int> *lump, cons
     using S = std::remove_pointer_t<decltype(F)>;
     switch (nv_) {
     case 4: return factor_rows<4, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, relax_, F);
+    case 5: return factor_rows<5, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, relax_, F);
     default: return factor_rows<0, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, relax_, F);
     }
   };
@@ -451,9 +574,10 @@ void BlockIlu::solve(const std::complex<double> *const *b, std::complex<double> 
       if constexpr (std::is_same_v<W, double>) return work_;
       else return work32_;
     }();
-    if (work.size() < need) work.resize(need);
+    if (work.size() < need + kOverread) work.resize(need + kOverread);
     switch (nv_) {
     case 4: solve_rows<4, S>(nv_, n_, row_, col_, diag_, perm_, F, b, nrhs, work.data(), x); break;
+    case 5: solve_rows<5, S>(nv_, n_, row_, col_, diag_, perm_, F, b, nrhs, work.data(), x); break;
     default: solve_rows<0, S>(nv_, n_, row_, col_, diag_, perm_, F, b, nrhs, work.data(), x);
     }
   };

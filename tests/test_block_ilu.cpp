@@ -8,6 +8,9 @@
 #include <cmath>
 #include <random>
 
+#include <Eigen/Dense>
+
+#include "jacobian/block_product.hpp"
 #include "precond/block_ilu.hpp"
 
 using namespace sdeu;
@@ -64,7 +67,9 @@ double residual_of_solve(const BlockIlu &ilu, const BlockCsr &J, const std::vect
 } // namespace
 
 TEST(BlockIlu, FullFillIsTheExactLuInAnyOrdering) {
-  const BlockCsr J = grid_matrix(7, 5, 4, 1);
+  for (int nv : {4, 5}) {
+  SCOPED_TRACE("block size " + std::to_string(nv));
+  const BlockCsr J = grid_matrix(7, 5, nv, 1);
   const std::vector<double> V(J.rows(), 0.3);
   std::vector<int> shuffled(J.rows());
   for (std::size_t i = 0; i < shuffled.size(); ++i) shuffled[i] = int((i * 11) % shuffled.size()); // 11 ⟂ 35
@@ -86,6 +91,7 @@ TEST(BlockIlu, FullFillIsTheExactLuInAnyOrdering) {
     const double r16 = residual_of_solve(lu16, J, V, 2.5);
     EXPECT_LT(r16, 5e-2);
     EXPECT_GT(r16, 1e-5);
+  }
   }
 }
 
@@ -196,17 +202,19 @@ TEST(BlockIlu, LumpedFactorIsTheFactorOfTheLumpedMatrix) {
 // for c the same in every cell; ω = 0 (ILU) does not; with full fill nothing
 // is dropped and any ω gives the exact LU.
 TEST(BlockIlu, ModifiedIluKeepsTheBlockRowSums) {
-  const BlockCsr J = grid_matrix(7, 6, 4, 5);
+  for (int nv : {4, 5}) {
+  SCOPED_TRACE("block size " + std::to_string(nv));
+  const BlockCsr J = grid_matrix(7, 6, nv, 5);
   const std::vector<double> V(J.rows(), 0.2);
   const double sigma = 0.8;
-  const std::size_t n = J.rows() * 4;
-  const cplx c[4] = {cplx(1.0, 0.2), cplx(-0.5, 0.1), cplx(0.3, -0.7), cplx(2.0, 0.0)};
+  const std::size_t n = J.rows() * nv;
+  const cplx c[5] = {cplx(1.0, 0.2), cplx(-0.5, 0.1), cplx(0.3, -0.7), cplx(2.0, 0.0), cplx(-0.4, 0.6)};
   std::vector<cplx> Pc(n, 0.0), x(n);
   for (std::size_t r = 0; r < J.rows(); ++r)
-    for (int m = 0; m < 4; ++m) {
-      Pc[4 * r + m] = cplx(0.0, sigma * V[r]) * c[m];
+    for (int m = 0; m < nv; ++m) {
+      Pc[nv * r + m] = cplx(0.0, sigma * V[r]) * c[m];
       for (int k = J.row[r]; k < J.row[r + 1]; ++k)
-        for (int q = 0; q < 4; ++q) Pc[4 * r + m] += J.entry(k, m, q) * c[q];
+        for (int q = 0; q < nv; ++q) Pc[nv * r + m] += J.entry(k, m, q) * c[q];
     }
   auto error = [&](int levels, double omega) {
     BlockIlu ilu;
@@ -215,7 +223,7 @@ TEST(BlockIlu, ModifiedIluKeepsTheBlockRowSums) {
     ilu.factor(J, V, sigma);
     ilu.solve(Pc.data(), x.data());
     double e = 0.0;
-    for (std::size_t i = 0; i < n; ++i) e = std::max(e, std::abs(x[i] - c[i % 4]));
+    for (std::size_t i = 0; i < n; ++i) e = std::max(e, std::abs(x[i] - c[i % nv]));
     return e;
   };
   EXPECT_LT(error(0, 1.0), 1e-12);
@@ -227,4 +235,158 @@ TEST(BlockIlu, ModifiedIluKeepsTheBlockRowSums) {
   full.set_relaxation(1.0);
   full.factor(J, V, sigma);
   EXPECT_LT(residual_of_solve(full, J, V, sigma), 1e-12);
+  }
+}
+
+namespace {
+
+// The plain reference: block ILU(k) of P (J + iσV) Pᵀ by the textbook IKJ
+// elimination on dense complex blocks of the whole matrix, its level-of-fill
+// pattern from a dense level matrix; solves by forward and back substitution.
+// Slow and obvious, in complex double throughout.
+struct ReferenceIlu {
+  int nv = 0, n = 0;
+  std::vector<int> perm;                  // new → old
+  std::vector<char> in;                   // n × n: block (i, j) in the factor pattern
+  std::vector<Eigen::MatrixXcd> L, U;     // n × n blocks (new ordering)
+
+  ReferenceIlu(const BlockCsr &J, const std::vector<double> &V, double sigma, int levels, std::vector<int> p)
+      : nv(J.nv), n(int(J.rows())), perm(std::move(p)) {
+    if (perm.empty())
+      for (int i = 0; i < n; ++i) perm.push_back(i);
+    std::vector<int> inv(n);
+    for (int i = 0; i < n; ++i) inv[perm[i]] = i;
+    const int none = 1 << 20;
+    std::vector<int> lev(std::size_t(n) * n, none);
+    std::vector<Eigen::MatrixXcd> A(std::size_t(n) * n, Eigen::MatrixXcd::Zero(nv, nv));
+    for (int r = 0; r < n; ++r) {
+      const int i = inv[r];
+      lev[std::size_t(i) * n + i] = 0;
+      A[std::size_t(i) * n + i] += cplx(0.0, sigma * V[r]) * Eigen::MatrixXcd::Identity(nv, nv);
+      for (int k = J.row[r]; k < J.row[r + 1]; ++k) {
+        const int j = inv[J.col[k]];
+        lev[std::size_t(i) * n + j] = 0;
+        for (int a = 0; a < nv; ++a)
+          for (int b = 0; b < nv; ++b) A[std::size_t(i) * n + j](a, b) += J.entry(k, a, b);
+      }
+    }
+    for (int i = 0; i < n; ++i) // symbolic: lev(i, j) = min over k of lev(i, k) + lev(k, j) + 1
+      for (int k = 0; k < i; ++k) {
+        if (lev[std::size_t(i) * n + k] > levels) continue;
+        for (int j = k + 1; j < n; ++j)
+          if (lev[std::size_t(k) * n + j] <= levels)
+            lev[std::size_t(i) * n + j] =
+                std::min(lev[std::size_t(i) * n + j], lev[std::size_t(i) * n + k] + lev[std::size_t(k) * n + j] + 1);
+      }
+    in.resize(std::size_t(n) * n);
+    for (std::size_t e = 0; e < in.size(); ++e) in[e] = lev[e] <= levels;
+    for (int i = 0; i < n; ++i) // numeric, IKJ
+      for (int k = 0; k < i; ++k) {
+        if (!in[std::size_t(i) * n + k]) continue;
+        A[std::size_t(i) * n + k] = A[std::size_t(i) * n + k] * A[std::size_t(k) * n + k].inverse();
+        for (int j = k + 1; j < n; ++j)
+          if (in[std::size_t(k) * n + j] && in[std::size_t(i) * n + j])
+            A[std::size_t(i) * n + j] -= A[std::size_t(i) * n + k] * A[std::size_t(k) * n + j];
+      }
+    L = U = A;
+  }
+
+  std::vector<cplx> solve(const std::vector<cplx> &b) const {
+    std::vector<Eigen::VectorXcd> y(n);
+    for (int i = 0; i < n; ++i) {
+      y[i] = Eigen::Map<const Eigen::VectorXcd>(b.data() + std::size_t(nv) * perm[i], nv);
+      for (int k = 0; k < i; ++k)
+        if (in[std::size_t(i) * n + k]) y[i] -= L[std::size_t(i) * n + k] * y[k];
+    }
+    for (int i = n - 1; i >= 0; --i) {
+      for (int j = i + 1; j < n; ++j)
+        if (in[std::size_t(i) * n + j]) y[i] -= U[std::size_t(i) * n + j] * y[j];
+      y[i] = U[std::size_t(i) * n + i].inverse() * y[i];
+    }
+    std::vector<cplx> x(b.size());
+    for (int i = 0; i < n; ++i)
+      for (int m = 0; m < nv; ++m) x[std::size_t(nv) * perm[i] + m] = y[i](m);
+    return x;
+  }
+};
+
+double max_rel_diff(const std::vector<cplx> &a, const std::vector<cplx> &b) {
+  double d = 0.0, s = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(a[i] - b[i])), s = std::max(s, std::abs(b[i]));
+  return d / s;
+}
+
+} // namespace
+
+// The vector kernels (factorization and solves, 4×4 and 5×5, double, float
+// and bfloat16 factors, one and several right-hand sides) against the plain
+// reference, ILU(0) to ILU(2), natural and shuffled order. Double factors
+// agree to round-off; float and bfloat16 factors to their rounding (6e-8
+// and 4e-3 relative per entry, grown by the solve's few dozen operations
+// per unknown) and not better, so the storage really is what it says.
+TEST(BlockIlu, KernelsMatchAPlainReference) {
+  for (int nv : {4, 5})
+    for (int levels : {0, 1, 2}) {
+      const BlockCsr J = grid_matrix(6, 5, nv, 20 + nv + levels);
+      std::vector<double> V(J.rows());
+      for (std::size_t r = 0; r < V.size(); ++r) V[r] = 0.5 + 0.1 * std::sin(double(r));
+      std::vector<int> shuffled(J.rows());
+      for (std::size_t i = 0; i < shuffled.size(); ++i) shuffled[i] = int((i * 7) % shuffled.size()); // 7 ⟂ 30
+      for (const auto &perm : {std::vector<int>{}, shuffled}) {
+        const ReferenceIlu ref(J, V, 1.7, levels, perm);
+        const std::size_t n = J.rows() * nv;
+        std::vector<std::vector<cplx>> b(3, std::vector<cplx>(n)), xref(3);
+        for (int r = 0; r < 3; ++r) {
+          for (std::size_t i = 0; i < n; ++i) b[r][i] = cplx(std::sin(0.7 * i + r), std::cos(0.3 * i * (r + 1)));
+          xref[r] = ref.solve(b[r]);
+        }
+        for (IluStorage st : {IluStorage::Double, IluStorage::Single, IluStorage::Half}) {
+          BlockIlu ilu;
+          ilu.analyse(J, levels, perm, st);
+          ilu.factor(J, V, 1.7);
+          std::vector<std::vector<cplx>> x(3, std::vector<cplx>(n));
+          const cplx *bp[3] = {b[0].data(), b[1].data(), b[2].data()};
+          cplx *xp[3] = {x[0].data(), x[1].data(), x[2].data()};
+          ilu.solve(bp, xp, 3);
+          double worst = 0.0;
+          for (int r = 0; r < 3; ++r) worst = std::max(worst, max_rel_diff(x[r], xref[r]));
+          const double lo = st == IluStorage::Double ? 0.0 : st == IluStorage::Single ? 1e-9 : 1e-5;
+          const double hi = st == IluStorage::Double ? 1e-13 : st == IluStorage::Single ? 3e-6 : 2e-2;
+          EXPECT_LT(worst, hi) << "nv " << nv << " ILU(" << levels << ") " << ilu_storage_name(st)
+                               << (perm.empty() ? " natural" : " shuffled");
+          EXPECT_GE(worst, lo) << "nv " << nv << " " << ilu_storage_name(st);
+          if (levels == 1 && !perm.empty())
+            std::printf("  nv %d ILU(1) %-6s: max |x - x_ref| / max |x_ref| = %.2e\n", nv, ilu_storage_name(st), worst);
+        }
+      }
+    }
+}
+
+// The operator product y = (J + iσV) x (jacobian/block_product.hpp) for 1 to
+// 6 stacked vectors (the kernels take four at a time, then the rest), 4×4,
+// 5×5 and another block size, against the plain complex sum.
+TEST(BlockProduct, MatchesThePlainSum) {
+  for (int nv : {3, 4, 5})
+    for (int m = 1; m <= 6; ++m) {
+      const BlockCsr J = grid_matrix(5, 4, nv, 40 + nv);
+      std::vector<double> V(J.rows());
+      for (std::size_t r = 0; r < V.size(); ++r) V[r] = 0.3 + 0.05 * double(r % 7);
+      const double sigma = 0.9;
+      const std::size_t n = J.rows() * nv;
+      std::vector<cplx> x(m * n), y(m * n, cplx(7.0, 7.0));
+      for (std::size_t i = 0; i < x.size(); ++i) x[i] = cplx(std::sin(1.3 * i), std::cos(0.4 * i));
+      shifted_product(J, V.data(), sigma, reinterpret_cast<const double *>(x.data()), reinterpret_cast<double *>(y.data()),
+                      m, 2 * n);
+      double err = 0.0, scale = 0.0;
+      for (int v = 0; v < m; ++v)
+        for (std::size_t r = 0; r < J.rows(); ++r)
+          for (int a = 0; a < nv; ++a) {
+            cplx ref = cplx(0.0, sigma * V[r]) * x[v * n + nv * r + a];
+            for (int k = J.row[r]; k < J.row[r + 1]; ++k)
+              for (int c = 0; c < nv; ++c) ref += J.entry(k, a, c) * x[v * n + nv * J.col[k] + c];
+            err = std::max(err, std::abs(y[v * n + nv * r + a] - ref));
+            scale = std::max(scale, std::abs(ref));
+          }
+      EXPECT_LT(err, 1e-14 * scale) << "nv " << nv << ", " << m << " vectors";
+    }
 }
