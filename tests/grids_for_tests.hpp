@@ -1,10 +1,12 @@
 // Small analytic grids for unit tests: a smoothly curved box (one block), its
-// split into two blocks, and a one-layer extrusion of a 2D grid into 3D.
+// split into two blocks, a one-layer extrusion of a 2D grid into 3D, and a
+// genuinely 3D wing grid (a warped multi-layer extrusion of a small C-grid).
 #pragma once
 
 #include <cmath>
 
 #include "mesh/grid.hpp"
+#include "mesh/grid_factory.hpp"
 
 namespace sdeu::test_grids {
 
@@ -73,6 +75,37 @@ inline Grid extrude(const Grid &g2, double depth = 1.0) {
     q.hi = {p.hi[0], 1};
     g.patches.push_back(q);
   }
+  return g;
+}
+
+// A small C-grid around a NACA 0012 (wall, wake cut, far field) extruded
+// into `layers` layers over the span `depth` (symmetry planes at both ends,
+// extrude_grid), then warped so that no face is planar and no two layers
+// alike: each spanwise node plane twisted about the quarter chord and
+// sheared, every node moved spanwise by a fraction of a layer. The
+// displacement is a function of the node's own position, so the two
+// bit-identical nodes of the wake cut stay bit-identical (the connectivity
+// finds the cut by coordinate matching).
+inline Grid warped_c_wing(int ni = 28, int nj = 6, int layers = 3, double depth = 0.6) {
+  GridSpec gs;
+  gs.ni = ni;
+  gs.nj = nj;
+  gs.ni_wake = 4;
+  gs.farfield = 4.0;
+  gs.wall_spacing = 0.02;
+  gs.le_spacing = 0.04;
+  gs.te_spacing = 0.04;
+  gs.smoothing_iterations = 0;
+  Grid g = extrude_grid(make_grid(gs), depth, layers);
+  const double dk = depth / layers;
+  for (Block &b : g.blocks)
+    for (std::size_t n = 0; n < b.node_count(); ++n) {
+      const double x = b.x[n], y = b.y[n], z = b.z[n], s = -y / depth; // s: 0 … 1 along the span
+      const double twist = 0.08 * s - 0.03 * s * s, c = std::cos(twist), sn = std::sin(twist);
+      b.x[n] = 0.25 + c * (x - 0.25) + sn * z + 0.1 * s;
+      b.z[n] = -sn * (x - 0.25) + c * z + 0.05 * s * s;
+      b.y[n] = y + 0.2 * dk * std::sin(3.1 * x + 2.3 * z + 7.0 * s) * std::exp(-0.05 * (x * x + z * z));
+    }
   return g;
 }
 

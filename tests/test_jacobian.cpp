@@ -2,7 +2,9 @@
 // central finite differences of the residual, on rough transonic and
 // supersonic states where the van Albada limiter is active, for every
 // boundary kind (slip wall, subsonic and supersonic far field, the far-field
-// point vortex), on a moving grid and on the 3D path.
+// point vortex), on a moving grid and on the 3D path: a one-layer extrusion
+// and a genuinely 3D wing grid (warped, twisted multi-layer C-grid: wall,
+// wake cut, far field, symmetry planes at both ends, no planar face).
 #include <gtest/gtest.h>
 
 #include <complex>
@@ -38,6 +40,7 @@ template <int D> Case<D> make_case(const Grid &grid, double mach, bool moving, u
     for (std::size_t n = 0; n < c.conn.nodes; ++n) {
       c.Xdot[3 * n] = 0.05 * std::sin(c.X[3 * n + 1]);
       c.Xdot[3 * n + 1] = -0.1 + 0.03 * c.X[3 * n];
+      if (D == 3) c.Xdot[3 * n + 2] = 0.04 * std::cos(c.X[3 * n] + c.X[3 * n + 1]);
     }
   c.s.q_inf = D == 2 ? free_stream_state<D>(mach, 0.05, 0.0, c.s.gas) : free_stream_state<D>(mach, 0.0, 0.05, c.s.gas);
   set_limiter_scale<D>(c.s, c.conn, compute_geometry(c.conn, c.X.data()).volume);
@@ -181,12 +184,56 @@ TEST(Jacobian, FirstOrder) {
 TEST(Jacobian, ThreeD) {
   check_jacobian<3>(make_case<3>(test_grids::extrude(box_with_wall(8), 0.5), 0.8, false, 5), 1e-12, 1e-7);
 }
+// The warped 3D wing grid has what the checks below rely on: every boundary
+// kind, a wake cut (interior faces with the wall's j-line), and faces that
+// are far from planar (|det(x1 − x0, x2 − x0, x3 − x0)| against the cube of
+// the face's size).
+TEST(Jacobian, WarpedWingGridIsGenuinelyThreeD) {
+  const Grid g = test_grids::warped_c_wing();
+  const Connectivity conn = build_connectivity(g);
+  const std::vector<double> X = gather_coordinates(g);
+  int kinds[3] = {0, 0, 0}, warped = 0;
+  for (const Face &f : conn.faces) {
+    if (f.cell[2] == kNoCell) ++kinds[f.boundary];
+    double e[3][3], size = 0.0;
+    for (int a = 0; a < 3; ++a)
+      for (int d = 0; d < 3; ++d) e[a][d] = X[3 * f.node[a + 1] + d] - X[3 * f.node[0] + d];
+    for (int a = 0; a < 3; ++a) size = std::max(size, std::sqrt(e[a][0] * e[a][0] + e[a][1] * e[a][1] + e[a][2] * e[a][2]));
+    const double det = e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) - e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
+                       e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
+    warped += std::abs(det) > 1e-4 * size * size * size;
+  }
+  EXPECT_GT(kinds[int(BoundaryKind::Wall)], 0);
+  EXPECT_GT(kinds[int(BoundaryKind::FarField)], 0);
+  EXPECT_EQ(kinds[int(BoundaryKind::Symmetry)], 2 * 28 * 6); // both span ends, whole C-slice
+  EXPECT_GT(warped, int(0.9 * conn.faces.size()));
+  // the wake cut was found: the C-grid's j-min faces off the airfoil are interior
+  const std::size_t boundary = conn.faces.size() - conn.interior_faces;
+  EXPECT_EQ(boundary, std::size_t(2 * 28 * 6 + 3 * (28 - 8) + 3 * (28 + 2 * 6)));
+  for (std::size_t c = 0; c < conn.cells; ++c) EXPECT_GT(cell_volume(conn, c, X.data()), 0.0) << "cell " << c;
+}
+
+TEST(Jacobian, ThreeDWarpedWing) {
+  const Grid g = test_grids::warped_c_wing();
+  check_jacobian<3>(make_case<3>(g, 0.8, false, 31), 1e-12, 1e-7);
+  check_jacobian<3>(make_case<3>(g, 0.7, true, 32), 1e-12, 1e-7);
+  check_jacobian<3>(make_case<3>(g, 1.4, false, 33), 1e-12, 1e-7);
+  check_jacobian<3>(make_case<3>(g, 1.4, true, 34), 1e-12, 1e-7);
+  auto first = make_case<3>(g, 0.8, true, 35);
+  first.s.muscl.order = Reconstruction::FirstOrder;
+  check_jacobian<3>(first, 1e-12, 1e-7);
+}
+
 TEST(JacobianCsr, MatchesTheMatrixFreeProduct) {
   check_csr<2>(make_case<2>(box_with_wall(12), 0.8, true, 6));
   auto c = make_case<2>(box_with_wall(10), 0.8, false, 7);
   c.s.muscl.order = Reconstruction::FirstOrder;
   check_csr<2>(c);
   check_csr<3>(make_case<3>(test_grids::extrude(box_with_wall(8), 0.5), 0.8, false, 8));
+  check_csr<3>(make_case<3>(test_grids::warped_c_wing(), 0.8, true, 36));
+  auto first = make_case<3>(test_grids::warped_c_wing(), 0.8, false, 37);
+  first.s.muscl.order = Reconstruction::FirstOrder;
+  check_csr<3>(first);
 }
 
 // The exact Jacobian compressed onto the compact stencil (the preconditioning
@@ -233,6 +280,7 @@ TEST(JacobianCsr, CompactJacobianKeepsRowSumsOnTheCompactStencil) {
   check_compact<2>(make_case<2>(box_with_wall(12), 0.8, false, 9));
   check_compact<2>(make_case<2>(test_grids::curved_box_two_blocks(8), 0.6, true, 10));
   check_compact<3>(make_case<3>(test_grids::extrude(box_with_wall(8), 0.5), 0.8, false, 11));
+  check_compact<3>(make_case<3>(test_grids::warped_c_wing(), 0.8, true, 38));
 }
 
 // The chain rule through the face state (flux_jacobian.hpp: Roe flux by AD,
@@ -293,6 +341,12 @@ TEST(JacobianChainRule, MatchesTheFullAdFaceByFace) {
   auto first3 = make_case<3>(test_grids::extrude(box_with_wall(8), 0.5), 0.8, false, 8);
   first3.s.muscl.order = Reconstruction::FirstOrder;
   check_chain_rule<3>(first3);
+  const Grid wing = test_grids::warped_c_wing();
+  check_chain_rule<3>(make_case<3>(wing, 0.8, false, 39));
+  check_chain_rule<3>(make_case<3>(wing, 1.4, true, 40));
+  auto frozen_wing = make_case<3>(wing, 0.8, true, 41);
+  frozen_wing.s.muscl.frozen_limiter = true;
+  check_chain_rule<3>(frozen_wing);
 }
 
 // The reconstruction's derivatives by hand (muscl_jacobian.hpp) against AD of

@@ -69,6 +69,55 @@ std::vector<double> axpy(const std::vector<double> &x, double a, const std::vect
   return z;
 }
 
+// A 3D grid with a rough state about a free stream at Mach `mach`.
+struct Case3 {
+  Connectivity conn;
+  std::vector<double> X, q;
+  Scheme<3> s;
+};
+Case3 make_case_3d(const Grid &g3, double mach, unsigned seed) {
+  Case3 c;
+  c.conn = build_connectivity(g3);
+  c.X = gather_coordinates(g3);
+  c.s.q_inf = free_stream_state<3>(mach, 0.03, 0.02, c.s.gas);
+  set_limiter_scale<3>(c.s, c.conn, compute_geometry(c.conn, c.X.data()).volume);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  c.q.resize(c.conn.cells * 5);
+  for (std::size_t i = 0; i < c.conn.cells; ++i)
+    for (int m = 0; m < 5; ++m)
+      c.q[5 * i + m] = c.s.q_inf[m] * (1 + 0.05 * u(rng)) + (m > 0 && m < 4 ? 0.03 * u(rng) : 0.0);
+  return c;
+}
+
+// A 3D motion source against central differences of the residual along the
+// grid perturbation d: ∂R/∂x·d and ∂R/∂ẋ·d, and (∂V/∂x·d) q̄.
+void expect_motion_source_3d(const Connectivity &conn, const Scheme<3> &s, const std::vector<double> &X,
+                             const std::vector<double> &q, const std::vector<double> &d, const MotionSource &S,
+                             const std::string &what) {
+  auto R = [&](const std::vector<double> &Xa, const std::vector<double> *Xdot) {
+    const auto g = compute_geometry(conn, Xa.data(), Xdot ? Xdot->data() : nullptr);
+    std::vector<double> r(q.size());
+    residual<3>(conn, s, g, q.data(), r.data());
+    return r;
+  };
+  const double e = 1e-6;
+  std::vector<double> fd(q.size());
+  const auto Xp = axpy(X, e, d), Xm = axpy(X, -e, d);
+  const auto Rp = R(Xp, nullptr), Rm = R(Xm, nullptr);
+  for (std::size_t i = 0; i < fd.size(); ++i) fd[i] = (Rp[i] - Rm[i]) / (2 * e);
+  EXPECT_LT(rel_error(S.dR_dx, fd), 1e-7) << what;
+  const std::vector<double> zero(X.size(), 0.0), vp = axpy(zero, e, d), vm = axpy(zero, -e, d);
+  const auto Sp = R(X, &vp), Sm = R(X, &vm);
+  for (std::size_t i = 0; i < fd.size(); ++i) fd[i] = (Sp[i] - Sm[i]) / (2 * e);
+  EXPECT_LT(rel_error(S.dR_dxdot, fd), 1e-7) << what;
+  for (std::size_t cell = 0; cell < conn.cells; ++cell) {
+    const double dV = (cell_volume(conn, cell, Xp.data()) - cell_volume(conn, cell, Xm.data())) / (2 * e);
+    for (int k = 0; k < 5; ++k) fd[5 * cell + k] = dV * q[5 * cell + k];
+  }
+  EXPECT_LT(rel_error(S.dV_q, fd), 1e-7) << what;
+}
+
 } // namespace
 
 TEST(MotionSource, MatchesFiniteDifferences) {
@@ -127,33 +176,70 @@ TEST(MotionSource, AllModesInOnePassAndIn3D) {
   for (auto &p : g3.patches)
     if (p.kind == BoundaryKind::Symmetry) p.kind = BoundaryKind::FarField;
   g3.patches[2].kind = BoundaryKind::Wall;
-  const Connectivity conn = build_connectivity(g3);
-  const std::vector<double> X = gather_coordinates(g3);
-  Scheme<3> s;
-  s.q_inf = free_stream_state<3>(0.7, 0.03, 0.02, s.gas);
-  set_limiter_scale<3>(s, conn, compute_geometry(conn, X.data()).volume);
+  const Case3 c3 = make_case_3d(g3, 0.7, 5);
+  const Connectivity &conn = c3.conn;
+  const std::vector<double> &X = c3.X, &q = c3.q;
+  const Scheme<3> &s = c3.s;
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1, 1);
-  std::vector<double> q(conn.cells * 5), d(X.size());
-  for (std::size_t i = 0; i < conn.cells; ++i)
-    for (int m = 0; m < 5; ++m) q[5 * i + m] = s.q_inf[m] * (1 + 0.05 * u(rng)) + (m > 0 && m < 4 ? 0.03 * u(rng) : 0.0);
+  std::vector<double> d(X.size());
   for (auto &v : d) v = 0.01 * u(rng);
-  const MotionSource S = motion_sources<3>(conn, s, X, q, {d})[0];
-  auto R = [&](const std::vector<double> &Xa, const std::vector<double> *Xdot) {
-    const auto g = compute_geometry(conn, Xa.data(), Xdot ? Xdot->data() : nullptr);
-    std::vector<double> r(q.size());
-    residual<3>(conn, s, g, q.data(), r.data());
-    return r;
-  };
+  expect_motion_source_3d(conn, s, X, q, d, motion_sources<3>(conn, s, X, q, {d})[0], "extruded box, random");
+}
+
+// The genuinely 3D grid (test_grids::warped_c_wing: twisted, warped, no
+// planar face; wall, wake cut, far field, symmetry planes at both ends):
+// the motion sources of pitch, plunge and a smooth field moving every node
+// in all three directions, and the load linearization along q, x and ẋ,
+// against central differences.
+TEST(MotionSource, WarpedWingIn3D) {
+  const Case3 c3 = make_case_3d(test_grids::warped_c_wing(), 0.75, 7);
+  const Connectivity &conn = c3.conn;
+  const std::vector<double> &X = c3.X, &q = c3.q;
+  const Scheme<3> &s = c3.s;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<std::vector<double>> dX;
+  for (const char *name : {"pitch", "plunge"})
+    dX.push_back(grid_perturbation(conn, X, parse_mode(name, 0.3, 0.5), DeformationOptions{}));
+  std::vector<double> smooth(X.size()); // a function of position: the wake cut's twin nodes move alike
+  for (std::size_t n = 0; n < conn.nodes; ++n)
+    for (int d = 0; d < 3; ++d)
+      smooth[3 * n + d] = 0.01 * std::sin(1.3 * X[3 * n] + 0.7 * d) * std::cos(2.1 * X[3 * n + 1] - X[3 * n + 2] + d);
+  dX.push_back(smooth);
+  const std::vector<MotionSource> all = motion_sources<3>(conn, s, X, q, dX);
+  for (std::size_t j = 0; j < dX.size(); ++j)
+    expect_motion_source_3d(conn, s, X, q, dX[j], all[j], j == 0 ? "pitch" : j == 1 ? "plunge" : "smooth field");
   const double e = 1e-6;
-  std::vector<double> fd(q.size());
-  const auto Rp = R(axpy(X, e, d), nullptr), Rm = R(axpy(X, -e, d), nullptr);
-  for (std::size_t i = 0; i < fd.size(); ++i) fd[i] = (Rp[i] - Rm[i]) / (2 * e);
-  EXPECT_LT(rel_error(S.dR_dx, fd), 1e-7);
-  const std::vector<double> zero(X.size(), 0.0), vp = axpy(zero, e, d), vm = axpy(zero, -e, d);
-  const auto Sp = R(X, &vp), Sm = R(X, &vm);
-  for (std::size_t i = 0; i < fd.size(); ++i) fd[i] = (Sp[i] - Sm[i]) / (2 * e);
-  EXPECT_LT(rel_error(S.dR_dxdot, fd), 1e-7);
+
+  // loads: C_L, C_D, C_M per span × chord, along δq, δx and δẋ
+  LoadAxes axes;
+  axes.q_inf = 0.5 * 0.75 * 0.75;
+  axes.alpha = 0.03;
+  axes.moment_axis = 0.3;
+  axes.span = 0.6;
+  std::vector<double> dq(q.size());
+  for (auto &x : dq) x = 0.01 * u(rng);
+  auto loads = [&](const std::vector<double> &qa, const std::vector<double> &Xa, const std::vector<double> *Xdot) {
+    const auto g = compute_geometry(conn, Xa.data(), Xdot ? Xdot->data() : nullptr);
+    return integrate_loads<3, double>(conn, s, g, Xa.data(), qa.data(), axes);
+  };
+  const auto expect_tangent = [&](const LoadTangent<3> &t, const Loads<double> &Lp, const Loads<double> &Lm,
+                                  const char *what) {
+    const double fd[3] = {(Lp.CL - Lm.CL) / (2 * e), (Lp.CD - Lm.CD) / (2 * e), (Lp.CM - Lm.CM) / (2 * e)};
+    EXPECT_NEAR(t.CL, fd[0], 1e-7 * (1 + std::abs(fd[0]))) << what;
+    EXPECT_NEAR(t.CD, fd[1], 1e-7 * (1 + std::abs(fd[1]))) << what;
+    EXPECT_NEAR(t.CM, fd[2], 1e-7 * (1 + std::abs(fd[2]))) << what;
+    EXPECT_GT(std::abs(t.CL), 1e-4) << what; // not trivially zero
+  };
+  const std::vector<std::vector<double>> none;
+  const std::vector<double> &dx = dX[0], zero(X.size(), 0.0), vp = axpy(zero, e, dx), vm = axpy(zero, -e, dx);
+  expect_tangent(load_tangent<3>(conn, s, axes, X, q, &dq, nullptr, nullptr, none), loads(axpy(q, e, dq), X, nullptr),
+                 loads(axpy(q, -e, dq), X, nullptr), "along q");
+  expect_tangent(load_tangent<3>(conn, s, axes, X, q, nullptr, &dx, nullptr, none), loads(q, axpy(X, e, dx), nullptr),
+                 loads(q, axpy(X, -e, dx), nullptr), "along x");
+  expect_tangent(load_tangent<3>(conn, s, axes, X, q, nullptr, nullptr, &dx, none), loads(q, X, &vp),
+                 loads(q, X, &vm), "along xdot");
 }
 
 TEST(MotionSource, FreeStreamIsNotDisturbedByGridMotion) {
