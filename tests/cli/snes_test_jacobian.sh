@@ -18,4 +18,11 @@ out=$("$SDEU" steady -grid_airfoil naca0012 -grid_ni 64 -grid_ni_wake 8 -grid_nj
 echo "$out" | grep "||J - Jfd||_F/||J||_F ="
 ratio=$(echo "$out" | sed -n 's/.*||J - Jfd||_F\/||J||_F = \([^,]*\),.*/\1/p' | head -1)
 check "with the far-field vortex: relative difference $ratio < 1e-6" "float('${ratio:-nan}'.rstrip('.')) < 1e-6"
+# the 3D path: the same supersonic case extruded into two layers between
+# symmetry planes (5 × 5 blocks, symmetry faces, couplings across layers)
+out=$("$SDEU" steady -grid_airfoil parabolic:0.03 -grid_ni 12 -grid_ni_airfoil 6 -grid_nj 6 -mach 1.4 -alpha 2 \
+  -grid_extrude 0.5 -grid_extrude_nk 2 -quiet -output_dir o3 -steady_snes_test_jacobian 2>&1)
+echo "$out" | grep "||J - Jfd||_F/||J||_F ="
+ratio=$(echo "$out" | sed -n 's/.*||J - Jfd||_F\/||J||_F = \([^,]*\),.*/\1/p' | head -1)
+check "3D, two layers: relative difference $ratio < 1e-6" "float('${ratio:-nan}'.rstrip('.')) < 1e-6"
 finish
