@@ -27,7 +27,8 @@
 # is round-off, asserted at 1e-10 relative (C_D, near zero at Mach 0.5, at
 # 1e-10 of C_L's size). Subsonic (Mach 0.5, α 1.25°) and transonic (Mach
 # 0.8, α 1.25°: a shock on both surfaces, the limiter active); lfd pitch
-# and plunge at k 0.1 and 0.5, transonic.
+# and plunge at k 0.1 and 0.5, transonic; the nonlinear time domain (one
+# period of pitch, 0.5°, k 0.5, 16 steps, inner Newton to 1e-12), subsonic.
 set -euo pipefail
 source "$(dirname "$0")/lib.bash"
 GRID="-grid_airfoil naca0012 -grid_ni 60 -grid_ni_wake 10 -grid_nj 12 -grid_farfield 15 -quiet -moment_axis 0.25"
@@ -41,6 +42,10 @@ for mach in 0.5 0.8; do
 done
 expect_ok "lfd 2D, Mach 0.8" "$SDEU" lfd $GRID $STEADY $LFD -mach 0.8 -output_dir m0.8_2d
 expect_ok "lfd 3D, Mach 0.8" "$SDEU" lfd $GRID $WING $STEADY $LFD -mach 0.8 -output_dir m0.8_3d
+UNSTEADY="-unsteady_mode pitch -unsteady_k_red 0.5 -unsteady_amplitude 0.5 -unsteady_periods 1 \
+  -unsteady_steps_per_period 16 -unsteady_inner_rtol 1e-12 -pitch_axis 0.25 -lfd_deformation rigid -alpha 1.25 -muscl_limiter_k 0"
+expect_ok "unsteady 2D, Mach 0.5" "$SDEU" unsteady $GRID $UNSTEADY -mach 0.5 -output_dir m0.5_2d
+expect_ok "unsteady 3D, Mach 0.5" "$SDEU" unsteady $GRID $WING $UNSTEADY -mach 0.5 -output_dir m0.5_3d
 expect_ok "grid 3D" "$SDEU" grid $GRID $WING -output_dir m0.8_3d
 expect_fail "layers without a depth" "grid_extrude_nk 3 needs -grid_extrude" "$SDEU" grid $GRID -grid_extrude_nk 3
 expect_fail "zero layers" "grid_extrude_nk" "$SDEU" grid $GRID -grid_extrude 0.6 -grid_extrude_nk 0
@@ -65,10 +70,16 @@ for a, b in zip(la, lb):
         print("  lfd %-6s k=%g %s: 2D %s, 3D %s, rel. diff %.1e (%d / %d Krylov its)"
               % (a["mode"], a["k_red"], key, za, zb, err, a["linear_iterations"], b["linear_iterations"]))
         ok = ok and a["mode"] == b["mode"] and a["k_red"] == b["k_red"] and err < 1e-10
+a, b = json.load(open("m0.5_2d/unsteady_pitch_k0.5.json")), json.load(open("m0.5_3d/unsteady_pitch_k0.5.json"))
+for key in ("CL", "CM"):
+    za, zb = complex(*a[key]), complex(*b[key])
+    err = abs(za - zb) / abs(za)
+    print("  unsteady pitch k=0.5 %s_1: 2D %s, 3D %s, rel. diff %.1e" % (key, za, zb, err))
+    ok = ok and err < 1e-10
 g = json.load(open("m0.8_3d/grid.json"))
 print("  grid.json: %s" % {k: g[k] for k in ("cells",) if k in g})
 ok = ok and g.get("cells") == 3 * 60 * 12
 raise SystemExit(0 if ok else 1)
 PY
-if python3 compare.py; then echo "ok   extruded wing = 2D airfoil to 1e-10, steady and lfd"; else echo "FAIL extruded wing against 2D"; failures=$((failures+1)); fi
+if python3 compare.py; then echo "ok   extruded wing = 2D airfoil to 1e-10: steady, lfd, unsteady"; else echo "FAIL extruded wing against 2D"; failures=$((failures+1)); fi
 finish
