@@ -165,7 +165,7 @@ TEST(CHGrid, FreeStreamPreserved) {
   const Geometry<double> geo = compute_geometry(conn, X.data());
   Scheme<3> s;
   s.q_inf = free_stream_state<3>(0.82, 3.0 * M_PI / 180.0, 0.0, s.gas);
-  set_limiter_scale<3>(s, conn, geo.volume);
+  set_limiter_scale<3>(s, conn, X, 1.0);
   const std::vector<double> q = uniform_state<3>(conn, s.q_inf);
   std::vector<double> R(q.size());
   residual<3>(conn, s, geo, q.data(), R.data());

@@ -23,7 +23,7 @@ namespace {
 template <int D> Scheme<D> scheme_at(double mach, double angle, const Connectivity &conn, const std::vector<double> &X) {
   Scheme<D> s;
   s.q_inf = D == 2 ? free_stream_state<D>(mach, angle, 0.0, s.gas) : free_stream_state<D>(mach, 0.0, angle, s.gas);
-  set_limiter_scale<D>(s, conn, compute_geometry(conn, X.data()).volume);
+  set_limiter_scale<D>(s, conn, X, 1.0);
   return s;
 }
 
