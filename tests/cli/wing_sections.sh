@@ -21,10 +21,10 @@
 # naming the value.
 set -euo pipefail
 source "$(dirname "$0")/lib.bash"
-# -muscl_limiter_k 0: the limiter's ε = (K h)³ takes h from the cell volume, which on the 3D path
-# includes the extrusion depth, so with K > 0 the two discretizations differ (by 2e-4 in c_L here)
+# -ref_chord 1: the 2D convention (a 3D grid's default c_ref is the wall's x-extent on the root
+# plane, 1.0089 for this closed NACA 0012; it sets k_red = omega c_ref / U and the limiter's scale)
 GRID="-grid_airfoil naca0012 -grid_ni 100 -grid_ni_wake 14 -grid_nj 16 -grid_farfield 15 -quiet -mach 0.6 -alpha 1.5
-  -muscl_limiter_k 0"
+  -ref_chord 1"
 # -lfd_deformation rigid: the blended grid perturbation weighs the wall nodes by 3D distances on
 # the 3D path, a different (equally valid) interior motion, which moves the pitch loads by 4e-5
 LFD="-lfd_k_red 0.2 -lfd_modes pitch,plunge -pitch_axis 0.25 -lfd_rtol 1e-10 -lfd_write_vtk 0 -lfd_deformation rigid"
