@@ -12,7 +12,9 @@
 #include "mesh/connectivity.hpp"
 #include "mesh/geometry.hpp"
 #include "mesh/grid_quality.hpp"
+#include "mesh/motion_modes.hpp"
 #include "physics/residual.hpp"
+#include "physics/scalar.hpp"
 
 using namespace sdeu;
 
@@ -190,4 +192,44 @@ TEST(CHGrid, FreeStreamPreserved) {
   double rmax = 0.0;
   for (double r : R) rmax = std::max(rmax, std::abs(r));
   EXPECT_GT(rmax, 1e-6);
+}
+
+// The free stream on the deforming C-H grid: the wall made far field and the
+// grid moving with the pitch mode's blended perturbation (the wall, the tip
+// sheet and wake cuts, the symmetry plane and the far field all moving or
+// held), uniform flow is a solution of the moving-grid equations
+// d(Vq)/dt + R(q; x, ẋ) = 0 exactly when Σ_f ẋ_f·S_f = dV/dt per cell (the
+// discrete GCL): q̄ dV/dt + R(q̄; x, ẋ) = 0 to round-off, dV/dt by forward AD
+// of the cell volumes along ẋ.
+TEST(CHGrid, FreeStreamPreservedOnTheDeformingGrid) {
+  const Grid wing = coarse_grid();
+  const Connectivity wall_conn = build_connectivity(wing);
+  const std::vector<double> X = gather_coordinates(wing);
+  const std::vector<double> Xdot = grid_perturbation(wall_conn, X, parse_mode("pitch", 0.621, 0.75), DeformationOptions{});
+  Grid open = wing;
+  for (auto &p : open.patches)
+    if (p.kind == BoundaryKind::Wall) p.kind = BoundaryKind::FarField;
+  const Connectivity conn = build_connectivity(open);
+  const Geometry<double> geo = compute_geometry(conn, X.data(), Xdot.data());
+  Scheme<3> s;
+  s.q_inf = free_stream_state<3>(0.82, 3.0 * M_PI / 180.0, 0.0, s.gas);
+  set_limiter_scale<3>(s, conn, X, 1.0);
+  const std::vector<double> q = uniform_state<3>(conn, s.q_inf);
+  std::vector<double> R(q.size());
+  residual<3>(conn, s, geo, q.data(), R.data());
+  using Dual = Eigen::AutoDiffScalar<Eigen::Matrix<double, 1, 1>>;
+  std::vector<Dual> Xd(X.size());
+  for (std::size_t n = 0; n < X.size(); ++n) {
+    Xd[n] = Dual(X[n]);
+    Xd[n].derivatives()[0] = Xdot[n];
+  }
+  double worst = 0.0, motion = 0.0;
+  for (std::size_t c = 0; c < conn.cells; ++c) {
+    const double dVdt = cell_volume(conn, c, Xd.data()).derivatives()[0];
+    motion = std::max(motion, std::abs(dVdt));
+    for (int m = 0; m < 5; ++m) worst = std::max(worst, std::abs(R[5 * c + m] + s.q_inf[m] * dVdt) / std::max(1.0, s.q_inf[m]));
+  }
+  std::printf("deforming C-H grid: max |q dV/dt + R| %.3e, max |dV/dt| %.3e\n", worst, motion);
+  EXPECT_GT(motion, 1e-4); // the grid does move
+  EXPECT_LT(worst, 1e-12 * (1.0 + motion));
 }
