@@ -15,7 +15,7 @@
 # The limiter's ε = (K h_f)³ takes h_f from the centroid distance along the
 # face's grid line (physics/residual.hpp), the same on the in-plane faces of
 # the extrusion as in 2D, so the default limiter is used. The reference chord
-# is set to 1 (-ref_chord 1), the 2D convention: a 3D grid's default c_ref is
+# and area are set to the 2D convention (-ref_chord 1 -ref_area 0.6: chord 1 x depth): a 3D grid's default c_ref is
 # the wall's x-extent on the root plane, 1.0089 for this closed NACA 0012.
 # The grid motion of the pitch mode is set alike: the blended perturbation
 # (kd-tree Shepard weights over the nearest wall nodes) weighs wall nodes of
@@ -33,7 +33,7 @@
 set -euo pipefail
 source "$(dirname "$0")/lib.bash"
 GRID="-grid_airfoil naca0012 -grid_ni 60 -grid_ni_wake 10 -grid_nj 12 -grid_farfield 15 -quiet -moment_axis 0.25"
-WING="-grid_extrude 0.6 -grid_extrude_nk 3 -ref_chord 1"
+WING="-grid_extrude 0.6 -grid_extrude_nk 3 -ref_chord 1 -ref_area 0.6"
 STEADY="-alpha 1.25 -steady_rtol 1e-13 -steady_atol 1e-16 -steady_write_vtk 0"
 LFD="-lfd_modes pitch,plunge -lfd_k_red 0.1,0.5 -pitch_axis 0.25 -lfd_deformation rigid -lfd_rtol 1e-13 -lfd_write_vtk 0"
 
