@@ -155,19 +155,30 @@ TEST(CHGrid, WallProjectedAreaIsTwiceThePlanform) {
   EXPECT_NEAR(projected / (2.0 * planform), 1.0, 1e-3);
 }
 
+// The coarse LANN grid with its wall made far field (uniform flow crosses it
+// unchanged), and the Mach 0.82 free stream at 3° on it.
+Grid open_grid() {
+  Grid g = coarse_grid();
+  for (auto &p : g.patches)
+    if (p.kind == BoundaryKind::Wall) p.kind = BoundaryKind::FarField;
+  return g;
+}
+Scheme<3> free_stream_scheme(const Connectivity &conn, const std::vector<double> &X) {
+  Scheme<3> s;
+  s.q_inf = free_stream_state<3>(0.82, 3.0 * M_PI / 180.0, 0.0, s.gas);
+  set_limiter_scale<3>(s, conn, X, 1.0);
+  return s;
+}
+
 TEST(CHGrid, FreeStreamPreserved) {
   // the wall made far field: uniform flow crosses it unchanged, so the residual of the
   // free stream tests the metrics (closed cells of bilinear faces), the wake and the tip
   // sheet cuts, the symmetry plane (flow parallel to it) and the far field
-  Grid g = coarse_grid();
-  for (auto &p : g.patches)
-    if (p.kind == BoundaryKind::Wall) p.kind = BoundaryKind::FarField;
+  const Grid g = open_grid();
   const Connectivity conn = build_connectivity(g);
   const std::vector<double> X = gather_coordinates(g);
   const Geometry<double> geo = compute_geometry(conn, X.data());
-  Scheme<3> s;
-  s.q_inf = free_stream_state<3>(0.82, 3.0 * M_PI / 180.0, 0.0, s.gas);
-  set_limiter_scale<3>(s, conn, X, 1.0);
+  const Scheme<3> s = free_stream_scheme(conn, X);
   const std::vector<double> q = uniform_state<3>(conn, s.q_inf);
   std::vector<double> R(q.size());
   residual<3>(conn, s, geo, q.data(), R.data());
@@ -206,14 +217,9 @@ TEST(CHGrid, FreeStreamPreservedOnTheDeformingGrid) {
   const Connectivity wall_conn = build_connectivity(wing);
   const std::vector<double> X = gather_coordinates(wing);
   const std::vector<double> Xdot = grid_perturbation(wall_conn, X, parse_mode("pitch", 0.621, 0.75), DeformationOptions{});
-  Grid open = wing;
-  for (auto &p : open.patches)
-    if (p.kind == BoundaryKind::Wall) p.kind = BoundaryKind::FarField;
-  const Connectivity conn = build_connectivity(open);
+  const Connectivity conn = build_connectivity(open_grid());
   const Geometry<double> geo = compute_geometry(conn, X.data(), Xdot.data());
-  Scheme<3> s;
-  s.q_inf = free_stream_state<3>(0.82, 3.0 * M_PI / 180.0, 0.0, s.gas);
-  set_limiter_scale<3>(s, conn, X, 1.0);
+  const Scheme<3> s = free_stream_scheme(conn, X);
   const std::vector<double> q = uniform_state<3>(conn, s.q_inf);
   std::vector<double> R(q.size());
   residual<3>(conn, s, geo, q.data(), R.data());

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "mesh/connectivity.hpp"
+#include "mesh/grid_factory.hpp"
 
 namespace sdeu::test_grids {
 
@@ -27,13 +28,12 @@ struct Planform {
 // right-handed, as extrude_grid does; the 2D y becomes z.
 inline Grid wing_from_airfoil(const Grid &g2, const std::vector<double> &y, const Planform &pf = {}) {
   const double th = pf.twist_deg * M_PI / 180.0, ct = std::cos(th), st = std::sin(th);
-  Grid g;
-  g.dim = 3;
+  // extrude_grid's topology and patches (symmetry planes at both ends), then the planform's nodes
   const int nk = int(y.size()) - 1;
+  Grid g = extrude_grid(g2, 1.0, nk);
   for (std::size_t bi = 0; bi < g2.blocks.size(); ++bi) {
     const Block &b2 = g2.blocks[bi];
-    Block b;
-    b.resize(b2.ni, b2.nj, nk);
+    Block &b = g.blocks[bi];
     for (int k = 0; k <= nk; ++k)
       for (int j = 0; j <= b2.nj; ++j)
         for (int i = 0; i <= b2.ni; ++i) {
@@ -42,15 +42,6 @@ inline Grid wing_from_airfoil(const Grid &g2, const std::vector<double> &y, cons
           b.y[b.node(i, j, k)] = y[k];
           b.z[b.node(i, j, k)] = pf.z_le(y[k]) + c * (-st * x2 + ct * z2);
         }
-    g.blocks.push_back(b);
-    g.patches.push_back({int(bi), BlockSide::KMin, {0, 0}, {b2.ni, b2.nj}, BoundaryKind::Symmetry});
-    g.patches.push_back({int(bi), BlockSide::KMax, {0, 0}, {b2.ni, b2.nj}, BoundaryKind::Symmetry});
-  }
-  for (const auto &p : g2.patches) {
-    BoundaryPatch q = p;
-    q.lo = {p.lo[0], 0};
-    q.hi = {p.hi[0], nk};
-    g.patches.push_back(q);
   }
   return g;
 }
