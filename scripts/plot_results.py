@@ -351,6 +351,16 @@ def k_axis(ax, ks):
         ax.set_xlim((-0.03 * kmax, 1.06 * kmax) if kmax > 0 else (-0.03, 1.0))
 
 
+def axis_text(hdr, station):
+    """Where an axis lies: the lfd's pitch_axis and moment_axis are stations in
+    c_ref from the reference leading edge (the root's on a wing), which is x/c
+    only on an airfoil of unit chord with its leading edge at x = 0."""
+    s = float(station)
+    if float(hdr.get("ref_leading_edge_x", 0.0)) == 0.0 and float(hdr.get("ref_chord", 1.0)) == 1.0:
+        return "x/c = %.4g" % s
+    return "x = x$_{LE}$ + %.4g c$_{ref}$" % s
+
+
 def plot_loads(P, mode, lfd_hdr, lfd, pseudo, unsteady, refs, cond):
     plt = P.plt
     unit = unit_of(mode)
@@ -389,7 +399,7 @@ def plot_loads(P, mode, lfd_hdr, lfd, pseudo, unsteady, refs, cond):
                     mew=1.6, label="nonlinear time domain")
         ylabel = "%s $%s$  [%s]" % (lab, sym, unit)
         if key == "CM" and m_axis is not None:
-            ylabel = "%s $%s$  [%s, about x/c = %.4g]" % (lab, sym, unit, float(m_axis))
+            ylabel = "%s $%s$  [%s, about %s]" % (lab, sym, unit, axis_text(hdr, m_axis))
         ax.set_ylabel(ylabel, fontsize=9)
         k_axis(ax, [e["k_red"] for e in L + S + T] + [k for r in R for k in r["k_red"]])
         ax.grid(True, alpha=0.3)
@@ -407,7 +417,7 @@ def plot_loads(P, mode, lfd_hdr, lfd, pseudo, unsteady, refs, cond):
     fig.legend(handles, labels, loc="lower center", ncol=min(len(labels), 4), fontsize=9, frameon=False)
     what = "first harmonic of lift and moment, %s mode" % mode
     if hdr.get("pitch_axis") is not None and stem == "pitch":
-        what += " about x/c = %.4g" % float(hdr["pitch_axis"])
+        what += " about " + axis_text(hdr, hdr["pitch_axis"])
     top = P.suptitle(fig, cond, what)
     fig.tight_layout(rect=(0, 0.05, 1, top))
     P.save(fig, "loads_%s.png" % stem)
