@@ -64,7 +64,7 @@ file(GLOB SDEU_PETSC_REAL_SOURCES CONFIGURE_DEPENDS
   src/cli/app_unsteady.cpp src/cli/app_summary.cpp)
 file(GLOB SDEU_PETSC_COMPLEX_SOURCES CONFIGURE_DEPENDS
   jacobian/shifted_operator.cpp src/solvers/lfd_*.cpp precond/frequency_sweep_solver.cpp precond/solution_space_guess.cpp
-  src/cli/app_lfd.cpp src/cli/app_flutter.cpp)
+  src/cli/app_lfd.cpp src/cli/app_flutter.cpp src/cli/flutter_schur_stage.cpp)
 
 function(sdeu_petsc_flavour flavour)
   set(pcdir ${PETSC_ARCH_DIR}/x86_64-linux-gnu-${flavour}/lib/pkgconfig)

@@ -10,10 +10,10 @@ namespace {
 
 using simd::v4d;
 
-// y_b = Σ_c J_bc x_c + iσ V_b x_b for every block row b and each of the m
-// stacked vectors (`stride` doubles apart); x, y interleaved (re, im)
+// y_b = Σ_c J_bc x_c + (ρ + iσ) V_b x_b for every block row b and each of
+// the m stacked vectors (`stride` doubles apart); x, y interleaved (re, im)
 void mult_blocks(int nv, std::size_t nb, const int *row, const int *col, const double *val, const double *vol,
-                 double sigma, const double *x, double *y, int m, std::size_t stride) {
+                 double sigma, double rho, const double *x, double *y, int m, std::size_t stride) {
   double yr[8], yi[8];
   for (std::size_t b = 0; b < nb; ++b)
     for (int r = 0; r < m; ++r) {
@@ -28,12 +28,12 @@ void mult_blocks(int nv, std::size_t nb, const int *row, const int *col, const d
             yi[q] += a[n * nv + q] * xc[2 * n + 1];
           }
       }
-      const double w = sigma * vol[b];
+      const double w = sigma * vol[b], wr = rho * vol[b];
       const double *xb = xr_ + 2 * b * nv;
       double *yb = y + r * stride + 2 * b * nv;
       for (int q = 0; q < nv; ++q) {
-        yb[2 * q] = yr[q] - w * xb[2 * q + 1];
-        yb[2 * q + 1] = yi[q] + w * xb[2 * q];
+        yb[2 * q] = yr[q] + wr * xb[2 * q] - w * xb[2 * q + 1];
+        yb[2 * q + 1] = yi[q] + wr * xb[2 * q + 1] + w * xb[2 * q];
       }
     }
 }
@@ -45,7 +45,7 @@ void mult_blocks(int nv, std::size_t nb, const int *row, const int *col, const d
 // stacked vectors at a time: each block is loaded once for all of them.
 template <int NV, int NR>
 SDEU_INLINE void mult_rows(std::size_t nb, const int *row, const int *col, const double *val, const double *vol,
-                           double sigma, const double *x, double *y, std::size_t stride) {
+                           double sigma, double rho, const double *x, double *y, std::size_t stride) {
   static_assert(NV == 4 || NV == 5, "vector kernels for 4×4 and 5×5 blocks");
   for (std::size_t b = 0; b < nb; ++b) {
     v4d yr[NR], yi[NR];
@@ -68,16 +68,16 @@ SDEU_INLINE void mult_rows(std::size_t nb, const int *row, const int *col, const
         }
       }
     }
-    const double w = sigma * vol[b];
+    const double w = sigma * vol[b], wr = rho * vol[b];
 #pragma GCC unroll 4
     for (int r = 0; r < NR; ++r) {
       const double *xb = x + r * stride + 2 * NV * b;
       double *yb = y + r * stride + 2 * NV * b;
       for (int m = 0; m < 4; ++m) {
-        yb[2 * m] = yr[r][m] - w * xb[2 * m + 1];
-        yb[2 * m + 1] = yi[r][m] + w * xb[2 * m];
+        yb[2 * m] = yr[r][m] + wr * xb[2 * m] - w * xb[2 * m + 1];
+        yb[2 * m + 1] = yi[r][m] + wr * xb[2 * m + 1] + w * xb[2 * m];
       }
-      if constexpr (NV == 5) yb[8] = yr4[r] - w * xb[9], yb[9] = yi4[r] + w * xb[8];
+      if constexpr (NV == 5) yb[8] = yr4[r] + wr * xb[8] - w * xb[9], yb[9] = yi4[r] + wr * xb[9] + w * xb[8];
     }
   }
 }
@@ -85,16 +85,16 @@ SDEU_INLINE void mult_rows(std::size_t nb, const int *row, const int *col, const
 // Compiled for x86-64-v3 (AVX2, FMA) and the baseline; the loader picks.
 template <int NV>
 SDEU_MULTIVERSION void mult_blocks_simd(std::size_t nb, const int *row, const int *col, const double *val,
-                                        const double *vol, double sigma, const double *x, double *y, int nrhs,
+                                        const double *vol, double sigma, double rho, const double *x, double *y, int nrhs,
                                         std::size_t stride) {
   for (int r = 0; r < nrhs;) { // up to four stacked vectors per pass over J
     const double *xs = x + r * stride;
     double *ys = y + r * stride;
     switch (std::min(nrhs - r, 4)) {
-    case 4: mult_rows<NV, 4>(nb, row, col, val, vol, sigma, xs, ys, stride), r += 4; break;
-    case 3: mult_rows<NV, 3>(nb, row, col, val, vol, sigma, xs, ys, stride), r += 3; break;
-    case 2: mult_rows<NV, 2>(nb, row, col, val, vol, sigma, xs, ys, stride), r += 2; break;
-    default: mult_rows<NV, 1>(nb, row, col, val, vol, sigma, xs, ys, stride), r += 1;
+    case 4: mult_rows<NV, 4>(nb, row, col, val, vol, sigma, rho, xs, ys, stride), r += 4; break;
+    case 3: mult_rows<NV, 3>(nb, row, col, val, vol, sigma, rho, xs, ys, stride), r += 3; break;
+    case 2: mult_rows<NV, 2>(nb, row, col, val, vol, sigma, rho, xs, ys, stride), r += 2; break;
+    default: mult_rows<NV, 1>(nb, row, col, val, vol, sigma, rho, xs, ys, stride), r += 1;
     }
   }
 }
@@ -102,14 +102,14 @@ SDEU_MULTIVERSION void mult_blocks_simd(std::size_t nb, const int *row, const in
 } // namespace
 
 void shifted_product(const BlockCsr &J, const double *volume, double sigma, const double *x, double *y, int m,
-                     std::size_t stride) {
+                     std::size_t stride, double rho) {
   const std::size_t nb = J.rows();
   const int *row = J.row.data(), *col = J.col.data();
   const double *val = J.val.data();
   switch (J.nv) {
-  case 4: mult_blocks_simd<4>(nb, row, col, val, volume, sigma, x, y, m, stride); break;
-  case 5: mult_blocks_simd<5>(nb, row, col, val, volume, sigma, x, y, m, stride); break;
-  default: mult_blocks(J.nv, nb, row, col, val, volume, sigma, x, y, m, stride);
+  case 4: mult_blocks_simd<4>(nb, row, col, val, volume, sigma, rho, x, y, m, stride); break;
+  case 5: mult_blocks_simd<5>(nb, row, col, val, volume, sigma, rho, x, y, m, stride); break;
+  default: mult_blocks(J.nv, nb, row, col, val, volume, sigma, rho, x, y, m, stride);
   }
 }
 

@@ -1,4 +1,5 @@
-// The frequency-domain operator's product y = (J + iσV) x with J real in
+// The frequency-domain operator's product y = (J + iσV) x (or, at a complex
+// Laplace variable s = ρ + iσ, y = (J + sV) x) with J real in
 // NV×NV blocks (jacobian_csr.hpp) and x, y complex, for m vectors stacked
 // one after another: the kernel behind ShiftedOperator (shifted_operator.hpp),
 // PETSc-free so that it is tested and measured on its own.
@@ -17,8 +18,9 @@
 namespace sdeu {
 
 // x, y: m vectors of J.rows()·J.nv complex values (interleaved re, im),
-// `stride` doubles apart; volume: V per block row. y may not alias x.
+// `stride` doubles apart; volume: V per block row; rho: the real part of the
+// shift (0 at a real frequency). y may not alias x.
 void shifted_product(const BlockCsr &J, const double *volume, double sigma, const double *x, double *y, int m,
-                     std::size_t stride);
+                     std::size_t stride, double rho = 0.0);
 
 } // namespace sdeu

@@ -16,7 +16,8 @@ PetscErrorCode shell_mult(Mat A, Vec x, Vec y) {
   ShellContext *c;
   PetscFunctionBeginUser;
   PetscCall(MatShellGetContext(A, &c));
-  PetscCall(c->op->apply(c->shifted ? c->op->frequency() : 0.0, x, y));
+  if (c->shifted) PetscCall(c->op->apply(c->op->frequency(), x, y, c->op->real_shift()));
+  else PetscCall(c->op->apply(0.0, x, y));
   PetscFunctionReturn(0);
 }
 
@@ -74,7 +75,7 @@ PetscErrorCode ShiftedOperator::create_stacked(int m, Mat *A) const {
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode ShiftedOperator::apply(double sigma, Vec x, Vec y) const {
+PetscErrorCode ShiftedOperator::apply(double sigma, Vec x, Vec y, double rho) const {
   PetscFunctionBeginUser;
   const PetscScalar *xx;
   PetscScalar *yy;
@@ -88,7 +89,7 @@ PetscErrorCode ShiftedOperator::apply(double sigma, Vec x, Vec y) const {
   PetscCall(VecGetLocalSize(x, &len));
   const int m = int(len / (PetscInt(nb) * J_.nv)); // stacked vectors
   const std::size_t stride = 2 * nb * J_.nv;      // doubles per vector
-  shifted_product(J_, volume_.data(), sigma, xd, yd, m, stride);
+  shifted_product(J_, volume_.data(), sigma, xd, yd, m, stride, rho);
   if (!rank_one_.empty()) // y += u (wᵀx), x complex, u and w real
     for (int r = 0; r < m; ++r) {
       const double *xr = xd + r * stride;

@@ -34,8 +34,12 @@ public:
   // `rank_one`: the far-field vortex's u wᵀ (vortex_coupling.hpp), part of
   // ∂R/∂q but not of the sparse J; empty: none.
   PetscErrorCode setup(MPI_Comm comm, BlockCsr J, const std::vector<double> &volume, RankOneTerm rank_one = {});
-  void set_frequency(double omega) { omega_ = omega; }
+  void set_frequency(double omega) { omega_ = omega, rho_ = 0.0; }
+  // a complex Laplace variable s = rho + i omega: A(s) = ∂R/∂q + sV (the
+  // flutter eigenproblem, solvers/lfd_laplace.hpp); rho = 0 is set_frequency
+  void set_shift(double rho, double omega) { omega_ = omega, rho_ = rho; }
   double frequency() const { return omega_; }
+  double real_shift() const { return rho_; }
 
   // Shell matrices (owned here): A(ω) at the frequency set, and J = A(0).
   Mat shifted() const { return shifted_; }
@@ -46,14 +50,14 @@ public:
   // solved together): an m·n shell matrix, destroyed by the caller.
   PetscErrorCode create_stacked(int m, Mat *A) const;
 
-  // y = (J + iσV) x, for x and y of 1 or m stacked vectors
-  PetscErrorCode apply(double sigma, Vec x, Vec y) const;
+  // y = (J + (ρ + iσ)V) x, for x and y of 1 or m stacked vectors
+  PetscErrorCode apply(double sigma, Vec x, Vec y, double rho = 0.0) const;
 
 private:
   BlockCsr J_;
   RankOneTerm rank_one_;
   std::vector<double> volume_;
-  double omega_ = 0.0;
+  double omega_ = 0.0, rho_ = 0.0;
   Mat shifted_ = nullptr, jacobian_ = nullptr;
   PetscErrorCode create_shell(MPI_Comm comm, int m, bool shifted, Mat *A) const;
 };

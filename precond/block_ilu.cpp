@@ -342,7 +342,7 @@ template <int NV, class S>
 SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int> &row, const std::vector<int> &col,
                  const std::vector<int> &diag, const std::vector<int> &perm,
                  const BlockCsr &Jp, const int *lump, const int *at, const std::vector<double> &volume,
-                 double sigma, double relax, S *F) {
+                 double sigma, double real_shift, double relax, S *F) {
   const int nv = NV ? NV : nvr, nb2 = nv * nv, pb = 2 * nb2; // doubles per planar block
   std::vector<int> pos(n, -1);
   std::vector<double> W, L(pb), drop(pb);
@@ -361,7 +361,10 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
     }
     double *Wd = W.data() + std::size_t(pb) * (diag[i] - p0);
     if (relax != 0.0) std::fill(drop.begin(), drop.end(), 0.0);
-    for (int m = 0; m < nv; ++m) Wd[slot<NV>(nv, m, 1, m)] += sigma * volume[perm[i]];
+    for (int m = 0; m < nv; ++m) {
+      Wd[slot<NV>(nv, m, 0, m)] += real_shift * volume[perm[i]];
+      Wd[slot<NV>(nv, m, 1, m)] += sigma * volume[perm[i]];
+    }
     for (int p = p0; p < diag[i]; ++p) { // L part, ascending columns k < i
       const int k = col[p];
       double *Wp = W.data() + std::size_t(pb) * (p - p0);
@@ -520,14 +523,14 @@ void BlockIlu::analyse(const BlockCsr &Jp, int levels, const std::vector<int> &p
   }
 }
 
-void BlockIlu::factor(const BlockCsr &Jp, const std::vector<double> &volume, double sigma) {
+void BlockIlu::factor(const BlockCsr &Jp, const std::vector<double> &volume, double sigma, double real_shift) {
   if (Jp.col.size() != at_.size() || Jp.val.size() != Jp.col.size() * std::size_t(Jp.nv) * Jp.nv)
     throw std::runtime_error("block ILU: factor() on a matrix other than the analysed one, or one without values");
-  factor_any(Jp, nullptr, volume, sigma);
+  factor_any(Jp, nullptr, volume, sigma, real_shift);
 }
 
 void BlockIlu::factor(const BlockCsr &A, const std::vector<int> &lump, const std::vector<double> &volume,
-                      double sigma) {
+                      double sigma, double real_shift) {
   if (lump.size() != A.col.size() || A.rows() != n_ || A.val.size() != A.col.size() * std::size_t(A.nv) * A.nv)
     throw std::runtime_error("block ILU: a lumping map of the wrong size, or a matrix without values");
   for (std::size_t r = 0; r < A.rows(); ++r) // each block into an entry of its own row
@@ -538,20 +541,20 @@ void BlockIlu::factor(const BlockCsr &A, const std::vector<int> &lump, const std
         throw std::runtime_error("block ILU: a lumping map into entries outside the analysed pattern's row " +
                                  std::to_string(r));
     }
-  factor_any(A, &lump, volume, sigma);
+  factor_any(A, &lump, volume, sigma, real_shift);
 }
 
 void BlockIlu::factor_any(const BlockCsr &Jp, const std::vector<int> *lump, const std::vector<double> &volume,
-                          double sigma) {
+                          double sigma, double real_shift) {
   if (Jp.rows() != n_ || Jp.nv != nv_ || volume.size() != n_)
     throw std::runtime_error("block ILU: factor() on a matrix other than the analysed one");
   const int *lp = lump ? lump->data() : nullptr;
   auto run = [&](auto *F) {
     using S = std::remove_pointer_t<decltype(F)>;
     switch (nv_) {
-    case 4: return factor_rows<4, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, relax_, F);
-    case 5: return factor_rows<5, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, relax_, F);
-    default: return factor_rows<0, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, relax_, F);
+    case 4: return factor_rows<4, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, F);
+    case 5: return factor_rows<5, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, F);
+    default: return factor_rows<0, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, F);
     }
   };
   const int bad = storage_ == IluStorage::Single ? run(f32_.data())

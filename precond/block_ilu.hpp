@@ -2,6 +2,9 @@
 //
 //   P(σ) = Jp + iσ V,   Jp real (∂R/∂q, or the first-order Jacobian),
 //
+// or Jp + (ρ + iσ) V at a complex Laplace variable (the flutter eigenproblem,
+// solvers/lfd_laplace.hpp),
+//
 // with NV×NV blocks, factored in double and stored in single precision
 // (or bfloat16, or double).
 //
@@ -68,14 +71,15 @@ public:
   // ordering `perm` (perm[new] = old block row; empty: natural order).
   void analyse(const BlockCsr &Jp, int levels, const std::vector<int> &perm, IluStorage storage = IluStorage::Single);
 
-  // Numeric phase: factors of Jp + iσ diag(V) (Jp on the analysed pattern).
-  // Throws std::runtime_error naming the block row when a pivot block is
-  // singular.
-  void factor(const BlockCsr &Jp, const std::vector<double> &volume, double sigma);
+  // Numeric phase: factors of Jp + (ρ + iσ) diag(V) (Jp on the analysed
+  // pattern; ρ = real_shift, 0 at a real frequency). Throws
+  // std::runtime_error naming the block row when a pivot block is singular.
+  void factor(const BlockCsr &Jp, const std::vector<double> &volume, double sigma, double real_shift = 0.0);
   // The same for the analysed pattern's matrix assembled from another one,
   // A: A's block k is added to the analysed entry lump[k] (the exact
   // Jacobian lumped onto the compact stencil: jacobian_csr.hpp compact_map).
-  void factor(const BlockCsr &A, const std::vector<int> &lump, const std::vector<double> &volume, double sigma);
+  void factor(const BlockCsr &A, const std::vector<int> &lump, const std::vector<double> &volume, double sigma,
+              double real_shift = 0.0);
 
   // x = (L U)⁻¹ b, both in the original ordering; x may not alias b.
   void solve(const std::complex<double> *b, std::complex<double> *x) const;
@@ -104,7 +108,8 @@ private:
   std::vector<int> perm_, iperm_;       // new → old, old → new
   std::vector<int> row_, col_, diag_;   // factor pattern in the new ordering; diag_[i] = position of (i, i)
   std::vector<int> at_;                 // per block of the analysed Jp: its position in the factors
-  void factor_any(const BlockCsr &A, const std::vector<int> *lump, const std::vector<double> &volume, double sigma);
+  void factor_any(const BlockCsr &A, const std::vector<int> *lump, const std::vector<double> &volume, double sigma,
+                  double real_shift);
   std::vector<float> f32_;  // factor blocks, planar (re, im), single
   std::vector<Bf16> f16_;   // factor blocks, planar, bfloat16
   std::vector<double> f64_; // factor blocks, planar, double

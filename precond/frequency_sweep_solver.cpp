@@ -124,10 +124,10 @@ PetscErrorCode FrequencySweepSolver::use_block_ilu(KSP ksp) {
 PetscErrorCode FrequencySweepSolver::factor_block_ilu() {
   PetscFunctionBeginUser;
   try {
-    if (lump_.empty()) bilu_.factor(pc_csr(), volume_, omega_);
-    else bilu_.factor(op_.matrix(), lump_, volume_, omega_);
+    if (lump_.empty()) bilu_.factor(pc_csr(), volume_, omega_, rho_);
+    else bilu_.factor(op_.matrix(), lump_, volume_, omega_, rho_);
   } catch (const std::exception &e) {
-    SETERRQ(comm_, PETSC_ERR_MAT_LU_ZRPVT, "%s (at omega = %g)", e.what(), omega_);
+    SETERRQ(comm_, PETSC_ERR_MAT_LU_ZRPVT, "%s (at omega = %g, real shift %g)", e.what(), omega_, rho_);
   }
   PetscFunctionReturn(0);
 }
@@ -172,7 +172,7 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
   own_pc_matrix_ = P1.rows() > 0;
   P1_ = std::move(P1);
   lump_ = std::move(lump);
-  pc_mat_omega_ = 0.0;
+  pc_mat_omega_ = pc_mat_rho_ = 0.0;
   PetscCall(MatCreateVecs(op_.shifted(), &iV_, &r_));
   PetscScalar *d;
   PetscCall(VecGetArray(iV_, &d));
@@ -277,6 +277,12 @@ PetscErrorCode FrequencySweepSolver::create_vectors(Vec *x, Vec *b) const {
 
 PetscErrorCode FrequencySweepSolver::set_frequency(double omega, int frequencies_left) {
   PetscFunctionBeginUser;
+  PetscCall(set_shift(0.0, omega, frequencies_left));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode FrequencySweepSolver::set_shift(double rho, double omega, int frequencies_left) {
+  PetscFunctionBeginUser;
   // the iterations of the frequency just finished
   if (freq_its_ > 0 && !freq_rebuilt_) {
     if (freq_built_) built_freq_its_ = freq_its_, last_excess_ = 0;
@@ -284,7 +290,7 @@ PetscErrorCode FrequencySweepSolver::set_frequency(double omega, int frequencies
   }
   freq_its_ = 0;
   freq_built_ = freq_rebuilt_ = false;
-  op_.set_frequency(omega);
+  op_.set_shift(rho, omega);
   // the shell operator's values changed: assembling it gives it a new state,
   // which makes PCSetUp refactor (the block ILU's P(ω) is that operator's)
   for (Mat A : {op_.shifted(), stacked_op_})
@@ -292,15 +298,16 @@ PetscErrorCode FrequencySweepSolver::set_frequency(double omega, int frequencies
       PetscCall(MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY));
       PetscCall(MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY));
     }
-  // the imaginary diagonal moves from ω_old V to ω V; the real part is untouched
+  // the diagonal moves from (ρ_old + iω_old) V to (ρ + iω) V: iV times
+  // (ω − ω_old) − i(ρ − ρ_old)
   if (pc_mat_) {
     PetscCall(VecCopy(iV_, r_));
-    PetscCall(VecScale(r_, PetscScalar(omega - pc_mat_omega_)));
+    PetscCall(VecScale(r_, PetscScalar(omega - pc_mat_omega_, -(rho - pc_mat_rho_))));
     PetscCall(MatDiagonalSet(pc_mat_, r_, ADD_VALUES));
-    pc_mat_omega_ = omega;
+    pc_mat_omega_ = omega, pc_mat_rho_ = rho;
   }
   new_frequency_ = true;
-  omega_ = omega;
+  omega_ = omega, rho_ = rho;
   if (opt_.policy != ReusePolicy::Sweep) stale_ = true;
   // look-ahead: renew a degrading PC before the frequencies still to come
   if (opt_.policy == ReusePolicy::Sweep && !stale_ && opt_.rebuild_iterations == 0 && frequencies_left > 0 &&
@@ -322,7 +329,7 @@ PetscErrorCode FrequencySweepSolver::solve(Vec b, Vec x, SolveStats *s) {
   *s = SolveStats{};
   PetscCall(VecNorm(b, NORM_2, &nb));
   PetscCall(PetscLogEventBegin(ev_guess_, 0, 0, 0, 0));
-  PetscCall(guess_.guess(omega_, b, x, &s->guess_residual));
+  PetscCall(guess_.guess(omega_, b, x, &s->guess_residual, rho_));
   PetscCall(PetscLogEventEnd(ev_guess_, 0, 0, 0, 0));
   auto true_residual = [&](double *res) -> PetscErrorCode {
     PetscReal nr;
@@ -380,7 +387,7 @@ PetscErrorCode FrequencySweepSolver::solve_stacked(int m, const Vec *b, Vec *x, 
     s[r] = SolveStats{};
     PetscCall(VecNorm(b[r], NORM_2, &nb[r]));
     PetscCall(PetscLogEventBegin(ev_guess_, 0, 0, 0, 0));
-    PetscCall(guess_.guess(omega_, b[r], x[r], &s[r].guess_residual));
+    PetscCall(guess_.guess(omega_, b[r], x[r], &s[r].guess_residual, rho_));
     PetscCall(PetscLogEventEnd(ev_guess_, 0, 0, 0, 0));
     const PetscReal scale = nb[r] > 0 ? 1.0 / nb[r] : 1.0;
     const PetscScalar *bb, *xx;
@@ -455,12 +462,12 @@ PetscErrorCode FrequencySweepSolver::iterate(KSP ksp, Mat A, Mat P, Vec b, Vec x
       s->seconds_pc += seconds_setup_;
       s->preconditioner_built = true;
       stale_ = false;
-      pc_omega_ = omega_;
+      pc_omega_ = omega_, pc_rho_ = rho_;
       if (attempt == 0 && freq_its_ == 0) freq_built_ = true;
       else freq_rebuilt_ = true;
     }
     // a PC from another frequency gets a bounded number of iterations
-    const bool reused = pc_omega_ != omega_;
+    const bool reused = pc_omega_ != omega_ || pc_rho_ != rho_;
     PetscCall(KSPSetTolerances(ksp, rtol, abstol, dtol, reused ? reuse_limit() : max_its_));
     PetscCall(KSPSetInitialGuessNonzero(ksp, nonzero ? PETSC_TRUE : PETSC_FALSE));
     double t0 = MPI_Wtime();

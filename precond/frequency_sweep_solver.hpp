@@ -119,6 +119,10 @@ public:
   // frequencies_left: the frequencies still to come in the sweep, this one
   // included (0: unknown, no look-ahead)
   PetscErrorCode set_frequency(double omega, int frequencies_left = 0);
+  // A(s) = ∂R/∂q + sV at a complex Laplace variable s = rho + i omega (the
+  // flutter eigenproblem, solvers/lfd_laplace.hpp); the reuse policy treats
+  // a change of s as a change of frequency. set_frequency is rho = 0.
+  PetscErrorCode set_shift(double rho, double omega, int frequencies_left = 0);
   PetscErrorCode solve(Vec b, Vec x, SolveStats *stats);
   // The m modes of the frequency, A(ω) x_r = b_r. With sdeu's block ILU they
   // are stacked into one system of m·n unknowns (each right-hand side scaled
@@ -146,12 +150,13 @@ private:
   BlockIlu bilu_;
   Mat pc_mat_ = nullptr;           // assembled preconditioning matrix (PETSc PCs), + iω V on its diagonal
   Mat pc_matrix() const { return pc_mat_ ? pc_mat_ : op_.shifted(); }
-  double pc_mat_omega_ = 0.0;      // the ω now in pc_mat_'s diagonal
+  double pc_mat_omega_ = 0.0, pc_mat_rho_ = 0.0; // the shift ρ + iω now in pc_mat_'s diagonal
   Vec iV_ = nullptr, r_ = nullptr; // i·V on the diagonal; residual work vector
   KSP ksp_ = nullptr;
   SweepSolverOptions opt_;
   bool stale_ = true, new_frequency_ = true;
   double omega_ = 0.0, pc_omega_ = -1.0; // current frequency, and the one the PC was built at
+  double rho_ = 0.0, pc_rho_ = 0.0;      // the real parts of those shifts (0 at real frequencies)
   PetscInt max_its_ = 0; // the KSP's own limit (from options)
   // last solve with a PC built at its own frequency: iterations, seconds per
   // iteration; and the last PC set-up time (for the break-even count)

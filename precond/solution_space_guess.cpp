@@ -49,7 +49,7 @@ PetscErrorCode SolutionSpaceGuess::append_column(std::size_t j) {
   PetscFunctionBeginUser;
   Vec w = W_[j];
   PetscCall(VecPointwiseMult(w, iV_, X_[j]));
-  PetscCall(VecAYPX(w, PetscScalar(qr_omega_), JX_[j]));
+  PetscCall(VecAYPX(w, PetscScalar(qr_omega_, -qr_rho_), JX_[j])); // iV (ω − iρ) = (ρ + iω) V
   PetscReal n0, nj;
   PetscCall(VecNorm(w, NORM_2, &n0));
   const int k = int(Q_.size());
@@ -71,7 +71,7 @@ PetscErrorCode SolutionSpaceGuess::append_column(std::size_t j) {
 
 // The QR of A(ω)X afresh, the basis first trimmed to `capacity` (the oldest
 // solutions dropped).
-PetscErrorCode SolutionSpaceGuess::factor(double omega) {
+PetscErrorCode SolutionSpaceGuess::factor(double omega, double rho) {
   PetscFunctionBeginUser;
   while (int(X_.size()) > capacity_) {
     PetscCall(VecDestroy(&X_.front()));
@@ -80,18 +80,18 @@ PetscErrorCode SolutionSpaceGuess::factor(double omega) {
     X_.erase(X_.begin()), JX_.erase(JX_.begin()), W_.pop_back();
   }
   Q_.clear(), Xq_.clear(), R_.clear();
-  qr_omega_ = omega;
+  qr_omega_ = omega, qr_rho_ = rho;
   for (std::size_t j = 0; j < X_.size(); ++j) PetscCall(append_column(j));
   qr_valid_ = true;
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SolutionSpaceGuess::guess(double omega, Vec b, Vec x, double *relative_residual) {
+PetscErrorCode SolutionSpaceGuess::guess(double omega, Vec b, Vec x, double *relative_residual, double rho) {
   PetscFunctionBeginUser;
   PetscCall(VecSet(x, 0.0));
   *relative_residual = 1.0;
   if (X_.empty()) PetscFunctionReturn(0);
-  if (!qr_valid_ || omega != qr_omega_) PetscCall(factor(omega));
+  if (!qr_valid_ || omega != qr_omega_ || rho != qr_rho_) PetscCall(factor(omega, rho));
   const int k = int(Q_.size());
   if (k == 0) PetscFunctionReturn(0);
 

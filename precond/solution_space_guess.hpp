@@ -46,7 +46,9 @@ public:
 
   // x = X y as above (x = 0 when nothing is stored); *relative_residual =
   // ‖b − A(ω) x‖/‖b‖ of that guess.
-  PetscErrorCode guess(double omega, Vec b, Vec x, double *relative_residual);
+  // At a complex shift rho + iω (A = J + (rho + iω)V) the images are
+  // J x_s + (rho + iω) V x_s, as cheap.
+  PetscErrorCode guess(double omega, Vec b, Vec x, double *relative_residual, double rho = 0.0);
 
   // Keeps x (and J x); the oldest solution is dropped when full.
   PetscErrorCode add(Vec x);
@@ -59,10 +61,10 @@ private:
   // the QR of A(ω)X at qr_omega_: orthonormal columns Q (some of W_), their
   // solutions, R column by column
   bool qr_valid_ = false;
-  double qr_omega_ = 0.0;
+  double qr_omega_ = 0.0, qr_rho_ = 0.0;
   std::vector<Vec> Q_, Xq_;
   std::vector<std::vector<PetscScalar>> R_;
-  PetscErrorCode factor(double omega);
+  PetscErrorCode factor(double omega, double rho);
   PetscErrorCode append_column(std::size_t j); // column j of X_ onto the QR
 };
 

@@ -14,6 +14,7 @@
 #include "jacobian/shifted_operator.hpp"
 #include "mesh/grid_factory.hpp"
 #include "petsc_test_main.hpp"
+#include "solvers/lfd_laplace.hpp"
 #include "solvers/lfd_solver.hpp"
 #include "solvers/steady_solver.hpp"
 
@@ -397,4 +398,40 @@ TEST(Lfd, PreconditioningMatricesGiveTheSameAnswers) {
       EXPECT_LT(rel(all[p][k].CM, all[0][k].CM), 1e-8) << "matrix " << p << " solve " << k;
       EXPECT_LT(all[p][k].true_residual, 10 * o.solver.rtol);
     }
+}
+
+// The lfd operator at a complex Laplace variable (solvers/lfd_laplace.hpp):
+// on the imaginary axis, κ = i k, it is the lfd GAF at k_red = k; off it, ∂Q/∂κ
+// from the extra solve matches central differences along the real and along
+// the imaginary direction (Q analytic: the real shift ρV, the real part of
+// the motion source and of the grid velocity in the loads are consistent
+// with the imaginary ones the lfd has always used).
+TEST(LfdLaplace, ImaginaryAxisIsTheLfdAndTheDerivativeMatchesFiniteDifferences) {
+  const Case c = parabolic_case(0.4);
+  LfdOptions o = tight_options();
+  o.k_red = {0.5};
+  o.modes = {"plunge", "pitch"};
+  o.pitch_axis = 0.4;
+  const auto r = run(c, o);
+  ASSERT_EQ(r.size(), 2u);
+  LaplaceGaf<2> g;
+  ASSERT_EQ(g.setup(PETSC_COMM_WORLD, c.p, c.q, o), 0);
+  Eigen::MatrixXcd Q, dQ, Qp, Qm, unused;
+  ASSERT_EQ(g.evaluate(cplx(0.0, 0.5), &Q, nullptr), 0);
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 2; ++i)
+      EXPECT_LT(std::abs(Q(i, j) - r[j].generalized_force[i]), 1e-9 * (1.0 + Q.norm())) << i << "," << j;
+  const cplx k0(-0.15, 0.5);
+  ASSERT_EQ(g.evaluate(k0, &Q, &dQ), 0);
+  for (const cplx h : {cplx(1e-4, 0.0), cplx(0.0, 1e-4)}) {
+    ASSERT_EQ(g.evaluate(k0 + h, &Qp, nullptr), 0);
+    ASSERT_EQ(g.evaluate(k0 - h, &Qm, nullptr), 0);
+    const Eigen::MatrixXcd fd = (Qp - Qm) / (2.0 * h);
+    std::printf("dQ/dkappa %.6e, central difference along %s: relative difference %.2e\n", dQ.norm(),
+                h.real() != 0 ? "Re" : "Im", (fd - dQ).norm() / dQ.norm());
+    EXPECT_LT((fd - dQ).norm(), 1e-6 * dQ.norm());
+  }
+  // Q really varies with the real part of κ (the check above is not vacuous)
+  ASSERT_EQ(g.evaluate(cplx(0.0, 0.5), &Qp, nullptr), 0);
+  EXPECT_GT((Q - Qp).norm(), 1e-2 * Q.norm());
 }

@@ -14,6 +14,7 @@
 #include <cmath>
 
 #include "physics/theodorsen.hpp"
+#include "solvers/flutter_schur.hpp"
 #include "solvers/flutter_solver.hpp"
 
 using namespace sdeu;
@@ -197,4 +198,108 @@ TEST(Flutter, DivergenceIsReportedApartFromFlutter) {
   const FlutterResult r = flutter_of(s, g, FlutterMethod::PK);
   EXPECT_NEAR(r.divergence_speed_index, vd, 1e-10);
   for (const auto &f : r.flutter) EXPECT_GT(f.frequency_ratio, 1e-3) << "a static root reported as flutter";
+}
+
+// ---- the Schur-complement eigenproblem (solvers/flutter_schur.hpp) ----
+// Aerodynamics analytic in the Laplace variable: Theodorsen's loads with
+// ik -> sb = kappa/2 (semichord), k^2 -> -sb^2, and R. T. Jones's
+// approximation C(sb) = 1 - 0.165 sb/(sb + 0.0455) - 0.335 sb/(sb + 0.3)
+// (Bisplinghoff, Ashley & Halfman 1955, Eq. 5-324), a rational function, so
+// S(p) is defined off the imaginary axis. On the imaginary axis the same
+// model is tabulated for p-k.
+namespace {
+
+Matrix2c jones_gaf(cplx kappa, double pitch_axis) {
+  const double pi = M_PI, a = 2.0 * pitch_axis - 1.0;
+  const cplx sb = 0.5 * kappa;
+  const cplx c = 1.0 - 0.165 * sb / (sb + 0.0455) - 0.335 * sb / (sb + 0.3);
+  const cplx circ = 1.0 + sb * (0.5 - a);
+  Matrix2c q;
+  q << -2.0 * pi * sb * sb - 4.0 * pi * sb * c, pi * sb - pi * a * sb * sb + 2.0 * pi * c * circ,
+      -pi * a * sb * sb - 2.0 * pi * sb * (a + 0.5) * c,
+      -0.5 * pi * (0.5 - a) * sb - 0.5 * pi * (0.125 + a * a) * sb * sb + pi * (a + 0.5) * c * circ;
+  return q;
+}
+
+GafTable jones_table(double pitch_axis, double dk, double k_max = 3.0) {
+  std::vector<double> ks;
+  std::vector<Matrix2c> qs;
+  for (int i = 0; i * dk <= k_max + 1e-12; ++i) ks.push_back(i * dk), qs.push_back(jones_gaf(cplx(0.0, i * dk), pitch_axis));
+  return GafTable(ks, qs);
+}
+
+SchurModel jones_model(const TypicalSection &s, int *calls = nullptr) {
+  SchurModel m;
+  m.mass = s.mass(), m.stiffness = s.stiffness(), m.mu = s.mu;
+  const double xp = s.pitch_axis();
+  m.aero = [xp, calls](cplx kappa, Eigen::MatrixXcd *A, Eigen::MatrixXcd *dA) {
+    if (calls) ++*calls;
+    *A = section_aero_matrix(jones_gaf(kappa, xp));
+    const cplx h = 1e-5; // central difference of an analytic function: error ~h^2 |A'''|
+    *dA = section_aero_matrix((jones_gaf(kappa + h, xp) - jones_gaf(kappa - h, xp)) / (2.0 * h));
+  };
+  return m;
+}
+
+} // namespace
+
+TEST(FlutterSchur, ZeroAerodynamicsGivesTheStructuralFrequencies) {
+  const TypicalSection s = hp_section();
+  SchurModel m = jones_model(s);
+  m.aero = [](cplx, Eigen::MatrixXcd *A, Eigen::MatrixXcd *dA) { *A = Eigen::MatrixXcd::Zero(2, 2), *dA = *A; };
+  const auto w = structural_frequencies(s);
+  for (int b = 0; b < 2; ++b) {
+    const SchurEigen e = schur_eigenvalue(m, 1.0, cplx(0.01, 1.05 * w[b]), {}, SchurOptions{});
+    EXPECT_NEAR(e.p.real(), 0.0, 1e-12);
+    EXPECT_NEAR(e.p.imag(), w[b], 1e-12);
+  }
+}
+
+TEST(FlutterSchur, DerivativeOfTheEigenvalueMatchesFiniteDifferences) {
+  const TypicalSection s = hp_section();
+  const SchurModel m = jones_model(s);
+  const double u = 1.8, h = 1e-5;
+  const SchurEigen e = schur_eigenvalue(m, u, cplx(0.0, 0.6), {}, SchurOptions{});
+  const cplx fd = (schur_eigenvalue(m, u + h, e.p, e.x, SchurOptions{}).p - schur_eigenvalue(m, u - h, e.p, e.x, SchurOptions{}).p) / (2.0 * h);
+  EXPECT_NEAR(std::abs(e.dp_du - fd) / std::abs(fd), 0.0, 1e-6);
+  // S(p) x = 0 with x != 0 at the converged p: det S vanishes
+  Eigen::MatrixXcd A, dA;
+  m.aero(2.0 * e.p / u, &A, &dA);
+  const Eigen::MatrixXcd S = e.p * e.p * m.mass + m.stiffness - u * u / (2.0 * M_PI * s.mu) * A;
+  EXPECT_LT(std::abs(S.determinant()), 1e-10);
+  EXPECT_LE(e.iterations, 8); // quadratic convergence from p-k's neighbourhood
+}
+
+TEST(FlutterSchur, AgreesWithPkAndTheGapIsTheKInterpolationError) {
+  const TypicalSection s = hp_section();
+  int calls = 0;
+  const SchurModel m = jones_model(s, &calls);
+  double gap_before = 1e300;
+  SchurFlutter f;
+  for (double dk : {0.3, 0.15, 0.075}) {
+    const FlutterResult pk = flutter_of(s, jones_table(s.pitch_axis(), dk), FlutterMethod::PK);
+    ASSERT_FALSE(pk.flutter.empty());
+    const FlutterPoint &a = pk.flutter.front();
+    calls = 0;
+    f = schur_flutter_point(m, a.reduced_speed, cplx(0.0, a.frequency_ratio), SchurOptions{});
+    const double gap = std::abs(a.reduced_speed / f.reduced_speed - 1.0);
+    std::printf("k spacing %.2f: p-k U_f %.6f w_f %.6f, schur U_f %.6f w_f %.6f (%d speed its, %d evaluations), "
+                "gap %.2e\n", dk, a.reduced_speed, a.frequency_ratio, f.reduced_speed, f.frequency_ratio,
+                f.speed_iterations, calls, gap);
+    EXPECT_LT(gap, 5e-3); // the bound
+    EXPECT_NEAR(a.frequency_ratio / f.frequency_ratio, 1.0, 5e-3);
+    // the p-k error is the spline's (O(dk^4) for a smooth function): it falls
+    // at least 4x with each halving of dk, down to p-k's own bisection
+    // tolerance in speed (FlutterOptions::speed_tol, 1e-6)
+    EXPECT_LT(gap, std::max(0.25 * gap_before, 2e-6));
+    gap_before = gap;
+  }
+  // the damping crossing itself, located to 1e-4 in speed: Re p < 0 just
+  // below, > 0 just above
+  const SchurEigen lo = schur_eigenvalue(m, f.reduced_speed * (1.0 - 1e-4), f.p, {}, SchurOptions{});
+  const SchurEigen hi = schur_eigenvalue(m, f.reduced_speed * (1.0 + 1e-4), f.p, {}, SchurOptions{});
+  EXPECT_LT(lo.p.real(), 0.0);
+  EXPECT_GT(hi.p.real(), 0.0);
+  EXPECT_NEAR(f.p.real(), 0.0, 1e-9);
+  EXPECT_NEAR(f.k_red, 2.0 * f.frequency_ratio / f.reduced_speed, 1e-12);
 }

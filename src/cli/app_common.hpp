@@ -43,6 +43,10 @@ PetscErrorCode read_matching_state(const AppContext &ctx, const Grid &grid, cons
 // is missing (lfd and unsteady; -lfd_steady_command false: an error instead).
 PetscErrorCode ensure_steady_state(const AppContext &ctx);
 PetscErrorCode write_json(const AppContext &ctx, const std::string &file, const Json &j);
+// The -lfd_ options (app_lfd.cpp, complex build): sdeu lfd and the Schur
+// stage of sdeu flutter (flutter_schur_stage.hpp)
+struct LfdOptions;
+PetscErrorCode read_lfd_options(LfdOptions *o, bool quiet);
 Json grid_summary(const Grid &grid);
 
 } // namespace sdeu

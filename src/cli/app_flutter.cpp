@@ -10,6 +10,9 @@
 //      k_f is refined (two more k at its thirds, another lfd sweep) and the
 //      solution repeated on the merged list, until V_f changes by less than
 //      -flutter_refine_tol (at most 3 passes);
+//   3. with -flutter_method schur, each p-k point refined on the coupled
+//      aeroelastic eigenproblem (cli/flutter_schur_stage.hpp, no refinement
+//      of the table in step 2);
 // then flutter.json, summary.txt and the figures (scripts/plot_flutter.py).
 // A Mach number whose steady or lfd solve fails is reported and skipped.
 #include <sys/stat.h>
@@ -25,6 +28,7 @@
 #include <sstream>
 
 #include "cli/app_common.hpp"
+#include "cli/flutter_schur_stage.hpp"
 #include "cli/options.hpp"
 #include "physics/theodorsen.hpp"
 #include "solvers/flutter_report.hpp"
@@ -59,7 +63,7 @@ PetscErrorCode read_flutter_options(FlutterCase *c) {
   PetscCheck(damping.empty() || damping.size() == 2, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
              "option -flutter_damping takes g_h,g_alpha (got %zu values)", damping.size());
   if (damping.size() == 2) s.g_h = damping[0], s.g_alpha = damping[1];
-  PetscCall(opt::get_choice("-flutter_method", {"pk", "k"}, &c->method));
+  PetscCall(opt::get_choice("-flutter_method", {"pk", "k", "schur"}, &c->method));
   PetscCall(opt::get_choice("-flutter_aero", {"sdeu", "theodorsen"}, &c->aero));
   c->solve.method = c->method == "k" ? FlutterMethod::K : FlutterMethod::PK;
   c->solve.speed_min = 0.05, c->solve.speed_max = 2.0, c->solve.speeds = 400;
@@ -74,7 +78,8 @@ PetscErrorCode read_flutter_options(FlutterCase *c) {
   PetscCall(opt::get_real_list("-flutter_mach", &c->machs, 0.0, 10.0));
   for (double m : c->machs) PetscCheck(m > 0, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "option -flutter_mach: Mach %g is not > 0", m);
   c->k_red = kDefaultK;
-  c->refine = !opt::has("-flutter_k_red");
+  // schur needs the table only for its starting points: no refinement
+  c->refine = !opt::has("-flutter_k_red") && c->method != "schur";
   PetscCall(opt::get_real_list("-flutter_k_red", &c->k_red, 0.0, 50.0));
   PetscCheck(c->k_red.size() >= 2, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
              "option -flutter_k_red: at least 2 reduced frequencies are needed for the spline (got %zu)", c->k_red.size());
@@ -211,6 +216,13 @@ PetscErrorCode flutter_at_mach(AppContext &ctx, const FlutterCase &c, double mac
     out->k_red.insert(out->k_red.end(), extra.begin(), extra.end());
     out->refinement_passes = pass + 1;
     if (out->result.flutter.empty() || std::abs(out->result.flutter.front().speed_index - vf) < c.refine_tol * vf) break;
+  }
+  // schur: each p-k point refined on the coupled eigenproblem, the lfd
+  // operator at complex Laplace variables (no k table)
+  if (c.method == "schur" && !out->result.flutter.empty()) {
+    PetscCall(set_stage_options(ctx, common, base, &so));
+    PetscCall(schur_flutter_stage(ctx, c.section, out));
+    out->result.method = "schur";
   }
   out->seconds_total = std::chrono::duration<double>(clock::now() - t0).count();
   PetscFunctionReturn(0);

@@ -20,8 +20,7 @@
 
 namespace sdeu {
 
-namespace {
-
+// declared in app_common.hpp: the Schur stage of sdeu flutter reads them too
 PetscErrorCode read_lfd_options(LfdOptions *o, bool quiet) {
   std::string deformation = "blend", limiter = "linearized", reuse = "sweep";
   PetscFunctionBeginUser;
@@ -55,6 +54,7 @@ PetscErrorCode read_lfd_options(LfdOptions *o, bool quiet) {
   PetscFunctionReturn(0);
 }
 
+namespace {
 
 Json complex_json(cplx z) { return Json::pair(z.real(), z.imag()); }
 

@@ -100,7 +100,10 @@ const std::vector<OptionInfo> &option_table() {
       {"-flutter_mu", "MU", "20", "mass ratio m / (pi rho b^2)", kCmdFlutter},
       {"-flutter_damping", "GH,GA", "0,0", "structural damping g_h, g_alpha", kCmdFlutter},
       {"-flutter_aero", "sdeu|theodorsen", "sdeu", "GAFs from sdeu's lfd, or Theodorsen's incompressible ones (the reference; no flow solve)", kCmdFlutter},
-      {"-flutter_method", "pk|k", "pk", "p-k iteration to matched k, or k (V-g) with the damping crossing", kCmdFlutter},
+      {"-flutter_method", "pk|k|schur", "pk",
+       "p-k iteration to matched k, k (V-g) with the damping crossing, or schur: the p-k point refined on the coupled "
+       "eigenproblem with the lfd operator at complex s",
+       kCmdFlutter},
       {"-flutter_mach", "M1,M2,...", "-mach", "Mach numbers of the flutter boundary", kCmdFlutter},
       {"-flutter_k_red", "K1,K2,...", "0,0.025,...,3", "reduced frequencies of the GAFs (given: no refinement)", kCmdFlutter},
       {"-flutter_refine", "", "true", "add two k_red at the thirds of the interval holding k_f and solve again (repeated, -flutter_refine_tol)", kCmdFlutter},

@@ -70,6 +70,21 @@ Json flutter_json(const std::string &case_name, const TypicalSection &s, const s
     }
     e["branches"] = br;
     e["refinement_passes"] = m.refinement_passes;
+    if (!m.schur.empty()) { // the coupled eigenproblem's iterations, from the p-k points
+      Json sc = Json::array();
+      for (const auto &r : m.schur) {
+        Json js = Json::object();
+        js["pk_start"] = point_json(m.mach, r.start);
+        js["speed_iterations"] = r.speed_iterations;
+        js["eigen_iterations"] = r.eigen_iterations;
+        js["aero_evaluations"] = r.aero_evaluations;
+        js["linear_solves"] = r.solves;
+        js["krylov_iterations"] = r.krylov_iterations;
+        js["seconds"] = r.seconds;
+        sc.push(js);
+      }
+      e["schur"] = sc;
+    }
     e["seconds_flow"] = m.seconds_lfd;
     e["seconds_total"] = m.seconds_total;
     list.push(e);

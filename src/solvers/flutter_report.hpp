@@ -12,6 +12,14 @@
 
 namespace sdeu {
 
+// -flutter_method schur: one flutter point found from the coupled
+// eigenproblem (flutter_schur.hpp), started from the p-k point on the table
+struct SchurRefinement {
+  FlutterPoint start;    // the p-k point it started from
+  int speed_iterations = 0, eigen_iterations = 0, aero_evaluations = 0, solves = 0, krylov_iterations = 0;
+  double seconds = 0;
+};
+
 struct FlutterMachResult {
   double mach = 0;
   std::string status = "ok"; // or what failed
@@ -20,6 +28,7 @@ struct FlutterMachResult {
   double speed_index_before_refinement = -1; // V_f before the last refinement pass (< 0: none)
   int refinement_passes = 0;
   double seconds_lfd = 0, seconds_total = 0;
+  std::vector<SchurRefinement> schur; // -flutter_method schur: per flutter point
 };
 
 Json flutter_json(const std::string &case_name, const TypicalSection &s, const std::string &method,

@@ -7,34 +7,52 @@
 
 namespace sdeu {
 
-template <int D>
-PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vector<double> &qbar, const LfdOptions &o,
-                         bool keep_fields, std::vector<LfdEntry> *out, LfdSummary *summary,
-                         const std::function<PetscErrorCode()> &after_setup) {
-  constexpr int NV = D + 2;
-  const double t_start = MPI_Wtime();
+namespace {
+
+struct LfdEvents {
+  PetscLogEvent source = 0, assembly = 0, setup = 0, loads = 0;
+};
+
+// registered once per process (lfd_loads runs once per solve)
+PetscErrorCode lfd_events(LfdEvents *out) {
+  static LfdEvents events;
+  static bool registered = false;
+  LfdEvents *ev = &events;
   PetscClassId cid;
-  PetscLogEvent ev_source, ev_assembly, ev_setup, ev_loads;
   PetscFunctionBeginUser;
+  *out = events;
+  if (registered) PetscFunctionReturn(0);
+  registered = true;
   PetscCall(PetscClassIdRegister("sdeu lfd", &cid));
-  PetscCall(PetscLogEventRegister("LfdMotionSource", cid, &ev_source));
-  PetscCall(PetscLogEventRegister("LfdJacAssem", cid, &ev_assembly));
-  PetscCall(PetscLogEventRegister("LfdSolverSetUp", cid, &ev_setup));
-  PetscCall(PetscLogEventRegister("LfdLoads", cid, &ev_loads));
+  PetscCall(PetscLogEventRegister("LfdMotionSource", cid, &ev->source));
+  PetscCall(PetscLogEventRegister("LfdJacAssem", cid, &ev->assembly));
+  PetscCall(PetscLogEventRegister("LfdSolverSetUp", cid, &ev->setup));
+  PetscCall(PetscLogEventRegister("LfdLoads", cid, &ev->loads));
+  *out = events;
+  PetscFunctionReturn(0);
+}
+
+} // namespace
+
+template <int D>
+PetscErrorCode setup_lfd_system(MPI_Comm comm, const FlowProblem<D> &p, const std::vector<double> &qbar,
+                                const LfdOptions &o, LfdSystem *sys, LfdSummary *summary,
+                                const std::function<PetscErrorCode()> &after_setup) {
+  constexpr int NV = D + 2;
+  LfdEvents ev;
+  PetscFunctionBeginUser;
+  PetscCall(lfd_events(&ev));
 
   // modes, grid perturbations, motion sources
-  std::vector<MotionMode> modes;
-  std::vector<std::vector<double>> dX;
-  std::vector<MotionSource> source;
-  std::vector<std::array<double, 3>> dref;
+  std::vector<MotionMode> &modes = sys->modes;
   double t0 = MPI_Wtime();
-  PetscCall(PetscLogEventBegin(ev_source, 0, 0, 0, 0));
+  PetscCall(PetscLogEventBegin(ev.source, 0, 0, 0, 0));
   try {
     for (const auto &name : o.modes) modes.push_back(parse_mode(name, p.ref, o.pitch_axis, o.flap_hinge));
     DeformationOptions deformation = o.deformation;
     deformation.decay_radius *= p.ref.chord; // given in c_ref
-    dX = grid_perturbations(p.conn, p.X, modes, deformation);
-    source = motion_sources<D>(p.conn, p.scheme, p.X, qbar, dX);
+    sys->dX = grid_perturbations(p.conn, p.X, modes, deformation);
+    sys->source = motion_sources<D>(p.conn, p.scheme, p.X, qbar, sys->dX);
     for (std::size_t j = 0; j < modes.size(); ++j) {
       // the moment axis moves with the body in rigid-body and flap modes; a
       // surface mode from a file has no body motion to carry it: axis fixed
@@ -42,24 +60,23 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
       ref[up_axis<D>()] = p.axes.reference_up;
       std::array<double, 3> d;
       body_point_displacement(modes[j], D, ref, d.data());
-      dref.push_back(d);
+      sys->dref.push_back(d);
     }
   } catch (const std::exception &e) {
     SETERRQ(comm, PETSC_ERR_USER_INPUT, "%s", e.what());
   }
-  PetscCall(PetscLogEventEnd(ev_source, 0, 0, 0, 0));
+  PetscCall(PetscLogEventEnd(ev.source, 0, 0, 0, 0));
   summary->seconds_source = MPI_Wtime() - t0;
   summary->modes = modes;
-  summary->grid_perturbation = dX;
+  summary->grid_perturbation = sys->dX;
 
   // virtual displacements of the modes at the wall faces and their second
   // variations, for the generalized forces (mesh/mode_kinematics.hpp)
   const auto sp = surface_pressure<D, double>(p.conn, p.scheme, p.geom, p.X.data(), qbar.data(), p.axes.q_inf);
   std::vector<std::size_t> wall_faces;
   for (const auto &pt : sp) wall_faces.push_back(pt.face);
-  GafWeights gaf;
   try {
-    gaf = gaf_weights(p.conn, p.X, modes, wall_faces);
+    sys->gaf = gaf_weights(p.conn, p.X, modes, wall_faces);
   } catch (const std::exception &e) {
     SETERRQ(comm, PETSC_ERR_PLIB, "%s", e.what());
   }
@@ -76,7 +93,7 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
   Scheme<D> scheme = p.scheme;
   scheme.muscl.frozen_limiter = o.frozen_limiter;
   t0 = MPI_Wtime();
-  PetscCall(PetscLogEventBegin(ev_assembly, 0, 0, 0, 0));
+  PetscCall(PetscLogEventBegin(ev.assembly, 0, 0, 0, 0));
   BlockCsr J = flow_matrix_pattern(p.conn, NV);
   assemble_flow_jacobian<D>(p.conn, scheme, p.geom, qbar.data(), J);
 
@@ -103,15 +120,71 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
     for (std::size_t c = 0; c < p.conn.cells; ++c) diag.push_back(rad[c] / o.pseudo_cfl);
   }
   summary->seconds_assembly = MPI_Wtime() - t0;
-  PetscCall(PetscLogEventEnd(ev_assembly, 0, 0, 0, 0));
-  FrequencySweepSolver solver;
-  PetscCall(PetscLogEventBegin(ev_setup, 0, 0, 0, 0));
-  PetscCall(solver.setup(comm, std::move(J), std::move(J1), diag, p.geom.volume, o.solver, o.pseudo_time,
-                         std::move(lump), vortex_coupling<D>(p.conn, scheme, p.geom, qbar.data())));
-  PetscCall(PetscLogEventEnd(ev_setup, 0, 0, 0, 0));
-  summary->solver = pc_label + solver.description();
+  PetscCall(PetscLogEventEnd(ev.assembly, 0, 0, 0, 0));
+  PetscCall(PetscLogEventBegin(ev.setup, 0, 0, 0, 0));
+  PetscCall(sys->solver.setup(comm, std::move(J), std::move(J1), diag, p.geom.volume, o.solver, o.pseudo_time,
+                              std::move(lump), vortex_coupling<D>(p.conn, scheme, p.geom, qbar.data())));
+  PetscCall(PetscLogEventEnd(ev.setup, 0, 0, 0, 0));
+  summary->solver = pc_label + sys->solver.description();
   if (after_setup) PetscCall(after_setup());
-  const std::size_t nm = modes.size();
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode lfd_right_hand_side(const LfdSystem &sys, std::size_t j, double rho, double omega, Vec b) {
+  const MotionSource &S = sys.source.at(j);
+  PetscScalar *bb;
+  PetscFunctionBeginUser;
+  PetscCall(VecGetArray(b, &bb));
+  const PetscScalar s(rho, omega);
+  for (std::size_t i = 0; i < S.dR_dx.size(); ++i) bb[i] = -(S.dR_dx[i] + s * (S.dR_dxdot[i] + S.dV_q[i]));
+  PetscCall(VecRestoreArray(b, &bb));
+  PetscFunctionReturn(0);
+}
+
+template <int D>
+PetscErrorCode lfd_loads(const FlowProblem<D> &p, const std::vector<double> &qbar, const LfdSystem &sys,
+                         std::size_t j, double rho, double omega, Vec x, LfdEntry *e) {
+  LfdEvents ev;
+  const PetscScalar *xx;
+  PetscFunctionBeginUser;
+  PetscCall(lfd_events(&ev));
+  std::vector<double> re(qbar.size()), im(qbar.size()), wx(p.X.size()), rx;
+  PetscCall(VecGetArrayRead(x, &xx));
+  for (std::size_t i = 0; i < qbar.size(); ++i) re[i] = PetscRealPart(xx[i]), im[i] = PetscImaginaryPart(xx[i]);
+  PetscCall(VecRestoreArrayRead(x, &xx));
+  // L̃ = [∂L/∂q Re q̃ + ∂L/∂x x̃ + ρ ∂L/∂ẋ x̃] + i[∂L/∂q Im q̃ + ω ∂L/∂ẋ x̃]; the
+  // moment reference point and the virtual displacements move with x̃, in phase
+  PetscCall(PetscLogEventBegin(ev.loads, 0, 0, 0, 0));
+  const std::vector<double> &dX = sys.dX.at(j);
+  for (std::size_t i = 0; i < wx.size(); ++i) wx[i] = omega * dX[i];
+  if (rho != 0.0)
+    for (double v : dX) rx.push_back(rho * v);
+  const auto t_re = load_tangent<D>(p.conn, p.scheme, p.axes, p.X, qbar, &re, &dX, rx.empty() ? nullptr : &rx,
+                                    sys.gaf.h, sys.dref[j].data(), &sys.gaf.H[j]);
+  const auto t_im = load_tangent<D>(p.conn, p.scheme, p.axes, p.X, qbar, &im, nullptr, &wx, sys.gaf.h);
+  PetscCall(PetscLogEventEnd(ev.loads, 0, 0, 0, 0));
+  e->mode = sys.modes[j].name;
+  e->CL = cplx(t_re.CL, t_im.CL);
+  e->CD = cplx(t_re.CD, t_im.CD);
+  e->CM = cplx(t_re.CM, t_im.CM);
+  e->cp.clear();
+  for (std::size_t f = 0; f < t_re.cp.size(); ++f) e->cp.push_back(cplx(t_re.cp[f], t_im.cp[f]));
+  e->generalized_force.clear();
+  for (std::size_t i = 0; i < t_re.generalized_force.size(); ++i)
+    e->generalized_force.push_back(cplx(t_re.generalized_force[i], t_im.generalized_force[i]));
+  PetscFunctionReturn(0);
+}
+
+template <int D>
+PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vector<double> &qbar, const LfdOptions &o,
+                         bool keep_fields, std::vector<LfdEntry> *out, LfdSummary *summary,
+                         const std::function<PetscErrorCode()> &after_setup) {
+  const double t_start = MPI_Wtime();
+  LfdSystem sys;
+  PetscFunctionBeginUser;
+  PetscCall(setup_lfd_system<D>(comm, p, qbar, o, &sys, summary, after_setup));
+  FrequencySweepSolver &solver = sys.solver;
+  const std::size_t nm = sys.modes.size();
   std::vector<Vec> x(nm), b(nm);
   for (std::size_t j = 0; j < nm; ++j) PetscCall(solver.create_vectors(&x[j], &b[j]));
 
@@ -120,7 +193,6 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
                           "CM (re, im)", "its", "guess", "residual", "sec", "left"));
   const std::size_t total_solves = o.k_red.size() * nm;
   const double t_solves = MPI_Wtime();
-  std::vector<double> re(qbar.size()), im(qbar.size()), wx(p.X.size());
   std::vector<SolveStats> st(nm);
   for (std::size_t ik = 0; ik < o.k_red.size(); ++ik) {
     const double k = o.k_red[ik];
@@ -128,41 +200,20 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
     PetscCall(solver.set_frequency(omega, int(o.k_red.size() - ik)));
     // the right-hand sides of all modes, then their solves (one preconditioner)
     const double t_freq = MPI_Wtime();
-    for (std::size_t j = 0; j < nm; ++j) {
-      const MotionSource &S = source[j];
-      PetscScalar *bb;
-      PetscCall(VecGetArray(b[j], &bb));
-      for (std::size_t i = 0; i < qbar.size(); ++i)
-        bb[i] = -PetscScalar(S.dR_dx[i], omega * (S.dR_dxdot[i] + S.dV_q[i]));
-      PetscCall(VecRestoreArray(b[j], &bb));
-    }
+    for (std::size_t j = 0; j < nm; ++j) PetscCall(lfd_right_hand_side(sys, j, 0.0, omega, b[j]));
     PetscCall(solver.solve_modes(int(nm), b.data(), x.data(), st.data()));
     const double solve_share = (MPI_Wtime() - t_freq) / double(nm);
     for (std::size_t j = 0; j < nm; ++j) {
       const double tj = MPI_Wtime();
-      const PetscScalar *xx;
-      PetscCall(VecGetArrayRead(x[j], &xx));
-      for (std::size_t i = 0; i < qbar.size(); ++i) re[i] = PetscRealPart(xx[i]), im[i] = PetscImaginaryPart(xx[i]);
       LfdEntry e;
-      if (keep_fields) e.field.assign(xx, xx + qbar.size());
-      PetscCall(VecRestoreArrayRead(x[j], &xx));
-
-      // L̃ = [∂L/∂q Re q̃ + ∂L/∂x x̃] + i[∂L/∂q Im q̃ + ω ∂L/∂ẋ x̃]; the moment
-      // reference point and the virtual displacements move with x̃, in phase
-      PetscCall(PetscLogEventBegin(ev_loads, 0, 0, 0, 0));
-      for (std::size_t i = 0; i < wx.size(); ++i) wx[i] = omega * dX[j][i];
-      const auto t_re = load_tangent<D>(p.conn, p.scheme, p.axes, p.X, qbar, &re, &dX[j], nullptr, gaf.h,
-                                        dref[j].data(), &gaf.H[j]);
-      const auto t_im = load_tangent<D>(p.conn, p.scheme, p.axes, p.X, qbar, &im, nullptr, &wx, gaf.h);
-      PetscCall(PetscLogEventEnd(ev_loads, 0, 0, 0, 0));
-      e.mode = modes[j].name;
+      if (keep_fields) {
+        const PetscScalar *xx;
+        PetscCall(VecGetArrayRead(x[j], &xx));
+        e.field.assign(xx, xx + qbar.size());
+        PetscCall(VecRestoreArrayRead(x[j], &xx));
+      }
+      PetscCall(lfd_loads<D>(p, qbar, sys, j, 0.0, omega, x[j], &e));
       e.k_red = k;
-      e.CL = cplx(t_re.CL, t_im.CL);
-      e.CD = cplx(t_re.CD, t_im.CD);
-      e.CM = cplx(t_re.CM, t_im.CM);
-      for (std::size_t f = 0; f < t_re.cp.size(); ++f) e.cp.push_back(cplx(t_re.cp[f], t_im.cp[f]));
-      for (std::size_t i = 0; i < nm; ++i)
-        e.generalized_force.push_back(cplx(t_re.generalized_force[i], t_im.generalized_force[i]));
       e.linear_iterations = st[j].iterations;
       e.true_residual = st[j].true_residual;
       e.guess_residual = st[j].guess_residual;
@@ -185,6 +236,16 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
   PetscFunctionReturn(0);
 }
 
+template PetscErrorCode setup_lfd_system<2>(MPI_Comm, const FlowProblem<2> &, const std::vector<double> &,
+                                            const LfdOptions &, LfdSystem *, LfdSummary *,
+                                            const std::function<PetscErrorCode()> &);
+template PetscErrorCode setup_lfd_system<3>(MPI_Comm, const FlowProblem<3> &, const std::vector<double> &,
+                                            const LfdOptions &, LfdSystem *, LfdSummary *,
+                                            const std::function<PetscErrorCode()> &);
+template PetscErrorCode lfd_loads<2>(const FlowProblem<2> &, const std::vector<double> &, const LfdSystem &,
+                                     std::size_t, double, double, Vec, LfdEntry *);
+template PetscErrorCode lfd_loads<3>(const FlowProblem<3> &, const std::vector<double> &, const LfdSystem &,
+                                     std::size_t, double, double, Vec, LfdEntry *);
 template PetscErrorCode solve_lfd<2>(MPI_Comm, const FlowProblem<2> &, const std::vector<double> &, const LfdOptions &,
                                      bool, std::vector<LfdEntry> *, LfdSummary *,
                                      const std::function<PetscErrorCode()> &);

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "jacobian/motion_sensitivity.hpp"
+#include "mesh/mode_kinematics.hpp"
 #include "mesh/motion_modes.hpp"
 #include "precond/frequency_sweep_solver.hpp"
 #include "solvers/flow_problem.hpp"
@@ -56,6 +58,37 @@ struct LfdSummary {
   std::vector<MotionMode> modes;
   std::vector<std::vector<double>> grid_perturbation;
 };
+
+// What an lfd solve builds once, before any frequency: the modes, their grid
+// perturbations x̃ and motion sources, the moment reference's motion, the
+// GAF weights at the wall faces, and the solver with ∂R/∂q. solve_lfd sweeps
+// real frequencies with it; the flutter eigenproblem (lfd_laplace.hpp)
+// evaluates it at complex Laplace variables s.
+struct LfdSystem {
+  std::vector<MotionMode> modes;
+  std::vector<std::vector<double>> dX; // x̃ per mode
+  std::vector<MotionSource> source;
+  std::vector<std::array<double, 3>> dref; // moment reference point per unit mode amplitude
+  GafWeights gaf;
+  FrequencySweepSolver solver;
+};
+
+template <int D>
+PetscErrorCode setup_lfd_system(MPI_Comm comm, const FlowProblem<D> &p, const std::vector<double> &qbar,
+                                const LfdOptions &o, LfdSystem *sys, LfdSummary *summary,
+                                const std::function<PetscErrorCode()> &after_setup = {});
+
+// The right-hand side of mode j at s = rho + i omega (a real frequency:
+// rho = 0): b = −[∂R/∂x·x̃ + s(∂R/∂ẋ·x̃ + (∂V/∂x·x̃) q̄)].
+PetscErrorCode lfd_right_hand_side(const LfdSystem &sys, std::size_t j, double rho, double omega, Vec b);
+
+// The first-harmonic loads of mode j's solution q̃ = x at s = rho + i omega:
+// L̃ = ∂L/∂q q̃ + ∂L/∂x x̃ + s ∂L/∂ẋ x̃ (+ the mean load's work along the
+// change of the virtual displacements, in phase with x̃). Fills CL, CD, CM,
+// cp and generalized_force of e (Q_ij for i over all modes).
+template <int D>
+PetscErrorCode lfd_loads(const FlowProblem<D> &p, const std::vector<double> &qbar, const LfdSystem &sys,
+                         std::size_t j, double rho, double omega, Vec x, LfdEntry *e);
 
 template <int D>
 PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vector<double> &qbar, const LfdOptions &o,
