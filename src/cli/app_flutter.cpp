@@ -32,6 +32,7 @@
 #include "cli/options.hpp"
 #include "physics/theodorsen.hpp"
 #include "solvers/flutter_report.hpp"
+#include "solvers/flutter_structure_file.hpp"
 
 namespace sdeu {
 
@@ -43,6 +44,8 @@ const std::vector<double> kDefaultK = {0, 0.025, 0.05, 0.075, 0.1, 0.15, 0.2, 0.
 
 struct FlutterCase {
   TypicalSection section;
+  std::string structure_file; // -flutter_structure: a modal model instead of the section
+  FlutterStructure structure; // the section's (N = 2) or the file's
   FlutterOptions solve;
   std::string method = "pk", aero = "sdeu";
   std::vector<double> machs, k_red;
@@ -87,6 +90,14 @@ PetscErrorCode read_flutter_options(FlutterCase *c) {
   PetscCall(opt::get_real("-flutter_refine_tol", &c->refine_tol, 0.0, 1.0, true));
   PetscCall(opt::get_bool("-flutter_plots", &c->plots));
   PetscCall(guarded(PETSC_COMM_WORLD, [&] { check_typical_section(s); }));
+  PetscCall(opt::get_string("-flutter_structure", &c->structure_file));
+  if (c->structure_file.empty()) c->structure = section_structure(s);
+  else {
+    PetscCall(guarded(PETSC_COMM_WORLD, [&] { c->structure = read_flutter_structure(c->structure_file); }));
+    PetscCheck(c->aero == "sdeu", PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
+               "option -flutter_aero theodorsen is for the typical section, not with -flutter_structure %s",
+               c->structure_file.c_str());
+  }
   PetscFunctionReturn(0);
 }
 
@@ -178,9 +189,13 @@ PetscErrorCode flutter_at_mach(AppContext &ctx, const FlutterCase &c, double mac
   char pa[32], mt[32];
   std::snprintf(pa, sizeof pa, "%.10g", c.section.pitch_axis());
   std::snprintf(mt, sizeof mt, "%.10g", mach);
-  const std::vector<std::pair<std::string, std::string>> common = {
-      {"-mach", mt}, {"-pitch_axis", pa}, {"-moment_axis", pa}, {"-lfd_modes", "plunge,pitch"},
-      {"-output_dir", ctx.output_dir}};
+  // the section: plunge and pitch about its elastic axis; a modal model:
+  // its modes, the axes as the case gives them
+  std::string mode_list;
+  for (const auto &m : c.structure.lfd_modes) mode_list += (mode_list.empty() ? "" : ",") + m;
+  std::vector<std::pair<std::string, std::string>> common = {
+      {"-mach", mt}, {"-lfd_modes", mode_list}, {"-output_dir", ctx.output_dir}};
+  if (c.structure_file.empty()) common.insert(common.end(), {{"-pitch_axis", pa}, {"-moment_axis", pa}});
   PetscFunctionBeginUser;
   out->mach = mach;
   out->k_red = c.k_red;
@@ -191,7 +206,8 @@ PetscErrorCode flutter_at_mach(AppContext &ctx, const FlutterCase &c, double mac
   }
   PetscCall(run_lfd(ctx, c.k_red, base, common, &so, &out->seconds_lfd));
   const std::string dir = ctx.output_dir;
-  PetscCall(guarded(ctx.comm, [&] { out->result = solve_flutter(c.section, read_gaf_file(dir + "/lfd_gaf.txt"), c.solve); }));
+  const std::vector<std::string> &modes = c.structure.lfd_modes;
+  PetscCall(guarded(ctx.comm, [&] { out->result = solve_flutter(c.structure, read_gaf_file(dir + "/lfd_gaf.txt", modes), c.solve); }));
   // refinement passes: the k interval holding k_f cut in thirds, until V_f
   // changes by less than -flutter_refine_tol (relative) or after 3 passes
   for (int pass = 0; c.refine && pass < 3 && !out->result.flutter.empty(); ++pass) {
@@ -211,7 +227,7 @@ PetscErrorCode flutter_at_mach(AppContext &ctx, const FlutterCase &c, double mac
     PetscCall(run_lfd(ctx, extra, base, common, &so, &out->seconds_lfd));
     PetscCall(guarded(ctx.comm, [&] {
       merge_gaf_files(dir);
-      out->result = solve_flutter(c.section, read_gaf_file(dir + "/lfd_gaf.txt"), c.solve);
+      out->result = solve_flutter(c.structure, read_gaf_file(dir + "/lfd_gaf.txt", modes), c.solve);
     }));
     out->k_red.insert(out->k_red.end(), extra.begin(), extra.end());
     out->refinement_passes = pass + 1;
@@ -221,7 +237,7 @@ PetscErrorCode flutter_at_mach(AppContext &ctx, const FlutterCase &c, double mac
   // operator at complex Laplace variables (no k table)
   if (c.method == "schur" && !out->result.flutter.empty()) {
     PetscCall(set_stage_options(ctx, common, base, &so));
-    PetscCall(schur_flutter_stage(ctx, c.section, out));
+    PetscCall(schur_flutter_stage(ctx, c.structure, out));
     out->result.method = "schur";
   }
   out->seconds_total = std::chrono::duration<double>(clock::now() - t0).count();
@@ -272,8 +288,11 @@ PetscErrorCode app_flutter(AppContext &ctx) {
   }
   ctx.output_dir = top;
   ctx.argv = user_argv, ctx.argc = user_argc;
-  PetscCall(write_json(ctx, "flutter.json", flutter_json(ctx.case_name, c.section, c.method, results)));
-  const std::string summary = flutter_summary(ctx.case_name, c.section, c.method, results);
+  const bool modal = !c.structure_file.empty();
+  const Json structure = modal ? structure_json(c.structure, c.structure_file) : structure_json(c.section);
+  const std::string text = modal ? structure_text(c.structure, c.structure_file) : structure_text(c.section);
+  PetscCall(write_json(ctx, "flutter.json", flutter_json(ctx.case_name, structure, c.method, results)));
+  const std::string summary = flutter_summary(ctx.case_name, text, c.method, results);
   PetscCall(guarded(ctx.comm, [&] { write_file_atomically(top + "/summary.txt", summary); }));
   if (!ctx.quiet) PetscCall(PetscPrintf(ctx.comm, "\n%s", summary.c_str()));
   if (c.plots) {

@@ -12,7 +12,7 @@ namespace sdeu {
 namespace {
 
 template <int D>
-PetscErrorCode refine(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOptions &o, const TypicalSection &s,
+PetscErrorCode refine(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOptions &o, const FlutterStructure &s,
                       FlutterMachResult *out) {
   FlowProblem<D> p;
   std::vector<double> qbar;
@@ -21,18 +21,18 @@ PetscErrorCode refine(AppContext &ctx, Grid grid, const FlowSpec &flow, const Lf
   PetscCall(guarded(ctx.comm, [&] { p = make_flow_problem<D>(std::move(grid), flow); }));
   PetscCall(read_matching_state(ctx, p.grid, flow, D, p.conn.cells, &qbar));
   PetscCall(gaf.setup(ctx.comm, p, qbar, o));
-  PetscCheck(gaf.modes() == 2 && o.modes[0] == "plunge" && o.modes[1] == "pitch", ctx.comm, PETSC_ERR_PLIB,
-             "schur: the typical section needs the modes plunge,pitch (got %zu modes)", gaf.modes());
+  PetscCheck(o.modes == s.lfd_modes, ctx.comm, PETSC_ERR_PLIB,
+             "schur: %zu lfd modes for %zu structural DOFs, or in another order", o.modes.size(), s.lfd_modes.size());
   // PETSc errors inside the callback become exceptions, caught below
   SchurModel m;
-  m.mass = s.mass(), m.stiffness = s.stiffness(), m.mu = s.mu;
+  m.mass = s.mass, m.stiffness = s.stiffness, m.mu = s.mu;
   m.aero = [&](cplx kappa, Eigen::MatrixXcd *A, Eigen::MatrixXcd *dA) {
     Eigen::MatrixXcd Q, dQ;
     if (gaf.evaluate(kappa, &Q, dA ? &dQ : nullptr))
       throw std::runtime_error("schur: the lfd solve at kappa = " + std::to_string(kappa.real()) + " + " +
                                std::to_string(kappa.imag()) + "i failed");
-    *A = section_aero_matrix(Matrix2c(Q));
-    if (dA) *dA = section_aero_matrix(Matrix2c(dQ));
+    *A = s.aero(Q);
+    if (dA) *dA = s.aero(dQ);
   };
   const double sq = std::sqrt(s.mu);
   for (FlutterPoint &f : out->result.flutter) {
@@ -66,7 +66,7 @@ PetscErrorCode refine(AppContext &ctx, Grid grid, const FlowSpec &flow, const Lf
 
 } // namespace
 
-PetscErrorCode schur_flutter_stage(AppContext &ctx, const TypicalSection &s, FlutterMachResult *out) {
+PetscErrorCode schur_flutter_stage(AppContext &ctx, const FlutterStructure &s, FlutterMachResult *out) {
   Grid grid;
   FlowSpec flow;
   LfdOptions o;

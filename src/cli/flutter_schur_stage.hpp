@@ -14,6 +14,6 @@ namespace sdeu {
 // options database (set by app_flutter) and the steady state in
 // ctx.output_dir; replaces each p-k flutter point of out->result by the
 // Schur one and records the iterations in out->schur.
-PetscErrorCode schur_flutter_stage(AppContext &ctx, const TypicalSection &s, FlutterMachResult *out);
+PetscErrorCode schur_flutter_stage(AppContext &ctx, const FlutterStructure &s, FlutterMachResult *out);
 
 } // namespace sdeu

@@ -100,6 +100,10 @@ const std::vector<OptionInfo> &option_table() {
       {"-flutter_mu", "MU", "20", "mass ratio m / (pi rho b^2)", kCmdFlutter},
       {"-flutter_damping", "GH,GA", "0,0", "structural damping g_h, g_alpha", kCmdFlutter},
       {"-flutter_aero", "sdeu|theodorsen", "sdeu", "GAFs from sdeu's lfd, or Theodorsen's incompressible ones (the reference; no flow solve)", kCmdFlutter},
+      {"-flutter_structure", "FILE", "",
+       "a modal structure (mu; per mode: name, generalized mass, frequency, damping, lfd mode such as file:PATH) "
+       "instead of the typical section (README, Flutter)",
+       kCmdFlutter},
       {"-flutter_method", "pk|k|schur", "pk",
        "p-k iteration to matched k, k (V-g) with the damping crossing, or schur: the p-k point refined on the coupled "
        "eigenproblem with the lfd operator at complex s",

@@ -26,6 +26,16 @@ Matrix2c section_aero_matrix(const Matrix2c &gaf) {
   return a;
 }
 
+FlutterStructure section_structure(const TypicalSection &s) {
+  FlutterStructure f;
+  f.names = {"plunge", "pitch"};
+  f.lfd_modes = {"plunge", "pitch"};
+  f.mass = s.mass(), f.stiffness = s.stiffness();
+  f.aero_scale = Eigen::Vector2d(-1.0, 2.0); // Eq. (2): A = T Q T
+  f.mu = s.mu;
+  return f;
+}
+
 void check_typical_section(const TypicalSection &s) {
   auto bad = [](const std::string &what, double v) {
     throw std::invalid_argument("typical section: " + what + " = " + std::to_string(v));

@@ -37,6 +37,8 @@
 #include <Eigen/Dense>
 
 #include <complex>
+#include <string>
+#include <vector>
 
 namespace sdeu {
 
@@ -62,5 +64,24 @@ Matrix2c section_aero_matrix(const Matrix2c &gaf);
 // Throws std::invalid_argument naming the parameter when the section is not
 // a physical one (mu, r_alpha^2, omega_ratio > 0, positive definite mass).
 void check_typical_section(const TypicalSection &s);
+
+// N structural DOFs in the nondimensional form of Eq. (1),
+//   [p^2 M + K - U_r^2/(2 pi mu) A(k)] x = 0,   A = T Q T,  T = diag(aero_scale),
+// Q sdeu's GAFs of the DOFs' lfd modes. The typical section is the N = 2
+// instance (section_structure: x = (h/b, alpha), T = diag(-1, 2), Eq. (2));
+// a modal model (flutter_structure_file.hpp) has T = 1.
+struct FlutterStructure {
+  std::vector<std::string> names;     // per DOF
+  std::vector<std::string> lfd_modes; // per DOF: its -lfd_modes entry
+  Eigen::MatrixXcd mass, stiffness;   // M, K (with the structural damping)
+  Eigen::VectorXd aero_scale;         // T
+  double mu = 1.0;
+  Eigen::Index dofs() const { return mass.rows(); }
+  Eigen::MatrixXcd aero(const Eigen::MatrixXcd &gaf) const {
+    return aero_scale.asDiagonal() * gaf * aero_scale.asDiagonal();
+  }
+};
+
+FlutterStructure section_structure(const TypicalSection &s);
 
 } // namespace sdeu

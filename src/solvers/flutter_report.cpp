@@ -6,9 +6,7 @@
 
 namespace sdeu {
 
-namespace {
-
-Json section_json(const TypicalSection &s) {
+Json structure_json(const TypicalSection &s) {
   Json j = Json::object();
   j["a"] = s.a;
   j["x_alpha"] = s.x_alpha;
@@ -20,6 +18,47 @@ Json section_json(const TypicalSection &s) {
   j["pitch_axis"] = s.pitch_axis();
   return j;
 }
+
+Json structure_json(const FlutterStructure &s, const std::string &file) {
+  Json j = Json::object(), modes = Json::array();
+  j["file"] = file;
+  j["mu"] = s.mu;
+  const auto w = structural_frequencies(s);
+  for (Eigen::Index i = 0; i < s.dofs(); ++i) {
+    Json m = Json::object();
+    m["name"] = s.names[i];
+    m["lfd_mode"] = s.lfd_modes[i];
+    m["mass"] = s.mass(i, i).real();
+    m["stiffness"] = s.stiffness(i, i).real();
+    m["damping"] = s.stiffness(i, i).imag() / s.stiffness(i, i).real();
+    modes.push(m);
+  }
+  j["modes"] = modes;
+  Json f = Json::array();
+  for (double x : w) f.push(x);
+  j["frequencies_in_vacuum"] = f;
+  return j;
+}
+
+std::string structure_text(const TypicalSection &s) {
+  char line[256];
+  std::snprintf(line, sizeof line, "typical section: a = %g, x_alpha = %g, r_alpha^2 = %g, w_h/w_alpha = %g, mu = %g, g_h = %g, g_alpha = %g\n",
+                s.a, s.x_alpha, s.r_alpha2, s.omega_ratio, s.mu, s.g_h, s.g_alpha);
+  return line;
+}
+
+std::string structure_text(const FlutterStructure &s, const std::string &file) {
+  std::ostringstream os;
+  os << "modal structure " << file << ": mu = " << s.mu << ", " << s.dofs() << " modes (";
+  const auto w = structural_frequencies(s);
+  for (Eigen::Index i = 0; i < s.dofs(); ++i) os << (i ? ", " : "") << s.names[i];
+  os << "), frequencies in vacuum per omega_ref";
+  for (double x : w) os << " " << x;
+  os << "\n";
+  return os.str();
+}
+
+namespace {
 
 Json point_json(double mach, const FlutterPoint &f) {
   Json p = Json::object();
@@ -35,14 +74,14 @@ Json point_json(double mach, const FlutterPoint &f) {
 
 } // namespace
 
-Json flutter_json(const std::string &case_name, const TypicalSection &s, const std::string &method,
+Json flutter_json(const std::string &case_name, const Json &structure, const std::string &method,
                   const std::vector<FlutterMachResult> &machs) {
   Json j = Json::object();
   j["case"] = case_name;
   j["method"] = method;
   j["definitions"] = "speed_index V = U/(b w_alpha sqrt(mu)), reduced_speed U/(b w_alpha), frequency_ratio w/w_alpha, "
                      "k_red = w c/U on the chord c = 2b; damping g = 2 Re(p)/Im(p) (p-k) or the V-g damping (k)";
-  j["structure"] = section_json(s);
+  j["structure"] = structure;
   Json points = Json::array(), list = Json::array();
   for (const auto &m : machs) {
     if (!m.result.flutter.empty()) points.push(point_json(m.mach, m.result.flutter.front()));
@@ -94,14 +133,12 @@ Json flutter_json(const std::string &case_name, const TypicalSection &s, const s
   return j;
 }
 
-std::string flutter_summary(const std::string &case_name, const TypicalSection &s, const std::string &method,
+std::string flutter_summary(const std::string &case_name, const std::string &structure, const std::string &method,
                             const std::vector<FlutterMachResult> &machs) {
   std::ostringstream os;
   char line[256];
   os << "sdeu flutter: " << case_name << ", method " << method << "\n";
-  std::snprintf(line, sizeof line, "typical section: a = %g, x_alpha = %g, r_alpha^2 = %g, w_h/w_alpha = %g, mu = %g, g_h = %g, g_alpha = %g\n",
-                s.a, s.x_alpha, s.r_alpha2, s.omega_ratio, s.mu, s.g_h, s.g_alpha);
-  os << line;
+  os << structure;
   os << "V_f = U_f/(b w_alpha sqrt(mu)); k_f = w c/U on the chord; dV: change of V_f in the last k-list refinement; flow s: the steady and lfd solves\n\n";
   os << "  Mach     V_f   U_f/(b w_a)  w_f/w_a     k_f  branch  V_div        dV  flow s  total s  status\n";
   for (const auto &m : machs) {

@@ -31,9 +31,15 @@ struct FlutterMachResult {
   std::vector<SchurRefinement> schur; // -flutter_method schur: per flutter point
 };
 
-Json flutter_json(const std::string &case_name, const TypicalSection &s, const std::string &method,
+// The structure's entry of flutter.json and its line in summary.txt
+Json structure_json(const TypicalSection &s);
+Json structure_json(const FlutterStructure &s, const std::string &file);
+std::string structure_text(const TypicalSection &s);
+std::string structure_text(const FlutterStructure &s, const std::string &file);
+
+Json flutter_json(const std::string &case_name, const Json &structure, const std::string &method,
                   const std::vector<FlutterMachResult> &machs);
-std::string flutter_summary(const std::string &case_name, const TypicalSection &s, const std::string &method,
+std::string flutter_summary(const std::string &case_name, const std::string &structure, const std::string &method,
                             const std::vector<FlutterMachResult> &machs);
 
 } // namespace sdeu

@@ -55,17 +55,26 @@ struct FlutterResult {
   double divergence_speed_index = -1; // < 0: none in the range
 };
 
-// Frequencies of the section in vacuum, omega / omega_alpha, ascending.
+// Everything below for N structural DOFs (FlutterStructure, flutter_model.hpp;
+// branches numbered from the lowest structural frequency), and for the
+// typical section as its N = 2 instance (section_structure).
+
+// Frequencies in vacuum, omega / omega_ref (omega_alpha), ascending.
+std::vector<double> structural_frequencies(const FlutterStructure &s);
 std::vector<double> structural_frequencies(const TypicalSection &s);
 
+FlutterResult solve_flutter(const FlutterStructure &s, const GafTable &gaf, const FlutterOptions &o);
 FlutterResult solve_flutter(const TypicalSection &s, const GafTable &gaf, const FlutterOptions &o);
 
 // One p-k solution: the eigenvalue p (per omega_alpha) of Eq. (1) at reduced
 // speed u_r matched to its k, starting from p0. Throws when it does not converge.
+std::complex<double> pk_eigenvalue(const FlutterStructure &s, const GafTable &gaf, double u_r, std::complex<double> p0,
+                                   double *k_red = nullptr);
 std::complex<double> pk_eigenvalue(const TypicalSection &s, const GafTable &gaf, double u_r, std::complex<double> p0,
                                    double *k_red = nullptr);
 
 // The least positive divergence speed index (< 0 if none): det(K_s - q Re A(0)) = 0.
+double divergence_speed_index(const FlutterStructure &s, const GafTable &gaf);
 double divergence_speed_index(const TypicalSection &s, const GafTable &gaf);
 
 } // namespace sdeu
