@@ -303,3 +303,21 @@ TEST(FlutterSchur, AgreesWithPkAndTheGapIsTheKInterpolationError) {
   EXPECT_NEAR(f.p.real(), 0.0, 1e-9);
   EXPECT_NEAR(f.k_red, 2.0 * f.frequency_ratio / f.reduced_speed, 1e-12);
 }
+
+// The p-k and k crossings themselves, located to 1e-4 in speed: on the same
+// table, the flutter branch's p-k eigenvalue has Re p < 0 just below the
+// reported speed and > 0 just above (the bisection's tolerance is 1e-6).
+TEST(Flutter, DampingCrossingLocatedTo1e4InSpeed) {
+  const TypicalSection s = hp_section();
+  const GafTable g = theodorsen_table(s.pitch_axis());
+  for (FlutterMethod m : {FlutterMethod::PK, FlutterMethod::K}) {
+    const FlutterResult r = flutter_of(s, g, m);
+    ASSERT_FALSE(r.flutter.empty());
+    const FlutterPoint &f = r.flutter.front();
+    const cplx p0(0.0, f.frequency_ratio);
+    const cplx lo = pk_eigenvalue(s, g, f.reduced_speed * (1.0 - 1e-4), p0), hi = pk_eigenvalue(s, g, f.reduced_speed * (1.0 + 1e-4), p0);
+    EXPECT_LT(lo.real(), 0.0) << (m == FlutterMethod::PK ? "p-k" : "k");
+    EXPECT_GT(hi.real(), 0.0) << (m == FlutterMethod::PK ? "p-k" : "k");
+    EXPECT_NEAR(lo.imag(), f.frequency_ratio, 1e-3);
+  }
+}

@@ -40,9 +40,16 @@ PetscErrorCode refine(AppContext &ctx, Grid grid, const FlowSpec &flow, const Lf
     r.start = f;
     const LaplaceGafStats before = gaf.stats();
     SchurFlutter sf;
-    PetscCall(guarded(ctx.comm, [&] {
+    try {
       sf = schur_flutter_point(m, f.reduced_speed, cplx(0.0, f.frequency_ratio), SchurOptions{});
-    }));
+    } catch (const std::exception &e) { // the p-k point is kept, flagged in flutter.json
+      r.converged = false;
+      r.seconds = gaf.stats().seconds - before.seconds;
+      out->schur.push_back(r);
+      PetscCall(PetscPrintf(ctx.comm, "sdeu flutter: schur from p-k V_f = %.6f failed (%s); the p-k point is kept\n",
+                            f.speed_index, e.what()));
+      continue;
+    }
     f.reduced_speed = sf.reduced_speed, f.speed_index = sf.reduced_speed / sq;
     f.frequency_ratio = sf.frequency_ratio, f.k_red = sf.k_red, f.extrapolated = false;
     r.speed_iterations = sf.speed_iterations, r.eigen_iterations = sf.eigen_iterations;

@@ -114,6 +114,7 @@ Json flutter_json(const std::string &case_name, const Json &structure, const std
       for (const auto &r : m.schur) {
         Json js = Json::object();
         js["pk_start"] = point_json(m.mach, r.start);
+        js["converged"] = r.converged;
         js["speed_iterations"] = r.speed_iterations;
         js["eigen_iterations"] = r.eigen_iterations;
         js["aero_evaluations"] = r.aero_evaluations;

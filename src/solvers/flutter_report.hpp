@@ -16,6 +16,7 @@ namespace sdeu {
 // eigenproblem (flutter_schur.hpp), started from the p-k point on the table
 struct SchurRefinement {
   FlutterPoint start;    // the p-k point it started from
+  bool converged = true; // false: the Newton iterations failed, the p-k point is reported
   int speed_iterations = 0, eigen_iterations = 0, aero_evaluations = 0, solves = 0, krylov_iterations = 0;
   double seconds = 0;
 };
