@@ -56,14 +56,15 @@ PetscErrorCode refine(AppContext &ctx, Grid grid, const FlowSpec &flow, const Lf
     r.aero_evaluations = gaf.stats().evaluations - before.evaluations;
     r.solves = gaf.stats().solves - before.solves;
     r.krylov_iterations = gaf.stats().iterations - before.iterations;
+    r.preconditioners = gaf.stats().preconditioners - before.preconditioners;
     r.seconds = gaf.stats().seconds - before.seconds;
     if (!ctx.quiet)
       PetscCall(PetscPrintf(ctx.comm,
                             "sdeu flutter: schur from p-k V_f = %.6f, w_f = %.6f: V_f = %.6f, w_f = %.6f, k_f = %.5f "
-                            "(%d speed and %d eigenvalue iterations, %d lfd evaluations, %d Krylov its, %.2f s)\n",
+                            "(%d speed and %d eigenvalue iterations, %d lfd evaluations, %d Krylov its, %d PCs, %.2f s)\n",
                             r.start.speed_index, r.start.frequency_ratio, f.speed_index, f.frequency_ratio, f.k_red,
                             r.speed_iterations, r.eigen_iterations, r.aero_evaluations, r.krylov_iterations,
-                            r.seconds));
+                            r.preconditioners, r.seconds));
     out->schur.push_back(r);
   }
   std::sort(out->result.flutter.begin(), out->result.flutter.end(),
@@ -81,6 +82,10 @@ PetscErrorCode schur_flutter_stage(AppContext &ctx, const FlutterStructure &s, F
   PetscCall(make_case_grid(ctx, &grid));
   PetscCall(read_flow_spec(&flow));
   PetscCall(read_lfd_options(&o, true));
+  // the Newton iterates' s lie close together: keep the preconditioner across
+  // them while it pays (the sweep policy's break-even rule), whatever the
+  // case's -lfd_reuse says for a sweep over a k list
+  o.solver.policy = ReusePolicy::Sweep;
   if (grid.dim == 2) PetscCall(refine<2>(ctx, std::move(grid), flow, o, s, out));
   else PetscCall(refine<3>(ctx, std::move(grid), flow, o, s, out));
   PetscFunctionReturn(0);

@@ -120,6 +120,7 @@ Json flutter_json(const std::string &case_name, const Json &structure, const std
         js["aero_evaluations"] = r.aero_evaluations;
         js["linear_solves"] = r.solves;
         js["krylov_iterations"] = r.krylov_iterations;
+        js["preconditioners"] = r.preconditioners;
         js["seconds"] = r.seconds;
         sc.push(js);
       }

@@ -18,6 +18,7 @@ struct SchurRefinement {
   FlutterPoint start;    // the p-k point it started from
   bool converged = true; // false: the Newton iterations failed, the p-k point is reported
   int speed_iterations = 0, eigen_iterations = 0, aero_evaluations = 0, solves = 0, krylov_iterations = 0;
+  int preconditioners = 0; // built during these iterations
   double seconds = 0;
 };
 

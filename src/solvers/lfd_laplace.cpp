@@ -40,13 +40,13 @@ template <int D> PetscErrorCode LaplaceGaf<D>::solve(std::vector<Vec> &b, std::v
 
 template <int D> PetscErrorCode LaplaceGaf<D>::evaluate(cplx kappa, Eigen::MatrixXcd *Q, Eigen::MatrixXcd *dQ) {
   const double t0 = MPI_Wtime();
+  PetscFunctionBeginUser;
+  PetscCheck(p_, PETSC_COMM_SELF, PETSC_ERR_ORDER, "LaplaceGaf::evaluate before setup");
   const std::size_t nm = sys_.modes.size();
   const FlowProblem<D> &p = *p_;
   // s in the solver's units (a∞ per grid length): s = κ U∞/c_ref, as ω = k U∞/c_ref
   const double scale = p.ref.omega(1.0, p.flow.mach);
   const double rho = scale * kappa.real(), omega = scale * kappa.imag();
-  PetscFunctionBeginUser;
-  PetscCheck(p_, comm_, PETSC_ERR_ORDER, "LaplaceGaf::evaluate before setup");
   PetscCall(sys_.solver.set_shift(rho, omega));
   for (std::size_t j = 0; j < nm; ++j) PetscCall(lfd_right_hand_side(sys_, j, rho, omega, b_[j]));
   PetscCall(solve(b_, x_));
