@@ -7,9 +7,11 @@
 //      does when steady.state is missing (ensure_steady_state);
 //   2. the flutter solution (solvers/flutter_solver.hpp) on the spline of
 //      lfd_gaf.txt; unless -flutter_k_red is given, the k interval holding
-//      k_f is refined (two more k at its thirds, another lfd sweep) and the
-//      solution repeated on the merged list, until V_f changes by less than
-//      -flutter_refine_tol (at most 3 passes);
+//      k_f is refined (two more k at its thirds, computed by the lfd
+//      operator kept in this process, cli/flutter_schur_stage.hpp, and
+//      appended to lfd_gaf.txt) and the solution repeated on the merged
+//      list, until V_f changes by less than -flutter_refine_tol (at most 3
+//      passes);
 //   3. with -flutter_method schur, each p-k point refined on the coupled
 //      aeroelastic eigenproblem (cli/flutter_schur_stage.hpp, no refinement
 //      of the table in step 2);
@@ -156,14 +158,34 @@ std::string read_text(const std::string &path) {
   return ss.str();
 }
 
-// lfd_gaf.txt of the last sweep plus the data lines of the earlier ones
-void merge_gaf_files(const std::string &dir) {
-  std::string merged = read_text(dir + "/lfd_gaf.txt");
-  std::istringstream first(read_text(dir + "/lfd_gaf_previous.txt"));
-  std::string line;
-  while (std::getline(first, line))
-    if (!line.empty() && line[0] != '#') merged += line + "\n";
-  write_file_atomically(dir + "/lfd_gaf.txt", merged);
+// The GAFs at more reduced frequencies from the lfd operator kept in this
+// process (created at the first call: no new grid, Jacobian or sweep for
+// each refinement pass), appended to lfd_gaf.txt in its own format.
+PetscErrorCode in_process_gafs(AppContext &ctx, const FlutterCase &c,
+                               const std::vector<std::pair<std::string, std::string>> &common,
+                               const std::vector<std::string> &base, const std::vector<double> &ks, StageOptions *so,
+                               std::unique_ptr<FlowStage> *flow, double *seconds) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PetscFunctionBeginUser;
+  if (!*flow) {
+    PetscCall(set_stage_options(ctx, common, base, so));
+    PetscCall(FlowStage::create(ctx, c.structure, flow));
+  }
+  std::string lines;
+  for (double k : ks) {
+    Eigen::MatrixXcd Q;
+    PetscCall((*flow)->gaf(std::complex<double>(0.0, k), &Q, nullptr));
+    for (Eigen::Index j = 0; j < Q.cols(); ++j)
+      for (Eigen::Index i = 0; i < Q.rows(); ++i) {
+        char line[160];
+        std::snprintf(line, sizeof line, "%.6g %d %d %.12e %.12e\n", k, int(i), int(j), Q(i, j).real(), Q(i, j).imag());
+        lines += line;
+      }
+  }
+  const std::string path = ctx.output_dir + "/lfd_gaf.txt";
+  if (!lines.empty()) PetscCall(guarded(ctx.comm, [&] { write_file_atomically(path, read_text(path) + lines); }));
+  *seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  PetscFunctionReturn(0);
 }
 
 // Theodorsen's incompressible GAFs (physics/theodorsen.hpp) on 301 points
@@ -206,6 +228,7 @@ PetscErrorCode flutter_at_mach(AppContext &ctx, const FlutterCase &c, double mac
   }
   PetscCall(run_lfd(ctx, c.k_red, base, common, &so, &out->seconds_lfd));
   const std::string dir = ctx.output_dir;
+  std::unique_ptr<FlowStage> flow; // the lfd operator in this process, for refinement and schur
   const std::vector<std::string> &modes = c.structure.lfd_modes;
   PetscCall(guarded(ctx.comm, [&] { out->result = solve_flutter(c.structure, read_gaf_file(dir + "/lfd_gaf.txt", modes), c.solve); }));
   // refinement passes: the k interval holding k_f cut in thirds, until V_f
@@ -221,12 +244,8 @@ PetscErrorCode flutter_at_mach(AppContext &ctx, const FlutterCase &c, double mac
       }
     if (extra.empty()) break; // k_f outside the list: reported as extrapolated
     out->speed_index_before_refinement = vf;
-    PetscCheck(std::rename((dir + "/lfd_gaf.txt").c_str(), (dir + "/lfd_gaf_previous.txt").c_str()) == 0,
-               ctx.comm, PETSC_ERR_FILE_WRITE, "cannot rename %s/lfd_gaf.txt", dir.c_str());
-    std::rename((dir + "/lfd.json").c_str(), (dir + "/lfd_sweep" + std::to_string(pass) + ".json").c_str());
-    PetscCall(run_lfd(ctx, extra, base, common, &so, &out->seconds_lfd));
+    PetscCall(in_process_gafs(ctx, c, common, base, extra, &so, &flow, &out->seconds_lfd));
     PetscCall(guarded(ctx.comm, [&] {
-      merge_gaf_files(dir);
       out->result = solve_flutter(c.structure, read_gaf_file(dir + "/lfd_gaf.txt", modes), c.solve);
     }));
     out->k_red.insert(out->k_red.end(), extra.begin(), extra.end());
@@ -236,8 +255,8 @@ PetscErrorCode flutter_at_mach(AppContext &ctx, const FlutterCase &c, double mac
   // schur: each p-k point refined on the coupled eigenproblem, the lfd
   // operator at complex Laplace variables (no k table)
   if (c.method == "schur" && !out->result.flutter.empty()) {
-    PetscCall(set_stage_options(ctx, common, base, &so));
-    PetscCall(schur_flutter_stage(ctx, c.structure, out));
+    PetscCall(in_process_gafs(ctx, c, common, base, {}, &so, &flow, &out->seconds_lfd));
+    PetscCall(schur_flutter_stage(ctx, c.structure, *flow, out));
     out->result.method = "schur";
   }
   out->seconds_total = std::chrono::duration<double>(clock::now() - t0).count();
