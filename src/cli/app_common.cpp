@@ -6,6 +6,7 @@
 
 #include "cli/options.hpp"
 #include "cli/program_dir.hpp"
+#include "io/grid_cache.hpp"
 #include "mesh/connectivity.hpp"
 #include "mesh/grid_quality.hpp"
 
@@ -66,9 +67,46 @@ PetscErrorCode read_flow_spec(FlowSpec *s) {
 
 PetscErrorCode make_case_grid(const AppContext &ctx, Grid *grid) {
   GridSpec spec;
+  bool use_cache = true;
+  PetscMPIInt rank;
   PetscFunctionBeginUser;
+  PetscCall(app_event_begin("GridMake"));
   PetscCall(read_grid_spec(&spec));
+  PetscCall(opt::get_bool("-grid_cache", &use_cache));
+  // a grid read from a file is not generated: nothing to save
+  use_cache = use_cache && spec.file.empty();
+  const std::string path = ctx.output_dir + "/grid.cache";
+  std::string sig;
+  if (use_cache) {
+    sig = grid_cache_signature(spec, {program_dir() + "/sdeu-real", program_dir() + "/sdeu-complex"});
+    if (read_grid_cache(path, sig, grid)) {
+      PetscCall(app_event_end("GridMake"));
+      PetscFunctionReturn(0);
+    }
+  }
   PetscCall(guarded(ctx.comm, [&] { *grid = make_grid(spec); }));
+  PetscCallMPI(MPI_Comm_rank(ctx.comm, &rank));
+  if (use_cache && rank == 0) PetscCall(guarded(ctx.comm, [&] { write_grid_cache(path, sig, *grid); }));
+  PetscCall(app_event_end("GridMake"));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode app_event(const char *name, PetscLogEvent *event) {
+  static PetscClassId id = 0;
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogEventGetId(name, event));
+  if (*event >= 0) PetscFunctionReturn(0);
+  if (!id) PetscCall(PetscClassIdRegister("sdeu application", &id));
+  PetscCall(PetscLogEventRegister(name, id, event));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode app_event_log(const char *name, bool begin) {
+  PetscLogEvent e;
+  PetscFunctionBeginUser;
+  PetscCall(app_event(name, &e));
+  if (begin) PetscCall(PetscLogEventBegin(e, 0, 0, 0, 0));
+  else PetscCall(PetscLogEventEnd(e, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
 

@@ -26,7 +26,18 @@ template <class F> PetscErrorCode guarded(MPI_Comm comm, F &&f) {
 
 PetscErrorCode read_grid_spec(GridSpec *spec);
 PetscErrorCode read_flow_spec(FlowSpec *spec);
+// The grid of the -grid_ options: generated, or read from OUTPUT_DIR/grid.cache
+// when that holds the grid of the same options (io/grid_cache.hpp;
+// -grid_cache false: always generated), or read from -grid_file. Logged as
+// the event GridMake.
 PetscErrorCode make_case_grid(const AppContext &ctx, Grid *grid);
+// Application log events (grid, output) beside the solvers' own, so that
+// -log_view shows where the whole process spends its time; registered on
+// first use.
+PetscErrorCode app_event(const char *name, PetscLogEvent *event);
+PetscErrorCode app_event_log(const char *name, bool begin);
+inline PetscErrorCode app_event_begin(const char *name) { return app_event_log(name, true); }
+inline PetscErrorCode app_event_end(const char *name) { return app_event_log(name, false); }
 // Creates the output directory and checks that it is writable; every
 // sub-command calls it before any solve, so a bad -output_dir costs seconds.
 PetscErrorCode prepare_output(const AppContext &ctx);

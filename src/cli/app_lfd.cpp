@@ -141,6 +141,7 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOp
   j["seconds_motion_source"] = summary.seconds_source;
   j["wall_seconds"] = summary.seconds_total;
 
+  PetscCall(app_event_begin("WriteOutput"));
   PetscCall(prepare_output(ctx));
   PetscCallMPI(MPI_Comm_rank(ctx.comm, &rank));
   PetscCall(guarded(ctx.comm, [&] {
@@ -220,6 +221,7 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOp
     }
   }));
   PetscCall(write_json(ctx, "lfd.json", j));
+  PetscCall(app_event_end("WriteOutput"));
   if (!ctx.quiet)
     PetscCall(PetscPrintf(ctx.comm, "  %zu solves in %.2f s (Jacobian %.2f s, motion sources %.2f s); %s\n",
                           results.size(), summary.seconds_total, summary.seconds_assembly, summary.seconds_source,

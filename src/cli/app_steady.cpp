@@ -192,6 +192,7 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Stead
   for (const auto &it : res.history)
     hist_rows.push_back({double(it.iteration), it.residual, it.residual / res.r0, it.cfl, double(it.linear_iterations), it.seconds});
 
+  PetscCall(app_event_begin("WriteOutput"));
   PetscCall(prepare_output(ctx));
   PetscCallMPI(MPI_Comm_rank(ctx.comm, &rank));
   PetscCall(guarded(ctx.comm, [&] {
@@ -217,6 +218,7 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Stead
     }
   }));
   PetscCall(write_json(ctx, res.converged ? "steady.json" : "steady.unconverged.json", j));
+  PetscCall(app_event_end("WriteOutput"));
   if (!ctx.quiet)
     PetscCall(PetscPrintf(ctx.comm, "  CL %.6f  CD %.6f  CM %.6f  (%s after %d iterations, %.2f s)\n", L.CL, L.CD, L.CM,
                           res.converged ? "converged" : "NOT converged", res.iterations, res.wall_seconds));

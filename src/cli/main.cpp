@@ -37,6 +37,23 @@ void usage(std::FILE *out) {
                SDEU_VERSION, sdeu::options_help(sdeu::kCmdAll).c_str());
 }
 
+// OpenMPI's start-up of a process launched without mpirun (a singleton): by
+// default MPI_Init forks a supporting daemon (orted) and initializes the UCX
+// and hwloc GPU/PCI plug-ins, about 0.3-0.4 s per process on our machine
+// (bench/whole_process.py, table "MPI start-up"). A singleton never spawns
+// processes and talks to no one, so it needs none of that. Set only when this
+// process was not itself started by a launcher (mpirun/srun set the variables
+// tested below), and never over a value the user set; a child that starts
+// mpirun itself must not inherit them.
+void singleton_mpi_environment() {
+  for (const char *launched : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE", "SLURM_STEP_ID"})
+    if (std::getenv(launched)) return;
+  if (std::getenv("SDEU_MPI_DEFAULTS")) return; // SDEU_MPI_DEFAULTS=1: OpenMPI's own start-up (for measuring it)
+  ::setenv("OMPI_MCA_ess_singleton_isolated", "1", 0); // no orted daemon
+  ::setenv("OMPI_MCA_pml", "ob1", 0);                   // no UCX transport probing
+  ::setenv("HWLOC_PLUGINS_BLACKLIST", "hwloc_gl,hwloc_opencl,hwloc_pci,hwloc_xml_libxml", 0); // no GPU/PCI discovery
+}
+
 int run_program(const std::string &program, const std::vector<std::string> &args) {
   std::vector<char *> argv;
   argv.push_back(const_cast<char *>(program.c_str()));
@@ -72,6 +89,7 @@ int main(int argc, char **argv) {
   const std::string cmd = argv[1];
   std::vector<std::string> args(argv + 1, argv + argc);
   const std::string dir = program_dir();
+  singleton_mpi_environment();
   if (cmd == "grid" || cmd == "steady" || cmd == "unsteady") return run_program(dir + "/sdeu-real", args);
   if (cmd == "lfd" || cmd == "flutter") return run_program(dir + "/sdeu-complex", args);
   if (cmd == "run") {

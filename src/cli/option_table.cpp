@@ -38,6 +38,7 @@ const std::vector<OptionInfo> &option_table() {
       {"-grid_blunt_te", "", "false", "NACA 4-digit: keep the blunt original trailing edge", kCmdAll},
       {"-grid_smoothing_iterations", "N", "400", "elliptic smoothing sweeps (0: algebraic grid)", kCmdAll},
       {"-grid_pitch", "DEG", "0", "rotate the whole grid nose-up (a rigid incidence change)", kCmdAll},
+      {"-grid_cache", "", "true", "keep a generated grid in OUTPUT_DIR/grid.cache and read it back when its options match", kCmdAll},
       {"-grid_pitch_axis", "X/C", "0.25", "axis of -grid_pitch", kCmdAll},
       {"-grid_extrude", "DEPTH", "0", "extrude the 2D grid into one 3D cell layer of this depth", kCmdAll},
       // wing output (3D grids)

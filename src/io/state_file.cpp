@@ -3,6 +3,7 @@
 // and independent of the C locale.
 #include "io/state_file.hpp"
 
+#include "io/fnv1a.hpp"
 #include "io/json.hpp"
 
 #include <algorithm>
@@ -28,13 +29,6 @@ void append_number(std::string &out, double v) {
   const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
   out.append(buf, r.ptr);
 }
-
-struct Fnv1a {
-  std::uint64_t h = 14695981039346656037ull;
-  void byte(unsigned char b) { h = (h ^ b) * 1099511628211ull; }
-  void u64(std::uint64_t v) { for (int s = 0; s < 64; s += 8) byte((unsigned char)(v >> s)); }
-  void real(double d) { std::uint64_t v; std::memcpy(&v, &d, sizeof v); u64(v); }
-};
 
 std::string trim(const std::string &s) {
   const auto a = s.find_first_not_of(" \t\r");
