@@ -51,6 +51,24 @@ target_include_directories(sdeu_core PUBLIC ${CGNS_INCLUDE_DIR})
 target_compile_definitions(sdeu_core PUBLIC SDEU_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   SDEU_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts")
 
+# The interpreter of the figure and summary scripts (`sdeu run`): the first
+# candidate with matplotlib. A pyenv shim on PATH costs about 0.3 s a start
+# and its interpreter may lack matplotlib (the scripts then start a second one).
+set(SDEU_PYTHON "" CACHE STRING "python3 for scripts/run_report.py (empty: detect)")
+if(NOT SDEU_PYTHON)
+  set(SDEU_PYTHON python3)
+  foreach(candidate /usr/bin/python3 /usr/local/bin/python3)
+    if(EXISTS ${candidate})
+      execute_process(COMMAND ${candidate} -c "import matplotlib" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+      if(rc EQUAL 0)
+        set(SDEU_PYTHON ${candidate})
+        break()
+      endif()
+    endif()
+  endforeach()
+endif()
+set_source_files_properties(src/cli/app_summary.cpp PROPERTIES COMPILE_DEFINITIONS SDEU_PYTHON="${SDEU_PYTHON}")
+
 # --- PETSc layer, once per flavour -------------------------------------------
 # shared by both flavours; then what only real (steady, time domain) and only
 # complex (frequency domain) work needs

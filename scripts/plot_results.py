@@ -284,7 +284,8 @@ class Plotter:
         self.written = []
         self.skipped = []
 
-    def save(self, fig, name):
+    def save(self, fig, name, keep=False):
+        """Writes fig as OUTPUT_DIR/name (atomically); keep: leave it open to be drawn again."""
         path = os.path.join(self.outdir, name)
         fd, tmp = tempfile.mkstemp(prefix="." + name + ".", suffix=".tmp", dir=self.outdir)
         try:
@@ -296,7 +297,8 @@ class Plotter:
                 os.unlink(tmp)
             raise
         finally:
-            self.plt.close(fig)
+            if not keep:
+                self.plt.close(fig)
         self.written.append(path)
 
     def report(self):
@@ -468,31 +470,68 @@ def read_lfd_cp(path):
             "comments": comments}
 
 
-def plot_cp_harmonic(P, d, stem, ktxt, known, cond, unit):
-    up, lo = split_surfaces(d["x"], d["y"], d["mean"], d["re"], d["im"])
-    mk = d["3d"]
-    plt = P.plt
-    fig = plt.figure(figsize=(8, 8.5))
-    gs = fig.add_gridspec(3, 1, height_ratios=[1.0, 2.0, 2.0], hspace=0.12)
-    a0 = fig.add_subplot(gs[0])
-    a1 = fig.add_subplot(gs[1], sharex=a0)
-    a2 = fig.add_subplot(gs[2], sharex=a0)
-    for ax, pos, lab in ((a0, 1, "steady $c_p$"), (a1, 2, "Re $c_{p,1}$  [%s]" % unit),
-                         (a2, 3, "Im $c_{p,1}$  [%s]" % unit)):
-        surface_plot(ax, up, lo, pos, marker_only=mk, lw=1.2 if ax is a0 else 1.5)
-        ax.invert_yaxis()
-        ax.set_ylabel(lab + "\n(negative up)", fontsize=9)
-        ax.grid(True, alpha=0.3)
-        ax.axhline(0.0, color="k", lw=0.6)
-    for ax in (a0, a1):
-        plt.setp(ax.get_xticklabels(), visible=False)
-    a2.set_xlabel("x/c")
-    a1.legend(fontsize=9, loc="best")
-    what = "first-harmonic surface pressure, %s mode, k$_{red}$ = %s" % (stem, ktxt)
-    stale = "" if known else "(k not in lfd.json: this file is left from an earlier run)"
-    top = P.suptitle(fig, cond, what, stale)
-    fig.subplots_adjust(left=0.14, right=0.97, top=top, bottom=0.07)
-    P.save(fig, "cp_%s_k%s.png" % (stem, ktxt))
+class HarmonicFigure:
+    """The figure of one first-harmonic c_p file, built once and redrawn for
+    the next file with new line data and labels: creating the axes and their
+    ticks is most of a new figure's cost (0.23 against 0.09 s per figure on
+    the 64A010's 14 files)."""
+
+    PANELS = ((1, "steady $c_p$"), (2, "Re $c_{p,1}$  [%s]"), (3, "Im $c_{p,1}$  [%s]"))
+
+    def __init__(self, P, marker_only):
+        plt = P.plt
+        self.P = P
+        self.marker_only = marker_only
+        self.fig = fig = plt.figure(figsize=(8, 8.5))
+        gs = fig.add_gridspec(3, 1, height_ratios=[1.0, 2.0, 2.0], hspace=0.12)
+        a0 = fig.add_subplot(gs[0])
+        a1 = fig.add_subplot(gs[1], sharex=a0)
+        a2 = fig.add_subplot(gs[2], sharex=a0)
+        self.axes = (a0, a1, a2)
+        self.lines = []
+        empty = ([], [], [], [])
+        for ax in self.axes:
+            surface_plot(ax, empty, empty, 0, marker_only=marker_only, lw=1.2 if ax is a0 else 1.5)
+            self.lines.append(ax.get_lines()[-2:])
+            ax.invert_yaxis()
+            ax.grid(True, alpha=0.3)
+            ax.axhline(0.0, color="k", lw=0.6)
+        for ax in (a0, a1):
+            plt.setp(ax.get_xticklabels(), visible=False)
+        a2.set_xlabel("x/c")
+        self.first = True
+
+    def draw(self, d, stem, ktxt, known, cond, unit):
+        up, lo = split_surfaces(d["x"], d["y"], d["mean"], d["re"], d["im"])
+        for ax, (l_up, l_lo), (pos, lab) in zip(self.axes, self.lines, self.PANELS):
+            l_up.set_data(up[0], up[pos])
+            l_lo.set_data(lo[0], lo[pos])
+            ax.relim()
+            ax.autoscale_view()
+            ax.set_ylabel((lab % unit if "%s" in lab else lab) + "\n(negative up)", fontsize=9)
+        if self.first:
+            self.axes[1].legend(fontsize=9, loc="best")
+            self.first = False
+        what = "first-harmonic surface pressure, %s mode, k$_{red}$ = %s" % (stem, ktxt)
+        stale = "" if known else "(k not in lfd.json: this file is left from an earlier run)"
+        top = self.P.suptitle(self.fig, cond, what, stale)
+        self.fig.subplots_adjust(left=0.14, right=0.97, top=top, bottom=0.07)
+        self.P.save(self.fig, "cp_%s_k%s.png" % (stem, ktxt), keep=True)
+
+    def close(self):
+        self.P.plt.close(self.fig)
+
+
+def plot_cp_harmonics(P, items, known, cond, units):
+    """One figure per first-harmonic c_p file, all drawn on one reused figure."""
+    figs = {}
+    for stem, kval, ktxt, d in items:
+        f = figs.get(d["3d"])
+        if f is None:
+            f = figs[d["3d"]] = HarmonicFigure(P, d["3d"])
+        f.draw(d, stem, ktxt, (stem, ktxt) in known, cond, units.get(stem, unit_of(stem)))
+    for f in figs.values():
+        f.close()
 
 
 def plot_cp_overview(P, stem, items, cond, unit):
@@ -620,6 +659,88 @@ def plot_convergence(P, hist, src, steady_hdr, lfd, pseudo, cond):
 
 
 # ----------------------------------------------------------------------------
+# drawing the figures in parallel
+
+def plot_workers():
+    """Processes that draw figures: SDEU_PLOT_JOBS, else the usable cores (at most 4)."""
+    env = os.environ.get("SDEU_PLOT_JOBS")
+    if env:
+        try:
+            return max(1, int(env))
+        except ValueError:
+            fail("SDEU_PLOT_JOBS=%r is not a whole number" % env, 2)
+    try:
+        n = len(os.sched_getaffinity(0))
+    except AttributeError:
+        n = os.cpu_count() or 1
+    return max(1, min(n, 4))
+
+
+def run_jobs(P, jobs, workers):
+    """Runs the drawing functions `jobs` [(estimated seconds, function)], split
+    over `workers` processes forked after matplotlib's import (each figure is
+    independent; the split balances the estimates, largest first). The
+    figures are reported in the order of `jobs`; a worker that fails makes the
+    whole run fail with its exit status."""
+    workers = min(workers, len(jobs))
+    if workers <= 1 or not hasattr(os, "fork"):
+        for _, job in jobs:
+            job()
+        return
+    groups, load = [[] for _ in range(workers)], [0.0] * workers
+    for n in sorted(range(len(jobs)), key=lambda n: -jobs[n][0]):
+        w = load.index(min(load))
+        groups[w].append(n)
+        load[w] += jobs[n][0]
+
+    def run_group(group):
+        out = {}
+        for n in sorted(group):
+            before = len(P.written)
+            jobs[n][1]()
+            out[n] = P.written[before:]
+        return out
+
+    sys.stdout.flush()
+    children = []
+    for group in groups[1:]:
+        r, w = os.pipe()
+        pid = os.fork()
+        if pid == 0:  # a worker: draw, send the names of the files written, exit
+            os.close(r)
+            code = 0
+            try:
+                payload = json.dumps(run_group(group)).encode()
+                with os.fdopen(w, "wb") as f:
+                    f.write(payload)
+            except SystemExit as e:
+                code = e.code if isinstance(e.code, int) else 1
+            except BaseException:
+                import traceback
+                traceback.print_exc()
+                code = 1
+            sys.stdout.flush()
+            sys.stderr.flush()
+            os._exit(code)
+        os.close(w)
+        children.append((pid, r))
+    written = run_group(groups[0])
+    failed = 0
+    for pid, r in children:
+        with os.fdopen(r, "rb") as f:
+            data = f.read()
+        _, status = os.waitpid(pid, 0)
+        code = os.waitstatus_to_exitcode(status) if hasattr(os, "waitstatus_to_exitcode") else (status >> 8)
+        if code:
+            failed = failed or code
+            continue
+        written.update({int(k): v for k, v in json.loads(data.decode()).items()})
+    if failed:
+        sys.exit(failed if failed > 0 else 1)
+    P.written = [p for n in sorted(written) for p in written[n]]
+
+
+# ----------------------------------------------------------------------------
 
 def main(argv):
     ap = argparse.ArgumentParser(prog=PROG, description="Plot sdeu results (PNG) into OUTPUT_DIR.")
@@ -698,6 +819,7 @@ def main(argv):
     plt.rcParams.update({"font.size": 10, "axes.titlesize": 10, "legend.handlelength": 2.5})
     P = Plotter(outdir, args.title, plt, matplotlib)
     cond = conditions(lfd_hdr, steady_hdr)
+    jobs = []  # (estimated seconds, drawing function): drawn by run_jobs, in parallel
 
     # 1. loads per mode
     modes = []
@@ -713,7 +835,7 @@ def main(argv):
         if not has:
             P.skip("loads_%s.png" % mode_stem(m), "no results for mode %s" % m)
             continue
-        plot_loads(P, m, lfd_hdr, lfd, pseudo, unsteady, refs, cond)
+        jobs.append((0.5, lambda m=m: plot_loads(P, m, lfd_hdr, lfd, pseudo, unsteady, refs, cond)))
     for r in refs:
         if mode_stem(r["mode"]) not in [mode_stem(m) for m in modes]:
             print("note: reference '%s' is for mode %s, which has no results here" % (r["label"], r["mode"]))
@@ -724,35 +846,42 @@ def main(argv):
 
     # 2. steady cp
     if steady_cp is not None:
-        plot_cp_steady(P, steady_cp, cond, steady_hdr)
+        jobs.append((0.2, lambda: plot_cp_steady(P, steady_cp, cond, steady_hdr)))
     else:
         P.skip("cp_steady.png", "no steady_cp.csv")
 
-    # 3. harmonic cp, one figure per file, plus an overlay per mode
+    # 3. harmonic cp, one figure per file (one reused figure per mode), plus an overlay per mode
     known = {(mode_stem(e["mode"]), k_tag(e["k_red"])) for e in lfd}
+    if not lfd:
+        known = {(stem, ktxt) for stem, _, ktxt, _ in files}
     units = {mode_stem(m): unit_of(m) for m in modes}
     if not files:
         P.skip("cp_<mode>_k<k>.png", "no lfd_cp_*.csv")
     per_mode = {}
     for stem, kval, ktxt, d in files:
-        unit = units.get(stem, unit_of(stem))
-        plot_cp_harmonic(P, d, stem, ktxt, (stem, ktxt) in known or not lfd, cond, unit)
-        per_mode.setdefault(stem, []).append((kval, d))
+        per_mode.setdefault(stem, []).append((stem, kval, ktxt, d))
     for stem, items in per_mode.items():
+        jobs.append((0.15 + 0.1 * len(items), lambda items=items: plot_cp_harmonics(P, items, known, cond, units)))
         if len(items) > 1:
-            plot_cp_overview(P, stem, items, cond, units.get(stem, unit_of(stem)))
+            ov = [(kval, d) for _, kval, _, d in items]
+            jobs.append((0.5, lambda stem=stem, ov=ov: plot_cp_overview(P, stem, ov, cond,
+                                                                        units.get(stem, unit_of(stem)))))
 
     # 4. convergence
-    plot_convergence(P, hist, hist_src, steady_hdr, lfd, pseudo, cond)
+    jobs.append((0.75, lambda: plot_convergence(P, hist, hist_src, steady_hdr, lfd, pseudo, cond)))
 
     # 5. a wing: planform c_p contours and the station c_p (scripts/plot_wing.py)
     if glob.glob(os.path.join(outdir, "steady_surface_cp.csv")) or glob.glob(os.path.join(outdir, "*_sections*.csv")):
         import plot_wing
-        try:
-            plot_wing.plot_wing(P, outdir)
-        except (InputError, plot_wing.pr.InputError) as e:  # the module, also when this file runs as __main__
-            fail(str(e), 3)
 
+        def wing():
+            try:
+                plot_wing.plot_wing(P, outdir)
+            except (InputError, plot_wing.pr.InputError) as e:  # the module, also when this file runs as __main__
+                fail(str(e), 3)
+        jobs.append((1.0, wing))
+
+    run_jobs(P, jobs, plot_workers())
     P.report()
     return 0
 
