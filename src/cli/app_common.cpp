@@ -160,6 +160,14 @@ PetscErrorCode ensure_steady_state(const AppContext &ctx) {
   const std::string prog = program_dir() + "/sdeu-real";
   std::vector<std::string> args = {prog, "steady"};
   if (!ctx.case_file.empty()) args.push_back(ctx.case_file);
+  // the user asked for this command's results, not for the mean flow's fields
+  // (lfd.cgns holds the mean flow too): no VTK or CGNS of the steady solve
+  // unless asked for (the case file or the command line)
+  for (const char *field_output : {"-steady_write_vtk", "-steady_write_cgns"})
+    if (!opt::has(field_output)) {
+      args.push_back(field_output);
+      args.push_back("false");
+    }
   for (int i = 1; i < ctx.argc; ++i) args.push_back(ctx.argv[i]);
   // the steady solve accepts this command's options on its command line (see check_command_line)
   args.push_back("-sdeu_caller");
