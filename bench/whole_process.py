@@ -13,7 +13,7 @@ For each: the median over --repeat runs of the wall time and of the CPU time (us
 all processes of the command: it moves less than the wall time when other jobs share the
 cores), and the solve times the programs report (steady.json and lfd.json wall_seconds). With
 --baseline-bin (the programs of another build, e.g. main) the same runs of those programs come
-first, their loads are compared with these (largest difference of CL, CD, CM and of the first
+first (with --baseline-case, their case file), their loads are compared with these (largest difference of CL, CD, CM and of the first
 harmonics), and the table has before and after. The ratios to the peer figures recorded in
 issue 14 (SU2 8.3 with dual time stepping on a machine of this kind: 21.6 s steady, 431.7 s
 one frequency; a run of 14 frequency-mode pairs extrapolated as 21.6 + 14 x 431.7 s) are named
@@ -37,11 +37,17 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CASE = os.path.join(ROOT, "cases", "naca64a010_m0796.opts")
-COMMANDS = {
-    "steady": ["steady", CASE, "-quiet"],
-    "lfd": ["lfd", CASE, "-lfd_k_red", "0.404", "-lfd_modes", "pitch", "-quiet"],
-    "run": ["run", CASE, "-quiet"],
-}
+
+
+def commands(case):
+    return {
+        "steady": ["steady", case, "-quiet"],
+        "lfd": ["lfd", case, "-lfd_k_red", "0.404", "-lfd_modes", "pitch", "-quiet"],
+        "run": ["run", case, "-quiet"],
+    }
+
+
+COMMANDS = commands(CASE)
 PEER = {"steady": 21.6, "lfd": 21.6 + 431.7, "run": 21.6 + 14 * 431.7}
 PEER_NOTE = {"steady": "SU2 steady 21.6 s", "lfd": "SU2 steady + one frequency 453.3 s",
              "run": "SU2 steady + 14 x one frequency 6065 s (extrapolated)"}
@@ -80,12 +86,12 @@ def loads(out):
     return v
 
 
-def measure(bindir, what, repeat, work):
+def measure(bindir, what, repeat, work, case=CASE):
     rows = []
     for n in range(repeat):
         out = os.path.join(work, "%s_%d" % (what, n))
         shutil.rmtree(out, ignore_errors=True)
-        wall, cpu, p = timed([os.path.join(bindir, "sdeu")] + COMMANDS[what] + ["-output_dir", out], work)
+        wall, cpu, p = timed([os.path.join(bindir, "sdeu")] + commands(case)[what] + ["-output_dir", out], work)
         if p.returncode != 0:
             sys.exit("whole_process.py: %s failed:\n%s" % (" ".join(p.args), p.stdout[-2000:]))
         r = {"wall": wall, "cpu": cpu}
@@ -160,6 +166,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--bin", default=os.path.join(ROOT, "build"))
     ap.add_argument("--baseline-bin", default=None)
+    ap.add_argument("--baseline-case", default=CASE, help="the case file of the baseline (main's, if this one changed)")
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--commands", default="steady,lfd,run")
     ap.add_argument("--no-profile", action="store_true")
@@ -168,9 +175,9 @@ def main():
     work = tempfile.mkdtemp(prefix="sdeu_whole_")
     what = a.commands.split(",")
     res = {}
-    for label, b in (("before", a.baseline_bin), ("after", a.bin)):
+    for label, b, case in (("before", a.baseline_bin, a.baseline_case), ("after", a.bin, CASE)):
         if b:
-            res[label] = {w: measure(os.path.abspath(b), w, a.repeat, work) for w in what}
+            res[label] = {w: measure(os.path.abspath(b), w, a.repeat, work, os.path.abspath(case)) for w in what}
     load = os.popen("cat /proc/loadavg").read().split()[:3]
     lines = ["# Whole-process times (issue 14)", "",
              "`python3 bench/whole_process.py %s` (median of %d runs each; %s; load average at the end %s:"

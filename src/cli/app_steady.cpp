@@ -28,6 +28,7 @@ PetscErrorCode read_steady_options(SteadyOptions *o, bool quiet) {
   PetscCall(opt::get_real("-steady_rtol", &o->rtol, 0.0, 1.0));
   PetscCall(opt::get_real("-steady_atol", &o->atol, 0.0, 1e10));
   PetscCall(opt::get_real("-steady_cfl_initial", &o->cfl.initial, 0.0, 1e20, true));
+  PetscCall(opt::get_real("-steady_freestream_cfl_initial", &o->freestream_cfl_initial, 0.0, 1e20, true));
   PetscCall(opt::get_real("-steady_cfl_max", &o->cfl.max, 0.0, 1e300, true));
   PetscCall(opt::get_real("-steady_cfl_exponent", &o->cfl.exponent, 0.0, 10.0));
   PetscCall(opt::get_real("-steady_cfl_growth", &o->cfl.growth, 1.0, 1e3));
@@ -45,7 +46,7 @@ PetscErrorCode read_steady_options(SteadyOptions *o, bool quiet) {
   PetscCall(opt::get_real("-steady_sequence_rtol", &o->sequence_rtol, 0.0, 1.0));
   PetscCall(opt::get_int("-steady_sequence_max_it", &o->sequence_max_it, 0, 100000));
   // a restart is already on this grid: no coarse start
-  if (opt::has("-steady_restart")) o->sequence_levels = 0;
+  if (opt::has("-steady_restart")) o->sequence_levels = 0, o->from_freestream = false;
   o->quiet = quiet;
   PetscFunctionReturn(0);
 }

@@ -54,6 +54,7 @@ const std::vector<OptionInfo> &option_table() {
       {"-steady_rtol", "R", "1e-12", "stop at residual norm ratio R", kCmdSteady | kCmdRun},
       {"-steady_atol", "A", "1e-15", "stop at residual norm A", kCmdSteady | kCmdRun},
       {"-steady_cfl_initial", "C", "10", "initial pseudo-time CFL", kCmdSteady | kCmdRun},
+      {"-steady_freestream_cfl_initial", "C", "-steady_cfl_initial", "initial CFL of the grid whose solve starts from the free stream (the coarsest of the sequencing)", kCmdSteady | kCmdRun},
       {"-steady_cfl_max", "C", "1e12", "largest CFL of the continuation", kCmdSteady | kCmdRun},
       {"-steady_cfl_exponent", "E", "1.5", "CFL grows as (r0/r)^E (switched evolution relaxation)", kCmdSteady | kCmdRun},
       {"-steady_cfl_growth", "G", "2", "least CFL growth per full Newton step (recovers after damped steps)", kCmdSteady | kCmdRun},

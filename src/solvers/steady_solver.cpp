@@ -159,13 +159,17 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
   long bad = -1;
   // ‖R‖ of the state given (the free stream, usually): the reference of -steady_rtol and of the CFL law
   const double r_given = residual_norm<D>(p, q.data(), R, &bad);
-  if (o.sequence_levels > 0 && coarsenable(p.grid, o.sequence_min_cells)) {
+  const bool coarsened = o.sequence_levels > 0 && coarsenable(p.grid, o.sequence_min_cells);
+  CflOptions cfl_options = o.cfl;
+  if (!coarsened && o.from_freestream && o.freestream_cfl_initial > 0) cfl_options.initial = o.freestream_cfl_initial;
+  if (coarsened) {
     const FlowProblem<D> pc = coarse_problem<D>(p);
     std::vector<double> qc = uniform_state<D>(pc.conn, pc.scheme.q_inf);
     SteadyOptions oc = o;
     oc.sequence_levels = o.sequence_levels - 1;
     oc.rtol = o.sequence_rtol;
     oc.max_it = o.sequence_max_it;
+    oc.from_freestream = true;
     SteadyResult rc;
     if (!o.quiet) PetscCall(PetscPrintf(comm, "  grid sequencing: coarse grid of %zu cells\n", pc.conn.cells));
     PetscCall(solve_steady<D>(comm, pc, oc, qc, &rc));
@@ -242,7 +246,7 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
     PetscCall(PetscPrintf(comm, "  %4d %12.4e %10.3e %8s %9s %6s %6s %8.3f\n", 0, res->r, res->r / res->r0, "-", "-", "-", "-",
                           MPI_Wtime() - t_start));
   double r_prev = res->r;
-  CflLaw cfl(o.cfl, res->r0);
+  CflLaw cfl(cfl_options, res->r0);
   std::vector<double> dq(q.size());
   std::vector<float> w_prev; // limiter weights of the last state (-steady_monitor_detail)
   int rejected = 0;
@@ -262,7 +266,7 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
     cur = to;
     res->r = residual_norm<D>(*cur, q.data(), R, &bad);
     stage_start = it - 1;
-    cfl = CflLaw(o.cfl, res->r0);
+    cfl = CflLaw(cfl_options, res->r0);
     if (!o.quiet) PetscCall(PetscPrintf(comm, "  limiter continuation: %s, |R|/|R0| %.3e\n", what, res->r / res->r0));
     PetscFunctionReturn(0);
   };

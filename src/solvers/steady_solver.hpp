@@ -55,6 +55,13 @@ struct SteadyOptions {
   std::size_t sequence_min_cells = 1000;
   double sequence_rtol = 1e-3; // enough to place the shocks; the last coarse steps cost the most GMRES iterations
   int sequence_max_it = 150; // Newton steps on each coarse grid at most (Mach 0.9 needs ~80-115 there)
+  // the initial CFL of the grid whose solve starts from the free stream (the
+  // coarsest of the sequencing; < 0: cfl.initial). A solve started from an
+  // interpolated solution keeps cfl.initial: on the NACA 64A010's 720 x 120
+  // grid CFL 50 there took 18 + 31 steps on the two finest grids against 9 + 13
+  // (case file cases/naca64a010_m0796.opts).
+  double freestream_cfl_initial = -1.0;
+  bool from_freestream = true; // q given to solve_steady is the free stream (not a restart)
 };
 
 struct CoarseLevel {
