@@ -28,6 +28,7 @@ PetscErrorCode read_steady_options(SteadyOptions *o, bool quiet) {
   PetscCall(opt::get_real("-steady_rtol", &o->rtol, 0.0, 1.0));
   PetscCall(opt::get_real("-steady_atol", &o->atol, 0.0, 1e10));
   PetscCall(opt::get_real("-steady_cfl_initial", &o->cfl.initial, 0.0, 1e20, true));
+  PetscCall(opt::get_real("-steady_freestream_cfl_initial", &o->freestream_cfl_initial, 0.0, 1e20, true));
   PetscCall(opt::get_real("-steady_cfl_max", &o->cfl.max, 0.0, 1e300, true));
   PetscCall(opt::get_real("-steady_cfl_exponent", &o->cfl.exponent, 0.0, 10.0));
   PetscCall(opt::get_real("-steady_cfl_growth", &o->cfl.growth, 1.0, 1e3));
@@ -45,7 +46,7 @@ PetscErrorCode read_steady_options(SteadyOptions *o, bool quiet) {
   PetscCall(opt::get_real("-steady_sequence_rtol", &o->sequence_rtol, 0.0, 1.0));
   PetscCall(opt::get_int("-steady_sequence_max_it", &o->sequence_max_it, 0, 100000));
   // a restart is already on this grid: no coarse start
-  if (opt::has("-steady_restart")) o->sequence_levels = 0;
+  if (opt::has("-steady_restart")) o->sequence_levels = 0, o->from_freestream = false;
   o->quiet = quiet;
   PetscFunctionReturn(0);
 }
@@ -192,6 +193,7 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Stead
   for (const auto &it : res.history)
     hist_rows.push_back({double(it.iteration), it.residual, it.residual / res.r0, it.cfl, double(it.linear_iterations), it.seconds});
 
+  PetscCall(app_event_begin("WriteOutput"));
   PetscCall(prepare_output(ctx));
   PetscCallMPI(MPI_Comm_rank(ctx.comm, &rank));
   PetscCall(guarded(ctx.comm, [&] {
@@ -217,6 +219,7 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Stead
     }
   }));
   PetscCall(write_json(ctx, res.converged ? "steady.json" : "steady.unconverged.json", j));
+  PetscCall(app_event_end("WriteOutput"));
   if (!ctx.quiet)
     PetscCall(PetscPrintf(ctx.comm, "  CL %.6f  CD %.6f  CM %.6f  (%s after %d iterations, %.2f s)\n", L.CL, L.CD, L.CM,
                           res.converged ? "converged" : "NOT converged", res.iterations, res.wall_seconds));

@@ -38,6 +38,7 @@ const std::vector<OptionInfo> &option_table() {
       {"-grid_blunt_te", "", "false", "NACA 4-digit: keep the blunt original trailing edge", kCmdAll},
       {"-grid_smoothing_iterations", "N", "400", "elliptic smoothing sweeps (0: algebraic grid)", kCmdAll},
       {"-grid_pitch", "DEG", "0", "rotate the whole grid nose-up (a rigid incidence change)", kCmdAll},
+      {"-grid_cache", "", "true", "keep a generated grid in OUTPUT_DIR/grid.cache and read it back when its options match", kCmdAll},
       {"-grid_pitch_axis", "X/C", "0.25", "axis of -grid_pitch", kCmdAll},
       {"-grid_extrude", "DEPTH", "0", "extrude the 2D grid into one 3D cell layer of this depth", kCmdAll},
       // wing output (3D grids)
@@ -53,6 +54,7 @@ const std::vector<OptionInfo> &option_table() {
       {"-steady_rtol", "R", "1e-12", "stop at residual norm ratio R", kCmdSteady | kCmdRun},
       {"-steady_atol", "A", "1e-15", "stop at residual norm A", kCmdSteady | kCmdRun},
       {"-steady_cfl_initial", "C", "10", "initial pseudo-time CFL", kCmdSteady | kCmdRun},
+      {"-steady_freestream_cfl_initial", "C", "-steady_cfl_initial", "initial CFL of the grid whose solve starts from the free stream (the coarsest of the sequencing)", kCmdSteady | kCmdRun},
       {"-steady_cfl_max", "C", "1e12", "largest CFL of the continuation", kCmdSteady | kCmdRun},
       {"-steady_cfl_exponent", "E", "1.5", "CFL grows as (r0/r)^E (switched evolution relaxation)", kCmdSteady | kCmdRun},
       {"-steady_cfl_growth", "G", "2", "least CFL growth per full Newton step (recovers after damped steps)", kCmdSteady | kCmdRun},
