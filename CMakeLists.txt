@@ -58,6 +58,7 @@ file(GLOB SDEU_PETSC_SOURCES CONFIGURE_DEPENDS
   src/cli/app_grid.cpp src/cli/app_common.cpp src/cli/options.cpp src/cli/check_options.cpp jacobian/jacobian_assembly.cpp
   src/cli/wing_sections.cpp
   jacobian/rank_one_operator.cpp
+  src/parallel/*.cpp
   src/solvers/steady_*.cpp src/solvers/newton_globalization.cpp src/solvers/grid_sequencing.cpp)
 file(GLOB SDEU_PETSC_REAL_SOURCES CONFIGURE_DEPENDS
   src/solvers/unsteady_*.cpp src/cli/app_steady.cpp

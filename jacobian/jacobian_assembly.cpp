@@ -18,14 +18,21 @@ PetscErrorCode default_matrix_type(const char *prefix, MatType *type) {
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode create_preallocated(MPI_Comm comm, const BlockCsr &pattern, const char *prefix, Mat *A, MatType type) {
+PetscErrorCode create_preallocated(MPI_Comm comm, const BlockCsr &pattern, const char *prefix, Mat *A, MatType type,
+                                   const LocalNumbering *numbering = nullptr) {
   MatType mat_type = type;
   const int nv = pattern.nv;
   PetscFunctionBeginUser;
   if (!mat_type) PetscCall(default_matrix_type(prefix, &mat_type));
-  const std::size_t cells = pattern.rows();
-  std::vector<PetscInt> nnz(cells);
-  for (std::size_t c = 0; c < cells; ++c) nnz[c] = PetscInt(pattern.row[c + 1] - pattern.row[c]);
+  const std::size_t cells = numbering ? numbering->owned : pattern.rows();
+  // per owned row: couplings to owned cells (local ids below `cells`) and to ghosts
+  std::vector<PetscInt> nnz(cells), onnz(cells, 0);
+  for (std::size_t c = 0; c < cells; ++c) {
+    nnz[c] = PetscInt(pattern.row[c + 1] - pattern.row[c]);
+    if (numbering)
+      for (int k = pattern.row[c]; k < pattern.row[c + 1]; ++k) onnz[c] += std::size_t(pattern.col[k]) >= cells;
+    nnz[c] -= onnz[c];
+  }
   const PetscInt n = PetscInt(cells) * nv;
   PetscCall(MatCreate(comm, A));
   PetscCall(MatSetSizes(*A, n, n, PETSC_DETERMINE, PETSC_DETERMINE));
@@ -33,19 +40,26 @@ PetscErrorCode create_preallocated(MPI_Comm comm, const BlockCsr &pattern, const
   PetscCall(MatSetOptionsPrefix(*A, prefix));
   PetscCall(MatSetType(*A, mat_type));
   if (!type) PetscCall(MatSetFromOptions(*A));
-  PetscCall(MatXAIJSetPreallocation(*A, nv, nnz.data(), nullptr, nullptr, nullptr));
+  PetscCall(MatXAIJSetPreallocation(*A, nv, nnz.data(), onnz.data(), nullptr, nullptr));
   PetscCall(MatSetOption(*A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
+  if (numbering) {
+    ISLocalToGlobalMapping map;
+    std::vector<PetscInt> ids(numbering->cell_global.begin(), numbering->cell_global.end());
+    PetscCall(ISLocalToGlobalMappingCreate(comm, nv, PetscInt(ids.size()), ids.data(), PETSC_COPY_VALUES, &map));
+    PetscCall(MatSetLocalToGlobalMapping(*A, map, map));
+    PetscCall(ISLocalToGlobalMappingDestroy(&map));
+  }
   PetscFunctionReturn(0);
 }
 } // namespace
 
 PetscErrorCode create_flow_matrix(MPI_Comm comm, const Connectivity &conn, int nv, const char *prefix, Mat *A,
-                                  MatType type) {
+                                  MatType type, const LocalNumbering *numbering) {
   PetscFunctionBeginUser;
   // block-row couplings: every cell of every face stencil touching the row
   BlockCsr pattern = flow_matrix_pattern(conn, nv);
   pattern.val.clear();
-  PetscCall(create_preallocated(comm, pattern, prefix, A, type));
+  PetscCall(create_preallocated(comm, pattern, prefix, A, type, numbering));
   PetscFunctionReturn(0);
 }
 
@@ -134,34 +148,44 @@ PetscErrorCode assemble_flow_jacobian(const Connectivity &conn, const Scheme<D> 
     PetscFunctionReturn(0);
   }
   PetscCall(MatZeroEntries(A));
+  // a distributed matrix (create_flow_matrix with a numbering): local cell
+  // ids through its local-to-global map, and only the rows it owns (a ghost
+  // row's blocks would be added to its owner's, which has them already)
+  ISLocalToGlobalMapping map = nullptr;
+  PetscInt local_rows = 0;
+  PetscCall(MatGetLocalToGlobalMapping(A, &map, nullptr));
+  PetscCall(MatGetLocalSize(A, &local_rows, nullptr));
+  const int owned = map ? int(local_rows / NV) : int(conn.cells);
+  const auto set_blocks = map ? MatSetValuesBlockedLocal : MatSetValuesBlocked;
   // rows {L, R} × stencil columns, row-oriented 2·NV × 4·NV
   PetscScalar v[2 * NV * 4 * NV];
   for_each_face_jacobian<D>(conn, s, g, q, [&](std::size_t, const FaceJacobian<D> &J) {
     if (err) return;
     PetscInt rows[2], cols[4];
-    int nr = 0, nc = 0;
-    rows[nr++] = J.cell[1];
-    if (J.cell[2] != kNoCell) rows[nr++] = J.cell[2];
+    int nr = 0, nc = 0, side[2];
+    for (int k = 1; k <= 2; ++k)
+      if (J.cell[k] != kNoCell && J.cell[k] < owned) side[nr] = k, rows[nr++] = J.cell[k];
+    if (nr == 0) return;
     int which[4];
     for (int k = 0; k < 4; ++k)
       if (J.cell[k] != kNoCell) which[nc] = k, cols[nc++] = J.cell[k];
     const int ld = nc * NV;
     for (int r = 0; r < nr; ++r) {
-      const double sign = r == 0 ? 1.0 : -1.0;
+      const double sign = side[r] == 1 ? 1.0 : -1.0;
       for (int c = 0; c < nc; ++c)
         for (int m = 0; m < NV; ++m)
           for (int n = 0; n < NV; ++n) v[(r * NV + m) * ld + c * NV + n] = sign * J.dF[which[c]](m, n);
     }
-    err = MatSetValuesBlocked(A, nr, rows, nc, cols, v, ADD_VALUES);
+    err = set_blocks(A, nr, rows, nc, cols, v, ADD_VALUES);
   });
   PetscCall(err);
   if (diag) {
     PetscScalar d[NV * NV];
-    for (std::size_t c = 0; c < conn.cells; ++c) {
+    for (int c = 0; c < owned; ++c) {
       std::fill(d, d + NV * NV, PetscScalar(0.0));
       for (int m = 0; m < NV; ++m) d[m * NV + m] = diag[c];
       const PetscInt row = PetscInt(c);
-      PetscCall(MatSetValuesBlocked(A, 1, &row, 1, &row, d, ADD_VALUES));
+      PetscCall(set_blocks(A, 1, &row, 1, &row, d, ADD_VALUES));
     }
   }
   PetscCall(MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY));

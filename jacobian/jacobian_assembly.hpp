@@ -11,6 +11,7 @@
 
 #include "jacobian/flux_jacobian.hpp"
 #include "jacobian/jacobian_csr.hpp"
+#include "mesh/partition.hpp"
 
 namespace sdeu {
 
@@ -18,10 +19,17 @@ namespace sdeu {
 // options ask for a direct solver package that takes AIJ only (UMFPACK, KLU,
 // SuperLU, CHOLMOD); -<prefix>mat_type overrides either.
 // `type`, if given, is used instead of the automatic choice.
+// `numbering`, on more than one rank: conn is one rank's local connectivity
+// (mesh/partition.hpp); the matrix (MPIBAIJ) gets the rows of the owned
+// cells, preallocated exactly by their diagonal and off-diagonal couplings,
+// and the local-to-global map of the local cells, through which the
+// assembly below adds its blocks.
 PetscErrorCode create_flow_matrix(MPI_Comm comm, const Connectivity &conn, int nv, const char *prefix, Mat *A,
-                                  MatType type = nullptr);
+                                  MatType type = nullptr, const LocalNumbering *numbering = nullptr);
 
 // A = ∂R/∂q(q) + diag(d_c)·I. `diag` may be null (no diagonal term).
+// On a matrix of create_flow_matrix with a numbering, the rows of local
+// cells past the matrix's own rows (the ghosts) are left out.
 template <int D>
 PetscErrorCode assemble_flow_jacobian(const Connectivity &conn, const Scheme<D> &s, const Geometry<double> &g,
                                       const double *q, const PetscScalar *diag, Mat A);

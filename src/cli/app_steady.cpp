@@ -194,7 +194,8 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Stead
 
   PetscCall(prepare_output(ctx));
   PetscCallMPI(MPI_Comm_rank(ctx.comm, &rank));
-  PetscCall(guarded(ctx.comm, [&] {
+  // on more than one rank q is gathered on every rank (solve_steady): rank 0 writes
+  if (rank == 0) PetscCall(guarded(PETSC_COMM_SELF, [&] {
     const std::string dir = ctx.output_dir;
     const std::string note = res.converged ? "" : "NOT CONVERGED: " + res.reason;
     write_csv(dir + "/steady_cp.csv", {"x", D == 2 ? "y" : "z", "cp"}, cp_rows, note);
@@ -210,7 +211,7 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Stead
       write_state(dir + "/steady.state", state_header(D, p.conn.cells, p.grid, flow), q);
     }
     if (vtk_output) write_vtk(p.grid, flow_fields<D>(p, q), dir, "steady");
-    if (cgns_output && res.converged && rank == 0) {
+    if (cgns_output && res.converged) {
       const double p_inf = pressure<D>(p.scheme.q_inf, p.scheme.gas);
       write_cgns(p.grid, {mean_flow_solution<D>("FlowSolution", q, p.scheme.gas, p_inf, p.axes.q_inf)},
                  dir + "/steady.cgns", &p.conn);

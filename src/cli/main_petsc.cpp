@@ -75,14 +75,15 @@ int main(int argc, char **argv) {
   ctx.argv = args.data();
   ctx.case_name = ctx.case_file.empty() ? "default" : base_name(ctx.case_file);
   ctx.output_dir = "out/" + ctx.case_name;
-  // The grid, the face loops and the matrix assembly are not distributed yet
-  // (every process would assemble the whole grid into rows it does not own):
-  // refuse a parallel run instead of computing a wrong answer.
+  // Distributed over MPI ranks: steady (parallel/distributed_problem.hpp).
+  // The other sub-commands are not distributed yet (every process would
+  // assemble the whole grid into rows it does not own): refuse a parallel
+  // run of them instead of computing a wrong answer.
   PetscMPIInt size = 1;
   MPI_Comm_size(ctx.comm, &size);
-  if (size > 1) {
-    PetscPrintf(ctx.comm, "sdeu: error: %d MPI processes: sdeu runs on one process (the face loops and the matrix "
-                          "assembly are not distributed yet)\n", int(size));
+  if (size > 1 && ctx.command != "steady") {
+    PetscPrintf(ctx.comm, "sdeu: error: %d MPI processes: sdeu %s runs on one process (only sdeu steady is "
+                          "distributed yet)\n", int(size), ctx.command.c_str());
     PetscFinalize();
     return 1;
   }

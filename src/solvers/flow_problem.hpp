@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include "mesh/connectivity.hpp"
@@ -14,6 +15,8 @@
 #include "physics/loads.hpp"
 
 namespace sdeu {
+
+class Halo; // parallel/halo.hpp
 
 template <int D> struct FlowProblem {
   static constexpr int NV = D + 2;
@@ -25,8 +28,15 @@ template <int D> struct FlowProblem {
   FlowSpec flow;
   ReferenceGeometry ref; // c_ref, S_ref, root leading edge: from the grid once
   LoadAxes axes;
+  // On more than one MPI rank, one rank's part (parallel/distributed_problem.hpp):
+  // conn, geom and the scheme's per-face data are local, the local cells
+  // [0, owned()) are this rank's, the last ghost_cells are ghosts, `halo`
+  // exchanges them; grid is empty. On one rank: the whole problem, no halo.
+  std::size_t ghost_cells = 0;
+  std::shared_ptr<const Halo> halo;
 
   std::size_t unknowns() const { return conn.cells * NV; }
+  std::size_t owned() const { return conn.cells - ghost_cells; }
 };
 
 // The load axes of the reference geometry: coefficients on S_ref and c_ref,
@@ -83,9 +93,10 @@ template <int D> std::vector<double> spectral_radius(const FlowProblem<D> &p, co
   return rad;
 }
 
-// ‖Σ_f |F_f|‖₂: the size of the terms that cancel in R, so ε_mach times it is
-// the round-off level below which ‖R‖ cannot fall.
-template <int D> double flux_magnitude_norm(const FlowProblem<D> &p, const Geometry<double> &g, const double *q) {
+// ‖Σ_f |F_f|‖₂²  over the owned cells: the size of the terms that cancel in
+// R, so ε_mach times its root is the round-off level below which ‖R‖ cannot
+// fall (flux_magnitude_norm: one rank's root).
+template <int D> double flux_magnitude_squared(const FlowProblem<D> &p, const Geometry<double> &g, const double *q) {
   constexpr int NV = D + 2;
   std::vector<double> acc(p.unknowns(), 0.0);
   const double gamma = circulation<D, double>(p.conn, p.scheme, g, q);
@@ -97,8 +108,12 @@ template <int D> double flux_magnitude_norm(const FlowProblem<D> &p, const Geome
         for (int m = 0; m < NV; ++m) acc[NV * f.cell[side] + m] += std::abs(F[m]);
   }
   double s = 0.0;
-  for (double a : acc) s += a * a;
-  return std::sqrt(s);
+  for (std::size_t i = 0; i < p.owned() * NV; ++i) s += acc[i] * acc[i];
+  return s;
+}
+
+template <int D> double flux_magnitude_norm(const FlowProblem<D> &p, const Geometry<double> &g, const double *q) {
+  return std::sqrt(flux_magnitude_squared<D>(p, g, q));
 }
 
 } // namespace sdeu

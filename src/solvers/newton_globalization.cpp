@@ -47,9 +47,13 @@ PetscErrorCode linear_step_model(KSP ksp, Vec x, const std::vector<double> &R, c
   PetscCall(MatMult(A, x, Ax));
   PetscCall(VecGetArrayRead(Ax, &ax));
   PetscCall(VecGetArrayRead(x, &xx));
+  // the vectors' own rows: on a rank's part of a distributed problem R has
+  // ghost rows past them (zero; parallel/distributed_problem.hpp)
+  PetscInt n;
+  PetscCall(VecGetLocalSize(x, &n));
   step->Ddq.assign(R.size(), 0.0);
   double rA = 0.0, lin2 = 0.0, model2 = 0.0, r2 = 0.0;
-  for (std::size_t i = 0; i < R.size(); ++i) {
+  for (std::size_t i = 0; i < std::size_t(n); ++i) {
     const double a = PetscRealPart(ax[i]);
     if (diag) step->Ddq[i] = PetscRealPart(diag[i / nv] * xx[i]);
     rA += R[i] * a;
@@ -60,6 +64,9 @@ PetscErrorCode linear_step_model(KSP ksp, Vec x, const std::vector<double> &R, c
   PetscCall(VecRestoreArrayRead(x, &xx));
   PetscCall(VecRestoreArrayRead(Ax, &ax));
   PetscCall(VecDestroy(&Ax));
+  double sums[4] = {rA, lin2, model2, r2};
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, sums, 4, MPI_DOUBLE, MPI_SUM, PetscObjectComm((PetscObject)ksp)));
+  rA = sums[0], lin2 = sums[1], model2 = sums[2], r2 = sums[3];
   step->slope = 2.0 * rA;
   step->achieved = std::sqrt(lin2 / r2);
   step->newton_model = std::sqrt(model2 / r2);
@@ -70,9 +77,10 @@ PetscErrorCode linear_step_model(KSP ksp, Vec x, const std::vector<double> &R, c
   PetscFunctionReturn(0);
 }
 
-double pseudo_time_merit(const std::vector<double> &R_trial, double omega, const std::vector<double> &Ddq) {
+double pseudo_time_merit(const std::vector<double> &R_trial, double omega, const std::vector<double> &Ddq, MPI_Comm comm) {
   double s = 0.0;
   for (std::size_t i = 0; i < R_trial.size(); ++i) s += (R_trial[i] + omega * Ddq[i]) * (R_trial[i] + omega * Ddq[i]);
+  MPI_Allreduce(MPI_IN_PLACE, &s, 1, MPI_DOUBLE, MPI_SUM, comm);
   return std::sqrt(s);
 }
 

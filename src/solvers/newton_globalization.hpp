@@ -72,12 +72,15 @@ struct LinearStep {
 };
 
 // After KSPSolve(ksp, −R, x): fills `step` (one product with the operator).
-// `diag` may be null (D = 0).
+// `diag` may be null (D = 0). R may be longer than x's rows (the ghost rows
+// of a rank's part, zero); the sums are over the KSP's ranks.
 PetscErrorCode linear_step_model(KSP ksp, Vec x, const std::vector<double> &R, const PetscScalar *diag, int nv,
                                  LinearStep *step);
 
-// φ(ω) = ‖R_trial + ω D Δq‖ from the trial residual.
-double pseudo_time_merit(const std::vector<double> &R_trial, double omega, const std::vector<double> &Ddq);
+// φ(ω) = ‖R_trial + ω D Δq‖ from the trial residual; the sum over the ranks
+// of `comm` (ghost rows zero) on a distributed problem.
+double pseudo_time_merit(const std::vector<double> &R_trial, double omega, const std::vector<double> &Ddq,
+                         MPI_Comm comm = MPI_COMM_SELF);
 
 enum class StepLimit { Full, Positivity, LineSearch, Rejected };
 const char *step_limit_name(StepLimit s);

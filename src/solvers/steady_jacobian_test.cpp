@@ -73,6 +73,9 @@ template <int D> PetscErrorCode test_steady_jacobian(MPI_Comm comm, const FlowPr
   Vec x, f;
   SnesContext<D> ctx{&p};
   PetscFunctionBeginUser;
+  PetscMPIInt size;
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscCheck(size == 1, comm, PETSC_ERR_SUP, "-steady_snes_test_jacobian runs on one process, not %d", int(size));
   PetscCall(create_flow_matrix(comm, p.conn, D + 2, "steady_", &J));
   // the far-field vortex fills far-field rows densely (snes_jacobian)
   if (p.scheme.vortex.on) PetscCall(MatSetOption(J, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_FALSE));

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "jacobian/rank_one_operator.hpp"
+#include "parallel/distributed_problem.hpp"
 
 namespace sdeu {
 
@@ -27,12 +28,20 @@ PetscErrorCode register_events(Events *e) {
   PetscFunctionReturn(0);
 }
 
-template <int D> bool physical(const FlowProblem<D> &p, const std::vector<double> &q) {
-  for (std::size_t c = 0; c < p.conn.cells; ++c) {
+// the first cell (global id) with a non-positive density or pressure, −1 if none
+template <int D> long first_unphysical_cell(const FlowProblem<D> &p, const std::vector<double> &q) {
+  long bad = -1;
+  for (std::size_t c = 0; c < p.owned() && bad < 0; ++c) {
     const State<double, D> s = load_state<D>(q.data(), int(c));
-    if (!(s[kDensity] > 0.0) || !(pressure<D>(s, p.scheme.gas) > 0.0)) return false;
+    if (!(s[kDensity] > 0.0) || !(pressure<D>(s, p.scheme.gas) > 0.0)) bad = global_cell<D>(p, long(c));
   }
-  return true;
+  if (!p.halo) return bad;
+  const long first = p.halo->min(bad < 0 ? LONG_MAX : bad);
+  return first == LONG_MAX ? -1 : first;
+}
+
+template <int D> bool physical(const FlowProblem<D> &p, const std::vector<double> &q) {
+  return first_unphysical_cell<D>(p, q) < 0;
 }
 
 // Largest ω ≤ 1 with |Δρ|/ρ and |Δp|/p at most `limit` (p linearised);
@@ -42,7 +51,7 @@ template <int D> double positivity_relaxation(const FlowProblem<D> &p, const std
   constexpr int NV = D + 2;
   double worst = 0.0;
   const double gm1 = p.scheme.gas.gamma - 1.0;
-  for (std::size_t c = 0; c < p.conn.cells; ++c) {
+  for (std::size_t c = 0; c < p.owned(); ++c) {
     const double *s = &q[NV * c], *d = dq + NV * c;
     const double rho = s[kDensity];
     double ke = 0.0, dke = 0.0;
@@ -58,6 +67,7 @@ template <int D> double positivity_relaxation(const FlowProblem<D> &p, const std
       if (worst_cell) *worst_cell = long(c);
     }
   }
+  worst = max_over_ranks<D>(p, worst);
   return worst > limit ? limit / worst : 1.0;
 }
 
@@ -105,11 +115,14 @@ PetscErrorCode print_step_detail(MPI_Comm comm, const FlowProblem<D> &p, const L
         near[f.cell[1]] = near[f.cell[2]] = 1;
       }
   double r_all = 0.0, r_near = 0.0;
-  for (std::size_t c = 0; c < p.conn.cells; ++c)
+  for (std::size_t c = 0; c < p.owned(); ++c)
     for (int m = 0; m < NV; ++m) {
       r_all += R[NV * c + m] * R[NV * c + m];
       if (near[c]) r_near += R[NV * c + m] * R[NV * c + m];
     }
+  // (on more than one rank the sums are global, the switches and the guard cell this rank's)
+  r_all = sum_over_ranks<D>(p, r_all);
+  r_near = sum_over_ranks<D>(p, r_near);
   w_prev->swap(w);
   const CellIndex gi = guard_cell >= 0 ? p.conn.cell_index[guard_cell] : CellIndex{};
   PetscCall(PetscPrintf(comm,
@@ -131,61 +144,90 @@ template <int D> FlowProblem<D> smoothed_limiter_problem(const FlowProblem<D> &p
 
 } // namespace
 
+namespace {
+
+// Block Jacobi on more than one rank: ILU(1) in the natural order on each
+// rank's block, as the one-rank default, unless -steady_sub_pc_* say
+// otherwise. Called once the sub-solvers exist (after the first PCSetUp),
+// before their first factorization (in KSPSolve).
+PetscErrorCode parallel_pc_defaults(PC pc) {
+  PetscBool bjacobi, levels_set, ordering_set;
+  KSP *sub;
+  PetscInt nsub;
+  PetscFunctionBeginUser;
+  PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCBJACOBI, &bjacobi));
+  if (!bjacobi) PetscFunctionReturn(0);
+  PetscCall(PetscOptionsHasName(nullptr, "steady_sub_", "-pc_factor_levels", &levels_set));
+  PetscCall(PetscOptionsHasName(nullptr, "steady_sub_", "-pc_factor_mat_ordering_type", &ordering_set));
+  PetscCall(PCBJacobiGetSubKSP(pc, &nsub, nullptr, &sub));
+  for (PetscInt i = 0; i < nsub; ++i) {
+    PC sub_pc;
+    PetscCall(KSPGetPC(sub[i], &sub_pc));
+    if (!levels_set) PetscCall(PCFactorSetLevels(sub_pc, 1));
+    if (!ordering_set) PetscCall(PCFactorSetMatOrderingType(sub_pc, MATORDERINGNATURAL));
+  }
+  PetscFunctionReturn(0);
+}
+
+} // namespace
+
+// On a rank's part, over its owned cells and summed over the ranks; the
+// ghost rows of R (partial sums) are zeroed, and bad_cell is a global id.
 template <int D> double residual_norm(const FlowProblem<D> &p, const double *q, std::vector<double> &R, long *bad_cell) {
   R.resize(p.unknowns());
   residual<D>(p.conn, p.scheme, p.geom, q, R.data());
+  std::fill(R.begin() + long(p.owned() * (D + 2)), R.end(), 0.0);
   double s = 0.0;
   *bad_cell = -1;
   for (std::size_t i = 0; i < R.size(); ++i) {
     if (!std::isfinite(R[i]) && *bad_cell < 0) *bad_cell = long(i / (D + 2));
     s += R[i] * R[i];
   }
+  if (p.halo) {
+    const long first = p.halo->min(*bad_cell < 0 ? LONG_MAX : global_cell<D>(p, *bad_cell));
+    *bad_cell = first == LONG_MAX ? -1 : first;
+    s = p.halo->sum(s);
+  }
   return *bad_cell >= 0 ? NAN : std::sqrt(s);
 }
 
+namespace {
+
+// The Newton–PTC iteration on the problem p: the whole one, or this rank's
+// part of it (q then holds the local cells, ghosts included). r_given: ‖R‖
+// of the state the caller gave (the reference of -steady_rtol and of the CFL law).
 template <int D>
-PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const SteadyOptions &o, std::vector<double> &q,
-                            SteadyResult *res, const std::function<PetscErrorCode()> &after_setup) {
+PetscErrorCode newton_ptc(MPI_Comm comm, const FlowProblem<D> &p, const SteadyOptions &o, std::vector<double> &q,
+                          SteadyResult *res, const std::function<PetscErrorCode()> &after_setup, double r_given,
+                          double t_start) {
   constexpr int NV = D + 2;
   Events ev;
   KSP ksp;
   PC pc;
   Mat A, P = nullptr;
   Vec b, x;
+  PetscMPIInt size;
   PetscFunctionBeginUser;
   PetscCall(register_events(&ev));
-  const double t_start = MPI_Wtime();
+  PetscCallMPI(MPI_Comm_size(comm, &size));
   std::vector<double> R, Rtrial, qtrial(q.size());
   long bad = -1;
-  // ‖R‖ of the state given (the free stream, usually): the reference of -steady_rtol and of the CFL law
-  const double r_given = residual_norm<D>(p, q.data(), R, &bad);
-  if (o.sequence_levels > 0 && coarsenable(p.grid, o.sequence_min_cells)) {
-    const FlowProblem<D> pc = coarse_problem<D>(p);
-    std::vector<double> qc = uniform_state<D>(pc.conn, pc.scheme.q_inf);
-    SteadyOptions oc = o;
-    oc.sequence_levels = o.sequence_levels - 1;
-    oc.rtol = o.sequence_rtol;
-    oc.max_it = o.sequence_max_it;
-    SteadyResult rc;
-    if (!o.quiet) PetscCall(PetscPrintf(comm, "  grid sequencing: coarse grid of %zu cells\n", pc.conn.cells));
-    PetscCall(solve_steady<D>(comm, pc, oc, qc, &rc));
-    // a coarse solve that did not converge still places the shocks better than the free stream
-    res->coarse = rc.coarse;
-    res->coarse.push_back({pc.conn.cells, rc.iterations, rc.linear_iterations, rc.r / rc.r0, rc.wall_seconds, rc.converged});
-    q = inject_state<D>(p, pc, qc);
-    if (!o.quiet) PetscCall(PetscPrintf(comm, "  grid sequencing: fine grid of %zu cells\n", p.conn.cells));
-  }
   PetscCall(KSPCreate(comm, &ksp));
   PetscCall(KSPSetOptionsPrefix(ksp, "steady_"));
   PetscCall(KSPSetType(ksp, KSPGMRES));
   PetscCall(KSPGMRESSetRestart(ksp, 60));
   PetscCall(KSPGetPC(ksp, &pc));
-  PetscCall(PCSetType(pc, PCILU));
   // ILU(1) of the first-order Jacobian (the default preconditioning matrix);
   // ILU(1) of the exact second-order Jacobian stalls GMRES at CFL ~300 on
-  // fine grids (bench/results/bench.md compares the variants)
-  PetscCall(PCFactorSetLevels(pc, 1));
-  PetscCall(PCFactorSetMatOrderingType(pc, MATORDERINGNATURAL));
+  // fine grids (bench/results/bench.md compares the variants). On more than
+  // one rank block Jacobi with that ILU(1) on each rank's block
+  // (parallel_pc_defaults); -steady_pc_type asm, -steady_sub_pc_type ... choose others.
+  if (size > 1) PetscCall(PCSetType(pc, PCBJACOBI));
+  else {
+    PetscCall(PCSetType(pc, PCILU));
+    PetscCall(PCFactorSetLevels(pc, 1));
+    PetscCall(PCFactorSetMatOrderingType(pc, MATORDERINGNATURAL));
+  }
   // Right preconditioning: GMRES then minimises the true linear residual, so
   // the Eisenstat-Walker forcing term bounds ||J dq + R|| / ||R||. With left
   // preconditioning it bounds the ILU-preconditioned residual only, which on
@@ -196,8 +238,9 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
   PetscBool user_rtol = PETSC_FALSE;
   PetscCall(PetscOptionsHasName(nullptr, "steady_", "-ksp_rtol", &user_rtol));
 
-  PetscCall(create_flow_matrix(comm, p.conn, NV, "steady_", &A));
-  if (o.first_order_pc) PetscCall(create_flow_matrix(comm, p.conn, NV, "steady_", &P));
+  const LocalNumbering *numbering = p.halo ? &p.halo->numbering() : nullptr;
+  PetscCall(create_flow_matrix(comm, p.conn, NV, "steady_", &A, nullptr, numbering));
+  if (o.first_order_pc) PetscCall(create_flow_matrix(comm, p.conn, NV, "steady_", &P, nullptr, numbering));
   // with the far-field vortex the exact Jacobian is A + u wᵀ: the Krylov
   // method iterates on that shell, the preconditioner is built from A (or P)
   Mat Op = nullptr;
@@ -207,14 +250,15 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
   Scheme<D> first_order = p.scheme;
   first_order.muscl.order = Reconstruction::FirstOrder;
 
-  for (std::size_t c = 0; c < p.conn.cells; ++c) {
-    const State<double, D> s0 = load_state<D>(q.data(), int(c));
-    const double pr = pressure<D>(s0, p.scheme.gas);
-    const CellIndex &ci = p.conn.cell_index[c];
-    PetscCheck(s0[kDensity] > 0.0 && pr > 0.0, comm, PETSC_ERR_USER_INPUT,
-               "the initial state is not physical in cell %zu (block %d, i %d, j %d, k %d): density %g, pressure %g",
-               c, ci.block, ci.i, ci.j, ci.k, s0[kDensity], pr);
+  const long bad0 = first_unphysical_cell<D>(p, q);
+  if (bad0 >= 0 && !p.halo) {
+    const State<double, D> s0 = load_state<D>(q.data(), int(bad0));
+    const CellIndex &ci = p.conn.cell_index[bad0];
+    SETERRQ(comm, PETSC_ERR_USER_INPUT,
+            "the initial state is not physical in cell %ld (block %d, i %d, j %d, k %d): density %g, pressure %g", bad0,
+            ci.block, ci.i, ci.j, ci.k, s0[kDensity], pressure<D>(s0, p.scheme.gas));
   }
+  PetscCheck(bad0 < 0, comm, PETSC_ERR_USER_INPUT, "the initial state is not physical in cell %ld", bad0);
   std::vector<PetscScalar> diag(p.conn.cells);
   PetscCall(PetscLogEventBegin(ev.residual, 0, 0, 0, 0));
   double t0 = MPI_Wtime();
@@ -224,7 +268,7 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
   PetscCall(PetscLogEventEnd(ev.residual, 0, 0, 0, 0));
   PetscCheck(bad < 0, comm, PETSC_ERR_FP, "the initial state gives a non-finite residual in cell %ld", bad);
   // round-off floor: 2 ulps of the flux terms that cancel in R
-  res->round_off_floor = 2.0 * 2.2e-16 * flux_magnitude_norm<D>(p, p.geom, q.data());
+  res->round_off_floor = 2.0 * 2.2e-16 * std::sqrt(sum_over_ranks<D>(p, flux_magnitude_squared<D>(p, p.geom, q.data())));
   {
     const char *kt, *pt;
     PetscCall(KSPGetType(ksp, &kt));
@@ -322,14 +366,17 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
       PetscCall(KSPSetTolerances(ksp, std::min(1e-2, eta), 1e-300, PETSC_DEFAULT, PETSC_DEFAULT));
     }
     PetscScalar *bb;
+    PetscInt n_own;
+    PetscCall(VecGetLocalSize(b, &n_own));
     PetscCall(VecGetArray(b, &bb));
-    for (std::size_t i = 0; i < R.size(); ++i) bb[i] = -R[i];
+    for (PetscInt i = 0; i < n_own; ++i) bb[i] = -R[i];
     PetscCall(VecRestoreArray(b, &bb));
 
     PetscCall(PetscLogEventBegin(ev.pc_setup, 0, 0, 0, 0));
     t0 = MPI_Wtime();
     PetscCall(KSPSetUp(ksp));
     PetscCall(PCSetUp(pc));
+    if (size > 1 && it == 1) PetscCall(parallel_pc_defaults(pc));
     res->t_pc_setup += MPI_Wtime() - t0;
     PetscCall(PetscLogEventEnd(ev.pc_setup, 0, 0, 0, 0));
     PetscCall(PetscLogEventBegin(ev.ksp, 0, 0, 0, 0));
@@ -344,11 +391,13 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
     const PetscScalar *xx;
     PetscCall(VecGetArrayRead(x, &xx));
     bool finite = true;
-    for (std::size_t i = 0; i < dq.size(); ++i) {
+    for (PetscInt i = 0; i < n_own; ++i) {
       dq[i] = PetscRealPart(xx[i]);
       finite = finite && std::isfinite(dq[i]);
     }
     PetscCall(VecRestoreArrayRead(x, &xx));
+    if (p.halo) PetscCall(p.halo->exchange(dq.data())); // q + ω Δq stays consistent on the ghosts
+    finite = all_ranks<D>(p, finite);
 
     // The line search on the pseudo-time step's residual (newton_globalization.hpp):
     // from the positivity guard's ω (≤ 50 % change of ρ and p; 20 % held the
@@ -369,7 +418,8 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
         r_trial = residual_norm<D>(*cur, qtrial.data(), Rtrial, &bad);
         res->t_residual += MPI_Wtime() - t0;
         PetscCall(PetscLogEventEnd(ev.residual, 0, 0, 0, 0));
-        if (std::isfinite(r_trial)) *phi = o.steady_merit ? r_trial : pseudo_time_merit(Rtrial, omega, lin.Ddq);
+        if (std::isfinite(r_trial))
+          *phi = o.steady_merit ? r_trial : pseudo_time_merit(Rtrial, omega, lin.Ddq, p.halo ? comm : MPI_COMM_SELF);
       }
       if (std::isnan(phi_first)) phi_first = *phi / res->r;
       PetscFunctionReturn(0);
@@ -412,10 +462,15 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
   res->wall_seconds = MPI_Wtime() - t_start;
   {
     double worst = -1.0;
-    for (std::size_t c = 0; c < p.conn.cells; ++c) {
+    for (std::size_t c = 0; c < p.owned(); ++c) {
       double s2 = 0.0;
       for (int m = 0; m < NV; ++m) s2 += R[NV * c + m] * R[NV * c + m];
       if (s2 > worst) worst = s2, res->worst_cell = long(c);
+    }
+    if (p.halo) { // the global id of the worst cell over the ranks
+      struct { double v; int i; } mine{worst, int(global_cell<D>(p, res->worst_cell))}, all{};
+      PetscCallMPI(MPI_Allreduce(&mine, &all, 1, MPI_DOUBLE_INT, MPI_MAXLOC, comm));
+      res->worst_cell = all.i;
     }
   }
   PetscCall(VecDestroy(&x));
@@ -424,6 +479,56 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
   PetscCall(MatDestroy(&A));
   PetscCall(MatDestroy(&P));
   PetscCall(KSPDestroy(&ksp));
+  PetscFunctionReturn(0);
+}
+
+} // namespace
+
+// On more than one rank: the Newton iteration runs on this rank's part of p
+// (parallel/distributed_problem.hpp) and q, given and returned in the global
+// numbering on every rank, is scattered to it and gathered back. The grid
+// sequencing works on the global problems (each coarse solve distributes its own).
+template <int D>
+PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const SteadyOptions &o, std::vector<double> &q,
+                            SteadyResult *res, const std::function<PetscErrorCode()> &after_setup) {
+  PetscMPIInt size;
+  PetscFunctionBeginUser;
+  const double t_start = MPI_Wtime();
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  const bool distributed = size > 1 && !p.halo;
+  FlowProblem<D> part;
+  if (distributed) {
+    PetscCheck(!p.scheme.vortex.on, comm, PETSC_ERR_SUP,
+               "-farfield_vortex is not distributed yet (its circulation couples every rank's far field to the wall): "
+               "run it on one process, not %d", int(size));
+    PetscCall(distribute_problem<D>(comm, p, &part));
+  }
+  const FlowProblem<D> &pp = distributed ? part : p;
+  std::vector<double> q_part = distributed ? part.halo->local_part(q) : std::vector<double>();
+  std::vector<double> &qq = distributed ? q_part : q;
+  std::vector<double> R;
+  long bad = -1;
+  // ‖R‖ of the state given (the free stream, usually): the reference of -steady_rtol and of the CFL law
+  const double r_given = residual_norm<D>(pp, qq.data(), R, &bad);
+  if (o.sequence_levels > 0 && coarsenable(p.grid, o.sequence_min_cells)) {
+    const FlowProblem<D> pc = coarse_problem<D>(p);
+    std::vector<double> qc = uniform_state<D>(pc.conn, pc.scheme.q_inf);
+    SteadyOptions oc = o;
+    oc.sequence_levels = o.sequence_levels - 1;
+    oc.rtol = o.sequence_rtol;
+    oc.max_it = o.sequence_max_it;
+    SteadyResult rc;
+    if (!o.quiet) PetscCall(PetscPrintf(comm, "  grid sequencing: coarse grid of %zu cells\n", pc.conn.cells));
+    PetscCall(solve_steady<D>(comm, pc, oc, qc, &rc));
+    // a coarse solve that did not converge still places the shocks better than the free stream
+    res->coarse = rc.coarse;
+    res->coarse.push_back({pc.conn.cells, rc.iterations, rc.linear_iterations, rc.r / rc.r0, rc.wall_seconds, rc.converged});
+    q = inject_state<D>(p, pc, qc);
+    if (distributed) q_part = part.halo->local_part(q);
+    if (!o.quiet) PetscCall(PetscPrintf(comm, "  grid sequencing: fine grid of %zu cells\n", p.conn.cells));
+  }
+  PetscCall(newton_ptc<D>(comm, pp, o, qq, res, after_setup, r_given, t_start));
+  if (distributed) PetscCall(part.halo->gather_all(q_part.data(), &q));
   PetscFunctionReturn(0);
 }
 

@@ -1,0 +1,52 @@
+// One rank's part of a flow problem (mesh/partition.hpp): the local
+// connectivity, the subsets of the global geometry and of the scheme's
+// per-face data (the limiter's ε, the far-field vortex's influence), and
+// the halo that exchanges the ghost cells. Every rank builds the global
+// problem first (grid, connectivity and coordinates are replicated: cheap,
+// but not scalable, see README), then its part.
+#pragma once
+
+#include "parallel/halo.hpp"
+#include "solvers/flow_problem.hpp"
+
+namespace sdeu {
+
+template <int D> PetscErrorCode distribute_problem(MPI_Comm comm, const FlowProblem<D> &g, FlowProblem<D> *l) {
+  PetscMPIInt rank, size;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  LocalNumbering num;
+  l->conn = local_connectivity(g.conn, contiguous_range(g.conn.cells, rank, size), &num);
+  l->X = g.X;
+  l->geom.area.clear();
+  l->geom.grid_flux.clear();
+  l->geom.volume.clear();
+  l->scheme = g.scheme;
+  l->scheme.limiter_eps.clear();
+  l->scheme.vortex.influence.clear();
+  for (std::size_t fi : num.face_global) {
+    l->geom.area.push_back(g.geom.area[fi]);
+    l->geom.grid_flux.push_back(g.geom.grid_flux[fi]);
+    l->scheme.limiter_eps.push_back(g.scheme.limiter_eps[fi]);
+    if (!g.scheme.vortex.influence.empty()) l->scheme.vortex.influence.push_back(g.scheme.vortex.influence[fi]);
+  }
+  for (int c : num.cell_global) l->geom.volume.push_back(g.geom.volume[std::size_t(c)]);
+  l->flow = g.flow;
+  l->ref = g.ref;
+  l->axes = g.axes;
+  l->ghost_cells = num.ghosts();
+  PetscCall(Halo::create(comm, D + 2, g.conn.cells, std::move(num), &l->halo));
+  PetscFunctionReturn(0);
+}
+
+// Sums and checks over the ranks of a problem (itself on one rank).
+template <int D> double sum_over_ranks(const FlowProblem<D> &p, double x) { return p.halo ? p.halo->sum(x) : x; }
+template <int D> double max_over_ranks(const FlowProblem<D> &p, double x) { return p.halo ? p.halo->max(x) : x; }
+template <int D> bool all_ranks(const FlowProblem<D> &p, bool x) { return p.halo ? p.halo->all(x) : x; }
+// The global id of a local cell.
+template <int D> long global_cell(const FlowProblem<D> &p, long c) {
+  return p.halo && c >= 0 ? long(p.halo->numbering().cell_global[std::size_t(c)]) : c;
+}
+
+} // namespace sdeu

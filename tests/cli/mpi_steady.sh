@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# sdeu steady distributed over MPI ranks (issue 16), NACA 0012 at Mach 0.6,
+# α 2°, on a coarse C-grid (48 × 12 cells: seconds):
+#   - C_L, C_D, C_M on 2 and 3 ranks (3: an uneven split) within 1e-10 of
+#     one rank (the Newton solve converges to ‖R‖/‖R0‖ 1e-12; block Jacobi
+#     instead of ILU(1) changes the path, not the discrete solution);
+#   - the dispatcher `sdeu` under mpirun launches sdeu-real on every rank;
+#   - the state file (global natural order) is the same on 1 and 3 ranks to
+#     1e-9, and a restart from it on another rank count (np 1 → np 2) starts
+#     converged: at most one Newton step;
+#   - block Jacobi and ASM sub-solvers come from options (-steady_pc_type asm);
+#   - the sub-commands not distributed yet refuse more than one rank, naming it.
+set -euo pipefail
+source "$(dirname "$0")/lib.bash"
+MPI=(mpirun --allow-run-as-root --oversubscribe)
+CASE=(-grid_airfoil naca0012 -grid_ni_airfoil 32 -grid_ni_wake 8 -grid_nj 12 -mach 0.6 -alpha 2 -quiet
+      -steady_write_vtk 0 -steady_write_cgns 0)
+expect_ok "np 1" "$SDEU" steady "${CASE[@]}" -output_dir np1
+expect_ok "np 2" "${MPI[@]}" -np 2 "$SDEU" steady "${CASE[@]}" -output_dir np2
+expect_ok "np 3" "${MPI[@]}" -np 3 "$SDEU" steady "${CASE[@]}" -output_dir np3
+expect_ok "np 2, ASM" "${MPI[@]}" -np 2 "$SDEU" steady "${CASE[@]}" -output_dir asm -steady_pc_type asm \
+  -steady_pc_asm_overlap 1 -steady_sub_pc_type ilu
+expect_ok "np 2 restart from np 1" "${MPI[@]}" -np 2 "$SDEU" steady "${CASE[@]}" -output_dir restart \
+  -steady_restart np1/steady.state
+expect_fail "lfd on 2 ranks" "sdeu lfd runs on one process" "${MPI[@]}" -np 2 "$SDEU" lfd "${CASE[@]}" -output_dir np1
+cat > check.py <<'PY'
+import json, sys
+L = lambda d: json.load(open(d + "/steady.json"))
+ok = True
+one = L("np1")
+for d in ("np2", "np3", "asm", "restart"):
+    j = L(d)
+    dev = max(abs(j[k] - one[k]) for k in ("CL", "CD", "CM"))
+    print("  %-7s C_L %.12f C_D %.12f C_M %.12f: max deviation from np 1 %.1e, %d Newton steps, %s"
+          % (d, j["CL"], j["CD"], j["CM"], dev, j["nonlinear_iterations"], j["linear_solver"]))
+    ok = ok and dev <= 1e-10
+print("  np 1: %d Newton steps, %s" % (one["nonlinear_iterations"], one["linear_solver"]))
+ok = ok and L("restart")["nonlinear_iterations"] <= 1
+def state(d):  # the text state file: the values between "data" and "end"
+    lines = open(d + "/steady.state").read().split("\n")
+    i = lines.index("data")
+    return [float(v) for l in lines[i + 1:lines.index("end")] for v in l.split()]
+a, b = state("np1"), state("np3")
+dq = max(abs(x - y) for x, y in zip(a, b))
+print("  state np 3 against np 1: max |dq| %.1e" % dq)
+ok = ok and dq <= 1e-9
+sys.exit(0 if ok else 1)
+PY
+if python3 check.py; then echo "ok   loads within 1e-10 of np 1, state within 1e-9, restart converged"
+else echo "FAIL loads, state or restart across rank counts"; failures=$((failures + 1)); fi
+finish

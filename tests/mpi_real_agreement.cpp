@@ -1,0 +1,121 @@
+// The distributed residual and Jacobian against the serial ones (issue 16):
+// run by ctest on 1, 2 and 3 ranks (an uneven split), on a 2D C-grid and a
+// coarse C-H grid of the LANN wing. Every rank builds the global problem and
+// evaluates the serial residual and Jacobian-vector product on it, then its
+// part of the distributed ones (parallel/distributed_problem.hpp):
+//   - the owned rows of the residual equal the serial rows bit for bit (the
+//     same face fluxes summed in the same face order, the ghosts exchanged);
+//   - the MPIBAIJ Jacobian (+ a diagonal) times a vector equals the serial
+//     matrix-free product to 1e-14 of its largest entry (the same blocks,
+//     summed in another order by the diagonal / off-diagonal parts);
+//   - ‖R‖ over the ranks equals the serial norm to 1e-14, and gathering the
+//     distributed state gives back the global one exactly.
+#include <cmath>
+
+#include "jacobian/jacobian_assembly.hpp"
+#include "lann_for_tests.hpp"
+#include "mesh/chgrid.hpp"
+#include "mesh/grid_factory.hpp"
+#include "parallel/distributed_problem.hpp"
+#include "petsc_test_main.hpp"
+#include "solvers/steady_solver.hpp"
+
+using namespace sdeu;
+
+namespace {
+
+// a smooth, physical, non-uniform state: the free stream times 1 + 5 % waves over the cell ids
+template <int D> std::vector<double> wavy_state(const FlowProblem<D> &p) {
+  std::vector<double> q = uniform_state<D>(p.conn, p.scheme.q_inf);
+  for (std::size_t i = 0; i < q.size(); ++i) q[i] *= 1.0 + 0.05 * std::sin(0.37 * double(i) + 0.11);
+  return q;
+}
+
+template <int D> void check_agreement(const Grid &grid) {
+  constexpr int NV = D + 2;
+  const MPI_Comm comm = PETSC_COMM_WORLD;
+  FlowSpec f;
+  f.mach = 0.75;
+  f.alpha_deg = 2.0;
+  const FlowProblem<D> g = make_flow_problem<D>(grid, f);
+  const std::vector<double> qg = wavy_state<D>(g);
+  std::vector<double> Rg(g.unknowns());
+  residual<D>(g.conn, g.scheme, g.geom, qg.data(), Rg.data());
+  std::vector<double> diag_g(g.conn.cells), v(qg.size());
+  for (std::size_t c = 0; c < g.conn.cells; ++c) diag_g[c] = 3.0 * g.geom.volume[c];
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = std::cos(0.73 * double(i));
+  std::vector<double> yg = jacobian_times<D>(g.conn, g.scheme, g.geom, qg.data(), v.data());
+  for (std::size_t i = 0; i < yg.size(); ++i) yg[i] += diag_g[i / NV] * v[i];
+
+  FlowProblem<D> l;
+  ASSERT_EQ(distribute_problem<D>(comm, g, &l), 0);
+  const LocalNumbering &num = l.halo->numbering();
+  EXPECT_EQ(long(l.halo->sum(double(l.owned()))), long(g.conn.cells));
+  // the ghosts from the exchange, not from the global array
+  std::vector<double> ql = l.halo->local_part(qg);
+  std::fill(ql.begin() + long(l.owned() * NV), ql.end(), NAN);
+  ASSERT_EQ(l.halo->exchange(ql.data()), 0);
+  EXPECT_EQ(ql, l.halo->local_part(qg));
+
+  std::vector<double> Rl(l.unknowns());
+  residual<D>(l.conn, l.scheme, l.geom, ql.data(), Rl.data());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < l.owned() * NV; ++i) differ += Rl[i] != Rg[num.first * NV + i];
+  EXPECT_EQ(differ, 0u) << "owned residual rows that differ from the serial ones";
+
+  std::vector<double> Rs;
+  long bad_g = -1, bad_l = -1;
+  const double norm_g = residual_norm<D>(g, qg.data(), Rs, &bad_g);
+  const double norm_l = residual_norm<D>(l, ql.data(), Rs, &bad_l);
+  EXPECT_NEAR(norm_l, norm_g, 1e-14 * norm_g);
+
+  std::vector<double> back;
+  ASSERT_EQ(l.halo->gather_all(ql.data(), &back), 0);
+  EXPECT_EQ(back, qg);
+
+  Mat A;
+  Vec x, y;
+  ASSERT_EQ(create_flow_matrix(comm, l.conn, NV, "agreement_", &A, nullptr, &num), 0);
+  std::vector<PetscScalar> diag_l(l.conn.cells);
+  for (std::size_t c = 0; c < l.conn.cells; ++c) diag_l[c] = diag_g[std::size_t(num.cell_global[c])];
+  ASSERT_EQ(assemble_flow_jacobian<D>(l.conn, l.scheme, l.geom, ql.data(), diag_l.data(), A), 0);
+  ASSERT_EQ(MatCreateVecs(A, &x, &y), 0);
+  PetscScalar *xx;
+  ASSERT_EQ(VecGetArray(x, &xx), 0);
+  for (std::size_t i = 0; i < l.owned() * NV; ++i) xx[i] = v[num.first * NV + i];
+  ASSERT_EQ(VecRestoreArray(x, &xx), 0);
+  ASSERT_EQ(MatMult(A, x, y), 0);
+  const PetscScalar *yy;
+  double scale = 0.0, err = 0.0;
+  for (double a : yg) scale = std::max(scale, std::abs(a));
+  ASSERT_EQ(VecGetArrayRead(y, &yy), 0);
+  for (std::size_t i = 0; i < l.owned() * NV; ++i) err = std::max(err, std::abs(PetscRealPart(yy[i]) - yg[num.first * NV + i]));
+  ASSERT_EQ(VecRestoreArrayRead(y, &yy), 0);
+  err = l.halo->max(err);
+  PetscPrintf(comm, "  %dD, %zu cells: max |J v (distributed) - J v (serial)| = %.2e of max |J v| = %.3e\n", D,
+              g.conn.cells, err / scale, scale);
+  EXPECT_LE(err, 1e-14 * scale) << "max |J v (distributed) - J v (serial)| against max |J v| " << scale;
+  MatInfo info;
+  ASSERT_EQ(MatGetInfo(A, MAT_LOCAL, &info), 0);
+  EXPECT_EQ(info.mallocs, 0.0) << "mallocs during assembly: the preallocation missed couplings";
+  MatDestroy(&A);
+  VecDestroy(&x);
+  VecDestroy(&y);
+}
+
+} // namespace
+
+TEST(MpiAgreement, CGridResidualAndJacobian) {
+  GridSpec gs;
+  gs.ni_airfoil = 40;
+  gs.ni_wake = 8;
+  gs.nj = 12;
+  check_agreement<2>(make_grid(gs));
+}
+
+TEST(MpiAgreement, WingGridResidualAndJacobian) {
+  CHGridOptions o = test_grids::lann_options(40, 8, 8, 10, 6, 0.01, 0.02, 0.02);
+  o.root_spacing = 0.1;
+  o.tip_spacing = 0.05;
+  check_agreement<3>(make_ch_grid(test_grids::lann_wing(), o));
+}
