@@ -31,12 +31,16 @@ template <int D> std::vector<double> wavy_state(const FlowProblem<D> &p) {
   return q;
 }
 
-template <int D> void check_agreement(const Grid &grid) {
+// `vortex`: with the far-field point vortex (2D), whose circulation is a sum
+// over every rank's wall faces: the residual then agrees to 1e-14 (Γ summed
+// in another order), and so do the rank-one term's u and w.
+template <int D> void check_agreement(const Grid &grid, bool vortex = false) {
   constexpr int NV = D + 2;
   const MPI_Comm comm = PETSC_COMM_WORLD;
   FlowSpec f;
   f.mach = 0.75;
   f.alpha_deg = 2.0;
+  f.farfield_vortex = vortex;
   const FlowProblem<D> g = make_flow_problem<D>(grid, f);
   const std::vector<double> qg = wavy_state<D>(g);
   std::vector<double> Rg(g.unknowns());
@@ -60,8 +64,29 @@ template <int D> void check_agreement(const Grid &grid) {
   std::vector<double> Rl(l.unknowns());
   residual<D>(l.conn, l.scheme, l.geom, ql.data(), Rl.data());
   std::size_t differ = 0;
-  for (std::size_t i = 0; i < l.owned() * NV; ++i) differ += Rl[i] != Rg[num.first * NV + i];
-  EXPECT_EQ(differ, 0u) << "owned residual rows that differ from the serial ones";
+  double r_scale = 0.0, r_err = 0.0;
+  for (double a : Rg) r_scale = std::max(r_scale, std::abs(a));
+  for (std::size_t i = 0; i < l.owned() * NV; ++i) {
+    differ += Rl[i] != Rg[num.first * NV + i];
+    r_err = std::max(r_err, std::abs(Rl[i] - Rg[num.first * NV + i]));
+  }
+  if (vortex) EXPECT_LE(l.halo->max(r_err), 1e-14 * r_scale);
+  else EXPECT_EQ(differ, 0u) << "owned residual rows that differ from the serial ones";
+  if (vortex) {
+    const RankOneTerm tg = vortex_coupling<D>(g.conn, g.scheme, g.geom, qg.data());
+    RankOneTerm tl = vortex_coupling<D>(l.conn, l.scheme, l.geom, ql.data());
+    ASSERT_EQ(owned_rank_one<D>(l, &tl), 0);
+    ASSERT_EQ(tl.w.size(), l.owned() * NV);
+    double u_scale = 0.0, w_scale = 0.0, u_err = 0.0, w_err = 0.0;
+    for (std::size_t i = 0; i < tg.u.size(); ++i) u_scale = std::max(u_scale, std::abs(tg.u[i])), w_scale = std::max(w_scale, std::abs(tg.w[i]));
+    for (std::size_t i = 0; i < l.owned() * NV; ++i) {
+      u_err = std::max(u_err, std::abs(tl.u[i] - tg.u[num.first * NV + i]));
+      w_err = std::max(w_err, std::abs(tl.w[i] - tg.w[num.first * NV + i]));
+    }
+    EXPECT_GT(w_scale, 0.0);
+    EXPECT_LE(l.halo->max(u_err), 1e-14 * u_scale);
+    EXPECT_LE(l.halo->max(w_err), 1e-14 * w_scale);
+  }
 
   std::vector<double> Rs;
   long bad_g = -1, bad_l = -1;
@@ -111,6 +136,16 @@ TEST(MpiAgreement, CGridResidualAndJacobian) {
   gs.ni_wake = 8;
   gs.nj = 12;
   check_agreement<2>(make_grid(gs));
+}
+
+TEST(MpiAgreement, CGridFarFieldVortex) {
+  GridSpec gs;
+  gs.ni_airfoil = 40;
+  gs.ni_wake = 8;
+  gs.nj = 4; // under two cell rings a rank on 3 ranks: wall faces whose LL cell is a ghost
+  gs.farfield = 5.0;
+  gs.wall_spacing = 0.1;
+  check_agreement<2>(make_grid(gs), true);
 }
 
 TEST(MpiAgreement, WingGridResidualAndJacobian) {

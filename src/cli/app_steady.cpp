@@ -168,6 +168,11 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Stead
   }
   j["coarse_grids"] = coarse;
   j["smoothed_limiter_iterations"] = res.smoothed_steps;
+  Json mpi = Json::object(); // the partition (parallel/distributed_problem.hpp)
+  mpi["ranks"] = res.ranks;
+  mpi["max_owned_cells"] = (unsigned long)res.max_owned_cells;
+  mpi["max_ghost_cells"] = (unsigned long)res.max_ghost_cells;
+  j["mpi"] = mpi;
   if (res.worst_cell >= 0) {
     const CellIndex &w = p.conn.cell_index[res.worst_cell];
     Json jw = Json::object();

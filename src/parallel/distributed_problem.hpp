@@ -6,6 +6,7 @@
 // but not scalable, see README), then its part.
 #pragma once
 
+#include "jacobian/vortex_coupling.hpp"
 #include "parallel/halo.hpp"
 #include "solvers/flow_problem.hpp"
 
@@ -37,6 +38,19 @@ template <int D> PetscErrorCode distribute_problem(MPI_Comm comm, const FlowProb
   l->axes = g.axes;
   l->ghost_cells = num.ghosts();
   PetscCall(Halo::create(comm, D + 2, g.conn.cells, std::move(num), &l->halo));
+  if (l->scheme.vortex.on) l->scheme.vortex.sum_over_ranks = [h = l->halo](double x) { return h->sum(x); };
+  PetscFunctionReturn(0);
+}
+
+// The far-field vortex's rank-one term u wᵀ (vortex_coupling.hpp) of a
+// rank's part, on its owned rows: u lives on owned far-field cells already;
+// w of a ghost (the LL of a wall face whose L is owned) is added to its owner's.
+template <int D> PetscErrorCode owned_rank_one(const FlowProblem<D> &p, RankOneTerm *t) {
+  PetscFunctionBeginUser;
+  if (!p.halo || t->empty()) PetscFunctionReturn(0);
+  PetscCall(p.halo->add_ghosts_to_owners(t->w.data()));
+  t->u.resize(p.owned() * (D + 2));
+  t->w.resize(p.owned() * (D + 2));
   PetscFunctionReturn(0);
 }
 

@@ -53,6 +53,23 @@ PetscErrorCode Halo::exchange(double *q) const {
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode Halo::add_ghosts_to_owners(double *v) const {
+  PetscScalar *g;
+  const PetscScalar *a;
+  PetscFunctionBeginUser;
+  PetscCall(fill_owned(v));
+  PetscCall(VecGetArray(ghosts_, &g));
+  const double *vg = v + num_.owned * nv_;
+  for (std::size_t i = 0; i < num_.ghosts() * nv_; ++i) g[i] = vg[i];
+  PetscCall(VecRestoreArray(ghosts_, &g));
+  PetscCall(VecScatterBegin(to_ghosts_, ghosts_, owned_, ADD_VALUES, SCATTER_REVERSE));
+  PetscCall(VecScatterEnd(to_ghosts_, ghosts_, owned_, ADD_VALUES, SCATTER_REVERSE));
+  PetscCall(VecGetArrayRead(owned_, &a));
+  for (std::size_t i = 0; i < num_.owned * nv_; ++i) v[i] = PetscRealPart(a[i]);
+  PetscCall(VecRestoreArrayRead(owned_, &a));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode Halo::gather_all(const double *q, std::vector<double> *global) const {
   const PetscScalar *a;
   PetscFunctionBeginUser;

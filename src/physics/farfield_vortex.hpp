@@ -23,6 +23,7 @@
 
 #include <array>
 #include <cmath>
+#include <functional>
 #include <vector>
 
 #include "physics/gas.hpp"
@@ -33,6 +34,9 @@ struct FarFieldVortex {
   bool on = false;
   std::array<double, 2> centre{0.25, 0.0};
   std::vector<std::array<double, 2>> influence; // velocity per unit Γ at each face (zero off the far field)
+  // on one rank's part of a distributed problem: Γ's wall sum over all ranks
+  // (each rank has its own wall faces); empty on one rank
+  std::function<double(double)> sum_over_ranks;
 };
 
 // The velocity per unit circulation of the compressible point vortex at p.

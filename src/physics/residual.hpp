@@ -14,6 +14,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 #include "mesh/connectivity.hpp"
@@ -174,6 +176,12 @@ T circulation(const Connectivity &conn, const Scheme<D> &s, const Geometry<T> &g
     if (f.cell[0] != kNoCell) qLL = load_state<D>(q, f.cell[0]);
     gamma += wall_circulation<D, T>(s, g.area[fi], g.grid_flux[fi], s.limiter_eps[fi],
                                     f.cell[0] != kNoCell ? &qLL : nullptr, qL);
+  }
+  if (s.vortex.sum_over_ranks) {
+    // a distributed problem: this rank's wall faces are a share of Γ's sum
+    // (derivatives of Γ are not reduced: no distributed caller needs them yet)
+    if constexpr (std::is_same_v<T, double>) gamma = s.vortex.sum_over_ranks(gamma);
+    else throw std::logic_error("circulation: the derivatives of a distributed circulation are not reduced over ranks");
   }
   return gamma;
 }

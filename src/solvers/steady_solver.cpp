@@ -353,7 +353,11 @@ PetscErrorCode newton_ptc(MPI_Comm comm, const FlowProblem<D> &p, const SteadyOp
     if (P) PetscCall(assemble_flow_jacobian<D>(p.conn, first_order, p.geom, q.data(), diag.data(), P));
     res->t_assembly += MPI_Wtime() - t0;
     PetscCall(PetscLogEventEnd(ev.assembly, 0, 0, 0, 0));
-    if (Op) PetscCall(set_rank_one(Op, vortex_coupling<D>(p.conn, p.scheme, p.geom, q.data())));
+    if (Op) {
+      RankOneTerm t = vortex_coupling<D>(p.conn, p.scheme, p.geom, q.data());
+      PetscCall(owned_rank_one<D>(p, &t));
+      PetscCall(set_rank_one(Op, t));
+    }
     PetscCall(KSPSetOperators(ksp, Op ? Op : A, P ? P : A));
 
     // inexact Newton: Eisenstat–Walker forcing η = 0.9 (‖R_n‖/‖R_{n−1}‖)², in [1e-12, 1e-2],
@@ -497,13 +501,11 @@ PetscErrorCode solve_steady(MPI_Comm comm, const FlowProblem<D> &p, const Steady
   PetscCallMPI(MPI_Comm_size(comm, &size));
   const bool distributed = size > 1 && !p.halo;
   FlowProblem<D> part;
-  if (distributed) {
-    PetscCheck(!p.scheme.vortex.on, comm, PETSC_ERR_SUP,
-               "-farfield_vortex is not distributed yet (its circulation couples every rank's far field to the wall): "
-               "run it on one process, not %d", int(size));
-    PetscCall(distribute_problem<D>(comm, p, &part));
-  }
+  if (distributed) PetscCall(distribute_problem<D>(comm, p, &part));
   const FlowProblem<D> &pp = distributed ? part : p;
+  res->ranks = int(size);
+  res->max_owned_cells = std::size_t(max_over_ranks<D>(pp, double(pp.owned())));
+  res->max_ghost_cells = std::size_t(max_over_ranks<D>(pp, double(pp.ghost_cells)));
   std::vector<double> q_part = distributed ? part.halo->local_part(q) : std::vector<double>();
   std::vector<double> &qq = distributed ? q_part : q;
   std::vector<double> R;

@@ -83,6 +83,9 @@ struct SteadyResult {
   long worst_cell = -1; // cell of the largest residual at the end (diagnostics)
   std::vector<CoarseLevel> coarse; // grid sequencing, coarsest first
   int smoothed_steps = 0;          // Newton steps with the smoothed limiter (limiter continuation)
+  // MPI: ranks, and the most owned and ghost cells of a rank (fine grid)
+  int ranks = 1;
+  std::size_t max_owned_cells = 0, max_ghost_cells = 0;
 };
 
 // `after_setup`, if given, runs once the solver has read its options (the

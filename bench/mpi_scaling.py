@@ -1,0 +1,102 @@
+#!/usr/bin/env python3
+"""MPI scaling of the distributed steady solve (issue 16).
+
+    python3 bench/mpi_scaling.py [--build build] [--out bench/results] [--repeat 3]
+
+1. Strong scaling 1 -> 2 ranks: NACA 0012 (cases/naca0012_m05.opts, far-field vortex on) at
+   Mach 0.5, alpha 2 deg on 360 x 60 cells, median wall time of --repeat runs each, with the
+   parts of steady.json (residual, Jacobian assembly, PC set-up, Krylov solve).
+2. Iteration growth of block Jacobi (ILU(1) per block) and ASM (overlap 1, ILU(1) per block)
+   with the number of partitions, 1..16 ranks oversubscribed on this machine (iteration counts
+   only: the times of oversubscribed runs mean nothing), on the case file's 180 x 30 grid.
+   Also the halo: the most ghost cells of a rank against its owned cells.
+The machine is shared: wall times are disturbed by other jobs (medians); counts are not.
+Results: <out>/mpi_scaling.md and .json.
+"""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+CASE = os.path.join(ROOT, "cases/naca0012_m05.opts")
+FINE = ["-grid_ni", "360", "-grid_nj", "60", "-grid_ni_wake", "40", "-grid_wall_spacing", "0.002"]
+MPI = ["mpirun", "--allow-run-as-root", "--oversubscribe"]
+
+
+def steady(sdeu, np, extra, out):
+    cmd = ([] if np == 1 else MPI + ["-np", str(np)]) + [sdeu, "steady", CASE, "-mach", "0.5", "-alpha", "2",
+                                                        "-quiet", "-steady_write_vtk", "0", "-steady_write_cgns", "0",
+                                                        "-output_dir", out] + extra
+    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+    subprocess.run(cmd, check=True, capture_output=True, env=env)
+    return json.load(open(os.path.join(out, "steady.json"))), " ".join(cmd[cmd.index("steady"):])
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "bench/results"))
+    ap.add_argument("--repeat", type=int, default=3)
+    a = ap.parse_args()
+    sdeu = os.path.join(a.build, "sdeu")
+    scratch = tempfile.mkdtemp()
+    res = {"strong": [], "growth": []}
+    md = ["# MPI scaling of the steady solve (issue 16)", "",
+          "`python3 bench/mpi_scaling.py` (this file and mpi_scaling.json). A 2-core machine shared with",
+          "other jobs: wall times are medians and disturbed; iteration counts are exact.", ""]
+    md += ["## Strong scaling, 1 -> 2 ranks", "",
+           "NACA 0012, Mach 0.5, alpha 2 deg, far-field vortex, 360 x 60 cells (+ wake), grid sequencing",
+           "from the case file; np 1: GMRES + ILU(1), np 2: GMRES + block Jacobi (ILU(1) per rank).", "",
+           "| ranks | wall s (median of %d) | runs | Newton | GMRES its | residual s | assembly s | PC set-up s | KSP s | C_L |" % a.repeat,
+           "|---|---|---|---|---|---|---|---|---|---|"]
+    base = None
+    for np in (1, 2):
+        runs = [steady(sdeu, np, FINE, os.path.join(scratch, "s%d_%d" % (np, r))) for r in range(a.repeat)]
+        js = [j for j, _ in runs]
+        wall = statistics.median(j["wall_seconds"] for j in js)
+        med = lambda k: statistics.median(j["seconds"][k] for j in js)
+        j = js[0]
+        base = base or wall
+        row = {"ranks": np, "wall_seconds": wall, "runs": [x["wall_seconds"] for x in js],
+               "newton": j["nonlinear_iterations"], "linear": j["linear_iterations"], "CL": j["CL"],
+               "command": runs[0][1]}
+        res["strong"].append(row)
+        md.append("| %d | %.2f (x %.2f) | %s | %d | %d | %.2f | %.2f | %.2f | %.2f | %.10f |" % (
+            np, wall, wall / base, ", ".join("%.2f" % x for x in row["runs"]), row["newton"], row["linear"],
+            med("residual"), med("jacobian_assembly"), med("pc_setup"), med("ksp_solve"), j["CL"]))
+    md += ["", "Command: `[mpirun -np 2] build/sdeu %s`" % res["strong"][0]["command"].replace(os.path.join(ROOT, ""), ""), ""]
+    md += ["## Iteration growth with the number of partitions", "",
+           "The case file's 180 x 30 grid, Mach 0.5, alpha 2 deg; partitions = ranks (oversubscribed past 2);",
+           "Newton steps and GMRES iterations of the fine grid (the coarse grids of the sequencing start in",
+           "brackets); halo = most ghost cells of a rank, owned = most owned cells of a rank.", "",
+           "| ranks | owned | halo | halo/owned | bjacobi Newton | bjacobi GMRES (coarse) | asm Newton | asm GMRES (coarse) |",
+           "|---|---|---|---|---|---|---|---|"]
+    for np in (1, 2, 4, 8, 16):
+        row = {"ranks": np}
+        cells = []
+        for name, extra in (("bjacobi", []), ("asm", ["-steady_pc_type", "asm", "-steady_pc_asm_overlap", "1",
+                                                      "-steady_sub_pc_type", "ilu", "-steady_sub_pc_factor_levels", "1"])):
+            if np == 1 and name == "asm":
+                extra = []  # one rank: ILU(1) itself for both
+            j, cmd = steady(sdeu, np, extra, os.path.join(scratch, "g%d_%s" % (np, name)))
+            coarse = sum(c["linear_iterations"] for c in j["coarse_grids"])
+            row[name] = {"newton": j["nonlinear_iterations"], "linear": j["linear_iterations"], "coarse_linear": coarse,
+                         "CL": j["CL"], "command": cmd}
+            cells += ["%d" % j["nonlinear_iterations"], "%d (%d)" % (j["linear_iterations"], coarse)]
+            row["owned"], row["halo"] = j["mpi"]["max_owned_cells"], j["mpi"]["max_ghost_cells"]
+        res["growth"].append(row)
+        md.append("| %d | %d | %d | %.3f | %s |" % (np, row["owned"], row["halo"], row["halo"] / row["owned"],
+                                                   " | ".join(cells)))
+    md += ["", "Commands: `mpirun --oversubscribe -np N build/sdeu steady cases/naca0012_m05.opts -mach 0.5 -alpha 2"
+           " [-steady_pc_type asm -steady_pc_asm_overlap 1 -steady_sub_pc_type ilu -steady_sub_pc_factor_levels 1]`", ""]
+    os.makedirs(a.out, exist_ok=True)
+    open(os.path.join(a.out, "mpi_scaling.md"), "w").write("\n".join(md) + "\n")
+    json.dump(res, open(os.path.join(a.out, "mpi_scaling.json"), "w"), indent=1)
+    print("\n".join(md))
+
+
+if __name__ == "__main__":
+    main()
