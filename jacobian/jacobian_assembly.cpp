@@ -89,42 +89,97 @@ PetscErrorCode flow_matrix_from_csr(MPI_Comm comm, const BlockCsr &J, const Pets
   PetscFunctionReturn(0);
 }
 
-// Straight into the value array of an assembled sequential BAIJ matrix of
-// block size NV, whose structure (block CSR, sorted columns, blocks stored
-// column by column) the first assembly has fixed: per face the L and R rows'
-// stencil blocks are found in the row (at most 1 + 4·dim columns) and added
-// to, without MatSetValuesBlocked's per-call copy into row-oriented order.
-// The same sums in the same order as the general path below.
+// An assembled SeqBAIJ matrix opened for writing its values in place: its
+// block CSR structure (sorted columns) and value array (blocks column by
+// column), zeroed.
+struct OpenBaij {
+  Mat M = nullptr;
+  PetscInt n = 0;
+  const PetscInt *ia = nullptr, *ja = nullptr;
+  PetscScalar *a = nullptr;
+  int nb = 0;
+
+  PetscErrorCode open(Mat m, int nv) {
+    PetscBool done = PETSC_FALSE;
+    PetscFunctionBeginUser;
+    M = m, nb = nv * nv;
+    PetscCall(MatGetRowIJ(M, 0, PETSC_FALSE, PETSC_TRUE, &n, &ia, &ja, &done));
+    PetscCheck(done, PETSC_COMM_SELF, PETSC_ERR_PLIB, "assemble_flow_jacobian: no row structure of the BAIJ matrix");
+    PetscCall(MatSeqBAIJGetArray(M, &a));
+    std::fill(a, a + std::size_t(ia[n]) * nb, PetscScalar(0.0));
+    PetscFunctionReturn(0);
+  }
+  // the block (r, c), null when it is not in the structure
+  PetscScalar *find(int r, int c) const {
+    const PetscInt *first = ja + ia[r], *last = ja + ia[r + 1], *p = std::lower_bound(first, last, PetscInt(c));
+    return p == last || *p != c ? nullptr : a + std::size_t(p - ja) * nb;
+  }
+  PetscErrorCode close() {
+    PetscBool done;
+    PetscFunctionBeginUser;
+    PetscCall(MatSeqBAIJRestoreArray(M, &a));
+    PetscCall(MatRestoreRowIJ(M, 0, PETSC_FALSE, PETSC_TRUE, &n, &ia, &ja, &done));
+    PetscFunctionReturn(0);
+  }
+};
+
+// Straight into the value arrays of an assembled BAIJ matrix of block size
+// NV, whose structure the first assembly has fixed: per face the L and R
+// rows' stencil blocks are found in the row (at most 1 + 4·dim columns) and
+// added to, without MatSetValuesBlocked's per-call copy into row-oriented
+// order. The same sums in the same order as the general path below. An
+// MPIBAIJ matrix (create_flow_matrix with a numbering) is its diagonal part
+// (owned columns, local id = column) and its off-diagonal part (the ghosts'
+// columns, compressed in ascending global order): ghost rows are skipped.
 template <int D>
 PetscErrorCode assemble_into_baij(const Connectivity &conn, const Scheme<D> &s, const Geometry<double> &g,
                                   const double *q, const PetscScalar *diag, Mat A) {
-  constexpr int NV = D + 2, NB = NV * NV;
-  PetscInt n = 0;
-  const PetscInt *ia = nullptr, *ja = nullptr;
-  PetscBool done = PETSC_FALSE;
-  PetscScalar *a = nullptr;
+  constexpr int NV = D + 2;
+  Mat Ad = A, Ao = nullptr;
+  PetscBool mpi = PETSC_FALSE;
+  int owned = int(conn.cells);
+  std::vector<int> ghost_col; // off-diagonal part's column of each local cell (ghosts only)
   PetscFunctionBeginUser;
-  PetscCall(MatGetRowIJ(A, 0, PETSC_FALSE, PETSC_TRUE, &n, &ia, &ja, &done));
-  PetscCheck(done && n == PetscInt(conn.cells), PETSC_COMM_SELF, PETSC_ERR_PLIB,
-             "assemble_flow_jacobian: the BAIJ structure has %" PetscInt_FMT " block rows, the grid %zu cells", n,
-             conn.cells);
-  PetscCall(MatSeqBAIJGetArray(A, &a));
-  std::fill(a, a + std::size_t(ia[n]) * NB, PetscScalar(0.0));
+  PetscCall(PetscObjectTypeCompare((PetscObject)A, MATMPIBAIJ, &mpi));
+  if (mpi) {
+    const PetscInt *garray, *gid;
+    ISLocalToGlobalMapping map;
+    PetscInt rows, ncol;
+    PetscCall(MatMPIBAIJGetSeqBAIJ(A, &Ad, &Ao, &garray));
+    PetscCall(MatGetLocalToGlobalMapping(A, &map, nullptr));
+    PetscCheck(map, PETSC_COMM_SELF, PETSC_ERR_PLIB, "assemble_flow_jacobian: an MPIBAIJ matrix without a local-to-global map");
+    PetscCall(MatGetLocalSize(A, &rows, nullptr));
+    PetscCall(MatGetSize(Ao, nullptr, &ncol));
+    owned = int(rows / NV);
+    PetscCall(ISLocalToGlobalMappingGetBlockIndices(map, &gid));
+    ghost_col.assign(conn.cells, -1);
+    for (std::size_t c = std::size_t(owned); c < conn.cells; ++c) {
+      const PetscInt *p = std::lower_bound(garray, garray + ncol / NV, gid[c]);
+      if (p != garray + ncol / NV && *p == gid[c]) ghost_col[c] = int(p - garray);
+    }
+    PetscCall(ISLocalToGlobalMappingRestoreBlockIndices(map, &gid));
+  }
+  OpenBaij d, o;
+  PetscCall(d.open(Ad, NV));
+  PetscCheck(d.n == owned, PETSC_COMM_SELF, PETSC_ERR_PLIB,
+             "assemble_flow_jacobian: the BAIJ structure has %" PetscInt_FMT " block rows, the grid %d cells", d.n, owned);
+  if (Ao) PetscCall(o.open(Ao, NV));
   bool missing = false;
   auto block = [&](int r, int c) -> PetscScalar * {
-    const PetscInt *first = ja + ia[r], *last = ja + ia[r + 1], *p = std::lower_bound(first, last, PetscInt(c));
-    if (p == last || *p != c) return missing = true, nullptr;
-    return a + std::size_t(p - ja) * NB;
+    if (r >= owned) return nullptr;
+    PetscScalar *b = c < owned ? d.find(r, c) : ghost_col[c] >= 0 ? o.find(r, ghost_col[c]) : nullptr;
+    if (!b) missing = true;
+    return b;
   };
   for_each_face_jacobian<D>(conn, s, g, q, [&](std::size_t, const FaceJacobian<D> &J) { add_face_blocks<D>(J, block); });
   if (diag)
-    for (std::size_t c = 0; c < conn.cells && !missing; ++c) {
-      PetscScalar *b = block(int(c), int(c));
+    for (int c = 0; c < owned && !missing; ++c) {
+      PetscScalar *b = block(c, c);
       if (b)
         for (int m = 0; m < NV; ++m) b[m * NV + m] += diag[c];
     }
-  PetscCall(MatSeqBAIJRestoreArray(A, &a));
-  PetscCall(MatRestoreRowIJ(A, 0, PETSC_FALSE, PETSC_TRUE, &n, &ia, &ja, &done));
+  PetscCall(d.close());
+  if (Ao) PetscCall(o.close());
   PetscCheck(!missing, PETSC_COMM_SELF, PETSC_ERR_PLIB,
              "assemble_flow_jacobian: a stencil coupling outside the matrix's structure");
   PetscFunctionReturn(0); // the caller's MatAssemblyEnd marks the values changed (new object state)
@@ -138,7 +193,7 @@ PetscErrorCode assemble_flow_jacobian(const Connectivity &conn, const Scheme<D> 
   PetscFunctionBeginUser;
   PetscBool baij = PETSC_FALSE, assembled = PETSC_FALSE;
   PetscInt bs = 0;
-  PetscCall(PetscObjectTypeCompare((PetscObject)A, MATSEQBAIJ, &baij));
+  PetscCall(PetscObjectTypeCompareAny((PetscObject)A, &baij, MATSEQBAIJ, MATMPIBAIJ, ""));
   PetscCall(MatAssembled(A, &assembled));
   PetscCall(MatGetBlockSize(A, &bs));
   if (baij && assembled && bs == NV) {

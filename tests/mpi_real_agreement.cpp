@@ -8,6 +8,7 @@
 //   - the MPIBAIJ Jacobian (+ a diagonal) times a vector equals the serial
 //     matrix-free product to 1e-14 of its largest entry (the same blocks,
 //     summed in another order by the diagonal / off-diagonal parts);
+//   - reassembling in place (the BAIJ value arrays) gives the same product;
 //   - ‖R‖ over the ranks equals the serial norm to 1e-14, and gathering the
 //     distributed state gives back the global one exactly.
 #include <cmath>
@@ -120,6 +121,16 @@ template <int D> void check_agreement(const Grid &grid, bool vortex = false) {
   PetscPrintf(comm, "  %dD, %zu cells: max |J v (distributed) - J v (serial)| = %.2e of max |J v| = %.3e\n", D,
               g.conn.cells, err / scale, scale);
   EXPECT_LE(err, 1e-14 * scale) << "max |J v (distributed) - J v (serial)| against max |J v| " << scale;
+  // a second assembly goes straight into the BAIJ value arrays (diagonal
+  // and off-diagonal parts): the same sums in the same order, the same product
+  Vec y2;
+  ASSERT_EQ(VecDuplicate(y, &y2), 0);
+  ASSERT_EQ(assemble_flow_jacobian<D>(l.conn, l.scheme, l.geom, ql.data(), diag_l.data(), A), 0);
+  ASSERT_EQ(MatMult(A, x, y2), 0);
+  PetscBool same = PETSC_FALSE;
+  ASSERT_EQ(VecEqual(y, y2, &same), 0);
+  EXPECT_TRUE(same) << "the in-place reassembly changed J v";
+  VecDestroy(&y2);
   MatInfo info;
   ASSERT_EQ(MatGetInfo(A, MAT_LOCAL, &info), 0);
   EXPECT_EQ(info.mallocs, 0.0) << "mallocs during assembly: the preallocation missed couplings";
