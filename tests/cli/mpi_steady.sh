@@ -8,7 +8,8 @@
 #   - the state file (global natural order) is the same on 1 and 3 ranks to
 #     1e-9, and a restart from it on another rank count (np 1 → np 2) starts
 #     converged: at most one Newton step;
-#   - the same with the far-field vortex (a circulation summed over ranks);
+#   - the same with the far-field vortex (a circulation summed over ranks),
+#     and on the 3D path (the grid extruded into 3 layers, one per rank);
 #   - block Jacobi and ASM sub-solvers come from options (-steady_pc_type asm);
 #   - the sub-commands not distributed yet refuse more than one rank, naming it.
 set -euo pipefail
@@ -23,6 +24,8 @@ expect_ok "np 2, ASM" "${MPI[@]}" -np 2 "$SDEU" steady "${CASE[@]}" -output_dir 
   -steady_pc_asm_overlap 1 -steady_sub_pc_type ilu
 expect_ok "np 1, vortex" "$SDEU" steady "${CASE[@]}" -output_dir v1 -farfield_vortex true
 expect_ok "np 3, vortex" "${MPI[@]}" -np 3 "$SDEU" steady "${CASE[@]}" -output_dir v3 -farfield_vortex true
+expect_ok "3D np 1" "$SDEU" steady "${CASE[@]}" -output_dir e1 -grid_extrude 1 -grid_extrude_nk 3
+expect_ok "3D np 3" "${MPI[@]}" -np 3 "$SDEU" steady "${CASE[@]}" -output_dir e3 -grid_extrude 1 -grid_extrude_nk 3
 expect_ok "np 2 restart from np 1" "${MPI[@]}" -np 2 "$SDEU" steady "${CASE[@]}" -output_dir restart \
   -steady_restart np1/steady.state
 expect_fail "lfd on 2 ranks" "sdeu lfd runs on one process" "${MPI[@]}" -np 2 "$SDEU" lfd "${CASE[@]}" -output_dir np1
@@ -31,7 +34,7 @@ import json, sys
 L = lambda d: json.load(open(d + "/steady.json"))
 ok = True
 one = L("np1")
-for d, ref in (("np2", "np1"), ("np3", "np1"), ("asm", "np1"), ("restart", "np1"), ("v3", "v1")):
+for d, ref in (("np2", "np1"), ("np3", "np1"), ("asm", "np1"), ("restart", "np1"), ("v3", "v1"), ("e3", "e1")):
     j, one = L(d), L(ref)
     dev = max(abs(j[k] - one[k]) for k in ("CL", "CD", "CM"))
     print("  %-7s C_L %.12f C_D %.12f C_M %.12f: max deviation from %s %.1e, %d Newton steps, %s"
