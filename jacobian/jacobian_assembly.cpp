@@ -18,14 +18,21 @@ PetscErrorCode default_matrix_type(const char *prefix, MatType *type) {
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode create_preallocated(MPI_Comm comm, const BlockCsr &pattern, const char *prefix, Mat *A, MatType type) {
+PetscErrorCode create_preallocated(MPI_Comm comm, const BlockCsr &pattern, const char *prefix, Mat *A, MatType type,
+                                   const LocalNumbering *numbering = nullptr) {
   MatType mat_type = type;
   const int nv = pattern.nv;
   PetscFunctionBeginUser;
   if (!mat_type) PetscCall(default_matrix_type(prefix, &mat_type));
-  const std::size_t cells = pattern.rows();
-  std::vector<PetscInt> nnz(cells);
-  for (std::size_t c = 0; c < cells; ++c) nnz[c] = PetscInt(pattern.row[c + 1] - pattern.row[c]);
+  const std::size_t cells = numbering ? numbering->owned : pattern.rows();
+  // per owned row: couplings to owned cells (local ids below `cells`) and to ghosts
+  std::vector<PetscInt> nnz(cells), onnz(cells, 0);
+  for (std::size_t c = 0; c < cells; ++c) {
+    nnz[c] = PetscInt(pattern.row[c + 1] - pattern.row[c]);
+    if (numbering)
+      for (int k = pattern.row[c]; k < pattern.row[c + 1]; ++k) onnz[c] += std::size_t(pattern.col[k]) >= cells;
+    nnz[c] -= onnz[c];
+  }
   const PetscInt n = PetscInt(cells) * nv;
   PetscCall(MatCreate(comm, A));
   PetscCall(MatSetSizes(*A, n, n, PETSC_DETERMINE, PETSC_DETERMINE));
@@ -33,19 +40,26 @@ PetscErrorCode create_preallocated(MPI_Comm comm, const BlockCsr &pattern, const
   PetscCall(MatSetOptionsPrefix(*A, prefix));
   PetscCall(MatSetType(*A, mat_type));
   if (!type) PetscCall(MatSetFromOptions(*A));
-  PetscCall(MatXAIJSetPreallocation(*A, nv, nnz.data(), nullptr, nullptr, nullptr));
+  PetscCall(MatXAIJSetPreallocation(*A, nv, nnz.data(), onnz.data(), nullptr, nullptr));
   PetscCall(MatSetOption(*A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
+  if (numbering) {
+    ISLocalToGlobalMapping map;
+    std::vector<PetscInt> ids(numbering->cell_global.begin(), numbering->cell_global.end());
+    PetscCall(ISLocalToGlobalMappingCreate(comm, nv, PetscInt(ids.size()), ids.data(), PETSC_COPY_VALUES, &map));
+    PetscCall(MatSetLocalToGlobalMapping(*A, map, map));
+    PetscCall(ISLocalToGlobalMappingDestroy(&map));
+  }
   PetscFunctionReturn(0);
 }
 } // namespace
 
 PetscErrorCode create_flow_matrix(MPI_Comm comm, const Connectivity &conn, int nv, const char *prefix, Mat *A,
-                                  MatType type) {
+                                  MatType type, const LocalNumbering *numbering) {
   PetscFunctionBeginUser;
   // block-row couplings: every cell of every face stencil touching the row
   BlockCsr pattern = flow_matrix_pattern(conn, nv);
   pattern.val.clear();
-  PetscCall(create_preallocated(comm, pattern, prefix, A, type));
+  PetscCall(create_preallocated(comm, pattern, prefix, A, type, numbering));
   PetscFunctionReturn(0);
 }
 
@@ -75,42 +89,97 @@ PetscErrorCode flow_matrix_from_csr(MPI_Comm comm, const BlockCsr &J, const Pets
   PetscFunctionReturn(0);
 }
 
-// Straight into the value array of an assembled sequential BAIJ matrix of
-// block size NV, whose structure (block CSR, sorted columns, blocks stored
-// column by column) the first assembly has fixed: per face the L and R rows'
-// stencil blocks are found in the row (at most 1 + 4·dim columns) and added
-// to, without MatSetValuesBlocked's per-call copy into row-oriented order.
-// The same sums in the same order as the general path below.
+// An assembled SeqBAIJ matrix opened for writing its values in place: its
+// block CSR structure (sorted columns) and value array (blocks column by
+// column), zeroed.
+struct OpenBaij {
+  Mat M = nullptr;
+  PetscInt n = 0;
+  const PetscInt *ia = nullptr, *ja = nullptr;
+  PetscScalar *a = nullptr;
+  int nb = 0;
+
+  PetscErrorCode open(Mat m, int nv) {
+    PetscBool done = PETSC_FALSE;
+    PetscFunctionBeginUser;
+    M = m, nb = nv * nv;
+    PetscCall(MatGetRowIJ(M, 0, PETSC_FALSE, PETSC_TRUE, &n, &ia, &ja, &done));
+    PetscCheck(done, PETSC_COMM_SELF, PETSC_ERR_PLIB, "assemble_flow_jacobian: no row structure of the BAIJ matrix");
+    PetscCall(MatSeqBAIJGetArray(M, &a));
+    std::fill(a, a + std::size_t(ia[n]) * nb, PetscScalar(0.0));
+    PetscFunctionReturn(0);
+  }
+  // the block (r, c), null when it is not in the structure
+  PetscScalar *find(int r, int c) const {
+    const PetscInt *first = ja + ia[r], *last = ja + ia[r + 1], *p = std::lower_bound(first, last, PetscInt(c));
+    return p == last || *p != c ? nullptr : a + std::size_t(p - ja) * nb;
+  }
+  PetscErrorCode close() {
+    PetscBool done;
+    PetscFunctionBeginUser;
+    PetscCall(MatSeqBAIJRestoreArray(M, &a));
+    PetscCall(MatRestoreRowIJ(M, 0, PETSC_FALSE, PETSC_TRUE, &n, &ia, &ja, &done));
+    PetscFunctionReturn(0);
+  }
+};
+
+// Straight into the value arrays of an assembled BAIJ matrix of block size
+// NV, whose structure the first assembly has fixed: per face the L and R
+// rows' stencil blocks are found in the row (at most 1 + 4·dim columns) and
+// added to, without MatSetValuesBlocked's per-call copy into row-oriented
+// order. The same sums in the same order as the general path below. An
+// MPIBAIJ matrix (create_flow_matrix with a numbering) is its diagonal part
+// (owned columns, local id = column) and its off-diagonal part (the ghosts'
+// columns, compressed in ascending global order): ghost rows are skipped.
 template <int D>
 PetscErrorCode assemble_into_baij(const Connectivity &conn, const Scheme<D> &s, const Geometry<double> &g,
                                   const double *q, const PetscScalar *diag, Mat A) {
-  constexpr int NV = D + 2, NB = NV * NV;
-  PetscInt n = 0;
-  const PetscInt *ia = nullptr, *ja = nullptr;
-  PetscBool done = PETSC_FALSE;
-  PetscScalar *a = nullptr;
+  constexpr int NV = D + 2;
+  Mat Ad = A, Ao = nullptr;
+  PetscBool mpi = PETSC_FALSE;
+  int owned = int(conn.cells);
+  std::vector<int> ghost_col; // off-diagonal part's column of each local cell (ghosts only)
   PetscFunctionBeginUser;
-  PetscCall(MatGetRowIJ(A, 0, PETSC_FALSE, PETSC_TRUE, &n, &ia, &ja, &done));
-  PetscCheck(done && n == PetscInt(conn.cells), PETSC_COMM_SELF, PETSC_ERR_PLIB,
-             "assemble_flow_jacobian: the BAIJ structure has %" PetscInt_FMT " block rows, the grid %zu cells", n,
-             conn.cells);
-  PetscCall(MatSeqBAIJGetArray(A, &a));
-  std::fill(a, a + std::size_t(ia[n]) * NB, PetscScalar(0.0));
+  PetscCall(PetscObjectTypeCompare((PetscObject)A, MATMPIBAIJ, &mpi));
+  if (mpi) {
+    const PetscInt *garray, *gid;
+    ISLocalToGlobalMapping map;
+    PetscInt rows, ncol;
+    PetscCall(MatMPIBAIJGetSeqBAIJ(A, &Ad, &Ao, &garray));
+    PetscCall(MatGetLocalToGlobalMapping(A, &map, nullptr));
+    PetscCheck(map, PETSC_COMM_SELF, PETSC_ERR_PLIB, "assemble_flow_jacobian: an MPIBAIJ matrix without a local-to-global map");
+    PetscCall(MatGetLocalSize(A, &rows, nullptr));
+    PetscCall(MatGetSize(Ao, nullptr, &ncol));
+    owned = int(rows / NV);
+    PetscCall(ISLocalToGlobalMappingGetBlockIndices(map, &gid));
+    ghost_col.assign(conn.cells, -1);
+    for (std::size_t c = std::size_t(owned); c < conn.cells; ++c) {
+      const PetscInt *p = std::lower_bound(garray, garray + ncol / NV, gid[c]);
+      if (p != garray + ncol / NV && *p == gid[c]) ghost_col[c] = int(p - garray);
+    }
+    PetscCall(ISLocalToGlobalMappingRestoreBlockIndices(map, &gid));
+  }
+  OpenBaij d, o;
+  PetscCall(d.open(Ad, NV));
+  PetscCheck(d.n == owned, PETSC_COMM_SELF, PETSC_ERR_PLIB,
+             "assemble_flow_jacobian: the BAIJ structure has %" PetscInt_FMT " block rows, the grid %d cells", d.n, owned);
+  if (Ao) PetscCall(o.open(Ao, NV));
   bool missing = false;
   auto block = [&](int r, int c) -> PetscScalar * {
-    const PetscInt *first = ja + ia[r], *last = ja + ia[r + 1], *p = std::lower_bound(first, last, PetscInt(c));
-    if (p == last || *p != c) return missing = true, nullptr;
-    return a + std::size_t(p - ja) * NB;
+    if (r >= owned) return nullptr;
+    PetscScalar *b = c < owned ? d.find(r, c) : ghost_col[c] >= 0 ? o.find(r, ghost_col[c]) : nullptr;
+    if (!b) missing = true;
+    return b;
   };
   for_each_face_jacobian<D>(conn, s, g, q, [&](std::size_t, const FaceJacobian<D> &J) { add_face_blocks<D>(J, block); });
   if (diag)
-    for (std::size_t c = 0; c < conn.cells && !missing; ++c) {
-      PetscScalar *b = block(int(c), int(c));
+    for (int c = 0; c < owned && !missing; ++c) {
+      PetscScalar *b = block(c, c);
       if (b)
         for (int m = 0; m < NV; ++m) b[m * NV + m] += diag[c];
     }
-  PetscCall(MatSeqBAIJRestoreArray(A, &a));
-  PetscCall(MatRestoreRowIJ(A, 0, PETSC_FALSE, PETSC_TRUE, &n, &ia, &ja, &done));
+  PetscCall(d.close());
+  if (Ao) PetscCall(o.close());
   PetscCheck(!missing, PETSC_COMM_SELF, PETSC_ERR_PLIB,
              "assemble_flow_jacobian: a stencil coupling outside the matrix's structure");
   PetscFunctionReturn(0); // the caller's MatAssemblyEnd marks the values changed (new object state)
@@ -124,7 +193,7 @@ PetscErrorCode assemble_flow_jacobian(const Connectivity &conn, const Scheme<D> 
   PetscFunctionBeginUser;
   PetscBool baij = PETSC_FALSE, assembled = PETSC_FALSE;
   PetscInt bs = 0;
-  PetscCall(PetscObjectTypeCompare((PetscObject)A, MATSEQBAIJ, &baij));
+  PetscCall(PetscObjectTypeCompareAny((PetscObject)A, &baij, MATSEQBAIJ, MATMPIBAIJ, ""));
   PetscCall(MatAssembled(A, &assembled));
   PetscCall(MatGetBlockSize(A, &bs));
   if (baij && assembled && bs == NV) {
@@ -134,34 +203,44 @@ PetscErrorCode assemble_flow_jacobian(const Connectivity &conn, const Scheme<D> 
     PetscFunctionReturn(0);
   }
   PetscCall(MatZeroEntries(A));
+  // a distributed matrix (create_flow_matrix with a numbering): local cell
+  // ids through its local-to-global map, and only the rows it owns (a ghost
+  // row's blocks would be added to its owner's, which has them already)
+  ISLocalToGlobalMapping map = nullptr;
+  PetscInt local_rows = 0;
+  PetscCall(MatGetLocalToGlobalMapping(A, &map, nullptr));
+  PetscCall(MatGetLocalSize(A, &local_rows, nullptr));
+  const int owned = map ? int(local_rows / NV) : int(conn.cells);
+  const auto set_blocks = map ? MatSetValuesBlockedLocal : MatSetValuesBlocked;
   // rows {L, R} × stencil columns, row-oriented 2·NV × 4·NV
   PetscScalar v[2 * NV * 4 * NV];
   for_each_face_jacobian<D>(conn, s, g, q, [&](std::size_t, const FaceJacobian<D> &J) {
     if (err) return;
     PetscInt rows[2], cols[4];
-    int nr = 0, nc = 0;
-    rows[nr++] = J.cell[1];
-    if (J.cell[2] != kNoCell) rows[nr++] = J.cell[2];
+    int nr = 0, nc = 0, side[2];
+    for (int k = 1; k <= 2; ++k)
+      if (J.cell[k] != kNoCell && J.cell[k] < owned) side[nr] = k, rows[nr++] = J.cell[k];
+    if (nr == 0) return;
     int which[4];
     for (int k = 0; k < 4; ++k)
       if (J.cell[k] != kNoCell) which[nc] = k, cols[nc++] = J.cell[k];
     const int ld = nc * NV;
     for (int r = 0; r < nr; ++r) {
-      const double sign = r == 0 ? 1.0 : -1.0;
+      const double sign = side[r] == 1 ? 1.0 : -1.0;
       for (int c = 0; c < nc; ++c)
         for (int m = 0; m < NV; ++m)
           for (int n = 0; n < NV; ++n) v[(r * NV + m) * ld + c * NV + n] = sign * J.dF[which[c]](m, n);
     }
-    err = MatSetValuesBlocked(A, nr, rows, nc, cols, v, ADD_VALUES);
+    err = set_blocks(A, nr, rows, nc, cols, v, ADD_VALUES);
   });
   PetscCall(err);
   if (diag) {
     PetscScalar d[NV * NV];
-    for (std::size_t c = 0; c < conn.cells; ++c) {
+    for (int c = 0; c < owned; ++c) {
       std::fill(d, d + NV * NV, PetscScalar(0.0));
       for (int m = 0; m < NV; ++m) d[m * NV + m] = diag[c];
       const PetscInt row = PetscInt(c);
-      PetscCall(MatSetValuesBlocked(A, 1, &row, 1, &row, d, ADD_VALUES));
+      PetscCall(set_blocks(A, 1, &row, 1, &row, d, ADD_VALUES));
     }
   }
   PetscCall(MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY));
