@@ -2,11 +2,9 @@
 
 #include <cmath>
 
-#include "jacobian/jacobian_assembly.hpp"
-#include "jacobian/rank_one_operator.hpp"
 #include "mesh/moving_grid.hpp"
 #include "physics/surface.hpp"
-#include "solvers/newton_globalization.hpp"
+#include "solvers/unsteady_dual_step.hpp"
 
 namespace sdeu {
 
@@ -22,10 +20,7 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
                               const UnsteadyOptions &o, UnsteadyResult *res,
                               const std::function<PetscErrorCode()> &after_setup) {
   constexpr int NV = D + 2;
-  KSP ksp;
-  PC pc;
-  Mat A;
-  Vec b, x;
+  DualTimeStepSolver<D> stepper;
   PetscFunctionBeginUser;
   const double t_start = MPI_Wtime();
   MotionMode mode;
@@ -51,25 +46,12 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
   ref[up_axis<D>()] = p.axes.reference_up;
   if (mode.kind != ModeKind::File) mode_displacement(mode, D, ref, dref); // as in lfd_solver.cpp
 
-  PetscCall(KSPCreate(comm, &ksp));
-  PetscCall(KSPSetOptionsPrefix(ksp, "unsteady_"));
-  PetscCall(KSPSetType(ksp, KSPGMRES));
-  PetscCall(KSPGMRESSetRestart(ksp, 60));
-  PetscCall(KSPGetPC(ksp, &pc));
-  PetscCall(PCSetType(pc, PCILU));
-  PetscCall(PCFactorSetLevels(pc, 1));
-  PetscCall(KSPSetTolerances(ksp, 1e-3, 1e-300, PETSC_DEFAULT, 500));
-  PetscCall(KSPSetFromOptions(ksp));
-  PetscCall(create_flow_matrix(comm, p.conn, NV, "unsteady_", &A));
-  Mat Op = nullptr; // A + the far-field vortex's rank-one term (steady_solver.cpp)
-  if (p.scheme.vortex.on) PetscCall(create_rank_one_operator(A, &Op));
-  PetscCall(MatCreateVecs(A, &x, &b));
+  PetscCall(stepper.setup(comm, p));
   if (after_setup) PetscCall(after_setup());
 
-  std::vector<double> q(qbar), q_old(qbar), q_new(qbar.size()), R(qbar.size()), dq(qbar.size());
+  std::vector<double> q(qbar), q_old(qbar), q_new(qbar.size());
   std::vector<double> X_old = p.X, X = p.X, V_old = p.geom.volume, V = p.geom.volume;
   std::vector<double> dV_prev(p.conn.faces.size(), 0.0);
-  std::vector<PetscScalar> diag(p.conn.cells);
   // Fixed number of periods, or (periodic_tol > 0) at least o.periods and then
   // period by period until the first harmonics of c_L and c_M change by at most
   // periodic_tol over the last period (the start-up transient has decayed).
@@ -127,80 +109,21 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
   for (int n = 0; n < nsteps; ++n) {
     const bool bdf2 = n > 0;
     const std::vector<double> X_new = grid_at(n + 1);
-    Geometry<double> g = compute_geometry(p.conn, X_new.data());
-    const std::vector<double> dV = swept_volumes(p.conn, X, X_new);
-    bdf_grid_fluxes(bdf2, dt, dV, dV_prev, &g.grid_flux);
+    std::vector<double> dV;
+    const Geometry<double> g = step_geometry(p.conn, bdf2, dt, X, X_new, dV_prev, &dV);
     const std::vector<double> &V_new = g.volume;
     // R*(q) = c_new V_new q + src + R(q), src = −(c_n V q^n) + c_o V_old q^{n−1}
     const BdfCoefficients bdf = bdf_coefficients(bdf2, dt);
-    const double c_new = bdf.c_new, c_n = bdf.c_n, c_o = bdf.c_old;
-    std::vector<double> src(q.size());
-    for (std::size_t c = 0; c < p.conn.cells; ++c)
-      for (int m = 0; m < NV; ++m)
-        src[NV * c + m] = -c_n * V[c] * q[NV * c + m] + c_o * V_old[c] * q_old[NV * c + m];
-    for (std::size_t c = 0; c < p.conn.cells; ++c) diag[c] = c_new * V_new[c];
+    const InnerTolerance inner{o.inner_rtol, o.inner_atol, o.inner_max_it};
+    const std::vector<double> src = bdf_source(bdf, NV, V, V_old, q, q_old);
     // predictor: linear extrapolation in time
     for (std::size_t i = 0; i < q.size(); ++i) q_new[i] = bdf2 ? 2.0 * q[i] - q_old[i] : q[i];
-    auto dual_residual = [&](const std::vector<double> &qq) {
-      residual<D>(p.conn, p.scheme, g, qq.data(), R.data());
-      double s = 0.0;
-      for (std::size_t c = 0; c < p.conn.cells; ++c)
-        for (int m = 0; m < NV; ++m) {
-          const std::size_t i = NV * c + m;
-          R[i] += c_new * V_new[c] * qq[i] + src[i];
-          s += R[i] * R[i];
-        }
-      return std::sqrt(s);
-    };
-    double r0 = dual_residual(q_new), r = r0;
-    // round-off floor of R*: a few ulps of the flux terms and of the time term
-    double time_term = 0.0;
-    for (std::size_t c = 0; c < p.conn.cells; ++c)
-      for (int m = 0; m < NV; ++m) time_term += std::pow(c_new * V_new[c] * q_new[NV * c + m], 2);
-    const double floor = 4.0 * 2.2e-16 * (flux_magnitude_norm<D>(p, g, q_new.data()) + std::sqrt(time_term));
-    const double atol = std::max(o.inner_atol, floor);
-    int newton = 0, lin = 0;
-    PetscCheck(std::isfinite(r0), comm, PETSC_ERR_FP, "non-finite residual at time step %d", n + 1);
-    std::vector<double> q_try(q_new.size());
-    while (r > o.inner_rtol * r0 && r > atol && newton < o.inner_max_it) {
-      PetscCall(assemble_flow_jacobian<D>(p.conn, p.scheme, g, q_new.data(), diag.data(), A));
-      if (Op) PetscCall(set_rank_one(Op, vortex_coupling<D>(p.conn, p.scheme, g, q_new.data())));
-      PetscCall(KSPSetOperators(ksp, Op ? Op : A, A));
-      PetscScalar *bb;
-      PetscCall(VecGetArray(b, &bb));
-      for (std::size_t i = 0; i < R.size(); ++i) bb[i] = -R[i];
-      PetscCall(VecRestoreArray(b, &bb));
-      PetscCall(KSPSolve(ksp, b, x));
-      PetscInt its;
-      PetscCall(KSPGetIterationNumber(ksp, &its));
-      lin += int(its);
-      const PetscScalar *xx;
-      PetscCall(VecGetArrayRead(x, &xx));
-      for (std::size_t i = 0; i < q.size(); ++i) dq[i] = PetscRealPart(xx[i]);
-      PetscCall(VecRestoreArrayRead(x, &xx));
-      // the steady solve's line search on ‖R*‖ (newton_globalization.hpp;
-      // D = 0: the time term is in R*); the full step nearly always passes
-      LinearStep step;
-      PetscCall(linear_step_model(ksp, x, R, nullptr, NV, &step));
-      const MeritFunction merit = [&](double w, double *phi) {
-        PetscFunctionBeginUser;
-        for (std::size_t i = 0; i < q.size(); ++i) q_try[i] = q_new[i] + w * dq[i];
-        *phi = dual_residual(q_try);
-        if (!std::isfinite(*phi)) *phi = INFINITY;
-        PetscFunctionReturn(0);
-      };
-      LineSearchResult ls;
-      PetscCall(merit_line_search(LineSearchOptions(), 1.0, r, step.slope, merit, &ls));
-      ++newton;
-      if (!ls.accepted) { // R holds the last trial's residual: restore it
-        r = dual_residual(q_new);
-        break;
-      }
-      q_new.swap(q_try);
-      r = ls.phi;
-    }
+    DualStepStats st;
+    PetscCall(stepper.solve(g, bdf.c_new, src, inner, -1.0, n + 1, &q_new, &st));
+    const int newton = st.newton, lin = st.linear;
+    const double r0 = st.r0, r = st.r;
     // how far from its tolerance the step ended (≤ 1: converged)
-    const double excess = std::min(r / (o.inner_rtol * r0), r / atol);
+    const double excess = st.excess(o.inner_rtol, r0);
     if (excess > 1.0) {
       res->unconverged_steps++;
       if (!o.quiet)
@@ -257,11 +180,7 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
   res->periodicity_error = period_change();
   res->periodic = !(o.periodic_tol > 0.0) || res->periodicity_error <= o.periodic_tol;
   res->wall_seconds = MPI_Wtime() - t_start;
-  PetscCall(VecDestroy(&x));
-  PetscCall(VecDestroy(&b));
-  PetscCall(MatDestroy(&Op));
-  PetscCall(MatDestroy(&A));
-  PetscCall(KSPDestroy(&ksp));
+  PetscCall(stepper.destroy());
   PetscFunctionReturn(0);
 }
 

@@ -1,0 +1,145 @@
+#include "solvers/unsteady_dual_step.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "jacobian/jacobian_assembly.hpp"
+#include "jacobian/rank_one_operator.hpp"
+#include "solvers/newton_globalization.hpp"
+
+namespace sdeu {
+
+std::vector<double> bdf_source(const BdfCoefficients &bdf, int nv, const std::vector<double> &V,
+                               const std::vector<double> &V_old, const std::vector<double> &q,
+                               const std::vector<double> &q_old) {
+  std::vector<double> src(q.size());
+  for (std::size_t c = 0; c < V.size(); ++c)
+    for (int m = 0; m < nv; ++m)
+      src[nv * c + m] = -bdf.c_n * V[c] * q[nv * c + m] + bdf.c_old * V_old[c] * q_old[nv * c + m];
+  return src;
+}
+
+Geometry<double> step_geometry(const Connectivity &conn, bool bdf2, double dt, const std::vector<double> &X,
+                               const std::vector<double> &X_new, const std::vector<double> &dV_prev,
+                               std::vector<double> *dV) {
+  Geometry<double> g = compute_geometry(conn, X_new.data());
+  *dV = swept_volumes(conn, X, X_new);
+  bdf_grid_fluxes(bdf2, dt, *dV, dV_prev, &g.grid_flux);
+  return g;
+}
+
+double DualStepStats::excess(double rtol, double r_ref) const { return std::min(r / (rtol * r_ref), r / atol); }
+
+template <int D> PetscErrorCode DualTimeStepSolver<D>::setup(MPI_Comm comm, const FlowProblem<D> &p) {
+  constexpr int NV = D + 2;
+  PC pc;
+  PetscFunctionBeginUser;
+  comm_ = comm;
+  p_ = &p;
+  PetscCall(KSPCreate(comm, &ksp_));
+  PetscCall(KSPSetOptionsPrefix(ksp_, "unsteady_"));
+  PetscCall(KSPSetType(ksp_, KSPGMRES));
+  PetscCall(KSPGMRESSetRestart(ksp_, 60));
+  PetscCall(KSPGetPC(ksp_, &pc));
+  PetscCall(PCSetType(pc, PCILU));
+  PetscCall(PCFactorSetLevels(pc, 1));
+  PetscCall(KSPSetTolerances(ksp_, 1e-3, 1e-300, PETSC_DEFAULT, 500));
+  PetscCall(KSPSetFromOptions(ksp_));
+  PetscCall(create_flow_matrix(comm, p.conn, NV, "unsteady_", &A_));
+  // A + the far-field vortex's rank-one term (steady_solver.cpp)
+  if (p.scheme.vortex.on) PetscCall(create_rank_one_operator(A_, &Op_));
+  PetscCall(MatCreateVecs(A_, &x_, &b_));
+  PetscFunctionReturn(0);
+}
+
+template <int D> PetscErrorCode DualTimeStepSolver<D>::destroy() {
+  PetscFunctionBeginUser;
+  PetscCall(VecDestroy(&x_));
+  PetscCall(VecDestroy(&b_));
+  PetscCall(MatDestroy(&Op_));
+  PetscCall(MatDestroy(&A_));
+  PetscCall(KSPDestroy(&ksp_));
+  PetscFunctionReturn(0);
+}
+
+template <int D>
+PetscErrorCode DualTimeStepSolver<D>::solve(const Geometry<double> &g, double c_new, const std::vector<double> &src,
+                                            const InnerTolerance &tol, double r_ref, int step, std::vector<double> *qp,
+                                            DualStepStats *st) {
+  constexpr int NV = D + 2;
+  const FlowProblem<D> &p = *p_;
+  std::vector<double> &q_new = *qp;
+  PetscFunctionBeginUser;
+  std::vector<double> R(q_new.size()), dq(q_new.size()), q_try(q_new.size());
+  std::vector<PetscScalar> diag(p.conn.cells);
+  for (std::size_t c = 0; c < p.conn.cells; ++c) diag[c] = c_new * g.volume[c];
+  auto dual_residual = [&](const std::vector<double> &qq) {
+    residual<D>(p.conn, p.scheme, g, qq.data(), R.data());
+    double s = 0.0;
+    for (std::size_t c = 0; c < p.conn.cells; ++c)
+      for (int m = 0; m < NV; ++m) {
+        const std::size_t i = NV * c + m;
+        R[i] += c_new * g.volume[c] * qq[i] + src[i];
+        s += R[i] * R[i];
+      }
+    return std::sqrt(s);
+  };
+  const double r0 = dual_residual(q_new);
+  double r = r0;
+  PetscCheck(std::isfinite(r0), comm_, PETSC_ERR_FP, "non-finite residual at time step %d", step);
+  // round-off floor of R*: a few ulps of the flux terms and of the time term
+  double time_term = 0.0;
+  for (std::size_t c = 0; c < p.conn.cells; ++c)
+    for (int m = 0; m < NV; ++m) time_term += std::pow(c_new * g.volume[c] * q_new[NV * c + m], 2);
+  const double floor = 4.0 * 2.2e-16 * (flux_magnitude_norm<D>(p, g, q_new.data()) + std::sqrt(time_term));
+  const double atol = std::max(tol.atol, floor), ref = r_ref > 0.0 ? r_ref : r0;
+  int newton = 0, lin = 0;
+  while (r > tol.rtol * ref && r > atol && newton < tol.max_it) {
+    PetscCall(assemble_flow_jacobian<D>(p.conn, p.scheme, g, q_new.data(), diag.data(), A_));
+    if (Op_) PetscCall(set_rank_one(Op_, vortex_coupling<D>(p.conn, p.scheme, g, q_new.data())));
+    PetscCall(KSPSetOperators(ksp_, Op_ ? Op_ : A_, A_));
+    PetscScalar *bb;
+    PetscCall(VecGetArray(b_, &bb));
+    for (std::size_t i = 0; i < R.size(); ++i) bb[i] = -R[i];
+    PetscCall(VecRestoreArray(b_, &bb));
+    PetscCall(KSPSolve(ksp_, b_, x_));
+    PetscInt its;
+    PetscCall(KSPGetIterationNumber(ksp_, &its));
+    lin += int(its);
+    const PetscScalar *xx;
+    PetscCall(VecGetArrayRead(x_, &xx));
+    for (std::size_t i = 0; i < q_new.size(); ++i) dq[i] = PetscRealPart(xx[i]);
+    PetscCall(VecRestoreArrayRead(x_, &xx));
+    // the steady solve's line search on ‖R*‖ (newton_globalization.hpp;
+    // D = 0: the time term is in R*); the full step nearly always passes
+    LinearStep step;
+    PetscCall(linear_step_model(ksp_, x_, R, nullptr, NV, &step));
+    const MeritFunction merit = [&](double w, double *phi) {
+      PetscFunctionBeginUser;
+      for (std::size_t i = 0; i < q_new.size(); ++i) q_try[i] = q_new[i] + w * dq[i];
+      *phi = dual_residual(q_try);
+      if (!std::isfinite(*phi)) *phi = INFINITY;
+      PetscFunctionReturn(0);
+    };
+    LineSearchResult ls;
+    PetscCall(merit_line_search(LineSearchOptions(), 1.0, r, step.slope, merit, &ls));
+    ++newton;
+    if (!ls.accepted) { // R holds the last trial's residual: restore it
+      r = dual_residual(q_new);
+      break;
+    }
+    q_new.swap(q_try);
+    r = ls.phi;
+  }
+  st->newton = newton;
+  st->linear = lin;
+  st->r0 = r0;
+  st->r = r;
+  st->atol = atol;
+  PetscFunctionReturn(0);
+}
+
+template class DualTimeStepSolver<2>;
+template class DualTimeStepSolver<3>;
+
+} // namespace sdeu

@@ -1,0 +1,72 @@
+// One physical step of the BDF2 dual time stepping (unsteady_solver.hpp):
+// Newton–Krylov on the steady problem of the step,
+//
+//   R*(q) = c_new V^{n+1} q + src + R(q; x^{n+1}, G^{n+1}) = 0,
+//   src = −c_n V^n q^n + c_old V^{n−1} q^{n−1},
+//
+// with the exact Jacobian of R plus c_new V^{n+1} on the diagonal blocks and
+// the steady solve's line search on ‖R*‖ (newton_globalization.hpp). Shared
+// by the forced motion (solve_unsteady) and the aeroelastic free response
+// (aeroelastic_solver.hpp), which solves a step several times on the grids of
+// successive structural iterates.
+#pragma once
+
+#include <petscksp.h>
+
+#include <vector>
+
+#include "mesh/moving_grid.hpp"
+#include "solvers/flow_problem.hpp"
+
+namespace sdeu {
+
+struct InnerTolerance {
+  double rtol = 1e-8;  // on ‖R*‖ relative to the reference (the step's start)
+  double atol = 1e-13; // absolute; raised to the round-off floor of R*
+  int max_it = 20;
+};
+
+struct DualStepStats {
+  int newton = 0, linear = 0;
+  double r0 = 0.0;   // ‖R*‖ at the starting guess
+  double r = 0.0;    // ‖R*‖ at the end
+  double atol = 0.0; // the absolute tolerance used (the floor included)
+  // how far from its tolerance the step ended (≤ 1: converged)
+  double excess(double rtol, double r_ref) const;
+};
+
+// src = −c_n V^n q^n + c_old V^{n−1} q^{n−1} (nv unknowns per cell)
+std::vector<double> bdf_source(const BdfCoefficients &bdf, int nv, const std::vector<double> &V,
+                               const std::vector<double> &V_old, const std::vector<double> &q,
+                               const std::vector<double> &q_old);
+
+// Metrics of the new level X_new with the BDF grid fluxes of the step from X
+// (moving_grid.hpp: the discrete GCL); dV: the volumes the faces swept in
+// this step (the dV_prev of the next).
+Geometry<double> step_geometry(const Connectivity &conn, bool bdf2, double dt, const std::vector<double> &X,
+                               const std::vector<double> &X_new, const std::vector<double> &dV_prev,
+                               std::vector<double> *dV);
+
+template <int D> class DualTimeStepSolver {
+public:
+  // the KSP (prefix unsteady_: GMRES(60) + ILU(1) unless the options say
+  // otherwise) and the Jacobian matrix of the problem
+  PetscErrorCode setup(MPI_Comm comm, const FlowProblem<D> &p);
+  PetscErrorCode destroy();
+  // Solves R*(q) = 0 on the geometry g (volumes, grid fluxes of the new
+  // level) from the guess *q. r_ref > 0: the relative tolerance is on
+  // ‖R*‖/r_ref (a step solved again on a corrected grid keeps the reference
+  // of its first solve); otherwise on ‖R*‖ of the guess. step: the time
+  // step's number, for messages.
+  PetscErrorCode solve(const Geometry<double> &g, double c_new, const std::vector<double> &src,
+                       const InnerTolerance &tol, double r_ref, int step, std::vector<double> *q, DualStepStats *st);
+
+private:
+  MPI_Comm comm_ = MPI_COMM_NULL;
+  const FlowProblem<D> *p_ = nullptr;
+  KSP ksp_ = nullptr;
+  Mat A_ = nullptr, Op_ = nullptr;
+  Vec b_ = nullptr, x_ = nullptr;
+};
+
+} // namespace sdeu
