@@ -61,7 +61,7 @@ file(GLOB SDEU_PETSC_SOURCES CONFIGURE_DEPENDS
   src/solvers/steady_*.cpp src/solvers/newton_globalization.cpp src/solvers/grid_sequencing.cpp)
 file(GLOB SDEU_PETSC_REAL_SOURCES CONFIGURE_DEPENDS
   src/solvers/unsteady_*.cpp src/cli/app_steady.cpp
-  src/cli/app_unsteady.cpp src/cli/app_summary.cpp)
+  src/cli/app_unsteady.cpp src/cli/app_aeroelastic.cpp src/cli/app_summary.cpp)
 file(GLOB SDEU_PETSC_COMPLEX_SOURCES CONFIGURE_DEPENDS
   jacobian/shifted_operator.cpp src/solvers/lfd_*.cpp precond/frequency_sweep_solver.cpp precond/solution_space_guess.cpp
   src/cli/app_lfd.cpp src/cli/app_flutter.cpp)

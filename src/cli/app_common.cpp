@@ -64,6 +64,22 @@ PetscErrorCode read_flow_spec(FlowSpec *s) {
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode read_typical_section(TypicalSection *s) {
+  std::vector<double> damping;
+  PetscFunctionBeginUser;
+  PetscCall(opt::get_real("-flutter_a", &s->a, -4.0, 4.0));
+  PetscCall(opt::get_real("-flutter_xalpha", &s->x_alpha, -4.0, 4.0));
+  PetscCall(opt::get_real("-flutter_ralpha2", &s->r_alpha2, 0.0, 100.0, true));
+  PetscCall(opt::get_real("-flutter_omega_ratio", &s->omega_ratio, 0.0, 100.0, true));
+  PetscCall(opt::get_real("-flutter_mu", &s->mu, 0.0, 1e6, true));
+  PetscCall(opt::get_real_list("-flutter_damping", &damping, 0.0, 1.0));
+  PetscCheck(damping.empty() || damping.size() == 2, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
+             "option -flutter_damping takes g_h,g_alpha (got %zu values)", damping.size());
+  if (damping.size() == 2) s->g_h = damping[0], s->g_alpha = damping[1];
+  PetscCall(guarded(PETSC_COMM_WORLD, [&] { check_typical_section(*s); }));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode make_case_grid(const AppContext &ctx, Grid *grid) {
   GridSpec spec;
   PetscFunctionBeginUser;

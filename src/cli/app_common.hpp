@@ -11,6 +11,7 @@
 #include "io/state_file.hpp"
 #include "mesh/grid_factory.hpp"
 #include "physics/flow_conditions.hpp"
+#include "solvers/flutter_model.hpp"
 
 namespace sdeu {
 
@@ -26,6 +27,10 @@ template <class F> PetscErrorCode guarded(MPI_Comm comm, F &&f) {
 
 PetscErrorCode read_grid_spec(GridSpec *spec);
 PetscErrorCode read_flow_spec(FlowSpec *spec);
+// The typical section of -flutter_a, -flutter_xalpha, -flutter_ralpha2,
+// -flutter_omega_ratio, -flutter_mu, -flutter_damping (flutter, and the
+// aeroelastic time domain of unsteady), checked (check_typical_section).
+PetscErrorCode read_typical_section(TypicalSection *s);
 PetscErrorCode make_case_grid(const AppContext &ctx, Grid *grid);
 // Creates the output directory and checks that it is writable; every
 // sub-command calls it before any solve, so a bad -output_dir costs seconds.

@@ -48,17 +48,9 @@ struct FlutterCase {
 
 PetscErrorCode read_flutter_options(FlutterCase *c) {
   TypicalSection &s = c->section;
-  std::vector<double> damping, range;
+  std::vector<double> range;
   PetscFunctionBeginUser;
-  PetscCall(opt::get_real("-flutter_a", &s.a, -4.0, 4.0));
-  PetscCall(opt::get_real("-flutter_xalpha", &s.x_alpha, -4.0, 4.0));
-  PetscCall(opt::get_real("-flutter_ralpha2", &s.r_alpha2, 0.0, 100.0, true));
-  PetscCall(opt::get_real("-flutter_omega_ratio", &s.omega_ratio, 0.0, 100.0, true));
-  PetscCall(opt::get_real("-flutter_mu", &s.mu, 0.0, 1e6, true));
-  PetscCall(opt::get_real_list("-flutter_damping", &damping, 0.0, 1.0));
-  PetscCheck(damping.empty() || damping.size() == 2, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
-             "option -flutter_damping takes g_h,g_alpha (got %zu values)", damping.size());
-  if (damping.size() == 2) s.g_h = damping[0], s.g_alpha = damping[1];
+  PetscCall(read_typical_section(&s));
   PetscCall(opt::get_choice("-flutter_method", {"pk", "k"}, &c->method));
   PetscCall(opt::get_choice("-flutter_aero", {"sdeu", "theodorsen"}, &c->aero));
   c->solve.method = c->method == "k" ? FlutterMethod::K : FlutterMethod::PK;
@@ -81,7 +73,6 @@ PetscErrorCode read_flutter_options(FlutterCase *c) {
   PetscCall(opt::get_bool("-flutter_refine", &c->refine));
   PetscCall(opt::get_real("-flutter_refine_tol", &c->refine_tol, 0.0, 1.0, true));
   PetscCall(opt::get_bool("-flutter_plots", &c->plots));
-  PetscCall(guarded(PETSC_COMM_WORLD, [&] { check_typical_section(s); }));
   PetscFunctionReturn(0);
 }
 

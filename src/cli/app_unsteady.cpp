@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "cli/app_aeroelastic.hpp"
 #include "cli/app_common.hpp"
 #include "cli/options.hpp"
 #include "cli/wing_sections.hpp"
@@ -151,6 +152,7 @@ PetscErrorCode app_unsteady(AppContext &ctx) {
   UnsteadyOptions o;
   WingStations stations; // -wing_stations
   double amp = 1.0;
+  bool aeroelastic = false; // the typical section coupled: a free response (app_aeroelastic.hpp)
   PetscFunctionBeginUser;
   PetscCall(PetscLogStageRegister("TimeDomain", &stage));
   PetscCall(PetscLogStagePush(stage));
@@ -158,8 +160,16 @@ PetscErrorCode app_unsteady(AppContext &ctx) {
   PetscCall(read_wing_stations(ctx.comm, grid.dim, &stations)); // before any solve: a bad station costs seconds
   PetscCall(read_flow_spec(&flow));
   PetscCall(read_unsteady_options(&o, &amp, ctx.quiet));
+  PetscCall(opt::get_bool("-unsteady_aeroelastic", &aeroelastic));
+  AeroelasticOptions ae;
+  if (aeroelastic) {
+    PetscCheck(grid.dim == 2, ctx.comm, PETSC_ERR_USER_INPUT,
+               "-unsteady_aeroelastic: the typical section is a 2D model; the grid is %dD", grid.dim);
+    PetscCall(read_aeroelastic_options(o, &ae));
+  }
   PetscCall(ensure_steady_state(ctx));
-  if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, o, amp, stations));
+  if (aeroelastic) PetscCall(run_aeroelastic(ctx, std::move(grid), flow, ae));
+  else if (grid.dim == 2) PetscCall(run<2>(ctx, std::move(grid), flow, o, amp, stations));
   else PetscCall(run<3>(ctx, std::move(grid), flow, o, amp, stations));
   PetscCall(PetscLogStagePop());
   PetscCall(check_options_used(ctx, "-unsteady_", true));

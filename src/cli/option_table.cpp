@@ -93,12 +93,12 @@ const std::vector<OptionInfo> &option_table() {
       {"-lfd_write_cgns", "", "true", "write the mean flow and perturbation fields as CGNS (lfd.cgns)", kCmdLfd | kCmdRun},
       {"-lfd_steady_command", "", "true", "lfd, unsteady: run the steady solve first when its state is missing", kCmdLfd | kCmdUnsteady | kCmdRun},
       // flutter of the typical section (solvers/flutter_model.hpp)
-      {"-flutter_a", "A", "-0.5", "elastic axis, semichords aft of mid-chord (sets the lfd pitch axis x/c = (1 + a)/2)", kCmdFlutter},
-      {"-flutter_xalpha", "X", "0.25", "centre of mass aft of the elastic axis, semichords", kCmdFlutter},
-      {"-flutter_ralpha2", "R2", "0.5", "squared radius of gyration about the elastic axis, semichords^2", kCmdFlutter},
-      {"-flutter_omega_ratio", "S", "0.5", "uncoupled plunge / pitch frequency omega_h / omega_alpha", kCmdFlutter},
-      {"-flutter_mu", "MU", "20", "mass ratio m / (pi rho b^2)", kCmdFlutter},
-      {"-flutter_damping", "GH,GA", "0,0", "structural damping g_h, g_alpha", kCmdFlutter},
+      {"-flutter_a", "A", "-0.5", "elastic axis, semichords aft of mid-chord (sets the lfd pitch axis x/c = (1 + a)/2)", kCmdFlutter | kCmdUnsteady},
+      {"-flutter_xalpha", "X", "0.25", "centre of mass aft of the elastic axis, semichords", kCmdFlutter | kCmdUnsteady},
+      {"-flutter_ralpha2", "R2", "0.5", "squared radius of gyration about the elastic axis, semichords^2", kCmdFlutter | kCmdUnsteady},
+      {"-flutter_omega_ratio", "S", "0.5", "uncoupled plunge / pitch frequency omega_h / omega_alpha", kCmdFlutter | kCmdUnsteady},
+      {"-flutter_mu", "MU", "20", "mass ratio m / (pi rho b^2)", kCmdFlutter | kCmdUnsteady},
+      {"-flutter_damping", "GH,GA", "0,0", "structural damping g_h, g_alpha", kCmdFlutter | kCmdUnsteady},
       {"-flutter_aero", "sdeu|theodorsen", "sdeu", "GAFs from sdeu's lfd, or Theodorsen's incompressible ones (the reference; no flow solve)", kCmdFlutter},
       {"-flutter_method", "pk|k", "pk", "p-k iteration to matched k, or k (V-g) with the damping crossing", kCmdFlutter},
       {"-flutter_mach", "M1,M2,...", "-mach", "Mach numbers of the flutter boundary", kCmdFlutter},
@@ -119,6 +119,13 @@ const std::vector<OptionInfo> &option_table() {
       {"-unsteady_inner_rtol", "R", "1e-8", "inner Newton tolerance per step", kCmdUnsteady},
       {"-unsteady_inner_max_it", "N", "20", "inner Newton iterations at most", kCmdUnsteady},
       {"-unsteady_harmonics", "N", "1", "harmonics reported", kCmdUnsteady},
+      {"-unsteady_aeroelastic", "", "false", "free response of the typical section (-flutter_*) coupled to the flow; periods and steps of 2 pi/omega_alpha", kCmdUnsteady},
+      {"-unsteady_speed_index", "V", "", "aeroelastic: speed index U/(b omega_alpha sqrt(mu)); with -mach it fixes omega_alpha", kCmdUnsteady},
+      {"-unsteady_initial_pitch", "DEG", "0", "aeroelastic: pitch at release, degrees nose-up", kCmdUnsteady},
+      {"-unsteady_initial_plunge", "H/B", "0", "aeroelastic: plunge at release, semichords down", kCmdUnsteady},
+      {"-unsteady_coupling_tol", "T", "1e-7", "aeroelastic: fixed point per step until the structural state changes by at most T (relative)", kCmdUnsteady},
+      {"-unsteady_coupling_max_it", "N", "30", "aeroelastic: fixed-point iterations per step at most", kCmdUnsteady},
+      {"-unsteady_fit_start", "P", "1", "aeroelastic: the damping fit of alpha(t) starts after P periods", kCmdUnsteady},
   };
   return table;
 }
