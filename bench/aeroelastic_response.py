@@ -33,7 +33,7 @@ except ImportError:
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from nonlinear_amplitude import read_cp as read_history  # noqa: E402  (a solver CSV as columns)
 
-COARSE = "-grid_ni 120 -grid_ni_wake 16 -grid_nj 20"
+COARSE = "-grid_ni 120 -grid_ni_wake 16 -grid_nj 20 -grid_le_spacing 0.008 -grid_band_spacing 0.016 -grid_wall_spacing 0.008"
 
 
 def bdf2_image(lam, dt):
@@ -116,7 +116,7 @@ def main():
              "against the p-k eigenvalue of the flutter branch at the same speed, and that eigenvalue mapped by "
              "BDF2 at the time step (`bdf2_image`):",
              "",
-             "| V / V_f | speed index | p-k Re p | p-k Re p, BDF2 | measured Re p | p-k ω/ω_α | measured ω/ω_α | "
+             "| V / V_f | speed index | p-k Re p | p-k Re p, BDF2 | measured Re p | p-k ω/ω_α, BDF2 | measured ω/ω_α | "
              "log decrement | grows | coupling its / step (max) | Newton its / step | wall s |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for fac, v, p_pk, p_d, r, j, t_td in rows:

@@ -24,6 +24,7 @@ PetscErrorCode read_aeroelastic_options(const UnsteadyOptions &u, AeroelasticOpt
   PetscCall(opt::get_real("-unsteady_initial_plunge", &o->initial_plunge, -1.0, 1.0));
   PetscCall(opt::get_real("-unsteady_coupling_tol", &o->coupling_tol, 0.0, 1.0, true));
   PetscCall(opt::get_int("-unsteady_coupling_max_it", &o->coupling_max_it, 1, 1000));
+  PetscCall(opt::get_bool("-unsteady_coupling_aitken", &o->coupling_aitken));
   PetscCall(opt::get_real("-unsteady_fit_start", &o->fit_start, 0.0, 1e4));
   o->initial_pitch = degrees_to_radians(pitch_deg);
   o->periods = u.periods;

@@ -125,6 +125,7 @@ const std::vector<OptionInfo> &option_table() {
       {"-unsteady_initial_plunge", "H/B", "0", "aeroelastic: plunge at release, semichords down", kCmdUnsteady},
       {"-unsteady_coupling_tol", "T", "1e-7", "aeroelastic: fixed point per step until the structural state changes by at most T (relative)", kCmdUnsteady},
       {"-unsteady_coupling_max_it", "N", "30", "aeroelastic: fixed-point iterations per step at most", kCmdUnsteady},
+      {"-unsteady_coupling_aitken", "", "true", "aeroelastic: Aitken relaxation of the fixed point", kCmdUnsteady},
       {"-unsteady_fit_start", "P", "1", "aeroelastic: the damping fit of alpha(t) starts after P periods", kCmdUnsteady},
   };
   return table;

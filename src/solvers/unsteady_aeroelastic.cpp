@@ -105,6 +105,8 @@ PetscErrorCode solve_aeroelastic(MPI_Comm comm, const FlowProblem<2> &p, const s
   };
   record(0.0, hist.x, loads_at(hist.x, g0, X, q), 0);
   double scale = hist.x.lpNorm<Eigen::Infinity>(); // > 0: checked
+  // the loads at the last two levels, for the predictor
+  Eigen::Vector2d f_n = section_forcing(s, res->reduced_speed, res->C_up[0], res->C_M[0]), f_old = f_n;
   if (!o.quiet)
     PetscCall(PetscPrintf(comm, "  %6s %9s %11s %11s %10s %10s %5s %5s %5s %9s %8s\n", "step", "t*w_a", "h/b",
                           "alpha_deg", "C_up", "C_M", "coup", "newt", "lin", "|dx|/|x|", "sec"));
@@ -113,7 +115,12 @@ PetscErrorCode solve_aeroelastic(MPI_Comm comm, const FlowProblem<2> &p, const s
     const bool bdf2 = n > 0;
     const BdfCoefficients bdf = bdf_coefficients(bdf2, dt), bdf_tau = bdf_coefficients(bdf2, dtau);
     const std::vector<double> src = bdf_source(bdf, NV, V, V_old, q, q_old);
-    Eigen::Vector2d x_k = bdf2 ? Eigen::Vector2d(2.0 * hist.x - hist.x_old) : Eigen::Vector2d(hist.x + dtau * hist.v);
+    // predictor: the structural step under the loads extrapolated in time
+    // (error O(Δτ²) in f, damped by the structure's response to a load, so
+    // far closer than extrapolating x itself)
+    Eigen::Vector2d x_k = section_bdf_step(s, bdf_tau, hist, bdf2 ? Eigen::Vector2d(2.0 * f_n - f_old) : f_n);
+    Eigen::Vector2d r_prev = Eigen::Vector2d::Zero(), f = f_n;
+    double relax = 1.0;
     for (std::size_t i = 0; i < q.size(); ++i) q_new[i] = bdf2 ? 2.0 * q[i] - q_old[i] : q[i];
     double r_ref = -1.0, change = INFINITY, last_change = INFINITY, worst_excess = 0.0;
     int k = 0, newton = 0, lin = 0;
@@ -129,13 +136,21 @@ PetscErrorCode solve_aeroelastic(MPI_Comm comm, const FlowProblem<2> &p, const s
       newton += st.newton, lin += st.linear;
       worst_excess = st.excess(o.inner.rtol, r_ref);
       L = loads_at(x_k, g, X_new, q_new);
-      const Eigen::Vector2d f = section_forcing(s, res->reduced_speed, L.CL * ca + L.CD * sa - Cup_mean, L.CM - mean.CM);
-      const Eigen::Vector2d x_next = section_bdf_step(s, bdf_tau, hist, f);
-      change = (x_next - x_k).lpNorm<Eigen::Infinity>() / std::max(scale, x_next.lpNorm<Eigen::Infinity>());
+      f = section_forcing(s, res->reduced_speed, L.CL * ca + L.CD * sa - Cup_mean, L.CM - mean.CM);
+      const Eigen::Vector2d x_next = section_bdf_step(s, bdf_tau, hist, f), r_k = x_next - x_k;
+      change = r_k.lpNorm<Eigen::Infinity>() / std::max(scale, x_next.lpNorm<Eigen::Infinity>());
       if (k > 0 && last_change > 0.0) res->worst_contraction = std::max(res->worst_contraction, change / last_change);
       last_change = change;
       if (change <= o.coupling_tol) break; // x_k: the state the flow was solved on
-      x_k = x_next;
+      // Aitken's dynamic relaxation (Irons & Tuck 1969; Küttler & Wall,
+      // Comput. Mech. 43, 2008): the secant estimate of the map's contraction
+      // along the last two residuals
+      if (k > 0 && o.coupling_aitken) {
+        const Eigen::Vector2d dr = r_k - r_prev;
+        if (dr.squaredNorm() > 0.0) relax = -relax * r_prev.dot(dr) / dr.squaredNorm();
+      }
+      r_prev = r_k;
+      x_k += relax * r_k;
     }
     const int iterations = std::min(k + 1, o.coupling_max_it);
     if (change > o.coupling_tol) res->uncoupled_steps++;
@@ -147,6 +162,7 @@ PetscErrorCode solve_aeroelastic(MPI_Comm comm, const FlowProblem<2> &p, const s
     res->newton_iterations += newton;
     res->linear_iterations += lin;
     section_advance(&hist, x_k, section_bdf_velocity(bdf_tau, hist, x_k));
+    f_old = f_n, f_n = f;
     scale = std::max(scale, x_k.lpNorm<Eigen::Infinity>());
     q_old.swap(q);
     q.swap(q_new);

@@ -17,12 +17,14 @@
 // coupled response at small amplitude is the linearization p-k solves.
 //
 // Strong coupling in each physical step (Gauss–Seidel fixed point on the two
-// structural DOFs): from the predictor x^{n+1,0} = 2x^n − x^{n−1}, each
+// structural DOFs, with Aitken relaxation): from the predictor x^{n+1,0}, the
+// structural step under the loads extrapolated 2f^n − f^{n−1}, each
 // iteration k moves the grid to x^{n+1,k}, solves the flow's dual-time
 // problem on it (unsteady_dual_step.hpp; from the last iterate's flow, the
 // relative tolerance on the step's first ‖R*‖), integrates the loads and
-// solves the structural BDF step for x^{n+1,k+1}; it stops when
-// ‖x^{n+1,k+1} − x^{n+1,k}‖∞ ≤ coupling_tol × the largest ‖x‖∞ so far, and
+// solves the structural BDF step for x̂; x^{n+1,k+1} = x^{n+1,k} + ω_k (x̂ − x^{n+1,k});
+// it stops when
+// ‖x̂ − x^{n+1,k}‖∞ ≤ coupling_tol × the largest ‖x‖∞ so far, and
 // x^{n+1,k} (the state the flow was solved on) is the step's. The map's
 // contraction factor is the added-mass ratio of the step, small for μ ≫ 1
 // (reported: the largest ratio of successive changes).
@@ -50,6 +52,7 @@ struct AeroelasticOptions {
   InnerTolerance inner;
   double coupling_tol = 1e-7;
   int coupling_max_it = 30;
+  bool coupling_aitken = true; // Aitken relaxation of the fixed point
   double fit_start = 1.0; // periods: the fit of the response starts here
   DeformationOptions deformation;
   bool quiet = false;
