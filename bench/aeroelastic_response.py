@@ -18,7 +18,6 @@ import json
 import os
 import subprocess
 import sys
-import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -63,6 +62,7 @@ def main():
     ap.add_argument("--pitch", type=float, default=0.05, help="initial pitch, degrees")
     ap.add_argument("--grid", default=COARSE)
     ap.add_argument("--factors", default="0.97,1.0,1.03")
+    ap.add_argument("--reuse", action="store_true", help="keep the results of an earlier run in the scratch directory")
     a = ap.parse_args()
     sdeu = os.path.join(a.build, "sdeu")
     case = os.path.join(ROOT, "cases", "isogai_a.opts")
@@ -71,15 +71,15 @@ def main():
     grid = a.grid.split()
 
     def run(out, *args):
-        t0 = time.time()
+        if a.reuse and os.path.exists(os.path.join(out, "flutter.json" if args[0] == "flutter" else "unsteady.json")):
+            return 0.0
         cmd = [sdeu] + [str(x) for x in args] + grid + ["-mach", a.mach, "-output_dir", out, "-quiet"]
         p = subprocess.run([str(c) for c in cmd], capture_output=True, text=True)
         if p.returncode:
             sys.exit(" ".join(map(str, cmd)) + "\n" + p.stdout + p.stderr)
-        return time.time() - t0
 
     fl_dir = os.path.join(work, "flutter")
-    t_fl = run(fl_dir, "flutter", case, "-flutter_mach", a.mach, "-flutter_speeds", 2000, "-flutter_plots", "false")
+    run(fl_dir, "flutter", case, "-flutter_mach", a.mach, "-flutter_speeds", 2000, "-flutter_plots", "false")
     fl = json.load(open(os.path.join(fl_dir, "flutter.json")))
     pt = fl["points"][0]
     vf = pt["speed_index"]
@@ -95,7 +95,7 @@ def main():
         if os.path.exists(src):
             with open(src, "rb") as f, open(os.path.join(out, "steady.state"), "wb") as g:
                 g.write(f.read())
-        t_td = run(out, "unsteady", case, "-unsteady_aeroelastic", "true", "-unsteady_speed_index", "%.10g" % v,
+        run(out, "unsteady", case, "-unsteady_aeroelastic", "true", "-unsteady_speed_index", "%.10g" % v,
                    "-unsteady_initial_pitch", a.pitch, "-unsteady_periods", a.periods,
                    "-unsteady_steps_per_period", a.steps)
         j = json.load(open(os.path.join(out, "unsteady.json")))
@@ -103,14 +103,14 @@ def main():
         p_pk = branch_eigenvalue(branch, v)
         p_d = bdf2_image(p_pk, dtau)
         r = j["response"]
-        rows.append((fac, v, p_pk, p_d, r, j, t_td))
+        rows.append((fac, v, p_pk, p_d, r, j, j["wall_seconds"]))
     lines = ["# Aeroelastic time domain against p-k: Isogai's case A, Mach %g\n" % a.mach,
              "Command: `python3 bench/aeroelastic_response.py --mach %g --steps %d --periods %d --pitch %g "
              "--grid \"%s\"` (case `cases/isogai_a.opts`, %s steps per 2π/ω_α, released at α = %g° at rest)."
              % (a.mach, a.steps, a.periods, a.pitch, a.grid, a.steps, a.pitch),
              "",
              "p-k on the same grid and Mach (`sdeu flutter`, %.0f s): V_f = %.5f, ω_f/ω_α = %.4f, k_f = %.4f, branch %d."
-             % (t_fl, vf, pt["frequency_ratio"], pt["k_red"], pt["branch"]),
+             % (fl["machs"][0]["seconds_total"], vf, pt["frequency_ratio"], pt["k_red"], pt["branch"]),
              "",
              "Growth rate Re p and frequency Im p = ω/ω_α of the response (α(t), matrix pencil fit from period 1 on) "
              "against the p-k eigenvalue of the flutter branch at the same speed, and that eigenvalue mapped by "
@@ -124,6 +124,20 @@ def main():
             fac, v, p_pk.real, p_d.real, r["growth_rate"], p_d.imag, r["frequency_ratio"], r["log_decrement"],
             "yes" if r["growing"] else "no", j["coupling_iterations"] / j["steps"], j["coupling_iterations_max"],
             j["newton_iterations"] / j["steps"], t_td))
+    # where the growth rate crosses zero: measured (linear between the speeds
+    # that bracket it) and p-k's BDF2 image (on the p-k sweep's speeds)
+    def crossing(vs, gs):
+        for i in range(len(vs) - 1):
+            if gs[i] < 0 <= gs[i + 1]:
+                return vs[i] + (vs[i + 1] - vs[i]) * (-gs[i]) / (gs[i + 1] - gs[i])
+        return None
+    v_td = crossing([r[1] for r in rows], [r[4]["growth_rate"] for r in rows])
+    sv = [v for v in branch["speed_index"] if 0.9 * vf <= v <= 1.1 * vf]
+    v_pk = crossing(sv, [bdf2_image(branch_eigenvalue(branch, v), dtau).real for v in sv])
+    if v_td and v_pk:
+        lines.append("\nGrowth rate zero (flutter): measured V = %.5f = %.4f V_f (linear between the speeds); the BDF2 "
+                     "image of p-k's eigenvalue at V = %.5f = %.4f V_f (p-k itself: V_f)." % (v_td, v_td / vf, v_pk, v_pk / vf))
+    lines.append("Solver seconds (`wall_seconds`) on the shared 2-core machine, other jobs running.")
     lines.append("\nLargest contraction factor of the coupling fixed point (ratio of successive changes of the "
                  "structural state within a step): %.2e; tolerance %g." % (
                      max(j["coupling_contraction_max"] for *_, j, _ in rows), rows[0][5]["coupling_tol"]))
