@@ -119,7 +119,7 @@ PetscErrorCode solve_aeroelastic(MPI_Comm comm, const FlowProblem<2> &p, const s
     // (error O(Δτ²) in f, damped by the structure's response to a load, so
     // far closer than extrapolating x itself)
     Eigen::Vector2d x_k = section_bdf_step(s, bdf_tau, hist, bdf2 ? Eigen::Vector2d(2.0 * f_n - f_old) : f_n);
-    Eigen::Vector2d r_prev = Eigen::Vector2d::Zero(), f = f_n;
+    Eigen::Vector2d r_prev = Eigen::Vector2d::Zero(), f = f_n, x_flow = x_k; // x_flow: the grid's state
     double relax = 1.0;
     for (std::size_t i = 0; i < q.size(); ++i) q_new[i] = bdf2 ? 2.0 * q[i] - q_old[i] : q[i];
     double r_ref = -1.0, change = INFINITY, last_change = INFINITY, worst_excess = 0.0;
@@ -128,6 +128,7 @@ PetscErrorCode solve_aeroelastic(MPI_Comm comm, const FlowProblem<2> &p, const s
     Geometry<double> g;
     Loads<double> L{};
     for (; k < o.coupling_max_it; ++k) {
+      x_flow = x_k;
       X_new = grid_of(x_k);
       g = step_geometry(p.conn, bdf2, dt, X, X_new, dV_prev, &dV);
       DualStepStats st;
@@ -141,7 +142,7 @@ PetscErrorCode solve_aeroelastic(MPI_Comm comm, const FlowProblem<2> &p, const s
       change = r_k.lpNorm<Eigen::Infinity>() / std::max(scale, x_next.lpNorm<Eigen::Infinity>());
       if (k > 0 && last_change > 0.0) res->worst_contraction = std::max(res->worst_contraction, change / last_change);
       last_change = change;
-      if (change <= o.coupling_tol) break; // x_k: the state the flow was solved on
+      if (change <= o.coupling_tol) break;
       // Aitken's dynamic relaxation (Irons & Tuck 1969; Küttler & Wall,
       // Comput. Mech. 43, 2008): the secant estimate of the map's contraction
       // along the last two residuals
@@ -161,9 +162,11 @@ PetscErrorCode solve_aeroelastic(MPI_Comm comm, const FlowProblem<2> &p, const s
     res->coupling_worst = std::max(res->coupling_worst, iterations);
     res->newton_iterations += newton;
     res->linear_iterations += lin;
-    section_advance(&hist, x_k, section_bdf_velocity(bdf_tau, hist, x_k));
+    // the step's state is the one the flow was solved on (also when the
+    // fixed point stopped short: the grid, flow and loads stay consistent)
+    section_advance(&hist, x_flow, section_bdf_velocity(bdf_tau, hist, x_flow));
     f_old = f_n, f_n = f;
-    scale = std::max(scale, x_k.lpNorm<Eigen::Infinity>());
+    scale = std::max(scale, x_flow.lpNorm<Eigen::Infinity>());
     q_old.swap(q);
     q.swap(q_new);
     X.swap(X_new);
