@@ -9,10 +9,12 @@
 # step damps an oscillation at the flutter frequency by 2e-3
 # (flutter_time_integration.hpp, bdf2_image), well inside the margin. The
 # frequency of the response is asserted within 1 % of the p-k frequency
-# mapped by BDF2 (exact at Re p = 0, and p-k's matched-k approximation moves
-# it by O(Re p) off it: measured 0.1 %). The speed where the measured Re p
+# mapped by BDF2 (exact at Re p = 0; p-k's matched-k approximation moves it
+# by O(Re p) off it). The speed where the measured Re p
 # crosses zero (linear between the two speeds) is asserted within 1 % of
-# V_f (measured: see bench/results/aeroelastic_response.md).
+# V_f. Measured: Re p -0.01408 and +0.01270, frequencies -0.09 % and +0.12 %
+# off p-k's BDF2 image, the crossing +0.15 % above V_f; 589 s (other jobs
+# running). bench/results/aeroelastic_response.md has the same runs.
 set -euo pipefail
 source "$(dirname "$0")/lib.bash"
 CASE="$SRC/cases/isogai_a.opts"
