@@ -9,8 +9,9 @@ by BDF2 (the eigenvalue the discrete time march shows, flutter_time_integration.
     python3 bench/aeroelastic_response.py [--build build] [--out bench/results] [--mach 0.6]
         [--steps 64] [--periods 8] [--pitch 0.05] [--grid "-grid_ni 120 ..."]
 
-Writes <out>/aeroelastic_response.md (the table) and <out>/aeroelastic_response.png (alpha(t) at
-0.97 and 1.03 V_f).
+Writes <out>/aeroelastic_response[_TAG].md (the table) and <out>/aeroelastic_response[_TAG].png
+(alpha(t) at the lowest and highest speed). bench/results has the Mach 0.6 run (no tag) and
+`--mach 0.8 --pitch 0.01 --factors 0.97,1.03 --tag m08`.
 """
 import argparse
 import cmath
@@ -62,11 +63,13 @@ def main():
     ap.add_argument("--pitch", type=float, default=0.05, help="initial pitch, degrees")
     ap.add_argument("--grid", default=COARSE)
     ap.add_argument("--factors", default="0.97,1.0,1.03")
+    ap.add_argument("--tag", default="", help="suffix of the output files (aeroelastic_response_TAG.md, .png)")
     ap.add_argument("--reuse", action="store_true", help="keep the results of an earlier run in the scratch directory")
     a = ap.parse_args()
     sdeu = os.path.join(a.build, "sdeu")
     case = os.path.join(ROOT, "cases", "isogai_a.opts")
-    work = os.path.join(a.out, "scratch_aeroelastic")
+    suffix = "_" + a.tag if a.tag else ""
+    work = os.path.join(a.out, "scratch_aeroelastic" + suffix)
     os.makedirs(work, exist_ok=True)
     grid = a.grid.split()
 
@@ -106,8 +109,9 @@ def main():
         rows.append((fac, v, p_pk, p_d, r, j, j["wall_seconds"]))
     lines = ["# Aeroelastic time domain against p-k: Isogai's case A, Mach %g\n" % a.mach,
              "Command: `python3 bench/aeroelastic_response.py --mach %g --steps %d --periods %d --pitch %g "
-             "--grid \"%s\"` (case `cases/isogai_a.opts`, %s steps per 2π/ω_α, released at α = %g° at rest)."
-             % (a.mach, a.steps, a.periods, a.pitch, a.grid, a.steps, a.pitch),
+             "--factors %s%s --grid \"%s\"` (case `cases/isogai_a.opts`, %s steps per 2π/ω_α, released at α = %g° at rest)."
+             % (a.mach, a.steps, a.periods, a.pitch, a.factors, " --tag " + a.tag if a.tag else "", a.grid, a.steps,
+                a.pitch),
              "",
              "p-k on the same grid and Mach (`sdeu flutter`, %.0f s): V_f = %.5f, ω_f/ω_α = %.4f, k_f = %.4f, branch %d."
              % (fl["machs"][0]["seconds_total"], vf, pt["frequency_ratio"], pt["k_red"], pt["branch"]),
@@ -143,7 +147,7 @@ def main():
                      max(j["coupling_contraction_max"] for *_, j, _ in rows), rows[0][5]["coupling_tol"]))
     text = "\n".join(lines) + "\n"
     print(text)
-    with open(os.path.join(a.out, "aeroelastic_response.md"), "w") as f:
+    with open(os.path.join(a.out, "aeroelastic_response%s.md" % suffix), "w") as f:
         f.write(text)
     try:
         import matplotlib
@@ -161,7 +165,7 @@ def main():
     ax.legend()
     ax.set_title("Isogai case A, Mach %g: free response from α = %g°, V_f = %.4f (p-k)" % (a.mach, a.pitch, vf))
     fig.tight_layout()
-    fig.savefig(os.path.join(a.out, "aeroelastic_response.png"), dpi=110)
+    fig.savefig(os.path.join(a.out, "aeroelastic_response%s.png" % suffix), dpi=110)
 
 
 if __name__ == "__main__":

@@ -8,9 +8,10 @@
 //   ω_α = U∞ / (b U_r) = 2 M∞ / (c_ref V √μ),
 // so k_α = ω_α c/U∞ = 2/U_r; a "period" is 2π/ω_α.
 //
-// The grid moves rigidly with the structure, by the lfd's pitch and plunge
-// grid perturbations about the elastic axis x/c = (1 + a)/2 (motion_modes.hpp,
-// -lfd_deformation / -lfd_decay_radius, the same fields as the GAFs of
+// The wall moves rigidly with the structure, the grid by the lfd's pitch and
+// plunge grid perturbations about the elastic axis x/c = (1 + a)/2
+// (motion_modes.hpp: blended to zero at the decay radius, or the whole grid
+// rigid; -lfd_deformation / -lfd_decay_radius, the same fields as the GAFs of
 // `sdeu flutter`): X = X̄ + ξ x̃_plunge + α x̃_pitch, ξ = −(h/b)/2 (plunge per
 // chord up, h per semichord down). The time-domain and frequency-domain
 // grids are then the same linear map of the structural state, and the
