@@ -7,9 +7,14 @@
 //      does when steady.state is missing (ensure_steady_state);
 //   2. the flutter solution (solvers/flutter_solver.hpp) on the spline of
 //      lfd_gaf.txt; unless -flutter_k_red is given, the k interval holding
-//      k_f is refined (two more k at its thirds, another lfd sweep) and the
-//      solution repeated on the merged list, until V_f changes by less than
-//      -flutter_refine_tol (at most 3 passes);
+//      k_f is refined (two more k at its thirds, computed by the lfd
+//      operator kept in this process, cli/flutter_schur_stage.hpp, and
+//      appended to lfd_gaf.txt) and the solution repeated on the merged
+//      list, until V_f changes by less than -flutter_refine_tol (at most 3
+//      passes);
+//   3. with -flutter_method schur, each p-k point refined on the coupled
+//      aeroelastic eigenproblem (cli/flutter_schur_stage.hpp, no refinement
+//      of the table in step 2);
 // then flutter.json, summary.txt and the figures (scripts/plot_flutter.py).
 // A Mach number whose steady or lfd solve fails is reported and skipped.
 #include <sys/stat.h>
@@ -25,9 +30,11 @@
 #include <sstream>
 
 #include "cli/app_common.hpp"
+#include "cli/flutter_schur_stage.hpp"
 #include "cli/options.hpp"
 #include "physics/theodorsen.hpp"
 #include "solvers/flutter_report.hpp"
+#include "solvers/flutter_structure_file.hpp"
 
 namespace sdeu {
 
@@ -39,6 +46,8 @@ const std::vector<double> kDefaultK = {0, 0.025, 0.05, 0.075, 0.1, 0.15, 0.2, 0.
 
 struct FlutterCase {
   TypicalSection section;
+  std::string structure_file; // -flutter_structure: a modal model instead of the section
+  FlutterStructure structure; // the section's (N = 2) or the file's
   FlutterOptions solve;
   std::string method = "pk", aero = "sdeu";
   std::vector<double> machs, k_red;
@@ -51,7 +60,7 @@ PetscErrorCode read_flutter_options(FlutterCase *c) {
   std::vector<double> range;
   PetscFunctionBeginUser;
   PetscCall(read_typical_section(&s));
-  PetscCall(opt::get_choice("-flutter_method", {"pk", "k"}, &c->method));
+  PetscCall(opt::get_choice("-flutter_method", {"pk", "k", "schur"}, &c->method));
   PetscCall(opt::get_choice("-flutter_aero", {"sdeu", "theodorsen"}, &c->aero));
   c->solve.method = c->method == "k" ? FlutterMethod::K : FlutterMethod::PK;
   c->solve.speed_min = 0.05, c->solve.speed_max = 2.0, c->solve.speeds = 400;
@@ -66,13 +75,22 @@ PetscErrorCode read_flutter_options(FlutterCase *c) {
   PetscCall(opt::get_real_list("-flutter_mach", &c->machs, 0.0, 10.0));
   for (double m : c->machs) PetscCheck(m > 0, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT, "option -flutter_mach: Mach %g is not > 0", m);
   c->k_red = kDefaultK;
-  c->refine = !opt::has("-flutter_k_red");
+  // schur needs the table only for its starting points: no refinement
+  c->refine = !opt::has("-flutter_k_red") && c->method != "schur";
   PetscCall(opt::get_real_list("-flutter_k_red", &c->k_red, 0.0, 50.0));
   PetscCheck(c->k_red.size() >= 2, PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
              "option -flutter_k_red: at least 2 reduced frequencies are needed for the spline (got %zu)", c->k_red.size());
   PetscCall(opt::get_bool("-flutter_refine", &c->refine));
   PetscCall(opt::get_real("-flutter_refine_tol", &c->refine_tol, 0.0, 1.0, true));
   PetscCall(opt::get_bool("-flutter_plots", &c->plots));
+  PetscCall(opt::get_string("-flutter_structure", &c->structure_file));
+  if (c->structure_file.empty()) c->structure = section_structure(s);
+  else {
+    PetscCall(guarded(PETSC_COMM_WORLD, [&] { c->structure = read_flutter_structure(c->structure_file); }));
+    PetscCheck(c->aero == "sdeu", PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
+               "option -flutter_aero theodorsen is for the typical section, not with -flutter_structure %s",
+               c->structure_file.c_str());
+  }
   PetscFunctionReturn(0);
 }
 
@@ -131,14 +149,34 @@ std::string read_text(const std::string &path) {
   return ss.str();
 }
 
-// lfd_gaf.txt of the last sweep plus the data lines of the earlier ones
-void merge_gaf_files(const std::string &dir) {
-  std::string merged = read_text(dir + "/lfd_gaf.txt");
-  std::istringstream first(read_text(dir + "/lfd_gaf_previous.txt"));
-  std::string line;
-  while (std::getline(first, line))
-    if (!line.empty() && line[0] != '#') merged += line + "\n";
-  write_file_atomically(dir + "/lfd_gaf.txt", merged);
+// The GAFs at more reduced frequencies from the lfd operator kept in this
+// process (created at the first call: no new grid, Jacobian or sweep for
+// each refinement pass), appended to lfd_gaf.txt in its own format.
+PetscErrorCode in_process_gafs(AppContext &ctx, const FlutterCase &c,
+                               const std::vector<std::pair<std::string, std::string>> &common,
+                               const std::vector<std::string> &base, const std::vector<double> &ks, StageOptions *so,
+                               std::unique_ptr<FlowStage> *flow, double *seconds) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PetscFunctionBeginUser;
+  if (!*flow) {
+    PetscCall(set_stage_options(ctx, common, base, so));
+    PetscCall(FlowStage::create(ctx, c.structure, flow));
+  }
+  std::string lines;
+  for (double k : ks) {
+    Eigen::MatrixXcd Q;
+    PetscCall((*flow)->gaf(std::complex<double>(0.0, k), &Q, nullptr));
+    for (Eigen::Index j = 0; j < Q.cols(); ++j)
+      for (Eigen::Index i = 0; i < Q.rows(); ++i) {
+        char line[160];
+        std::snprintf(line, sizeof line, "%.6g %d %d %.12e %.12e\n", k, int(i), int(j), Q(i, j).real(), Q(i, j).imag());
+        lines += line;
+      }
+  }
+  const std::string path = ctx.output_dir + "/lfd_gaf.txt";
+  if (!lines.empty()) PetscCall(guarded(ctx.comm, [&] { write_file_atomically(path, read_text(path) + lines); }));
+  *seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  PetscFunctionReturn(0);
 }
 
 // Theodorsen's incompressible GAFs (physics/theodorsen.hpp) on 301 points
@@ -164,9 +202,13 @@ PetscErrorCode flutter_at_mach(AppContext &ctx, const FlutterCase &c, double mac
   char pa[32], mt[32];
   std::snprintf(pa, sizeof pa, "%.10g", c.section.pitch_axis());
   std::snprintf(mt, sizeof mt, "%.10g", mach);
-  const std::vector<std::pair<std::string, std::string>> common = {
-      {"-mach", mt}, {"-pitch_axis", pa}, {"-moment_axis", pa}, {"-lfd_modes", "plunge,pitch"},
-      {"-output_dir", ctx.output_dir}};
+  // the section: plunge and pitch about its elastic axis; a modal model:
+  // its modes, the axes as the case gives them
+  std::string mode_list;
+  for (const auto &m : c.structure.lfd_modes) mode_list += (mode_list.empty() ? "" : ",") + m;
+  std::vector<std::pair<std::string, std::string>> common = {
+      {"-mach", mt}, {"-lfd_modes", mode_list}, {"-output_dir", ctx.output_dir}};
+  if (c.structure_file.empty()) common.insert(common.end(), {{"-pitch_axis", pa}, {"-moment_axis", pa}});
   PetscFunctionBeginUser;
   out->mach = mach;
   out->k_red = c.k_red;
@@ -177,7 +219,9 @@ PetscErrorCode flutter_at_mach(AppContext &ctx, const FlutterCase &c, double mac
   }
   PetscCall(run_lfd(ctx, c.k_red, base, common, &so, &out->seconds_lfd));
   const std::string dir = ctx.output_dir;
-  PetscCall(guarded(ctx.comm, [&] { out->result = solve_flutter(c.section, read_gaf_file(dir + "/lfd_gaf.txt"), c.solve); }));
+  std::unique_ptr<FlowStage> flow; // the lfd operator in this process, for refinement and schur
+  const std::vector<std::string> &modes = c.structure.lfd_modes;
+  PetscCall(guarded(ctx.comm, [&] { out->result = solve_flutter(c.structure, read_gaf_file(dir + "/lfd_gaf.txt", modes), c.solve); }));
   // refinement passes: the k interval holding k_f cut in thirds, until V_f
   // changes by less than -flutter_refine_tol (relative) or after 3 passes
   for (int pass = 0; c.refine && pass < 3 && !out->result.flutter.empty(); ++pass) {
@@ -191,17 +235,20 @@ PetscErrorCode flutter_at_mach(AppContext &ctx, const FlutterCase &c, double mac
       }
     if (extra.empty()) break; // k_f outside the list: reported as extrapolated
     out->speed_index_before_refinement = vf;
-    PetscCheck(std::rename((dir + "/lfd_gaf.txt").c_str(), (dir + "/lfd_gaf_previous.txt").c_str()) == 0,
-               ctx.comm, PETSC_ERR_FILE_WRITE, "cannot rename %s/lfd_gaf.txt", dir.c_str());
-    std::rename((dir + "/lfd.json").c_str(), (dir + "/lfd_sweep" + std::to_string(pass) + ".json").c_str());
-    PetscCall(run_lfd(ctx, extra, base, common, &so, &out->seconds_lfd));
+    PetscCall(in_process_gafs(ctx, c, common, base, extra, &so, &flow, &out->seconds_lfd));
     PetscCall(guarded(ctx.comm, [&] {
-      merge_gaf_files(dir);
-      out->result = solve_flutter(c.section, read_gaf_file(dir + "/lfd_gaf.txt"), c.solve);
+      out->result = solve_flutter(c.structure, read_gaf_file(dir + "/lfd_gaf.txt", modes), c.solve);
     }));
     out->k_red.insert(out->k_red.end(), extra.begin(), extra.end());
     out->refinement_passes = pass + 1;
     if (out->result.flutter.empty() || std::abs(out->result.flutter.front().speed_index - vf) < c.refine_tol * vf) break;
+  }
+  // schur: each p-k point refined on the coupled eigenproblem, the lfd
+  // operator at complex Laplace variables (no k table)
+  if (c.method == "schur" && !out->result.flutter.empty()) {
+    PetscCall(in_process_gafs(ctx, c, common, base, {}, &so, &flow, &out->seconds_lfd));
+    PetscCall(schur_flutter_stage(ctx, c.structure, *flow, out));
+    out->result.method = "schur";
   }
   out->seconds_total = std::chrono::duration<double>(clock::now() - t0).count();
   PetscFunctionReturn(0);
@@ -251,8 +298,11 @@ PetscErrorCode app_flutter(AppContext &ctx) {
   }
   ctx.output_dir = top;
   ctx.argv = user_argv, ctx.argc = user_argc;
-  PetscCall(write_json(ctx, "flutter.json", flutter_json(ctx.case_name, c.section, c.method, results)));
-  const std::string summary = flutter_summary(ctx.case_name, c.section, c.method, results);
+  const bool modal = !c.structure_file.empty();
+  const Json structure = modal ? structure_json(c.structure, c.structure_file) : structure_json(c.section);
+  const std::string text = modal ? structure_text(c.structure, c.structure_file) : structure_text(c.section);
+  PetscCall(write_json(ctx, "flutter.json", flutter_json(ctx.case_name, structure, c.method, results)));
+  const std::string summary = flutter_summary(ctx.case_name, text, c.method, results);
   PetscCall(guarded(ctx.comm, [&] { write_file_atomically(top + "/summary.txt", summary); }));
   if (!ctx.quiet) PetscCall(PetscPrintf(ctx.comm, "\n%s", summary.c_str()));
   if (c.plots) {
