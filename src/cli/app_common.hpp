@@ -11,6 +11,7 @@
 #include "io/state_file.hpp"
 #include "mesh/grid_factory.hpp"
 #include "physics/flow_conditions.hpp"
+#include "solvers/flutter_model.hpp"
 
 namespace sdeu {
 
@@ -26,6 +27,10 @@ template <class F> PetscErrorCode guarded(MPI_Comm comm, F &&f) {
 
 PetscErrorCode read_grid_spec(GridSpec *spec);
 PetscErrorCode read_flow_spec(FlowSpec *spec);
+// The typical section of -flutter_a, -flutter_xalpha, -flutter_ralpha2,
+// -flutter_omega_ratio, -flutter_mu, -flutter_damping (flutter, and the
+// aeroelastic time domain of unsteady), checked (check_typical_section).
+PetscErrorCode read_typical_section(TypicalSection *s);
 // The grid of the -grid_ options: generated, or read from OUTPUT_DIR/grid.cache
 // when that holds the grid of the same options (io/grid_cache.hpp;
 // -grid_cache false: always generated), or read from -grid_file. Logged as
