@@ -273,6 +273,9 @@ PetscErrorCode app_flutter(AppContext &ctx) {
     char tag[48];
     std::snprintf(tag, sizeof tag, "/mach_%.4g", mach);
     ctx.output_dir = top + tag;
+    // the Mach number's directory before its first stage: the grid cache and
+    // the stages write there
+    PetscCall(prepare_output(ctx));
     FlutterMachResult r;
     r.mach = mach;
     if (!ctx.quiet) PetscCall(PetscPrintf(ctx.comm, "sdeu flutter: Mach %g in %s\n", mach, ctx.output_dir.c_str()));
