@@ -2,14 +2,18 @@
 """The 3D section of the bench (issue 15): the LANN wing on the paper's C-H grid.
 
 usage: python3 bench/lann_bench.py [--build build] [--out bench/results] [--steps 32] [--periods 3]
+                                  [--inner-rtol 1e-3] [--pc-lag 1000]
 
 Runs, one after the other, on this machine (named in the output):
   sdeu steady   cases/lann_m082.opts            (Newton steps, seconds, peak memory)
   sdeu lfd      cases/lann_m082.opts            (per k_red: Krylov iterations, seconds, s per iteration)
-  sdeu unsteady cases/lann_m082.opts            (BDF2, --steps per period x --periods, 0.25 deg)
+  sdeu unsteady cases/lann_m082.opts            (BDF2, --steps per period x --periods, 0.25 deg,
+                                                 inner Newton to --inner-rtol, ILU refactored
+                                                 every --pc-lag Newton iterations)
 and prints the ratio of the time-domain run to one lfd frequency (k 0.204), measured side by
-side in this run. 32 steps per period: on the coarse LANN grid they give the first harmonic
-within 0.3 % of lfd (bench/results/lann_m082/timedomain.txt). Writes lann_bench.md / .json.
+side in this run, and the time-domain first harmonics against lfd's. The step count and
+the inner tolerance: bench/results/lann_m082/timedomain.txt (coarse LANN grid).
+Writes lann_bench.md / .json.
 """
 import argparse, json, os, platform, subprocess, sys, time
 
@@ -33,6 +37,8 @@ def main():
     ap.add_argument("--scratch", default="/tmp/sdeu_lann_bench")
     ap.add_argument("--steps", type=int, default=32)
     ap.add_argument("--periods", type=int, default=3)
+    ap.add_argument("--inner-rtol", default="1e-3")
+    ap.add_argument("--pc-lag", default="1000")
     a = ap.parse_args()
     sdeu, case, d = os.path.join(a.build, "sdeu"), os.path.join(ROOT, "cases", "lann_m082.opts"), a.scratch
     os.makedirs(d, exist_ok=True)
@@ -44,7 +50,9 @@ def main():
     w_l, m_l = timed([sdeu, "lfd", case] + common + ["-lfd_write_vtk", "0", "-lfd_write_cgns", "0"])
     lf = json.load(open(os.path.join(d, "lfd.json")))
     w_u, m_u = timed([sdeu, "unsteady", case] + common + ["-unsteady_steps_per_period", str(a.steps),
-                                                          "-unsteady_periods", str(a.periods)])
+                                                          "-unsteady_periods", str(a.periods),
+                                                          "-unsteady_inner_rtol", a.inner_rtol,
+                                                          "-unsteady_pc_lag", a.pc_lag])
     un = json.load(open(os.path.join(d, "unsteady.json")))
     cells = st["cells"]
     rows = []
@@ -58,12 +66,17 @@ def main():
           "| steady | %d Newton steps, |R|/|R0| %.1e, C_L %.4f C_D %.5f C_M %.4f | %.1f | %.2f GiB | %.1f KiB |"
           % (st["nonlinear_iterations"], st["residual_ratio"], st["CL"], st["CD"], st["CM"], w_s, m_s / 2**20, m_s / cells),
           "| lfd, %d frequencies | pitch | %.1f | %.2f GiB | %.1f KiB |" % (len(rows), w_l, m_l / 2**20, m_l / cells),
-          "| unsteady, %d steps x %d periods | C_L,1 %.4f%+.4fi | %.1f | %.2f GiB | %.1f KiB |"
-          % (a.steps, a.periods, un["CL"][0], un["CL"][1], un["wall_seconds"], m_u / 2**20, m_u / cells),
+          "| unsteady, %d steps x %d periods | %d inner Newton its, %d Krylov its, %d ILU factorizations "
+          "(-unsteady_inner_rtol %s -unsteady_pc_lag %s) | %.1f | %.2f GiB | %.1f KiB |"
+          % (a.steps, a.periods, un["newton_iterations"], un["linear_iterations"], un["pc_setups"], a.inner_rtol,
+             a.pc_lag, un["wall_seconds"], m_u / 2**20, m_u / cells),
           "", "| k_red | Krylov its | s | s per iteration |", "|---|---|---|---|"]
     md += ["| %g | %d | %.2f | %.3f |" % r for r in rows]
-    md += ["", "Time domain / one lfd frequency (k 0.204, %.2f s): **%.0fx** (lfd C_L %.4f%+.4fi)."
-           % (k204["wall_seconds"], ratio, k204["CL"][0], k204["CL"][1])]
+    md += ["", "Time domain / one lfd frequency (k 0.204, %.2f s): **%.0fx**." % (k204["wall_seconds"], ratio),
+           "", "| k 0.204, per rad | lfd | time domain (last period) | difference |", "|---|---|---|---|"]
+    for c in ("CL", "CM"):
+        l, u = complex(*k204[c]), complex(*un[c])
+        md.append("| %s | %.4f%+.4fi | %.4f%+.4fi | %.2f %% |" % (c, l.real, l.imag, u.real, u.imag, 100 * abs(u - l) / abs(l)))
     os.makedirs(a.out, exist_ok=True)
     open(os.path.join(a.out, "lann_bench.md"), "w").write("\n".join(md) + "\n")
     json.dump(dict(machine=machine, steady=st, lfd=lf["results"], unsteady=un, ratio=ratio,

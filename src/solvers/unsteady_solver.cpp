@@ -17,6 +17,24 @@ std::complex<double> fourier_coefficient(const std::vector<double> &t, const std
   return c * (n == 0 ? 1.0 : 2.0) / double(last - first);
 }
 
+namespace {
+
+struct Events {
+  PetscLogEvent residual, assembly, ksp;
+};
+
+PetscErrorCode register_events(Events *e) {
+  PetscClassId id;
+  PetscFunctionBeginUser;
+  PetscCall(PetscClassIdRegister("sdeu unsteady", &id));
+  PetscCall(PetscLogEventRegister("UnstResidual", id, &e->residual));
+  PetscCall(PetscLogEventRegister("UnstJacAssem", id, &e->assembly));
+  PetscCall(PetscLogEventRegister("UnstKSPSolve", id, &e->ksp));
+  PetscFunctionReturn(0);
+}
+
+} // namespace
+
 template <int D>
 PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std::vector<double> &qbar,
                               const UnsteadyOptions &o, UnsteadyResult *res,
@@ -26,7 +44,10 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
   PC pc;
   Mat A;
   Vec b, x;
+  Events ev;
   PetscFunctionBeginUser;
+  PetscCall(register_events(&ev));
+  PetscCheck(o.pc_lag >= 1, comm, PETSC_ERR_USER_INPUT, "-unsteady_pc_lag must be at least 1, got %d", o.pc_lag);
   const double t_start = MPI_Wtime();
   MotionMode mode;
   std::vector<double> dX;
@@ -107,6 +128,9 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
     }
   };
   record(0.0, X, q, p.geom);
+  int since_pc = o.pc_lag; // inner iterations since the last factorization
+  double c_new_pc = 0.0;   // the BDF coefficient of the factored matrix
+  bool refresh_next = false; // a chord step failed: factor afresh
   if (!o.quiet)
     PetscCall(PetscPrintf(comm, "  %6s %9s %10s %10s %10s %5s %5s %10s %8s %8s\n", "step", "t", "a(t)", "CL", "CM",
                           "newt", "lin", "|R*|/|R*0|", "sec", "left"));
@@ -142,6 +166,7 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
     // predictor: linear extrapolation in time
     for (std::size_t i = 0; i < q.size(); ++i) q_new[i] = bdf2 ? 2.0 * q[i] - q_old[i] : q[i];
     auto dual_residual = [&](const std::vector<double> &qq) {
+      PetscCallAbort(comm, PetscLogEventBegin(ev.residual, 0, 0, 0, 0));
       residual<D>(p.conn, p.scheme, g, qq.data(), R.data());
       double s = 0.0;
       for (std::size_t c = 0; c < p.conn.cells; ++c)
@@ -150,6 +175,7 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
           R[i] += c_new * V_new[c] * qq[i] + src[i];
           s += R[i] * R[i];
         }
+      PetscCallAbort(comm, PetscLogEventEnd(ev.residual, 0, 0, 0, 0));
       return std::sqrt(s);
     };
     double r0 = dual_residual(q_new), r = r0;
@@ -163,17 +189,40 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
     PetscCheck(std::isfinite(r0), comm, PETSC_ERR_FP, "non-finite residual at time step %d", n + 1);
     std::vector<double> q_try(q_new.size());
     while (r > o.inner_rtol * r0 && r > atol && newton < o.inner_max_it) {
-      PetscCall(assemble_flow_jacobian<D>(p.conn, p.scheme, g, q_new.data(), diag.data(), A));
-      if (Op) PetscCall(set_rank_one(Op, vortex_coupling<D>(p.conn, p.scheme, g, q_new.data())));
-      PetscCall(KSPSetOperators(ksp, Op ? Op : A, A));
       PetscScalar *bb;
       PetscCall(VecGetArray(b, &bb));
       for (std::size_t i = 0; i < R.size(); ++i) bb[i] = -R[i];
       PetscCall(VecRestoreArray(b, &bb));
-      PetscCall(KSPSolve(ksp, b, x));
-      PetscInt its;
-      PetscCall(KSPGetIterationNumber(ksp, &its));
-      lin += int(its);
+      // the factors are those of an older Jacobian unless they are due (or
+      // the time term's coefficient changed: BDF1 -> BDF2); a solve that
+      // fails with old factors is repeated with fresh ones
+      bool refresh = since_pc >= o.pc_lag || c_new != c_new_pc || refresh_next;
+      refresh_next = false;
+      for (;;) {
+        // the exact operator is assembled at q every iteration; the lagged
+        // one (a chord Newton iteration) only with its factors
+        if (!o.lagged_operator || refresh) {
+          PetscCall(PetscLogEventBegin(ev.assembly, 0, 0, 0, 0));
+          PetscCall(assemble_flow_jacobian<D>(p.conn, p.scheme, g, q_new.data(), diag.data(), A));
+          if (Op) PetscCall(set_rank_one(Op, vortex_coupling<D>(p.conn, p.scheme, g, q_new.data())));
+          PetscCall(PetscLogEventEnd(ev.assembly, 0, 0, 0, 0));
+          PetscCall(KSPSetOperators(ksp, Op ? Op : A, A));
+          res->jacobian_assemblies++;
+        }
+        PetscCall(KSPSetReusePreconditioner(ksp, refresh ? PETSC_FALSE : PETSC_TRUE));
+        PetscCall(PetscLogEventBegin(ev.ksp, 0, 0, 0, 0));
+        PetscCall(KSPSolve(ksp, b, x));
+        PetscCall(PetscLogEventEnd(ev.ksp, 0, 0, 0, 0));
+        PetscInt its;
+        PetscCall(KSPGetIterationNumber(ksp, &its));
+        lin += int(its);
+        if (refresh) since_pc = 0, c_new_pc = c_new, res->pc_setups++;
+        KSPConvergedReason reason;
+        PetscCall(KSPGetConvergedReason(ksp, &reason));
+        if (reason > 0 || refresh) break;
+        refresh = true;
+      }
+      ++since_pc;
       const PetscScalar *xx;
       PetscCall(VecGetArrayRead(x, &xx));
       for (std::size_t i = 0; i < q.size(); ++i) dq[i] = PetscRealPart(xx[i]);
@@ -194,6 +243,11 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
       ++newton;
       if (!ls.accepted) { // R holds the last trial's residual: restore it
         r = dual_residual(q_new);
+        // a chord step with an old Jacobian: once more with a fresh one
+        if (o.lagged_operator && since_pc > 1) {
+          refresh_next = true;
+          continue;
+        }
         break;
       }
       q_new.swap(q_try);

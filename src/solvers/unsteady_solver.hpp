@@ -39,6 +39,18 @@ struct UnsteadyOptions {
   double inner_rtol = 1e-8; // on ‖R*‖ relative to its value at the start of the step
   double inner_atol = 1e-13;
   int inner_max_it = 20;
+  // the ILU of the inner linear solves is refactored every pc_lag inner
+  // Newton iterations (counted across time steps) and whenever the BDF
+  // coefficient changes; in between the Krylov solver keeps the exact,
+  // freshly assembled Jacobian as its operator, preconditioned by the older
+  // factors (a lagged preconditioner changes the linear iterations, not the
+  // Newton iteration). 1: a new factorization at every Newton iteration.
+  int pc_lag = 1;
+  // the Krylov operator: false, the exact Jacobian at the current iterate
+  // (Newton); true, the Jacobian of the factors (a chord iteration: no
+  // assembly between factorizations; it converges linearly, at a rate set by
+  // how much the Jacobian changed, which a small amplitude keeps small)
+  bool lagged_operator = false;
   int harmonics = 1;
   double pitch_axis = 0.25, flap_hinge = 0.75;
   DeformationOptions deformation;
@@ -56,6 +68,8 @@ struct UnsteadyResult {
   std::vector<std::complex<double>> cp1;
   double CL_mean = 0.0, CM_mean = 0.0, periodicity_error = 0.0;
   int steps = 0, periods = 0, newton_iterations = 0, linear_iterations = 0, unconverged_steps = 0;
+  int pc_setups = 0;           // ILU factorizations of the inner linear solves
+  int jacobian_assemblies = 0;
   bool periodic = true; // false: periodic_tol was set and not reached within max_periods
   double wall_seconds = 0.0, worst_inner_ratio = 0.0;
   // largest ‖R*‖ at the end of a step over what its tolerance allows (≤ 1: every step converged)
