@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """The 3D section of the bench (issue 15): the LANN wing on the paper's C-H grid.
 
-usage: python3 bench/lann_bench.py [--build build] [--out bench/results] [--steps 32] [--periods 3]
-                                  [--inner-rtol 1e-3] [--pc-lag 1000]
+usage: python3 bench/lann_bench.py [--build build] [--out bench/results] [--steps 48] [--periods 3]
+                                  [--inner-rtol 1e-2] [--pc-lag 1000]
 
 Runs, one after the other, on this machine (named in the output):
   sdeu steady   cases/lann_m082.opts            (Newton steps, seconds, peak memory)
@@ -20,9 +20,16 @@ import argparse, json, os, platform, subprocess, sys, time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def timed(cmd):
+LOADS = []  # 1-minute load average at the start of each run (the machine is shared)
+
+
+def timed(cmd, log=None):
+    """Runs cmd under /usr/bin/time: wall seconds and peak RSS (KiB); its output to `log` if given
+    (the progress lines of a long run, to follow it while it runs)."""
+    LOADS.append(os.getloadavg()[0])
     t0 = time.time()
-    p = subprocess.run(["/usr/bin/time", "-f", "MAXRSS_KB %M"] + cmd, capture_output=True, text=True)
+    out = open(log, "w") if log else subprocess.PIPE
+    p = subprocess.run(["/usr/bin/time", "-f", "MAXRSS_KB %M"] + cmd, stdout=out, stderr=subprocess.PIPE, text=True)
     wall = time.time() - t0
     rss = [int(l.split()[1]) for l in p.stderr.splitlines() if l.startswith("MAXRSS_KB")]
     if p.returncode != 0:
@@ -35,9 +42,9 @@ def main():
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--out", default=os.path.join(ROOT, "bench", "results"))
     ap.add_argument("--scratch", default="/tmp/sdeu_lann_bench")
-    ap.add_argument("--steps", type=int, default=32)
+    ap.add_argument("--steps", type=int, default=48)
     ap.add_argument("--periods", type=int, default=3)
-    ap.add_argument("--inner-rtol", default="1e-3")
+    ap.add_argument("--inner-rtol", default="1e-2")
     ap.add_argument("--pc-lag", default="1000")
     a = ap.parse_args()
     sdeu, case, d = os.path.join(a.build, "sdeu"), os.path.join(ROOT, "cases", "lann_m082.opts"), a.scratch
@@ -49,10 +56,11 @@ def main():
     st = json.load(open(os.path.join(d, "steady.json")))
     w_l, m_l = timed([sdeu, "lfd", case] + common + ["-lfd_write_vtk", "0", "-lfd_write_cgns", "0"])
     lf = json.load(open(os.path.join(d, "lfd.json")))
-    w_u, m_u = timed([sdeu, "unsteady", case] + common + ["-unsteady_steps_per_period", str(a.steps),
+    w_u, m_u = timed([sdeu, "unsteady", case, "-output_dir", d, "-unsteady_steps_per_period", str(a.steps),
                                                           "-unsteady_periods", str(a.periods),
                                                           "-unsteady_inner_rtol", a.inner_rtol,
-                                                          "-unsteady_pc_lag", a.pc_lag])
+                                                          "-unsteady_pc_lag", a.pc_lag],
+                     log=os.path.join(d, "unsteady.log"))
     un = json.load(open(os.path.join(d, "unsteady.json")))
     cells = st["cells"]
     rows = []
@@ -61,7 +69,9 @@ def main():
     k204 = next(r for r in lf["results"] if abs(r["k_red"] - 0.204) < 1e-9)
     ratio = un["wall_seconds"] / k204["wall_seconds"]
     md = ["# LANN wing, paper grid (%d cells): steady, lfd, time domain (%s)" % (cells, time.strftime("%Y-%m-%d")),
-          "", "Machine: %s. Command: `python3 bench/lann_bench.py`." % machine, "",
+          "", "Machine: %s. Command: `python3 bench/lann_bench.py`. Load average (1 min) at the start of "
+          "steady, lfd, unsteady and at the end: %s (2 cores, shared: wall clock is disturbed)."
+          % (machine, ", ".join("%.1f" % l for l in LOADS + [os.getloadavg()[0]])), "",
           "| run | result | wall s | peak memory | per cell |", "|---|---|---|---|---|",
           "| steady | %d Newton steps, |R|/|R0| %.1e, C_L %.4f C_D %.5f C_M %.4f | %.1f | %.2f GiB | %.1f KiB |"
           % (st["nonlinear_iterations"], st["residual_ratio"], st["CL"], st["CD"], st["CM"], w_s, m_s / 2**20, m_s / cells),

@@ -119,7 +119,7 @@ const std::vector<OptionInfo> &option_table() {
       {"-unsteady_inner_rtol", "R", "1e-8", "inner Newton tolerance per step", kCmdUnsteady},
       {"-unsteady_inner_max_it", "N", "20", "inner Newton iterations at most", kCmdUnsteady},
       {"-unsteady_operator", "exact|lagged", "exact", "inner Krylov operator: the Jacobian at each Newton iterate, or that of the lagged factors (chord)", kCmdUnsteady},
-      {"-unsteady_pc_lag", "N", "1", "refactor the inner ILU every N Newton iterations (across time steps)", kCmdUnsteady},
+      {"-unsteady_pc_lag", "N", "1000", "refactor the inner ILU every N Newton iterations (across time steps)", kCmdUnsteady},
       {"-unsteady_harmonics", "N", "1", "harmonics reported", kCmdUnsteady},
   };
   return table;

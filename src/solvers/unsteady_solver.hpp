@@ -45,7 +45,13 @@ struct UnsteadyOptions {
   // freshly assembled Jacobian as its operator, preconditioned by the older
   // factors (a lagged preconditioner changes the linear iterations, not the
   // Newton iteration). 1: a new factorization at every Newton iteration.
-  int pc_lag = 1;
+  // Default 1000: on the coarse LANN grid (25 600 cells, a period of 32
+  // steps) the factors of the first BDF2 step serve the whole run: the
+  // harmonics are those of a factorization per iteration to 3e-11, with 2
+  // factorizations instead of 109 and 1.5x the Krylov iterations, 2.2x less
+  // time (bench/results/lann_m082/timedomain.txt); a failed Krylov solve
+  // refactors anyway.
+  int pc_lag = 1000;
   // the Krylov operator: false, the exact Jacobian at the current iterate
   // (Newton); true, the Jacobian of the factors (a chord iteration: no
   // assembly between factorizations; it converges linearly, at a rate set by

@@ -7,7 +7,8 @@
 # tolerance (1e-8) the first harmonics equal those of the fresh
 # factorization at every Newton iteration to well within what 1e-8 leaves
 # (asserted 1e-6 relative), while the factorizations drop to the first step
-# and the BDF1 -> BDF2 switch.
+# and the BDF1 -> BDF2 switch. A loose inner tolerance (1e-2) moves the
+# harmonics by far less than the time step does.
 set -euo pipefail
 source "$(dirname "$0")/lib.bash"
 set +u
@@ -35,5 +36,14 @@ echo "     (factorizations, Newton iterations, assemblies): fresh $f, lagged $l,
 check "fresh: one factorization and assembly per Newton iteration" "$f[0] == $f[1] == $f[2]"
 check "lagged: factored at the first step and the BDF2 switch only" "$l[0] == 2 and $l[2] == $l[1]"
 check "chord: assembled only with its factors" "$c[2] == $c[0] and $c[0] <= 4"
+# a loose inner tolerance: each step's Newton error is 1e-2 of the
+# predictor's (linear extrapolation), itself O(dt^2), so the harmonics move
+# far less than the BDF2 error of 16 steps (1.6 % here, cli_timedomain);
+# asserted 1e-4 relative (coarse LANN, 32 steps: 3e-6,
+# bench/results/lann_m082/timedomain.txt)
+expect_ok "time domain, inner tolerance 1e-2" $TD -unsteady_inner_rtol 1e-2
+cp o/unsteady.json loose.json
+check "inner tolerance 1e-2: harmonics as 1e-8 ($(rel loose.json fresh.json))" "$(rel loose.json fresh.json) < 1e-4"
+check "inner tolerance 1e-2: fewer Newton iterations" "$(json loose.json 'j["newton_iterations"]') < $l[1]"
 expect_fail "bad -unsteady_operator" "-unsteady_operator" $TD -unsteady_operator newton
 finish
