@@ -35,7 +35,8 @@ def main():
     ap.add_argument("runs", nargs="+")
     ap.add_argument("--ref")
     a = ap.parse_args()
-    lf = json.load(open(a.lfd))["results"][0]
+    k = json.load(open(a.runs[0] + "/unsteady.json"))["k_red"]
+    lf = next(r for r in json.load(open(a.lfd))["results"] if abs(r["k_red"] - k) < 1e-9)  # the runs' k_red
     lfd = [complex(*lf["CL"]), complex(*lf["CM"])]
     print("lfd k %g: CL %.4f%+.4fi  CM %.4f%+.4fi" % (lf["k_red"], lfd[0].real, lfd[0].imag, lfd[1].real, lfd[1].imag))
     ref = harmonics(a.ref)[1][-1] if a.ref else None
