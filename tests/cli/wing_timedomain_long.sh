@@ -6,8 +6,9 @@
 # stepping (3 periods of 16, 32 and 64 steps, the moving C-H grid with its
 # tip sheet and symmetry plane) converges as the step halves, and its
 # Richardson-extrapolated value agrees with lfd within 0.5 %
-# (timedomain_check.py, as for the 2D cases). Labelled long (some 20
-# minutes on 2 cores).
+# (timedomain_check.py, as for the 2D cases). Labelled long (123 s on the
+# 2 shared cores with the case file's lagged ILU and inner rtol 1e-2; some
+# 20 minutes before them).
 set -euo pipefail
 source "$(dirname "$0")/lib.bash"
 set +u
