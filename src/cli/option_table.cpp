@@ -127,6 +127,8 @@ const std::vector<OptionInfo> &option_table() {
       {"-unsteady_steps_per_period", "N", "64", "physical time steps per period", kCmdUnsteady},
       {"-unsteady_inner_rtol", "R", "1e-8", "inner Newton tolerance per step", kCmdUnsteady},
       {"-unsteady_inner_max_it", "N", "20", "inner Newton iterations at most", kCmdUnsteady},
+      {"-unsteady_operator", "exact|lagged", "exact", "inner Krylov operator: the Jacobian at each Newton iterate, or that of the lagged factors (chord)", kCmdUnsteady},
+      {"-unsteady_pc_lag", "N", "1000", "refactor the inner ILU every N Newton iterations (across time steps)", kCmdUnsteady},
       {"-unsteady_harmonics", "N", "1", "harmonics reported", kCmdUnsteady},
       {"-unsteady_aeroelastic", "", "false", "free response of the typical section (-flutter_*) coupled to the flow; periods and steps of 2 pi/omega_alpha", kCmdUnsteady},
       {"-unsteady_speed_index", "V", "", "aeroelastic: speed index U/(b omega_alpha sqrt(mu)); with -mach it fixes omega_alpha", kCmdUnsteady},

@@ -83,7 +83,7 @@ PetscErrorCode solve_aeroelastic(MPI_Comm comm, const FlowProblem<2> &p, const s
   res->CL_mean = mean.CL;
   res->CM_mean = mean.CM;
 
-  PetscCall(stepper.setup(comm, p));
+  PetscCall(stepper.setup(comm, p, o.reuse));
   if (after_setup) PetscCall(after_setup());
 
   // released at rest: the structure displaced, the flow the mean flow carried

@@ -51,6 +51,7 @@ struct AeroelasticOptions {
   double initial_plunge = 0.0;         // h(0)/b (down)
   int periods = 10, steps_per_period = 64; // of 2π/ω_α
   InnerTolerance inner;
+  InnerFactorReuse reuse; // -unsteady_pc_lag, -unsteady_operator
   double coupling_tol = 1e-7;
   int coupling_max_it = 30;
   bool coupling_aitken = true; // Aitken relaxation of the fixed point

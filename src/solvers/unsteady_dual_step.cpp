@@ -30,12 +30,23 @@ Geometry<double> step_geometry(const Connectivity &conn, bool bdf2, double dt, c
 
 double DualStepStats::excess(double rtol, double r_ref) const { return std::min(r / (rtol * r_ref), r / atol); }
 
-template <int D> PetscErrorCode DualTimeStepSolver<D>::setup(MPI_Comm comm, const FlowProblem<D> &p) {
+template <int D>
+PetscErrorCode DualTimeStepSolver<D>::setup(MPI_Comm comm, const FlowProblem<D> &p, const InnerFactorReuse &reuse) {
   constexpr int NV = D + 2;
   PC pc;
+  PetscClassId id;
   PetscFunctionBeginUser;
+  PetscCheck(reuse.pc_lag >= 1, comm, PETSC_ERR_USER_INPUT, "-unsteady_pc_lag must be at least 1, got %d", reuse.pc_lag);
   comm_ = comm;
   p_ = &p;
+  reuse_ = reuse;
+  since_pc_ = reuse.pc_lag; // the first iteration factors
+  c_new_pc_ = 0.0;
+  pc_setups_ = assemblies_ = 0;
+  PetscCall(PetscClassIdRegister("sdeu unsteady", &id));
+  PetscCall(PetscLogEventRegister("UnstResidual", id, &ev_residual_));
+  PetscCall(PetscLogEventRegister("UnstJacAssem", id, &ev_assembly_));
+  PetscCall(PetscLogEventRegister("UnstKSPSolve", id, &ev_ksp_));
   PetscCall(KSPCreate(comm, &ksp_));
   PetscCall(KSPSetOptionsPrefix(ksp_, "unsteady_"));
   PetscCall(KSPSetType(ksp_, KSPGMRES));
@@ -74,6 +85,7 @@ PetscErrorCode DualTimeStepSolver<D>::solve(const Geometry<double> &g, double c_
   std::vector<PetscScalar> diag(p.conn.cells);
   for (std::size_t c = 0; c < p.conn.cells; ++c) diag[c] = c_new * g.volume[c];
   auto dual_residual = [&](const std::vector<double> &qq) {
+    PetscCallAbort(comm_, PetscLogEventBegin(ev_residual_, 0, 0, 0, 0));
     residual<D>(p.conn, p.scheme, g, qq.data(), R.data());
     double s = 0.0;
     for (std::size_t c = 0; c < p.conn.cells; ++c)
@@ -82,6 +94,7 @@ PetscErrorCode DualTimeStepSolver<D>::solve(const Geometry<double> &g, double c_
         R[i] += c_new * g.volume[c] * qq[i] + src[i];
         s += R[i] * R[i];
       }
+    PetscCallAbort(comm_, PetscLogEventEnd(ev_residual_, 0, 0, 0, 0));
     return std::sqrt(s);
   };
   const double r0 = dual_residual(q_new);
@@ -94,18 +107,42 @@ PetscErrorCode DualTimeStepSolver<D>::solve(const Geometry<double> &g, double c_
   const double floor = 4.0 * 2.2e-16 * (flux_magnitude_norm<D>(p, g, q_new.data()) + std::sqrt(time_term));
   const double atol = std::max(tol.atol, floor), ref = r_ref > 0.0 ? r_ref : r0;
   int newton = 0, lin = 0;
+  bool refresh_next = false; // a chord step failed: factor afresh
   while (r > tol.rtol * ref && r > atol && newton < tol.max_it) {
-    PetscCall(assemble_flow_jacobian<D>(p.conn, p.scheme, g, q_new.data(), diag.data(), A_));
-    if (Op_) PetscCall(set_rank_one(Op_, vortex_coupling<D>(p.conn, p.scheme, g, q_new.data())));
-    PetscCall(KSPSetOperators(ksp_, Op_ ? Op_ : A_, A_));
     PetscScalar *bb;
     PetscCall(VecGetArray(b_, &bb));
     for (std::size_t i = 0; i < R.size(); ++i) bb[i] = -R[i];
     PetscCall(VecRestoreArray(b_, &bb));
-    PetscCall(KSPSolve(ksp_, b_, x_));
-    PetscInt its;
-    PetscCall(KSPGetIterationNumber(ksp_, &its));
-    lin += int(its);
+    // the factors are those of an older Jacobian unless they are due (or the
+    // time term's coefficient changed: BDF1 -> BDF2); a solve that fails
+    // with old factors is repeated with fresh ones
+    bool refresh = since_pc_ >= reuse_.pc_lag || c_new != c_new_pc_ || refresh_next;
+    refresh_next = false;
+    for (;;) {
+      // the exact operator is assembled at q every iteration; the lagged one
+      // (a chord Newton iteration) only with its factors
+      if (!reuse_.lagged_operator || refresh) {
+        PetscCall(PetscLogEventBegin(ev_assembly_, 0, 0, 0, 0));
+        PetscCall(assemble_flow_jacobian<D>(p.conn, p.scheme, g, q_new.data(), diag.data(), A_));
+        if (Op_) PetscCall(set_rank_one(Op_, vortex_coupling<D>(p.conn, p.scheme, g, q_new.data())));
+        PetscCall(PetscLogEventEnd(ev_assembly_, 0, 0, 0, 0));
+        PetscCall(KSPSetOperators(ksp_, Op_ ? Op_ : A_, A_));
+        ++assemblies_;
+      }
+      PetscCall(KSPSetReusePreconditioner(ksp_, refresh ? PETSC_FALSE : PETSC_TRUE));
+      PetscCall(PetscLogEventBegin(ev_ksp_, 0, 0, 0, 0));
+      PetscCall(KSPSolve(ksp_, b_, x_));
+      PetscCall(PetscLogEventEnd(ev_ksp_, 0, 0, 0, 0));
+      PetscInt its;
+      PetscCall(KSPGetIterationNumber(ksp_, &its));
+      lin += int(its);
+      if (refresh) since_pc_ = 0, c_new_pc_ = c_new, ++pc_setups_;
+      KSPConvergedReason reason;
+      PetscCall(KSPGetConvergedReason(ksp_, &reason));
+      if (reason > 0 || refresh) break;
+      refresh = true;
+    }
+    ++since_pc_;
     const PetscScalar *xx;
     PetscCall(VecGetArrayRead(x_, &xx));
     for (std::size_t i = 0; i < q_new.size(); ++i) dq[i] = PetscRealPart(xx[i]);
@@ -126,6 +163,11 @@ PetscErrorCode DualTimeStepSolver<D>::solve(const Geometry<double> &g, double c_
     ++newton;
     if (!ls.accepted) { // R holds the last trial's residual: restore it
       r = dual_residual(q_new);
+      // a chord step with an old Jacobian: once more with a fresh one
+      if (reuse_.lagged_operator && since_pc_ > 1) {
+        refresh_next = true;
+        continue;
+      }
       break;
     }
     q_new.swap(q_try);

@@ -47,11 +47,20 @@ Geometry<double> step_geometry(const Connectivity &conn, bool bdf2, double dt, c
                                const std::vector<double> &X_new, const std::vector<double> &dV_prev,
                                std::vector<double> *dV);
 
+// When the inner linear solves refactor their preconditioner (unsteady_solver.hpp,
+// UnsteadyOptions::pc_lag and lagged_operator, which say why).
+struct InnerFactorReuse {
+  int pc_lag = 1000;            // inner Newton iterations (across steps) between factorizations
+  bool lagged_operator = false; // the Krylov operator is the factored Jacobian (a chord iteration)
+};
+
 template <int D> class DualTimeStepSolver {
 public:
   // the KSP (prefix unsteady_: GMRES(60) + ILU(1) unless the options say
   // otherwise) and the Jacobian matrix of the problem
-  PetscErrorCode setup(MPI_Comm comm, const FlowProblem<D> &p);
+  PetscErrorCode setup(MPI_Comm comm, const FlowProblem<D> &p, const InnerFactorReuse &reuse = {});
+  int pc_setups() const { return pc_setups_; }
+  int jacobian_assemblies() const { return assemblies_; }
   PetscErrorCode destroy();
   // Solves R*(q) = 0 on the geometry g (volumes, grid fluxes of the new
   // level) from the guess *q. r_ref > 0: the relative tolerance is on
@@ -67,6 +76,11 @@ private:
   KSP ksp_ = nullptr;
   Mat A_ = nullptr, Op_ = nullptr;
   Vec b_ = nullptr, x_ = nullptr;
+  InnerFactorReuse reuse_;
+  int since_pc_ = 0;         // inner iterations since the last factorization
+  double c_new_pc_ = 0.0;    // the BDF coefficient of the factored matrix
+  int pc_setups_ = 0, assemblies_ = 0;
+  PetscLogEvent ev_residual_ = 0, ev_assembly_ = 0, ev_ksp_ = 0;
 };
 
 } // namespace sdeu

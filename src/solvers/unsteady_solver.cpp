@@ -46,7 +46,7 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
   ref[up_axis<D>()] = p.axes.reference_up;
   if (mode.kind != ModeKind::File) mode_displacement(mode, D, ref, dref); // as in lfd_solver.cpp
 
-  PetscCall(stepper.setup(comm, p));
+  PetscCall(stepper.setup(comm, p, InnerFactorReuse{o.pc_lag, o.lagged_operator}));
   if (after_setup) PetscCall(after_setup());
 
   std::vector<double> q(qbar), q_old(qbar), q_new(qbar.size());
@@ -180,6 +180,8 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
   res->periodicity_error = period_change();
   res->periodic = !(o.periodic_tol > 0.0) || res->periodicity_error <= o.periodic_tol;
   res->wall_seconds = MPI_Wtime() - t_start;
+  res->pc_setups = stepper.pc_setups();
+  res->jacobian_assemblies = stepper.jacobian_assemblies();
   PetscCall(stepper.destroy());
   PetscFunctionReturn(0);
 }
