@@ -30,7 +30,7 @@ PetscErrorCode read_aeroelastic_options(const UnsteadyOptions &u, AeroelasticOpt
   o->periods = u.periods;
   o->steps_per_period = u.steps_per_period;
   o->inner = InnerTolerance{u.inner_rtol, u.inner_atol, u.inner_max_it};
-  o->reuse = InnerFactorReuse{u.pc_lag, u.lagged_operator};
+  o->reuse = u.reuse;
   o->deformation = u.deformation;
   o->quiet = u.quiet;
   PetscCall(guarded(PETSC_COMM_WORLD, [&] { check_aeroelastic_options(*o); }));

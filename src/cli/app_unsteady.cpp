@@ -30,10 +30,10 @@ PetscErrorCode read_unsteady_options(UnsteadyOptions *o, double *amplitude_input
   PetscCall(opt::get_int("-unsteady_steps_per_period", &o->steps_per_period, 4, 1000000));
   PetscCall(opt::get_real("-unsteady_inner_rtol", &o->inner_rtol, 0.0, 1.0));
   PetscCall(opt::get_int("-unsteady_inner_max_it", &o->inner_max_it, 1, 1000));
-  PetscCall(opt::get_int("-unsteady_pc_lag", &o->pc_lag, 1, 1000000));
+  PetscCall(opt::get_int("-unsteady_pc_lag", &o->reuse.pc_lag, 1, 1000000));
   std::string op = "exact";
   PetscCall(opt::get_choice("-unsteady_operator", {"exact", "lagged"}, &op));
-  o->lagged_operator = op == "lagged";
+  o->reuse.lagged_operator = op == "lagged";
   PetscCall(opt::get_int("-unsteady_harmonics", &o->harmonics, 1, 10));
   PetscCall(opt::get_real("-pitch_axis", &o->pitch_axis, -2.0, 3.0));
   PetscCall(opt::get_real("-flap_hinge", &o->flap_hinge, 0.0, 1.0));
@@ -90,9 +90,9 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Unste
   j["newton_iterations"] = res.newton_iterations;
   j["linear_iterations"] = res.linear_iterations;
   j["pc_setups"] = res.pc_setups;
-  j["pc_lag"] = o.pc_lag;
+  j["pc_lag"] = o.reuse.pc_lag;
   j["jacobian_assemblies"] = res.jacobian_assemblies;
-  j["operator"] = o.lagged_operator ? "lagged" : "exact";
+  j["operator"] = o.reuse.lagged_operator ? "lagged" : "exact";
   j["unconverged_steps"] = res.unconverged_steps;
   j["inner_rtol"] = o.inner_rtol;
   j["worst_inner_ratio"] = res.worst_inner_ratio;

@@ -47,11 +47,26 @@ Geometry<double> step_geometry(const Connectivity &conn, bool bdf2, double dt, c
                                const std::vector<double> &X_new, const std::vector<double> &dV_prev,
                                std::vector<double> *dV);
 
-// When the inner linear solves refactor their preconditioner (unsteady_solver.hpp,
-// UnsteadyOptions::pc_lag and lagged_operator, which say why).
+// When the inner linear solves refactor their preconditioner.
 struct InnerFactorReuse {
-  int pc_lag = 1000;            // inner Newton iterations (across steps) between factorizations
-  bool lagged_operator = false; // the Krylov operator is the factored Jacobian (a chord iteration)
+  // The ILU is refactored every pc_lag inner Newton iterations (counted
+  // across time steps) and whenever the BDF coefficient changes; in between
+  // the Krylov solver keeps the exact, freshly assembled Jacobian as its
+  // operator, preconditioned by the older factors (a lagged preconditioner
+  // changes the linear iterations, not the Newton iteration). 1: a new
+  // factorization at every Newton iteration. Default 1000: on the coarse
+  // LANN grid (25 600 cells, a period of 32 steps) the factors of the first
+  // BDF2 step serve the whole run: the harmonics are those of a
+  // factorization per iteration to 3e-11, with 2 factorizations instead of
+  // 109 and 1.5x the Krylov iterations, 2.2x less time
+  // (bench/results/lann_m082/timedomain.txt); a failed Krylov solve
+  // refactors anyway.
+  int pc_lag = 1000;
+  // the Krylov operator: false, the exact Jacobian at the current iterate
+  // (Newton); true, the Jacobian of the factors (a chord iteration: no
+  // assembly between factorizations; it converges linearly, at a rate set by
+  // how much the Jacobian changed, which a small amplitude keeps small)
+  bool lagged_operator = false;
 };
 
 template <int D> class DualTimeStepSolver {

@@ -46,7 +46,7 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
   ref[up_axis<D>()] = p.axes.reference_up;
   if (mode.kind != ModeKind::File) mode_displacement(mode, D, ref, dref); // as in lfd_solver.cpp
 
-  PetscCall(stepper.setup(comm, p, InnerFactorReuse{o.pc_lag, o.lagged_operator}));
+  PetscCall(stepper.setup(comm, p, o.reuse));
   if (after_setup) PetscCall(after_setup());
 
   std::vector<double> q(qbar), q_old(qbar), q_new(qbar.size());

@@ -25,6 +25,7 @@
 
 #include "mesh/motion_modes.hpp"
 #include "solvers/flow_problem.hpp"
+#include "solvers/unsteady_dual_step.hpp"
 
 namespace sdeu {
 
@@ -39,24 +40,7 @@ struct UnsteadyOptions {
   double inner_rtol = 1e-8; // on ‖R*‖ relative to its value at the start of the step
   double inner_atol = 1e-13;
   int inner_max_it = 20;
-  // the ILU of the inner linear solves is refactored every pc_lag inner
-  // Newton iterations (counted across time steps) and whenever the BDF
-  // coefficient changes; in between the Krylov solver keeps the exact,
-  // freshly assembled Jacobian as its operator, preconditioned by the older
-  // factors (a lagged preconditioner changes the linear iterations, not the
-  // Newton iteration). 1: a new factorization at every Newton iteration.
-  // Default 1000: on the coarse LANN grid (25 600 cells, a period of 32
-  // steps) the factors of the first BDF2 step serve the whole run: the
-  // harmonics are those of a factorization per iteration to 3e-11, with 2
-  // factorizations instead of 109 and 1.5x the Krylov iterations, 2.2x less
-  // time (bench/results/lann_m082/timedomain.txt); a failed Krylov solve
-  // refactors anyway.
-  int pc_lag = 1000;
-  // the Krylov operator: false, the exact Jacobian at the current iterate
-  // (Newton); true, the Jacobian of the factors (a chord iteration: no
-  // assembly between factorizations; it converges linearly, at a rate set by
-  // how much the Jacobian changed, which a small amplitude keeps small)
-  bool lagged_operator = false;
+  InnerFactorReuse reuse; // -unsteady_pc_lag, -unsteady_operator (unsteady_dual_step.hpp)
   int harmonics = 1;
   double pitch_axis = 0.25, flap_hinge = 0.75;
   DeformationOptions deformation;
