@@ -10,16 +10,26 @@
 //     summed in another order by the diagonal / off-diagonal parts);
 //   - reassembling in place (the BAIJ value arrays) gives the same product;
 //   - ‖R‖ over the ranks equals the serial norm to 1e-14, and gathering the
-//     distributed state gives back the global one exactly.
+//     distributed state gives back the global one exactly;
+//   - the time domain's step (unsteady_solver.hpp) on a pitching grid: the
+//     rank's metrics and BDF2 face grid fluxes (swept volumes) of the moved,
+//     replicated grid, the dual-time residual R + c V q + src on its owned
+//     rows bit for bit, its Jacobian-vector product (grid fluxes in it) to
+//     1e-14, the loads summed over the ranks to 1e-14, and the wall c_p
+//     gathered in the global face order bit for bit.
 #include <cmath>
 
 #include "jacobian/jacobian_assembly.hpp"
 #include "lann_for_tests.hpp"
 #include "mesh/chgrid.hpp"
 #include "mesh/grid_factory.hpp"
+#include "mesh/motion_modes.hpp"
 #include "parallel/distributed_problem.hpp"
+#include "parallel/wall_reductions.hpp"
 #include "petsc_test_main.hpp"
+#include "physics/surface.hpp"
 #include "solvers/steady_solver.hpp"
+#include "solvers/unsteady_dual_step.hpp"
 
 using namespace sdeu;
 
@@ -139,7 +149,118 @@ template <int D> void check_agreement(const Grid &grid, bool vortex = false) {
   VecDestroy(&y);
 }
 
+// The second BDF2 step of a pitch oscillation (amplitude 2°, dt 0.1): the
+// global problem's step against the rank's part.
+template <int D> void check_time_step(const Grid &grid) {
+  constexpr int NV = D + 2;
+  const MPI_Comm comm = PETSC_COMM_WORLD;
+  FlowSpec f;
+  f.mach = 0.75;
+  f.alpha_deg = 2.0;
+  const FlowProblem<D> g = make_flow_problem<D>(grid, f);
+  FlowProblem<D> l;
+  ASSERT_EQ(distribute_problem<D>(comm, g, &l), 0);
+  const LocalNumbering &num = l.halo->numbering();
+  const std::vector<double> dX = grid_perturbation(g.conn, g.X, parse_mode("pitch", g.ref, 0.25, 0.75), {});
+  const double dt = 0.1, a = 2.0 * M_PI / 180.0;
+  std::vector<double> X1(g.X), X2(g.X);
+  for (std::size_t i = 0; i < g.X.size(); ++i) X1[i] += 0.5 * a * dX[i], X2[i] += a * dX[i];
+  const BdfCoefficients bdf = bdf_coefficients(true, dt);
+  const std::vector<double> qg = wavy_state<D>(g), qg_old = uniform_state<D>(g.conn, g.scheme.q_inf);
+  const std::vector<double> ql = l.halo->local_part(qg), ql_old = l.halo->local_part(qg_old);
+  struct Step {
+    Geometry<double> geom;
+    std::vector<double> R, src;
+  };
+  const auto step = [&](const FlowProblem<D> &p, const std::vector<double> &q, const std::vector<double> &q_old) {
+    Step s;
+    std::vector<double> dV;
+    s.geom = step_geometry(p.conn, true, dt, X1, X2, swept_volumes(p.conn, g.X, X1), &dV);
+    s.src = bdf_source(bdf, NV, compute_geometry(p.conn, X1.data()).volume, p.geom.volume, q, q_old);
+    s.R.resize(p.unknowns());
+    residual<D>(p.conn, p.scheme, s.geom, q.data(), s.R.data());
+    for (std::size_t i = 0; i < s.R.size(); ++i) s.R[i] += bdf.c_new * s.geom.volume[i / NV] * q[i] + s.src[i];
+    return s;
+  };
+  const Step sg = step(g, qg, qg_old), sl = step(l, ql, ql_old);
+  double gf_scale = 0.0;
+  for (double v : sg.geom.grid_flux) gf_scale = std::max(gf_scale, std::abs(v));
+  EXPECT_GT(gf_scale, 0.0) << "the grid does not move";
+  std::size_t differ = 0;
+  for (std::size_t k = 0; k < num.face_global.size(); ++k) differ += sl.geom.grid_flux[k] != sg.geom.grid_flux[num.face_global[k]];
+  EXPECT_EQ(differ, 0u) << "local BDF2 grid fluxes that differ from the serial ones";
+  differ = 0;
+  for (std::size_t i = 0; i < l.owned() * NV; ++i) differ += sl.R[i] != sg.R[num.first * NV + i];
+  EXPECT_EQ(differ, 0u) << "owned rows of the dual-time residual that differ from the serial ones";
+
+  // J v with the time term c_new V: the matrix of the inner Newton iteration
+  std::vector<double> v(qg.size());
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = std::cos(0.73 * double(i));
+  std::vector<double> yg = jacobian_times<D>(g.conn, g.scheme, sg.geom, qg.data(), v.data());
+  for (std::size_t i = 0; i < yg.size(); ++i) yg[i] += bdf.c_new * sg.geom.volume[i / NV] * v[i];
+  Mat A;
+  Vec x, y;
+  ASSERT_EQ(create_flow_matrix(comm, l.conn, NV, "agreement_", &A, nullptr, &num), 0);
+  std::vector<PetscScalar> diag(l.conn.cells);
+  for (std::size_t c = 0; c < l.conn.cells; ++c) diag[c] = bdf.c_new * sl.geom.volume[c];
+  ASSERT_EQ(assemble_flow_jacobian<D>(l.conn, l.scheme, sl.geom, ql.data(), diag.data(), A), 0);
+  ASSERT_EQ(MatCreateVecs(A, &x, &y), 0);
+  PetscScalar *xx;
+  ASSERT_EQ(VecGetArray(x, &xx), 0);
+  for (std::size_t i = 0; i < l.owned() * NV; ++i) xx[i] = v[num.first * NV + i];
+  ASSERT_EQ(VecRestoreArray(x, &xx), 0);
+  ASSERT_EQ(MatMult(A, x, y), 0);
+  const PetscScalar *yy;
+  double scale = 0.0, err = 0.0;
+  for (double t : yg) scale = std::max(scale, std::abs(t));
+  ASSERT_EQ(VecGetArrayRead(y, &yy), 0);
+  for (std::size_t i = 0; i < l.owned() * NV; ++i) err = std::max(err, std::abs(PetscRealPart(yy[i]) - yg[num.first * NV + i]));
+  ASSERT_EQ(VecRestoreArrayRead(y, &yy), 0);
+  err = l.halo->max(err);
+  PetscPrintf(comm, "  %dD time step, %zu cells: max |J* v (distributed) - J* v (serial)| = %.2e of max |J* v| = %.3e\n",
+              D, g.conn.cells, err / scale, scale);
+  EXPECT_LE(err, 1e-14 * scale);
+  MatDestroy(&A);
+  VecDestroy(&x);
+  VecDestroy(&y);
+
+  // loads on the moved grid, summed over the ranks; c_p in the global face order
+  LoadAxes axes = g.axes;
+  const Loads<double> Lg = integrate_loads<D, double>(g.conn, g.scheme, sg.geom, X2.data(), qg.data(), axes);
+  const Loads<double> Ll = loads_over_ranks<D>(l, sl.geom, X2.data(), ql.data(), axes);
+  PetscPrintf(comm, "  loads: |dC_L| %.1e, |dC_D| %.1e, |dC_M| %.1e\n", std::abs(Ll.CL - Lg.CL), std::abs(Ll.CD - Lg.CD),
+              std::abs(Ll.CM - Lg.CM));
+  EXPECT_NEAR(Ll.CL, Lg.CL, 1e-14 * std::max(1.0, std::abs(Lg.CL)));
+  EXPECT_NEAR(Ll.CD, Lg.CD, 1e-14 * std::max(1.0, std::abs(Lg.CD)));
+  EXPECT_NEAR(Ll.CM, Lg.CM, 1e-14 * std::max(1.0, std::abs(Lg.CM)));
+  const auto cpg = surface_pressure<D, double>(g.conn, g.scheme, sg.geom, g.X.data(), qg.data(), g.axes.q_inf);
+  const auto cpl = surface_pressure<D, double>(l.conn, l.scheme, sl.geom, l.X.data(), ql.data(), l.axes.q_inf);
+  std::vector<std::size_t> faces;
+  std::vector<double> rows;
+  for (const auto &pt : cpl) faces.push_back(pt.face), rows.insert(rows.end(), {pt.x, pt.cp});
+  ASSERT_EQ(gather_face_rows(l.halo.get(), faces, 2, &rows), 0);
+  ASSERT_EQ(rows.size(), 2 * cpg.size());
+  differ = 0;
+  for (std::size_t k = 0; k < cpg.size(); ++k) differ += rows[2 * k] != cpg[k].x || rows[2 * k + 1] != cpg[k].cp;
+  EXPECT_EQ(differ, 0u) << "gathered wall c_p that differs from the serial one";
+}
+
 } // namespace
+
+TEST(MpiAgreement, CGridTimeStep) {
+  GridSpec gs;
+  gs.ni_airfoil = 40;
+  gs.ni_wake = 8;
+  gs.nj = 12;
+  check_time_step<2>(make_grid(gs));
+}
+
+TEST(MpiAgreement, WingGridTimeStep) {
+  CHGridOptions o = test_grids::lann_options(40, 8, 8, 10, 6, 0.01, 0.02, 0.02);
+  o.root_spacing = 0.1;
+  o.tip_spacing = 0.05;
+  check_time_step<3>(make_ch_grid(test_grids::lann_wing(), o));
+}
 
 TEST(MpiAgreement, CGridResidualAndJacobian) {
   GridSpec gs;

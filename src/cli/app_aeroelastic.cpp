@@ -133,7 +133,10 @@ PetscErrorCode run_aeroelastic(AppContext &ctx, Grid grid, const FlowSpec &flow,
   for (std::size_t k = 0; k < res.t.size(); ++k)
     rows.push_back({res.t[k], res.t[k] * res.omega_alpha, res.h[k], res.alpha[k] * 180.0 / M_PI, res.C_up[k],
                     res.C_M[k], res.CL[k], double(res.coupling_iterations[k])});
-  PetscCall(guarded(ctx.comm, [&] {
+  PetscMPIInt rank;
+  PetscCallMPI(MPI_Comm_rank(ctx.comm, &rank));
+  // the results are the same on every rank (solve_aeroelastic): rank 0 writes
+  if (rank == 0) PetscCall(guarded(PETSC_COMM_SELF, [&] {
     write_csv(ctx.output_dir + "/unsteady_aeroelastic_history.csv",
               {"t", "tau", "h_over_b", "alpha_deg", "C_up", "C_M", "CL", "coupling_iterations"}, rows,
               "t in chord / a_inf, tau = omega_alpha t; h/b down; C_up, C_M (elastic axis) minus the mean flow's");

@@ -171,6 +171,13 @@ PetscErrorCode ensure_steady_state(const AppContext &ctx) {
   PetscCall(opt::get_bool("-lfd_steady_command", &run_steady));
   PetscCheck(run_steady, ctx.comm, PETSC_ERR_FILE_OPEN, "steady state %s is missing (run sdeu steady first)",
              path.c_str());
+  // under mpirun every rank would start a one-process steady solve of its own
+  PetscMPIInt size;
+  PetscCallMPI(MPI_Comm_size(ctx.comm, &size));
+  PetscCheck(size == 1, ctx.comm, PETSC_ERR_FILE_OPEN,
+             "steady state %s is missing; on %d MPI processes sdeu %s does not compute it: run "
+             "mpirun -np %d sdeu steady with the same options first",
+             path.c_str(), int(size), ctx.command.c_str(), int(size));
   PetscCall(PetscPrintf(ctx.comm, "sdeu %s: %s is missing; running the steady solve first\n", ctx.command.c_str(),
                         path.c_str()));
   const std::string prog = program_dir() + "/sdeu-real";

@@ -113,7 +113,10 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const Unste
         throw std::runtime_error("unsteady sections: the time-domain c_p is not on the mean grid's wall faces");
     }));
   PetscCall(prepare_output(ctx));
-  PetscCall(guarded(ctx.comm, [&] {
+  PetscMPIInt rank;
+  PetscCallMPI(MPI_Comm_rank(ctx.comm, &rank));
+  // the results are the same on every rank (solve_unsteady): rank 0 writes
+  if (rank == 0) PetscCall(guarded(PETSC_COMM_SELF, [&] {
     if (!wing.sections.empty())
       write_csv(ctx.output_dir + "/" + tag + "_sections.csv", section_cp_columns(true),
                 section_cp_rows(wing, p.X, res.cp_mean, &res.cp1),

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "jacobian/rank_one_operator.hpp"
+#include "parallel/block_jacobi_defaults.hpp"
 #include "parallel/distributed_problem.hpp"
 
 namespace sdeu {
@@ -144,33 +145,6 @@ template <int D> FlowProblem<D> smoothed_limiter_problem(const FlowProblem<D> &p
 
 } // namespace
 
-namespace {
-
-// Block Jacobi on more than one rank: ILU(1) in the natural order on each
-// rank's block, as the one-rank default, unless -steady_sub_pc_* say
-// otherwise. Called once the sub-solvers exist (after the first PCSetUp),
-// before their first factorization (in KSPSolve).
-PetscErrorCode parallel_pc_defaults(PC pc) {
-  PetscBool bjacobi, levels_set, ordering_set;
-  KSP *sub;
-  PetscInt nsub;
-  PetscFunctionBeginUser;
-  PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCBJACOBI, &bjacobi));
-  if (!bjacobi) PetscFunctionReturn(0);
-  PetscCall(PetscOptionsHasName(nullptr, "steady_sub_", "-pc_factor_levels", &levels_set));
-  PetscCall(PetscOptionsHasName(nullptr, "steady_sub_", "-pc_factor_mat_ordering_type", &ordering_set));
-  PetscCall(PCBJacobiGetSubKSP(pc, &nsub, nullptr, &sub));
-  for (PetscInt i = 0; i < nsub; ++i) {
-    PC sub_pc;
-    PetscCall(KSPGetPC(sub[i], &sub_pc));
-    if (!levels_set) PetscCall(PCFactorSetLevels(sub_pc, 1));
-    if (!ordering_set) PetscCall(PCFactorSetMatOrderingType(sub_pc, MATORDERINGNATURAL));
-  }
-  PetscFunctionReturn(0);
-}
-
-} // namespace
-
 // On a rank's part, over its owned cells and summed over the ranks; the
 // ghost rows of R (partial sums) are zeroed, and bad_cell is a global id.
 template <int D> double residual_norm(const FlowProblem<D> &p, const double *q, std::vector<double> &R, long *bad_cell) {
@@ -221,7 +195,7 @@ PetscErrorCode newton_ptc(MPI_Comm comm, const FlowProblem<D> &p, const SteadyOp
   // ILU(1) of the exact second-order Jacobian stalls GMRES at CFL ~300 on
   // fine grids (bench/results/bench.md compares the variants). On more than
   // one rank block Jacobi with that ILU(1) on each rank's block
-  // (parallel_pc_defaults); -steady_pc_type asm, -steady_sub_pc_type ... choose others.
+  // (block_jacobi_defaults.hpp); -steady_pc_type asm, -steady_sub_pc_type ... choose others.
   if (size > 1) PetscCall(PCSetType(pc, PCBJACOBI));
   else {
     PetscCall(PCSetType(pc, PCILU));
@@ -380,7 +354,7 @@ PetscErrorCode newton_ptc(MPI_Comm comm, const FlowProblem<D> &p, const SteadyOp
     t0 = MPI_Wtime();
     PetscCall(KSPSetUp(ksp));
     PetscCall(PCSetUp(pc));
-    if (size > 1 && it == 1) PetscCall(parallel_pc_defaults(pc));
+    if (size > 1 && it == 1) PetscCall(block_jacobi_sub_defaults(pc, "steady_"));
     res->t_pc_setup += MPI_Wtime() - t0;
     PetscCall(PetscLogEventEnd(ev.pc_setup, 0, 0, 0, 0));
     PetscCall(PetscLogEventBegin(ev.ksp, 0, 0, 0, 0));

@@ -8,6 +8,8 @@
 #include <string>
 
 #include "mesh/moving_grid.hpp"
+#include "parallel/distributed_problem.hpp"
+#include "parallel/wall_reductions.hpp"
 #include "physics/loads.hpp"
 #include "solvers/flutter_time_integration.hpp"
 
@@ -30,14 +32,25 @@ void check_aeroelastic_options(const AeroelasticOptions &o) {
     bad("-unsteady_fit_start " + num(o.fit_start) + " must be below -unsteady_periods " + std::to_string(o.periods));
 }
 
-PetscErrorCode solve_aeroelastic(MPI_Comm comm, const FlowProblem<2> &p, const std::vector<double> &qbar,
+// On more than one rank the flow runs on this rank's part of p, as in
+// solve_unsteady: the replicated grid moves whole on every rank, the loads
+// are summed over the ranks, and every rank integrates the two structural
+// DOFs with the same summed loads (an ODE of two unknowns: replicated, so the
+// grid motion needs no broadcast).
+PetscErrorCode solve_aeroelastic(MPI_Comm comm, const FlowProblem<2> &p_global, const std::vector<double> &qbar,
                                  const AeroelasticOptions &o, AeroelasticResult *res,
                                  const std::function<PetscErrorCode()> &after_setup) {
   constexpr int D = 2, NV = D + 2;
   const TypicalSection &s = o.section;
   DualTimeStepSolver<D> stepper;
+  PetscMPIInt size;
   PetscFunctionBeginUser;
   const double t_start = MPI_Wtime();
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  FlowProblem<D> part;
+  const bool distributed = size > 1 && !p_global.halo;
+  if (distributed) PetscCall(distribute_problem<D>(comm, p_global, &part));
+  const FlowProblem<D> &p = distributed ? part : p_global; // the cells and faces this rank computes
   try {
     check_aeroelastic_options(o);
   } catch (const std::exception &e) {
@@ -49,7 +62,7 @@ PetscErrorCode solve_aeroelastic(MPI_Comm comm, const FlowProblem<2> &p, const s
   try {
     DeformationOptions deformation = o.deformation;
     deformation.decay_radius *= p.ref.chord; // given in c_ref
-    dX = grid_perturbations(p.conn, p.X,
+    dX = grid_perturbations(p_global.conn, p.X, // of the whole grid's wall
                             {parse_mode("plunge", p.ref, axis, 0.75), parse_mode("pitch", p.ref, axis, 0.75)},
                             deformation);
   } catch (const std::exception &e) {
@@ -75,9 +88,10 @@ PetscErrorCode solve_aeroelastic(MPI_Comm comm, const FlowProblem<2> &p, const s
                       const std::vector<double> &q) {
     LoadAxes a = axes;
     a.reference_up = up0 - 0.5 * x(0) * p.ref.chord;
-    return integrate_loads<D, double>(p.conn, p.scheme, g, X.data(), q.data(), a);
+    return loads_over_ranks<D>(p, g, X.data(), q.data(), a);
   };
-  const Loads<double> mean = loads_at(Eigen::Vector2d::Zero(), p.geom, p.X, qbar);
+  std::vector<double> q = distributed ? part.halo->local_part(qbar) : qbar, q_old(q), q_new(q.size());
+  const Loads<double> mean = loads_at(Eigen::Vector2d::Zero(), p.geom, p.X, q);
   const double ca = std::cos(axes.alpha), sa = std::sin(axes.alpha);
   const double Cup_mean = mean.CL * ca + mean.CD * sa;
   res->CL_mean = mean.CL;
@@ -91,7 +105,7 @@ PetscErrorCode solve_aeroelastic(MPI_Comm comm, const FlowProblem<2> &p, const s
   SectionHistory hist;
   hist.x = Eigen::Vector2d(o.initial_plunge, o.initial_pitch);
   hist.x_old = hist.x;
-  std::vector<double> X = grid_of(hist.x), q(qbar), q_old(qbar), q_new(qbar.size());
+  std::vector<double> X = grid_of(hist.x);
   Geometry<double> g0 = compute_geometry(p.conn, X.data());
   std::vector<double> V = g0.volume, V_old = g0.volume, dV_prev(p.conn.faces.size(), 0.0);
   auto record = [&](double t, const Eigen::Vector2d &x, const Loads<double> &L, int iterations) {

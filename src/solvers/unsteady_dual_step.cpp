@@ -5,6 +5,8 @@
 
 #include "jacobian/jacobian_assembly.hpp"
 #include "jacobian/rank_one_operator.hpp"
+#include "parallel/block_jacobi_defaults.hpp"
+#include "parallel/distributed_problem.hpp"
 #include "solvers/newton_globalization.hpp"
 
 namespace sdeu {
@@ -52,11 +54,17 @@ PetscErrorCode DualTimeStepSolver<D>::setup(MPI_Comm comm, const FlowProblem<D> 
   PetscCall(KSPSetType(ksp_, KSPGMRES));
   PetscCall(KSPGMRESSetRestart(ksp_, 60));
   PetscCall(KSPGetPC(ksp_, &pc));
-  PetscCall(PCSetType(pc, PCILU));
-  PetscCall(PCFactorSetLevels(pc, 1));
+  // on a rank's part: block Jacobi with that ILU(1) per rank
+  // (block_jacobi_defaults.hpp; -unsteady_pc_type asm, -unsteady_sub_* choose others)
+  if (p.halo) PetscCall(PCSetType(pc, PCBJACOBI));
+  else {
+    PetscCall(PCSetType(pc, PCILU));
+    PetscCall(PCFactorSetLevels(pc, 1));
+  }
+  sub_defaults_ = !p.halo;
   PetscCall(KSPSetTolerances(ksp_, 1e-3, 1e-300, PETSC_DEFAULT, 500));
   PetscCall(KSPSetFromOptions(ksp_));
-  PetscCall(create_flow_matrix(comm, p.conn, NV, "unsteady_", &A_));
+  PetscCall(create_flow_matrix(comm, p.conn, NV, "unsteady_", &A_, nullptr, p.halo ? &p.halo->numbering() : nullptr));
   // A + the far-field vortex's rank-one term (steady_solver.cpp)
   if (p.scheme.vortex.on) PetscCall(create_rank_one_operator(A_, &Op_));
   PetscCall(MatCreateVecs(A_, &x_, &b_));
@@ -87,31 +95,36 @@ PetscErrorCode DualTimeStepSolver<D>::solve(const Geometry<double> &g, double c_
   auto dual_residual = [&](const std::vector<double> &qq) {
     PetscCallAbort(comm_, PetscLogEventBegin(ev_residual_, 0, 0, 0, 0));
     residual<D>(p.conn, p.scheme, g, qq.data(), R.data());
+    // the owned rows (all on one rank); the ghosts' partial rows are zeroed
     double s = 0.0;
-    for (std::size_t c = 0; c < p.conn.cells; ++c)
+    for (std::size_t c = 0; c < p.owned(); ++c)
       for (int m = 0; m < NV; ++m) {
         const std::size_t i = NV * c + m;
         R[i] += c_new * g.volume[c] * qq[i] + src[i];
         s += R[i] * R[i];
       }
+    std::fill(R.begin() + long(p.owned() * NV), R.end(), 0.0);
     PetscCallAbort(comm_, PetscLogEventEnd(ev_residual_, 0, 0, 0, 0));
-    return std::sqrt(s);
+    return std::sqrt(sum_over_ranks<D>(p, s));
   };
   const double r0 = dual_residual(q_new);
   double r = r0;
   PetscCheck(std::isfinite(r0), comm_, PETSC_ERR_FP, "non-finite residual at time step %d", step);
   // round-off floor of R*: a few ulps of the flux terms and of the time term
   double time_term = 0.0;
-  for (std::size_t c = 0; c < p.conn.cells; ++c)
+  for (std::size_t c = 0; c < p.owned(); ++c)
     for (int m = 0; m < NV; ++m) time_term += std::pow(c_new * g.volume[c] * q_new[NV * c + m], 2);
-  const double floor = 4.0 * 2.2e-16 * (flux_magnitude_norm<D>(p, g, q_new.data()) + std::sqrt(time_term));
+  const double floor = 4.0 * 2.2e-16 * (std::sqrt(sum_over_ranks<D>(p, flux_magnitude_squared<D>(p, g, q_new.data()))) +
+                                        std::sqrt(sum_over_ranks<D>(p, time_term)));
   const double atol = std::max(tol.atol, floor), ref = r_ref > 0.0 ? r_ref : r0;
   int newton = 0, lin = 0;
   bool refresh_next = false; // a chord step failed: factor afresh
   while (r > tol.rtol * ref && r > atol && newton < tol.max_it) {
     PetscScalar *bb;
+    PetscInt n_own;
+    PetscCall(VecGetLocalSize(b_, &n_own));
     PetscCall(VecGetArray(b_, &bb));
-    for (std::size_t i = 0; i < R.size(); ++i) bb[i] = -R[i];
+    for (PetscInt i = 0; i < n_own; ++i) bb[i] = -R[i];
     PetscCall(VecRestoreArray(b_, &bb));
     // the factors are those of an older Jacobian unless they are due (or the
     // time term's coefficient changed: BDF1 -> BDF2); a solve that fails
@@ -124,12 +137,24 @@ PetscErrorCode DualTimeStepSolver<D>::solve(const Geometry<double> &g, double c_
       if (!reuse_.lagged_operator || refresh) {
         PetscCall(PetscLogEventBegin(ev_assembly_, 0, 0, 0, 0));
         PetscCall(assemble_flow_jacobian<D>(p.conn, p.scheme, g, q_new.data(), diag.data(), A_));
-        if (Op_) PetscCall(set_rank_one(Op_, vortex_coupling<D>(p.conn, p.scheme, g, q_new.data())));
+        if (Op_) {
+          RankOneTerm t = vortex_coupling<D>(p.conn, p.scheme, g, q_new.data());
+          PetscCall(owned_rank_one<D>(p, &t));
+          PetscCall(set_rank_one(Op_, t));
+        }
         PetscCall(PetscLogEventEnd(ev_assembly_, 0, 0, 0, 0));
         PetscCall(KSPSetOperators(ksp_, Op_ ? Op_ : A_, A_));
         ++assemblies_;
       }
       PetscCall(KSPSetReusePreconditioner(ksp_, refresh ? PETSC_FALSE : PETSC_TRUE));
+      if (!sub_defaults_) { // the first solve: the sub-solvers of block Jacobi exist after PCSetUp
+        PC pc;
+        PetscCall(KSPSetUp(ksp_));
+        PetscCall(KSPGetPC(ksp_, &pc));
+        PetscCall(PCSetUp(pc));
+        PetscCall(block_jacobi_sub_defaults(pc, "unsteady_"));
+        sub_defaults_ = true;
+      }
       PetscCall(PetscLogEventBegin(ev_ksp_, 0, 0, 0, 0));
       PetscCall(KSPSolve(ksp_, b_, x_));
       PetscCall(PetscLogEventEnd(ev_ksp_, 0, 0, 0, 0));
@@ -145,8 +170,9 @@ PetscErrorCode DualTimeStepSolver<D>::solve(const Geometry<double> &g, double c_
     ++since_pc_;
     const PetscScalar *xx;
     PetscCall(VecGetArrayRead(x_, &xx));
-    for (std::size_t i = 0; i < q_new.size(); ++i) dq[i] = PetscRealPart(xx[i]);
+    for (PetscInt i = 0; i < n_own; ++i) dq[i] = PetscRealPart(xx[i]);
     PetscCall(VecRestoreArrayRead(x_, &xx));
+    if (p.halo) PetscCall(p.halo->exchange(dq.data())); // q + w dq stays consistent on the ghosts
     // the steady solve's line search on ‖R*‖ (newton_globalization.hpp;
     // D = 0: the time term is in R*); the full step nearly always passes
     LinearStep step;

@@ -72,7 +72,11 @@ struct InnerFactorReuse {
 template <int D> class DualTimeStepSolver {
 public:
   // the KSP (prefix unsteady_: GMRES(60) + ILU(1) unless the options say
-  // otherwise) and the Jacobian matrix of the problem
+  // otherwise; on a rank's part of a distributed problem block Jacobi with
+  // ILU(1) per rank) and the Jacobian matrix of the problem. p: the whole
+  // problem, or a rank's part (parallel/distributed_problem.hpp): the
+  // geometries, sources and states of solve() are then the rank's local
+  // cells and faces, ghosts included, and the factor reuse is per rank.
   PetscErrorCode setup(MPI_Comm comm, const FlowProblem<D> &p, const InnerFactorReuse &reuse = {});
   int pc_setups() const { return pc_setups_; }
   int jacobian_assemblies() const { return assemblies_; }
@@ -95,6 +99,7 @@ private:
   int since_pc_ = 0;         // inner iterations since the last factorization
   double c_new_pc_ = 0.0;    // the BDF coefficient of the factored matrix
   int pc_setups_ = 0, assemblies_ = 0;
+  bool sub_defaults_ = true; // false: block Jacobi's per-rank defaults are still to be set
   PetscLogEvent ev_residual_ = 0, ev_assembly_ = 0, ev_ksp_ = 0;
 };
 

@@ -3,6 +3,8 @@
 #include <cmath>
 
 #include "mesh/moving_grid.hpp"
+#include "parallel/distributed_problem.hpp"
+#include "parallel/wall_reductions.hpp"
 #include "physics/surface.hpp"
 #include "solvers/unsteady_dual_step.hpp"
 
@@ -15,21 +17,33 @@ std::complex<double> fourier_coefficient(const std::vector<double> &t, const std
   return c * (n == 0 ? 1.0 : 2.0) / double(last - first);
 }
 
+// On more than one rank the time steps run on this rank's part of p
+// (parallel/distributed_problem.hpp): p and qbar are the global ones on every
+// rank; the grid, replicated, moves whole on every rank (the node
+// displacements are O(nodes)), the metrics, swept volumes and the inner
+// solve are the rank's faces and cells, the loads are summed over the ranks
+// and the surface pressure gathered at the end: res is the same on every rank.
 template <int D>
-PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std::vector<double> &qbar,
+PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p_global, const std::vector<double> &qbar,
                               const UnsteadyOptions &o, UnsteadyResult *res,
                               const std::function<PetscErrorCode()> &after_setup) {
   constexpr int NV = D + 2;
   DualTimeStepSolver<D> stepper;
+  PetscMPIInt size;
   PetscFunctionBeginUser;
   const double t_start = MPI_Wtime();
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  FlowProblem<D> part;
+  const bool distributed = size > 1 && !p_global.halo;
+  if (distributed) PetscCall(distribute_problem<D>(comm, p_global, &part));
+  const FlowProblem<D> &p = distributed ? part : p_global; // the cells and faces this rank computes
   MotionMode mode;
   std::vector<double> dX;
   try {
     mode = parse_mode(o.mode, p.ref, o.pitch_axis, o.flap_hinge);
     DeformationOptions deformation = o.deformation;
     deformation.decay_radius *= p.ref.chord; // given in c_ref
-    dX = grid_perturbation(p.conn, p.X, mode, deformation);
+    dX = grid_perturbation(p_global.conn, p.X, mode, deformation); // of the whole grid's wall
   } catch (const std::exception &e) {
     SETERRQ(comm, PETSC_ERR_USER_INPUT, "%s", e.what());
   }
@@ -49,7 +63,7 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
   PetscCall(stepper.setup(comm, p, o.reuse));
   if (after_setup) PetscCall(after_setup());
 
-  std::vector<double> q(qbar), q_old(qbar), q_new(qbar.size());
+  std::vector<double> q = distributed ? part.halo->local_part(qbar) : qbar, q_old(q), q_new(q.size());
   std::vector<double> X_old = p.X, X = p.X, V_old = p.geom.volume, V = p.geom.volume;
   std::vector<double> dV_prev(p.conn.faces.size(), 0.0);
   // Fixed number of periods, or (periodic_tol > 0) at least o.periods and then
@@ -58,13 +72,14 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
   const int P = o.steps_per_period;
   const int max_periods = o.periodic_tol > 0.0 ? std::max(o.periods, o.max_periods) : o.periods;
   int nsteps = o.periods * P; // the current plan; grows while not periodic
+  std::vector<std::size_t> cp_faces; // the (local) wall faces of the c_p arrays
   auto record = [&](double t, const std::vector<double> &Xn, const std::vector<double> &qn, const Geometry<double> &g) {
     // body-fixed moment reference: the reference point moves with the body
     const double a = o.amplitude * std::sin(omega * t);
     LoadAxes axes = p.axes;
     axes.moment_axis += a * dref[0];
     axes.reference_up += a * dref[up_axis<D>()];
-    const Loads<double> L = integrate_loads<D, double>(p.conn, p.scheme, g, Xn.data(), qn.data(), axes);
+    const Loads<double> L = loads_over_ranks<D>(p, g, Xn.data(), qn.data(), axes);
     res->t.push_back(t);
     res->a.push_back(a);
     res->CL.push_back(L.CL);
@@ -76,7 +91,8 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
     if (step > nsteps - P) {
       const auto sp = surface_pressure<D, double>(p.conn, p.scheme, g, p.X.data(), qn.data(), p.axes.q_inf);
       if (res->cp_x.empty())
-        for (const auto &pt : sp) res->cp_x.push_back(pt.x), res->cp_y.push_back(D == 2 ? pt.y : pt.z);
+        for (const auto &pt : sp)
+          res->cp_x.push_back(pt.x), res->cp_y.push_back(D == 2 ? pt.y : pt.z), cp_faces.push_back(pt.face);
       if (step == nsteps - P + 1) { // the period starts
         res->cp1.assign(sp.size(), 0.0);
         res->cp_mean.assign(sp.size(), 0.0);
@@ -169,6 +185,18 @@ PetscErrorCode solve_unsteady(MPI_Comm comm, const FlowProblem<D> &p, const std:
     return fourier_coefficient(res->t, f, first, first + P, omega, n) / std::pow(motion, n);
   };
   for (auto &c : res->cp1) c /= motion; // per unit amplitude, lfd convention
+  if (distributed) { // every rank's wall faces, in the global face order
+    std::vector<double> rows;
+    for (std::size_t f = 0; f < cp_faces.size(); ++f)
+      rows.insert(rows.end(), {res->cp_x[f], res->cp_y[f], res->cp_mean[f], res->cp1[f].real(), res->cp1[f].imag()});
+    PetscCall(gather_face_rows(part.halo.get(), cp_faces, 5, &rows));
+    const std::size_t n = rows.size() / 5;
+    res->cp_x.resize(n), res->cp_y.resize(n), res->cp_mean.resize(n), res->cp1.resize(n);
+    for (std::size_t f = 0; f < n; ++f) {
+      res->cp_x[f] = rows[5 * f], res->cp_y[f] = rows[5 * f + 1], res->cp_mean[f] = rows[5 * f + 2];
+      res->cp1[f] = {rows[5 * f + 3], rows[5 * f + 4]};
+    }
+  }
   res->CL1 = transfer(res->CL, N - P, 1);
   res->CM1 = transfer(res->CM, N - P, 1);
   res->CL_mean = fourier_coefficient(res->t, res->CL, N - P, N, omega, 0).real();
