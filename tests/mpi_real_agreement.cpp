@@ -42,6 +42,34 @@ template <int D> std::vector<double> wavy_state(const FlowProblem<D> &p) {
   return q;
 }
 
+// The rank's MPIBAIJ matrix A = J(ql; geom) + diag (created here, the
+// caller destroys it and x, y), y = A x with x the owned entries of the
+// global v; *rel: the largest |y − yg| on the owned rows of every rank over
+// max |yg|, *scale: max |yg|.
+template <int D>
+void distributed_product(const FlowProblem<D> &l, const Geometry<double> &geom, const std::vector<double> &ql,
+                         const std::vector<PetscScalar> &diag, const std::vector<double> &v,
+                         const std::vector<double> &yg, Mat *A, Vec *x, Vec *y, double *rel, double *scale) {
+  constexpr int NV = D + 2;
+  const LocalNumbering &num = l.halo->numbering();
+  ASSERT_EQ(create_flow_matrix(l.halo->comm(), l.conn, NV, "agreement_", A, nullptr, &num), 0);
+  ASSERT_EQ(assemble_flow_jacobian<D>(l.conn, l.scheme, geom, ql.data(), diag.data(), *A), 0);
+  ASSERT_EQ(MatCreateVecs(*A, x, y), 0);
+  PetscScalar *xx;
+  ASSERT_EQ(VecGetArray(*x, &xx), 0);
+  for (std::size_t i = 0; i < l.owned() * NV; ++i) xx[i] = v[num.first * NV + i];
+  ASSERT_EQ(VecRestoreArray(*x, &xx), 0);
+  ASSERT_EQ(MatMult(*A, *x, *y), 0);
+  const PetscScalar *yy;
+  double err = 0.0;
+  *scale = 0.0;
+  for (double a : yg) *scale = std::max(*scale, std::abs(a));
+  ASSERT_EQ(VecGetArrayRead(*y, &yy), 0);
+  for (std::size_t i = 0; i < l.owned() * NV; ++i) err = std::max(err, std::abs(PetscRealPart(yy[i]) - yg[num.first * NV + i]));
+  ASSERT_EQ(VecRestoreArrayRead(*y, &yy), 0);
+  *rel = l.halo->max(err) / *scale;
+}
+
 // `vortex`: with the far-field point vortex (2D), whose circulation is a sum
 // over every rank's wall faces: the residual then agrees to 1e-14 (Γ summed
 // in another order), and so do the rank-one term's u and w.
@@ -109,28 +137,15 @@ template <int D> void check_agreement(const Grid &grid, bool vortex = false) {
   ASSERT_EQ(l.halo->gather_all(ql.data(), &back), 0);
   EXPECT_EQ(back, qg);
 
-  Mat A;
-  Vec x, y;
-  ASSERT_EQ(create_flow_matrix(comm, l.conn, NV, "agreement_", &A, nullptr, &num), 0);
+  Mat A = nullptr;
+  Vec x = nullptr, y = nullptr;
   std::vector<PetscScalar> diag_l(l.conn.cells);
   for (std::size_t c = 0; c < l.conn.cells; ++c) diag_l[c] = diag_g[std::size_t(num.cell_global[c])];
-  ASSERT_EQ(assemble_flow_jacobian<D>(l.conn, l.scheme, l.geom, ql.data(), diag_l.data(), A), 0);
-  ASSERT_EQ(MatCreateVecs(A, &x, &y), 0);
-  PetscScalar *xx;
-  ASSERT_EQ(VecGetArray(x, &xx), 0);
-  for (std::size_t i = 0; i < l.owned() * NV; ++i) xx[i] = v[num.first * NV + i];
-  ASSERT_EQ(VecRestoreArray(x, &xx), 0);
-  ASSERT_EQ(MatMult(A, x, y), 0);
-  const PetscScalar *yy;
-  double scale = 0.0, err = 0.0;
-  for (double a : yg) scale = std::max(scale, std::abs(a));
-  ASSERT_EQ(VecGetArrayRead(y, &yy), 0);
-  for (std::size_t i = 0; i < l.owned() * NV; ++i) err = std::max(err, std::abs(PetscRealPart(yy[i]) - yg[num.first * NV + i]));
-  ASSERT_EQ(VecRestoreArrayRead(y, &yy), 0);
-  err = l.halo->max(err);
+  double rel = NAN, scale = NAN;
+  ASSERT_NO_FATAL_FAILURE(distributed_product<D>(l, l.geom, ql, diag_l, v, yg, &A, &x, &y, &rel, &scale));
   PetscPrintf(comm, "  %dD, %zu cells: max |J v (distributed) - J v (serial)| = %.2e of max |J v| = %.3e\n", D,
-              g.conn.cells, err / scale, scale);
-  EXPECT_LE(err, 1e-14 * scale) << "max |J v (distributed) - J v (serial)| against max |J v| " << scale;
+              g.conn.cells, rel, scale);
+  EXPECT_LE(rel, 1e-14) << "max |J v (distributed) - J v (serial)| against max |J v| " << scale;
   // a second assembly goes straight into the BAIJ value arrays (diagonal
   // and off-diagonal parts): the same sums in the same order, the same product
   Vec y2;
@@ -198,28 +213,15 @@ template <int D> void check_time_step(const Grid &grid) {
   for (std::size_t i = 0; i < v.size(); ++i) v[i] = std::cos(0.73 * double(i));
   std::vector<double> yg = jacobian_times<D>(g.conn, g.scheme, sg.geom, qg.data(), v.data());
   for (std::size_t i = 0; i < yg.size(); ++i) yg[i] += bdf.c_new * sg.geom.volume[i / NV] * v[i];
-  Mat A;
-  Vec x, y;
-  ASSERT_EQ(create_flow_matrix(comm, l.conn, NV, "agreement_", &A, nullptr, &num), 0);
+  Mat A = nullptr;
+  Vec x = nullptr, y = nullptr;
   std::vector<PetscScalar> diag(l.conn.cells);
   for (std::size_t c = 0; c < l.conn.cells; ++c) diag[c] = bdf.c_new * sl.geom.volume[c];
-  ASSERT_EQ(assemble_flow_jacobian<D>(l.conn, l.scheme, sl.geom, ql.data(), diag.data(), A), 0);
-  ASSERT_EQ(MatCreateVecs(A, &x, &y), 0);
-  PetscScalar *xx;
-  ASSERT_EQ(VecGetArray(x, &xx), 0);
-  for (std::size_t i = 0; i < l.owned() * NV; ++i) xx[i] = v[num.first * NV + i];
-  ASSERT_EQ(VecRestoreArray(x, &xx), 0);
-  ASSERT_EQ(MatMult(A, x, y), 0);
-  const PetscScalar *yy;
-  double scale = 0.0, err = 0.0;
-  for (double t : yg) scale = std::max(scale, std::abs(t));
-  ASSERT_EQ(VecGetArrayRead(y, &yy), 0);
-  for (std::size_t i = 0; i < l.owned() * NV; ++i) err = std::max(err, std::abs(PetscRealPart(yy[i]) - yg[num.first * NV + i]));
-  ASSERT_EQ(VecRestoreArrayRead(y, &yy), 0);
-  err = l.halo->max(err);
+  double rel = NAN, scale = NAN;
+  ASSERT_NO_FATAL_FAILURE(distributed_product<D>(l, sl.geom, ql, diag, v, yg, &A, &x, &y, &rel, &scale));
   PetscPrintf(comm, "  %dD time step, %zu cells: max |J* v (distributed) - J* v (serial)| = %.2e of max |J* v| = %.3e\n",
-              D, g.conn.cells, err / scale, scale);
-  EXPECT_LE(err, 1e-14 * scale);
+              D, g.conn.cells, rel, scale);
+  EXPECT_LE(rel, 1e-14);
   MatDestroy(&A);
   VecDestroy(&x);
   VecDestroy(&y);
@@ -245,44 +247,36 @@ template <int D> void check_time_step(const Grid &grid) {
   EXPECT_EQ(differ, 0u) << "gathered wall c_p that differs from the serial one";
 }
 
-} // namespace
-
-TEST(MpiAgreement, CGridTimeStep) {
+// the grids of the tests: a 2D C-grid of 48 × 12 cells (nj 12) or 48 × 4
+// (nj 4, far field at 5 chords), and a coarse LANN C-H grid of 3200 cells
+GridSpec cgrid_spec(int nj) {
   GridSpec gs;
   gs.ni_airfoil = 40;
   gs.ni_wake = 8;
-  gs.nj = 12;
-  check_time_step<2>(make_grid(gs));
+  gs.nj = nj;
+  return gs;
 }
 
-TEST(MpiAgreement, WingGridTimeStep) {
+Grid lann_grid() {
   CHGridOptions o = test_grids::lann_options(40, 8, 8, 10, 6, 0.01, 0.02, 0.02);
   o.root_spacing = 0.1;
   o.tip_spacing = 0.05;
-  check_time_step<3>(make_ch_grid(test_grids::lann_wing(), o));
+  return make_ch_grid(test_grids::lann_wing(), o);
 }
 
-TEST(MpiAgreement, CGridResidualAndJacobian) {
-  GridSpec gs;
-  gs.ni_airfoil = 40;
-  gs.ni_wake = 8;
-  gs.nj = 12;
-  check_agreement<2>(make_grid(gs));
-}
+} // namespace
+
+TEST(MpiAgreement, CGridTimeStep) { check_time_step<2>(make_grid(cgrid_spec(12))); }
+
+TEST(MpiAgreement, WingGridTimeStep) { check_time_step<3>(lann_grid()); }
+
+TEST(MpiAgreement, CGridResidualAndJacobian) { check_agreement<2>(make_grid(cgrid_spec(12))); }
 
 TEST(MpiAgreement, CGridFarFieldVortex) {
-  GridSpec gs;
-  gs.ni_airfoil = 40;
-  gs.ni_wake = 8;
-  gs.nj = 4; // under two cell rings a rank on 3 ranks: wall faces whose LL cell is a ghost
+  GridSpec gs = cgrid_spec(4); // under two cell rings a rank on 3 ranks: wall faces whose LL cell is a ghost
   gs.farfield = 5.0;
   gs.wall_spacing = 0.1;
   check_agreement<2>(make_grid(gs), true);
 }
 
-TEST(MpiAgreement, WingGridResidualAndJacobian) {
-  CHGridOptions o = test_grids::lann_options(40, 8, 8, 10, 6, 0.01, 0.02, 0.02);
-  o.root_spacing = 0.1;
-  o.tip_spacing = 0.05;
-  check_agreement<3>(make_ch_grid(test_grids::lann_wing(), o));
-}
+TEST(MpiAgreement, WingGridResidualAndJacobian) { check_agreement<3>(lann_grid()); }
