@@ -16,8 +16,9 @@
 #   - the lagged factor reuse per rank: as many factorizations as on one rank;
 #   - the aeroelastic free response (Isogai's section, the far-field vortex
 #     summed over ranks; the structure integrated on every rank with the
-#     summed loads): h, α, C_up, C_M within 1e-8 on 2 ranks;
-#   - the 3D path (a coarser grid extruded into 3 layers, 4 steps) on 2 ranks, within 1e-8;
+#     summed loads): h, α, C_up, C_M and the fitted growth rate and
+#     frequency within 1e-8 on 2 ranks;
+#   - the 3D path (the LANN wing on a coarse C-H grid, 4 steps, inner Newton to 1e-10) on 2 ranks, within 1e-8;
 #   - a missing steady state under mpirun is an error naming the command to run.
 set -euo pipefail
 source "$(dirname "$0")/lib.bash"
@@ -47,13 +48,14 @@ mkdir -p a2 && cp a1/steady.state a2/
 expect_ok "aeroelastic np 1" "$SDEU" unsteady "${AECASE[@]}" "${AE[@]}" -output_dir a1
 expect_ok "aeroelastic np 2" "${MPI[@]}" -np 2 "$SDEU" unsteady "${AECASE[@]}" "${AE[@]}" -output_dir a2
 
-# 3D: a coarser section (24 + 2 × 6 by 8 cells) extruded into 3 layers, 4 steps
-EXT=(-grid_ni_airfoil 24 -grid_ni_wake 6 -grid_nj 8 -grid_extrude 1 -grid_extrude_nk 3)
-expect_ok "3D steady" "$SDEU" steady "${CASE[@]}" "${EXT[@]}" "${STEADY[@]}" -output_dir e1
+# 3D: the LANN wing (Mach 0.82) on a coarse C-H grid (3200 cells), pitch 0.25° at k 0.204, 4 steps
+LANN=("$SRC/cases/lann_m082.opts" -grid_ni 40 -grid_ni_wake 8 -grid_nj 8 -grid_nk 10 -grid_nk_wing 6 -grid_root_spacing 0.1
+      -grid_tip_spacing 0.05 -grid_wall_spacing 0.01 -grid_le_spacing 0.02 -grid_te_spacing 0.02 -quiet)
+LTD=(-unsteady_amplitude 0.25 -unsteady_steps_per_period 4 -unsteady_periods 1 -unsteady_inner_rtol 1e-10)
+expect_ok "3D steady" "$SDEU" steady "${LANN[@]}" "${STEADY[@]}" -output_dir e1
 mkdir -p e2 && cp e1/steady.state e2/
-expect_ok "3D unsteady np 1" "$SDEU" unsteady "${CASE[@]}" "${EXT[@]}" "${TD[@]}" -unsteady_steps_per_period 4 -output_dir e1
-expect_ok "3D unsteady np 2" "${MPI[@]}" -np 2 "$SDEU" unsteady "${CASE[@]}" "${EXT[@]}" "${TD[@]}" -unsteady_steps_per_period 4 \
-  -output_dir e2
+expect_ok "3D unsteady np 1" "$SDEU" unsteady "${LANN[@]}" "${LTD[@]}" -output_dir e1
+expect_ok "3D unsteady np 2" "${MPI[@]}" -np 2 "$SDEU" unsteady "${LANN[@]}" "${LTD[@]}" -output_dir e2
 
 expect_fail "missing state on 2 ranks" "on 2 MPI processes sdeu unsteady does not compute it: run mpirun -np 2 sdeu steady" \
   "${MPI[@]}" -np 2 "$SDEU" unsteady "${CASE[@]}" "${TD[@]}" -output_dir none
@@ -69,8 +71,8 @@ def deviation(a, b, cols):
     idx = [ha.index(c) for c in cols]
     return max(abs(x[i] - y[i]) for x, y in zip(ra, rb) for i in idx)
 ok = True
-tag = "unsteady_pitch_k0.2"
 for d, ref in (("u2", "u1"), ("u3", "u1"), ("u1x", "u1"), ("asm", "u1"), ("e2", "e1")):
+    tag = "unsteady_pitch_k0.204" if d == "e2" else "unsteady_pitch_k0.2"
     dh = deviation(f"{d}/{tag}_history.csv", f"{ref}/{tag}_history.csv", ("CL", "CD", "CM"))
     dc = deviation(f"{d}/{tag}_cp.csv", f"{ref}/{tag}_cp.csv", ("x", "cp_mean", "cp_re", "cp_im"))
     j, r = json.load(open(f"{d}/unsteady.json")), json.load(open(f"{ref}/unsteady.json"))
@@ -85,8 +87,11 @@ for d, ref in (("u2", "u1"), ("u3", "u1"), ("u1x", "u1"), ("asm", "u1"), ("e2", 
     if d in ("u2", "u3", "e2"): ok = ok and j["pc_setups"] == r["pc_setups"]
 da = deviation("a2/unsteady_aeroelastic_history.csv", "a1/unsteady_aeroelastic_history.csv",
                ("h_over_b", "alpha_deg", "C_up", "C_M"))
-print("  aeroelastic np 2: h/b, alpha (deg), C_up, C_M: max deviation from np 1 %.1e" % da)
-ok = ok and da <= 1e-8
+ra, rb = (json.load(open(d + "/unsteady.json"))["response"] for d in ("a1", "a2"))
+dr = max(abs(ra[k] - rb[k]) for k in ("growth_rate", "frequency_ratio"))
+print("  aeroelastic np 2: h/b, alpha (deg), C_up, C_M: max deviation from np 1 %.1e (12-digit CSV); "
+      "the fitted growth rate and frequency (%.6f, %.6f) %.1e" % (da, ra["growth_rate"], ra["frequency_ratio"], dr))
+ok = ok and da <= 1e-8 and dr <= 1e-8
 sys.exit(0 if ok else 1)
 PY
 if python3 check.py; then echo "ok   histories and c_p on 2 and 3 ranks within 1e-8 of one rank, restarts across rank counts"
