@@ -64,10 +64,12 @@ PetscErrorCode create_flow_matrix(MPI_Comm comm, const Connectivity &conn, int n
 }
 
 PetscErrorCode flow_matrix_from_csr(MPI_Comm comm, const BlockCsr &J, const PetscScalar *diag, const char *prefix,
-                                    Mat *A, MatType type) {
+                                    Mat *A, MatType type, const LocalNumbering *numbering) {
   const int nv = J.nv;
   PetscFunctionBeginUser;
-  PetscCall(create_preallocated(comm, J, prefix, A, type));
+  PetscCheck(!numbering || numbering->owned == J.rows(), comm, PETSC_ERR_ARG_SIZ,
+             "flow_matrix_from_csr: %zu block rows for %zu owned cells", J.rows(), numbering->owned);
+  PetscCall(create_preallocated(comm, J, prefix, A, type, numbering));
   std::vector<PetscInt> cols;
   std::vector<PetscScalar> v;
   for (std::size_t r = 0; r < J.rows(); ++r) {
@@ -82,7 +84,8 @@ PetscErrorCode flow_matrix_from_csr(MPI_Comm comm, const BlockCsr &J, const Pets
         for (int m = 0; m < nv; ++m) v[std::size_t(m) * nc * nv + c * nv + m] += diag[r];
     }
     const PetscInt row = PetscInt(r);
-    PetscCall(MatSetValuesBlocked(*A, 1, &row, nc, cols.data(), v.data(), INSERT_VALUES));
+    if (numbering) PetscCall(MatSetValuesBlockedLocal(*A, 1, &row, nc, cols.data(), v.data(), INSERT_VALUES));
+    else PetscCall(MatSetValuesBlocked(*A, 1, &row, nc, cols.data(), v.data(), INSERT_VALUES));
   }
   PetscCall(MatAssemblyBegin(*A, MAT_FINAL_ASSEMBLY));
   PetscCall(MatAssemblyEnd(*A, MAT_FINAL_ASSEMBLY));

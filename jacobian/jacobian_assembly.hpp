@@ -36,7 +36,10 @@ PetscErrorCode assemble_flow_jacobian(const Connectivity &conn, const Scheme<D> 
 
 // A = J + diag(d_c)·I as a PETSc matrix of the same pattern (type chosen as
 // in create_flow_matrix), J from the real block CSR; `diag` may be null.
+// `numbering`, on more than one rank: J holds the owned rows of a rank's
+// part (leading_rows in jacobian_csr.hpp), columns in local cell ids; A is
+// the distributed matrix (MPIBAIJ), its rows set through the local-to-global map.
 PetscErrorCode flow_matrix_from_csr(MPI_Comm comm, const BlockCsr &J, const PetscScalar *diag, const char *prefix,
-                                    Mat *A, MatType type = nullptr);
+                                    Mat *A, MatType type = nullptr, const LocalNumbering *numbering = nullptr);
 
 } // namespace sdeu

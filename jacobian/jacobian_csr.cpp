@@ -99,4 +99,29 @@ BlockCsr lump_blocks(const BlockCsr &J, const std::vector<int> &to, BlockCsr P) 
   return P;
 }
 
+BlockCsr leading_rows(BlockCsr J, std::size_t rows) {
+  if (rows > J.rows()) throw std::invalid_argument("leading_rows: more rows than the matrix has");
+  const std::size_t nb = std::size_t(J.nv) * J.nv, blocks = std::size_t(J.row[rows]);
+  J.row.resize(rows + 1);
+  J.col.resize(blocks);
+  if (!J.val.empty()) J.val.resize(blocks * nb);
+  return J;
+}
+
+BlockCsr square_part(const BlockCsr &J) {
+  const std::size_t nb = std::size_t(J.nv) * J.nv, n = J.rows();
+  BlockCsr S;
+  S.nv = J.nv;
+  S.row.assign(n + 1, 0);
+  for (std::size_t r = 0; r < n; ++r) {
+    for (int k = J.row[r]; k < J.row[r + 1]; ++k) {
+      if (std::size_t(J.col[k]) >= n) continue;
+      S.col.push_back(J.col[k]);
+      if (!J.val.empty()) S.val.insert(S.val.end(), J.block(k), J.block(k) + nb);
+    }
+    S.row[r + 1] = int(S.col.size());
+  }
+  return S;
+}
+
 } // namespace sdeu

@@ -59,4 +59,13 @@ std::vector<int> compact_map(const BlockCsr &J, const BlockCsr &P);
 // P with the values of J lumped by such a map: P's entry to[k] gets J's block k.
 BlockCsr lump_blocks(const BlockCsr &J, const std::vector<int> &to, BlockCsr P);
 
+// On one rank's part of a distributed problem (mesh/partition.hpp), whose
+// local cells are the owned ones first, then the ghosts:
+// the first `rows` block rows of J (the owned rows; their columns still
+// index the local cells, ghosts included: the rows are complete) ...
+BlockCsr leading_rows(BlockCsr J, std::size_t rows);
+// ... and the square part of such rows, the blocks whose column is one of
+// them (the rank's diagonal block, which block Jacobi factors).
+BlockCsr square_part(const BlockCsr &J);
+
 } // namespace sdeu

@@ -123,6 +123,9 @@ std::vector<MotionSource> motion_sources(const Connectivity &conn, const Scheme<
         if (f.cell[2] != kNoCell) m.dR_dx[NV * f.cell[2] + r] -= t0, m.dR_dxdot[NV * f.cell[2] + r] -= t1;
       }
     }
+    // on a rank's part (parallel/distributed_problem.hpp) Γ is the sum of every rank's wall faces, so are its changes
+    if (!vortex.empty() && s.vortex.sum_over_ranks)
+      for (double &dg : dgamma) dg = s.vortex.sum_over_ranks(dg);
     for (std::size_t i = 0; i < vortex.u.size(); ++i)
       m.dR_dx[i] += vortex.u[i] * dgamma[0], m.dR_dxdot[i] += vortex.u[i] * dgamma[1];
     for (std::size_t c = 0; c < conn.cells; ++c)

@@ -2,6 +2,8 @@
 
 #include "jacobian/block_product.hpp"
 
+#include <algorithm>
+
 namespace sdeu {
 
 namespace {
@@ -37,13 +39,14 @@ ShiftedOperator::~ShiftedOperator() {
 }
 
 PetscErrorCode ShiftedOperator::setup(MPI_Comm comm, BlockCsr J, const std::vector<double> &volume,
-                                      RankOneTerm rank_one) {
+                                      RankOneTerm rank_one, std::shared_ptr<const Halo> halo) {
   PetscMPIInt size;
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_size(comm, &size));
-  PetscCheck(size == 1, comm, PETSC_ERR_SUP,
-             "the frequency-domain operator runs on one process (%d given): the face loops are not distributed yet",
-             int(size));
+  PetscCheck(size == 1 || halo, comm, PETSC_ERR_SUP,
+             "the frequency-domain operator on %d processes needs the rank's part of the problem (its halo)", int(size));
+  PetscCheck(!halo || halo->owned() == J.rows(), comm, PETSC_ERR_ARG_SIZ,
+             "operator with %zu block rows for %zu owned cells", J.rows(), halo ? halo->owned() : 0);
   PetscCheck(J.nv >= 1 && J.nv <= 8, comm, PETSC_ERR_ARG_OUTOFRANGE, "block size %d is not in 1..8", J.nv);
   PetscCheck(J.rows() == volume.size(), comm, PETSC_ERR_ARG_SIZ, "operator with %zu block rows for %zu cells",
              J.rows(), volume.size());
@@ -53,6 +56,7 @@ PetscErrorCode ShiftedOperator::setup(MPI_Comm comm, BlockCsr J, const std::vect
   J_ = std::move(J);
   rank_one_ = std::move(rank_one);
   volume_ = volume;
+  halo_ = std::move(halo);
   PetscCall(create_shell(comm, 1, true, &shifted_));
   PetscCall(create_shell(comm, 1, false, &jacobian_));
   PetscFunctionReturn(0);
@@ -89,16 +93,30 @@ PetscErrorCode ShiftedOperator::apply(double sigma, Vec x, Vec y, double rho) co
   PetscCall(VecGetLocalSize(x, &len));
   const int m = int(len / (PetscInt(nb) * J_.nv)); // stacked vectors
   const std::size_t stride = 2 * nb * J_.nv;      // doubles per vector
-  shifted_product(J_, volume_.data(), sigma, xd, yd, m, stride, rho);
-  if (!rank_one_.empty()) // y += u (wᵀx), x complex, u and w real
+  if (!halo_) shifted_product(J_, volume_.data(), sigma, xd, yd, m, stride, rho);
+  else { // each vector's owned part, its ghosts from their owners, then the owned rows
+    const std::size_t owned = nb * J_.nv;
+    xl_.resize(halo_->numbering().cell_global.size() * J_.nv);
+    for (int r = 0; r < m; ++r) {
+      std::copy(xx + r * owned, xx + (r + 1) * owned, xl_.begin());
+      PetscCall(halo_->exchange_scalars(xl_.data()));
+      shifted_product(J_, volume_.data(), sigma, reinterpret_cast<const double *>(xl_.data()), yd + r * stride, 1,
+                      stride, rho);
+    }
+  }
+  if (!rank_one_.empty()) { // y += u (wᵀx), x complex, u and w real
+    std::vector<double> dot(2 * std::size_t(m), 0.0); // wᵀx per vector (re, im)
+    const std::size_t n = rank_one_.w.size();
     for (int r = 0; r < m; ++r) {
       const double *xr = xd + r * stride;
-      double *yr = yd + r * stride;
-      double dre = 0.0, dim = 0.0;
-      const std::size_t n = rank_one_.w.size();
-      for (std::size_t i = 0; i < n; ++i) dre += rank_one_.w[i] * xr[2 * i], dim += rank_one_.w[i] * xr[2 * i + 1];
-      for (std::size_t i = 0; i < n; ++i) yr[2 * i] += rank_one_.u[i] * dre, yr[2 * i + 1] += rank_one_.u[i] * dim;
+      for (std::size_t i = 0; i < n; ++i) dot[2 * r] += rank_one_.w[i] * xr[2 * i], dot[2 * r + 1] += rank_one_.w[i] * xr[2 * i + 1];
     }
+    if (halo_) PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, dot.data(), 2 * m, MPI_DOUBLE, MPI_SUM, halo_->comm()));
+    for (int r = 0; r < m; ++r) {
+      double *yr = yd + r * stride;
+      for (std::size_t i = 0; i < n; ++i) yr[2 * i] += rank_one_.u[i] * dot[2 * r], yr[2 * i + 1] += rank_one_.u[i] * dot[2 * r + 1];
+    }
+  }
   PetscCall(VecRestoreArrayRead(x, &xx));
   PetscCall(VecRestoreArrayWrite(y, &yy));
   // 4 real flops per real block entry (re and im); PETSc counts complex

@@ -14,9 +14,11 @@
 
 #include <petscmat.h>
 
+#include <memory>
 #include <vector>
 
 #include "jacobian/jacobian_csr.hpp"
+#include "parallel/halo.hpp"
 #include "jacobian/vortex_coupling.hpp"
 
 namespace sdeu {
@@ -29,11 +31,15 @@ public:
   ~ShiftedOperator();
 
   // J: ∂R/∂q (kept); volume: V per cell. The rows are the cells of this
-  // process; columns index the same cells (one process: the face loops are
-  // not distributed yet).
+  // process. One process: columns index the same cells. `halo`, on more
+  // than one rank (parallel/halo.hpp): J holds the rank's owned rows
+  // (leading_rows), its columns index the local cells, owned then ghosts;
+  // every product exchanges the ghosts of x first.
   // `rank_one`: the far-field vortex's u wᵀ (vortex_coupling.hpp), part of
-  // ∂R/∂q but not of the sparse J; empty: none.
-  PetscErrorCode setup(MPI_Comm comm, BlockCsr J, const std::vector<double> &volume, RankOneTerm rank_one = {});
+  // ∂R/∂q but not of the sparse J; empty: none. On more than one rank its
+  // owned rows (owned_rank_one), wᵀx summed over the ranks.
+  PetscErrorCode setup(MPI_Comm comm, BlockCsr J, const std::vector<double> &volume, RankOneTerm rank_one = {},
+                       std::shared_ptr<const Halo> halo = {});
   void set_frequency(double omega) { omega_ = omega, rho_ = 0.0; }
   // a complex Laplace variable s = rho + i omega: A(s) = ∂R/∂q + sV (the
   // flutter eigenproblem, solvers/lfd_laplace.hpp); rho = 0 is set_frequency
@@ -59,6 +65,8 @@ private:
   std::vector<double> volume_;
   double omega_ = 0.0, rho_ = 0.0;
   Mat shifted_ = nullptr, jacobian_ = nullptr;
+  std::shared_ptr<const Halo> halo_;
+  mutable std::vector<PetscScalar> xl_; // x on the local cells, ghosts included (more than one rank)
   PetscErrorCode create_shell(MPI_Comm comm, int m, bool shifted, Mat *A) const;
 };
 

@@ -155,7 +155,8 @@ PetscErrorCode FrequencySweepSolver::apply_block_ilu(Vec x, Vec y) const {
 
 PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P1, const std::vector<double> &p_diag,
                                            const std::vector<double> &volume, const SweepSolverOptions &o,
-                                           bool pseudo_time, std::vector<int> lump, RankOneTerm rank_one) {
+                                           bool pseudo_time, std::vector<int> lump, RankOneTerm rank_one,
+                                           std::shared_ptr<const Halo> halo) {
   PC pc;
   PetscClassId id;
   PetscBool user_pc = PETSC_FALSE;
@@ -168,7 +169,8 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
   PetscCall(PetscLogEventRegister("LfdKSPSolve", id, &ev_solve_));
   PetscCall(PetscLogEventRegister("LfdGuess", id, &ev_guess_));
   const int nv = J.nv;
-  PetscCall(op_.setup(comm, std::move(J), volume, std::move(rank_one)));
+  halo_ = halo;
+  PetscCall(op_.setup(comm, std::move(J), volume, std::move(rank_one), std::move(halo)));
   own_pc_matrix_ = P1.rows() > 0;
   P1_ = std::move(P1);
   lump_ = std::move(lump);
@@ -192,7 +194,14 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
     }
     std::vector<PetscScalar> diag(p_diag.begin(), p_diag.end());
     PetscCall(flow_matrix_from_csr(comm, pc_csr(), diag.empty() ? nullptr : diag.data(), "lfd_", &pc_mat_,
-                                   pseudo_time ? MATAIJ : nullptr)); // PETSc's SOR needs AIJ
+                                   pseudo_time ? MATAIJ : nullptr, // PETSc's SOR needs AIJ
+                                   halo_ ? &halo_->numbering() : nullptr));
+  } else if (halo_) {
+    // block Jacobi: this rank's diagonal block of the preconditioning matrix
+    BlockCsr lumped = lump_.empty() ? BlockCsr() : lump_blocks(op_.matrix(), lump_, std::move(P1_));
+    P1_ = square_part(lump_.empty() ? pc_csr() : lumped);
+    lump_.clear();
+    own_pc_matrix_ = true;
   }
 
   PetscCall(create_lfd_ksp(comm, o.rtol, &ksp_));
@@ -226,6 +235,11 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
               (o.bilu_storage == IluStorage::Half ? "bfloat16" : ilu_storage_name(o.bilu_storage)) +
               "-precision factors, " + ordering + " ordering" +
               (o.bilu_relax > 0.0 ? std::string(", relaxed MILU ") + relax_text : std::string());
+    if (halo_) {
+      PetscMPIInt size;
+      PetscCallMPI(MPI_Comm_size(comm, &size));
+      pc_name = "block Jacobi over " + std::to_string(size) + " ranks, on each " + pc_name;
+    }
     pc_name_ = pc_name;
     PetscCall(use_block_ilu(ksp_));
   } else {
@@ -458,7 +472,10 @@ PetscErrorCode FrequencySweepSolver::iterate(KSP ksp, Mat A, Mat P, Vec b, Vec x
       PetscCall(KSPSetUp(ksp));
       PetscCall(PCSetUp(pc));
       PetscCall(PetscLogEventEnd(ev_pc_, 0, 0, 0, 0));
+      // the slowest rank's time: every rank must take the same reuse decisions
+      // (iteration limits, rebuilds), or the collective Krylov steps deadlock
       seconds_setup_ = MPI_Wtime() - t0;
+      PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &seconds_setup_, 1, MPI_DOUBLE, MPI_MAX, comm_));
       s->seconds_pc += seconds_setup_;
       s->preconditioner_built = true;
       stale_ = false;
@@ -474,7 +491,8 @@ PetscErrorCode FrequencySweepSolver::iterate(KSP ksp, Mat A, Mat P, Vec b, Vec x
     PetscCall(PetscLogEventBegin(ev_solve_, 0, 0, 0, 0));
     PetscCall(KSPSolve(ksp, b, x));
     PetscCall(PetscLogEventEnd(ev_solve_, 0, 0, 0, 0));
-    const double t_ksp = MPI_Wtime() - t0;
+    double t_ksp = MPI_Wtime() - t0;
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &t_ksp, 1, MPI_DOUBLE, MPI_MAX, comm_)); // as seconds_setup_
     s->seconds_ksp += t_ksp;
     PetscInt its;
     KSPConvergedReason reason;

@@ -53,6 +53,7 @@
 #include "precond/solution_space_guess.hpp"
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -113,9 +114,16 @@ public:
   // ILU then factors them from J directly, with no copy. `rank_one`: the
   // far-field vortex's term of ∂R/∂q (vortex_coupling.hpp), applied in the
   // operator's product, left out of every preconditioning matrix.
+  // `halo`, on more than one rank: J and P1 hold the owned rows of the
+  // rank's part (leading_rows), columns in its local cells (ghosts
+  // included), p_diag and volume its owned cells, rank_one its owned rows.
+  // The operator exchanges the ghosts (shifted_operator.hpp); a PETSc
+  // preconditioner gets the distributed (MPIBAIJ) matrix; sdeu's block ILU is
+  // block Jacobi: each rank factors its diagonal block (square_part), the
+  // couplings to other ranks' cells left out.
   PetscErrorCode setup(MPI_Comm comm, BlockCsr J, BlockCsr P1, const std::vector<double> &p_diag,
                        const std::vector<double> &volume, const SweepSolverOptions &o, bool pseudo_time = false,
-                       std::vector<int> lump = {}, RankOneTerm rank_one = {});
+                       std::vector<int> lump = {}, RankOneTerm rank_one = {}, std::shared_ptr<const Halo> halo = {});
   // frequencies_left: the frequencies still to come in the sweep, this one
   // included (0: unknown, no look-ahead)
   PetscErrorCode set_frequency(double omega, int frequencies_left = 0);
@@ -181,6 +189,7 @@ private:
   PetscLogEvent ev_pc_ = 0, ev_solve_ = 0, ev_guess_ = 0;
   std::string description_;
   bool own_pc_matrix_ = false;
+  std::shared_ptr<const Halo> halo_; // more than one rank: this rank's part's halo
 };
 
 } // namespace sdeu

@@ -171,6 +171,13 @@ PetscErrorCode ensure_steady_state(const AppContext &ctx) {
   PetscCall(opt::get_bool("-lfd_steady_command", &run_steady));
   PetscCheck(run_steady, ctx.comm, PETSC_ERR_FILE_OPEN, "steady state %s is missing (run sdeu steady first)",
              path.c_str());
+  // a process of an MPI job cannot start another one: the steady solve is run under mpirun first (sdeu run does)
+  PetscMPIInt size;
+  PetscCallMPI(MPI_Comm_size(ctx.comm, &size));
+  PetscCheck(size == 1, ctx.comm, PETSC_ERR_FILE_OPEN,
+             "steady state %s is missing: on %d MPI processes sdeu %s does not start the steady solve itself; run "
+             "mpirun ... sdeu steady with the same options first (or mpirun ... sdeu run)",
+             path.c_str(), int(size), ctx.command.c_str());
   PetscCall(PetscPrintf(ctx.comm, "sdeu %s: %s is missing; running the steady solve first\n", ctx.command.c_str(),
                         path.c_str()));
   const std::string prog = program_dir() + "/sdeu-real";

@@ -96,6 +96,11 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOp
   j["limiter"] = o.frozen_limiter ? "frozen" : "linearized";
   j["solver"] = summary.solver;
   j["cells"] = (unsigned long)p.conn.cells;
+  {
+    PetscMPIInt size;
+    PetscCallMPI(MPI_Comm_size(ctx.comm, &size));
+    j["ranks"] = int(size);
+  }
   Json modes = Json::array();
   for (const auto &m : o.modes) modes.push(m);
   j["modes"] = modes;
@@ -144,7 +149,9 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOp
   PetscCall(app_event_begin("WriteOutput"));
   PetscCall(prepare_output(ctx));
   PetscCallMPI(MPI_Comm_rank(ctx.comm, &rank));
-  PetscCall(guarded(ctx.comm, [&] {
+  // on more than one rank every rank has the gathered results (lfd_loads):
+  // rank 0 writes every file, as on one rank
+  if (rank == 0) PetscCall(guarded(PETSC_COMM_SELF, [&] {
     // GAF matrix Q_ij(k): generalized force in mode i due to unit motion in
     // mode j, per q∞ c (2D) or q∞ × span × chord (3D); the definition is
     // derived in mesh/mode_kinematics.hpp
@@ -204,7 +211,7 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOp
         write_vtk(p.grid, fields, ctx.output_dir, "lfd_" + e.mode.substr(0, e.mode.find(':')) + "_k" + k_tag(e.k_red));
       }
     }
-    if (cgns_output && rank == 0) {
+    if (cgns_output) {
       const Gas &gas = p.scheme.gas;
       std::vector<CgnsSolution> sols = {
           mean_flow_solution<D>("MeanFlow", qbar, gas, pressure<D>(p.scheme.q_inf, gas), p.axes.q_inf)};

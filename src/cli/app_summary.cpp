@@ -16,7 +16,12 @@ PetscErrorCode app_summary(AppContext &ctx) {
   const std::string dir = ctx.output_dir;
   // SDEU_PYTHON: chosen when configured (CMakeLists.txt), an interpreter with matplotlib
   const std::string cmd = std::string("'") + SDEU_PYTHON + "' '" + SDEU_SCRIPTS_DIR + "/run_report.py' '" + dir + "'";
-  const int rc = std::system(cmd.c_str());
+  // under mpirun (sdeu run on N ranks) rank 0 alone writes the report; the
+  // others learn its exit status
+  PetscMPIInt rank;
+  PetscCallMPI(MPI_Comm_rank(ctx.comm, &rank));
+  int rc = rank == 0 ? std::system(cmd.c_str()) : 0;
+  PetscCallMPI(MPI_Bcast(&rc, 1, MPI_INT, 0, ctx.comm));
   PetscCheck(rc == 0, ctx.comm, PETSC_ERR_LIB, "run_report.py failed (exit %d) on %s", WEXITSTATUS(rc), dir.c_str());
   PetscFunctionReturn(0);
 }

@@ -54,16 +54,20 @@ void singleton_mpi_environment() {
   ::setenv("HWLOC_PLUGINS_BLACKLIST", "hwloc_gl,hwloc_opencl,hwloc_pci,hwloc_xml_libxml", 0); // no GPU/PCI discovery
 }
 
-int run_program(const std::string &program, const std::vector<std::string> &args) {
+// `launcher`: a command that starts the program (-run_mpiexec "mpirun -np 4"), empty: none
+int run_program(const std::string &program, const std::vector<std::string> &args,
+                const std::vector<std::string> &launcher = {}) {
   std::vector<char *> argv;
+  for (const auto &a : launcher) argv.push_back(const_cast<char *>(a.c_str()));
   argv.push_back(const_cast<char *>(program.c_str()));
   for (const auto &a : args) argv.push_back(const_cast<char *>(a.c_str()));
   argv.push_back(nullptr);
   const pid_t pid = ::fork();
   if (pid < 0) { std::perror("sdeu: fork"); return 1; }
   if (pid == 0) {
-    ::execv(program.c_str(), argv.data());
-    std::fprintf(stderr, "sdeu: cannot run %s: %s\n", program.c_str(), std::strerror(errno));
+    if (launcher.empty()) ::execv(program.c_str(), argv.data());
+    else ::execvp(argv[0], argv.data());
+    std::fprintf(stderr, "sdeu: cannot run %s: %s\n", argv[0], std::strerror(errno));
     std::_Exit(127);
   }
   int status = 0;
@@ -89,7 +93,36 @@ int main(int argc, char **argv) {
   const std::string cmd = argv[1];
   std::vector<std::string> args(argv + 1, argv + argc);
   const std::string dir = program_dir();
-  singleton_mpi_environment();
+  // run -run_mpiexec "LAUNCHER": the steady and lfd stages under LAUNCHER
+  // (split at blanks), the report on one process. `mpirun -np N sdeu run`
+  // cannot work: each stage is its own MPI program, and OpenMPI lets a rank
+  // of a job initialise MPI once (the lfd stage's MPI_Init fails after the
+  // steady stage's), so the launcher goes inside run instead.
+  std::vector<std::string> launcher;
+  if (cmd == "run")
+    for (std::size_t i = 1; i < args.size(); ++i)
+      if (args[i] == "-run_mpiexec") {
+        if (i + 1 >= args.size() || args[i + 1].empty()) {
+          std::fprintf(stderr, "sdeu: error: -run_mpiexec needs a launcher command, e.g. -run_mpiexec \"mpirun -np 4\"\n");
+          return 2;
+        }
+        for (std::size_t a = 0, b; a < args[i + 1].size(); a = b + 1) {
+          b = args[i + 1].find(' ', a);
+          if (b == std::string::npos) b = args[i + 1].size();
+          if (b > a) launcher.push_back(args[i + 1].substr(a, b - a));
+        }
+        args.erase(args.begin() + long(i), args.begin() + long(i) + 2);
+        break;
+      }
+  const char *world = std::getenv("OMPI_COMM_WORLD_SIZE");
+  if (cmd == "run" && world && std::atoi(world) > 1) {
+    std::fprintf(stderr, "sdeu: error: sdeu run under mpirun (%s processes): each stage is its own MPI program and an "
+                 "MPI rank starts once; give the launcher to run instead: sdeu run CASE -run_mpiexec \"mpirun -np %s\"\n",
+                 world, world);
+    return 2;
+  }
+  // (the launcher's stages must not inherit the singleton settings: set after them)
+  if (launcher.empty()) singleton_mpi_environment();
   if (cmd == "grid" || cmd == "steady" || cmd == "unsteady") return run_program(dir + "/sdeu-real", args);
   if (cmd == "lfd" || cmd == "flutter") return run_program(dir + "/sdeu-complex", args);
   if (cmd == "run") {
@@ -99,12 +132,13 @@ int main(int argc, char **argv) {
     stage.push_back("-sdeu_caller");
     stage.push_back("run");
     stage[0] = "steady";
-    int rc = run_program(dir + "/sdeu-real", stage);
+    int rc = run_program(dir + "/sdeu-real", stage, launcher);
     if (rc) return rc;
     stage[0] = "lfd";
-    rc = run_program(dir + "/sdeu-complex", stage);
+    rc = run_program(dir + "/sdeu-complex", stage, launcher);
     if (rc) return rc;
     stage[0] = "summary";
+    singleton_mpi_environment();
     return run_program(dir + "/sdeu-real", stage);
   }
   std::fprintf(stderr, "sdeu: unknown command '%s' (commands: grid, steady, lfd, unsteady, run, flutter; see sdeu --help)\n",

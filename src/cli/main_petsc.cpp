@@ -3,6 +3,7 @@
 // case file is PETSc's options file, so the command line overrides it.
 #include <petscsys.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -75,15 +76,17 @@ int main(int argc, char **argv) {
   ctx.argv = args.data();
   ctx.case_name = ctx.case_file.empty() ? "default" : base_name(ctx.case_file);
   ctx.output_dir = "out/" + ctx.case_name;
-  // Distributed over MPI ranks: steady (parallel/distributed_problem.hpp).
-  // The other sub-commands are not distributed yet (every process would
-  // assemble the whole grid into rows it does not own): refuse a parallel
-  // run of them instead of computing a wrong answer.
+  // Distributed over MPI ranks (parallel/distributed_problem.hpp): steady,
+  // lfd, and summary (run's report stage: rank 0 runs it). The other
+  // sub-commands are not distributed yet (every process would assemble the
+  // whole grid into rows it does not own): refuse a parallel run of them
+  // instead of computing a wrong answer.
+  const std::vector<std::string> distributed = {"steady", "lfd", "summary"};
   PetscMPIInt size = 1;
   MPI_Comm_size(ctx.comm, &size);
-  if (size > 1 && ctx.command != "steady") {
-    PetscPrintf(ctx.comm, "sdeu: error: %d MPI processes: sdeu %s runs on one process (only sdeu steady is "
-                          "distributed yet)\n", int(size), ctx.command.c_str());
+  if (size > 1 && std::find(distributed.begin(), distributed.end(), ctx.command) == distributed.end()) {
+    PetscPrintf(ctx.comm, "sdeu: error: %d MPI processes: sdeu %s runs on one process (distributed: steady, lfd "
+                          "and run)\n", int(size), ctx.command.c_str());
     PetscFinalize();
     return 1;
   }

@@ -10,6 +10,7 @@ const std::vector<OptionInfo> &option_table() {
       // case and output
       {"-output_dir", "DIR", "out/<case>", "directory for the results of this case", kCmdAll},
       {"-quiet", "", "false", "no progress lines", kCmdAll},
+      {"-run_mpiexec", "\"LAUNCHER\"", "none", "run: the steady and lfd stages under this MPI launcher, e.g. \"mpirun -np 4\" (the report on one process)", kCmdRun},
       {"-mach", "M", "0.5", "free-stream Mach number (> 0)", kCmdFlow},
       {"-alpha", "DEG", "0", "mean angle of attack, degrees", kCmdFlow},
       {"-gamma", "G", "1.4", "ratio of specific heats", kCmdFlow},

@@ -1,5 +1,7 @@
 #include "parallel/halo.hpp"
 
+#include <algorithm>
+
 namespace sdeu {
 
 PetscErrorCode Halo::create(MPI_Comm comm, int nv, std::size_t global_cells, LocalNumbering num,
@@ -49,6 +51,21 @@ PetscErrorCode Halo::exchange(double *q) const {
   PetscCall(VecGetArrayRead(ghosts_, &g));
   double *qg = q + num_.owned * nv_;
   for (std::size_t i = 0; i < num_.ghosts() * nv_; ++i) qg[i] = PetscRealPart(g[i]);
+  PetscCall(VecRestoreArrayRead(ghosts_, &g));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode Halo::exchange_scalars(PetscScalar *q) const {
+  PetscScalar *a;
+  const PetscScalar *g;
+  PetscFunctionBeginUser;
+  PetscCall(VecGetArrayWrite(owned_, &a));
+  std::copy(q, q + num_.owned * nv_, a);
+  PetscCall(VecRestoreArrayWrite(owned_, &a));
+  PetscCall(VecScatterBegin(to_ghosts_, owned_, ghosts_, INSERT_VALUES, SCATTER_FORWARD));
+  PetscCall(VecScatterEnd(to_ghosts_, owned_, ghosts_, INSERT_VALUES, SCATTER_FORWARD));
+  PetscCall(VecGetArrayRead(ghosts_, &g));
+  std::copy(g, g + num_.ghosts() * nv_, q + num_.owned * nv_);
   PetscCall(VecRestoreArrayRead(ghosts_, &g));
   PetscFunctionReturn(0);
 }

@@ -37,6 +37,9 @@ public:
   // The reverse: v's ghost entries are added to their owners' entries
   // (v's owned part is then complete; its ghost part is left as it was).
   PetscErrorCode add_ghosts_to_owners(double *v) const;
+  // The same for PETSc scalars (complex in sdeu-complex: the frequency
+  // domain's q̃), local cells × nv: the ghosts get their owners' values.
+  PetscErrorCode exchange_scalars(PetscScalar *q) const;
   // The owned parts of every rank in the global order, on every rank
   // (output and input gathers: not scalable, see README).
   PetscErrorCode gather_all(const double *q, std::vector<double> *global) const;

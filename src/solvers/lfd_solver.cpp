@@ -3,6 +3,7 @@
 #include "jacobian/jacobian_assembly.hpp"
 #include "jacobian/motion_sensitivity.hpp"
 #include "mesh/mode_kinematics.hpp"
+#include "parallel/distributed_problem.hpp"
 #include "physics/surface.hpp"
 
 namespace sdeu {
@@ -32,6 +33,33 @@ PetscErrorCode lfd_events(LfdEvents *out) {
   PetscFunctionReturn(0);
 }
 
+// The values of x in the global order, on every rank (one rank: x's own;
+// more than one: gathered, as the loads and the field output want them)
+PetscErrorCode global_values(Vec x, std::vector<PetscScalar> *out) {
+  PetscInt n, N;
+  const PetscScalar *a;
+  PetscFunctionBeginUser;
+  PetscCall(VecGetLocalSize(x, &n));
+  PetscCall(VecGetSize(x, &N));
+  if (n == N) {
+    PetscCall(VecGetArrayRead(x, &a));
+    out->assign(a, a + n);
+    PetscCall(VecRestoreArrayRead(x, &a));
+    PetscFunctionReturn(0);
+  }
+  VecScatter to_all;
+  Vec all;
+  PetscCall(VecScatterCreateToAll(x, &to_all, &all));
+  PetscCall(VecScatterBegin(to_all, x, all, INSERT_VALUES, SCATTER_FORWARD));
+  PetscCall(VecScatterEnd(to_all, x, all, INSERT_VALUES, SCATTER_FORWARD));
+  PetscCall(VecGetArrayRead(all, &a));
+  out->assign(a, a + N);
+  PetscCall(VecRestoreArrayRead(all, &a));
+  PetscCall(VecScatterDestroy(&to_all));
+  PetscCall(VecDestroy(&all));
+  PetscFunctionReturn(0);
+}
+
 } // namespace
 
 template <int D>
@@ -42,6 +70,22 @@ PetscErrorCode setup_lfd_system(MPI_Comm comm, const FlowProblem<D> &p, const st
   LfdEvents ev;
   PetscFunctionBeginUser;
   PetscCall(lfd_events(&ev));
+  // on more than one rank the sources and the Jacobian are this rank's part
+  // (its owned rows), built on its local connectivity; one rank: p itself
+  PetscMPIInt size;
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  FlowProblem<D> part;
+  std::vector<double> q_part;
+  if (size > 1) {
+    PetscCall(distribute_problem<D>(comm, p, &part));
+    q_part = part.halo->local_part(qbar);
+    sys->halo = part.halo;
+  }
+  const FlowProblem<D> &pl = size > 1 ? part : p;
+  const std::vector<double> &ql = size > 1 ? q_part : qbar;
+  const std::size_t owned = pl.owned();
+  // the owned rows of a local array (one rank: all of it)
+  const auto owned_part = [&](std::vector<double> &v) { v.resize(owned * NV); };
 
   // modes, grid perturbations, motion sources
   std::vector<MotionMode> &modes = sys->modes;
@@ -52,7 +96,12 @@ PetscErrorCode setup_lfd_system(MPI_Comm comm, const FlowProblem<D> &p, const st
     DeformationOptions deformation = o.deformation;
     deformation.decay_radius *= p.ref.chord; // given in c_ref
     sys->dX = grid_perturbations(p.conn, p.X, modes, deformation);
-    sys->source = motion_sources<D>(p.conn, p.scheme, p.X, qbar, sys->dX);
+    sys->source = motion_sources<D>(pl.conn, pl.scheme, pl.X, ql, sys->dX);
+    for (MotionSource &m : sys->source) {
+      owned_part(m.dR_dx);
+      owned_part(m.dR_dxdot);
+      owned_part(m.dV_q);
+    }
     for (std::size_t j = 0; j < modes.size(); ++j) {
       // the moment axis moves with the body in rigid-body and flap modes; a
       // surface mode from a file has no body motion to carry it: axis fixed
@@ -90,12 +139,12 @@ PetscErrorCode setup_lfd_system(MPI_Comm comm, const FlowProblem<D> &p, const st
   }
 
   // ∂R/∂q once (exact, or with the limiter frozen as in the paper)
-  Scheme<D> scheme = p.scheme;
+  Scheme<D> scheme = pl.scheme;
   scheme.muscl.frozen_limiter = o.frozen_limiter;
   t0 = MPI_Wtime();
   PetscCall(PetscLogEventBegin(ev.assembly, 0, 0, 0, 0));
-  BlockCsr J = flow_matrix_pattern(p.conn, NV);
-  assemble_flow_jacobian<D>(p.conn, scheme, p.geom, qbar.data(), J);
+  BlockCsr J = flow_matrix_pattern(pl.conn, NV);
+  assemble_flow_jacobian<D>(pl.conn, scheme, pl.geom, ql.data(), J);
 
   // the preconditioning matrix: J itself, the first-order Jacobian (always
   // for the pseudo-time marching, + V/Δτ, Δτ the local step at CFL
@@ -108,22 +157,32 @@ PetscErrorCode setup_lfd_system(MPI_Comm comm, const FlowProblem<D> &p, const st
     pc_label = "first-order Jacobian: ";
     Scheme<D> first = scheme;
     first.muscl.order = Reconstruction::FirstOrder;
-    J1 = flow_matrix_pattern(p.conn, NV, true);
-    assemble_flow_jacobian<D>(p.conn, first, p.geom, qbar.data(), J1);
+    J1 = flow_matrix_pattern(pl.conn, NV, true);
+    assemble_flow_jacobian<D>(pl.conn, first, pl.geom, ql.data(), J1);
   } else if (o.pc_matrix == LfdOptions::PcMatrix::Compact) {
     pc_label = "compact Jacobian: ";
-    J1 = flow_matrix_pattern(p.conn, NV, true, false); // values: J lumped, in the factorization
+    J1 = flow_matrix_pattern(pl.conn, NV, true, false); // values: J lumped, in the factorization
+    // (on a rank's part a coupling across the cut whose middle cell is a
+    // ghost, with an incomplete row, goes to the diagonal instead)
     lump = compact_map(J, J1);
   }
   if (o.pseudo_time) {
-    const std::vector<double> rad = spectral_radius<D>(p, qbar.data());
-    for (std::size_t c = 0; c < p.conn.cells; ++c) diag.push_back(rad[c] / o.pseudo_cfl);
+    const std::vector<double> rad = spectral_radius<D>(pl, ql.data());
+    for (std::size_t c = 0; c < owned; ++c) diag.push_back(rad[c] / o.pseudo_cfl);
+  }
+  RankOneTerm vortex = vortex_coupling<D>(pl.conn, scheme, pl.geom, ql.data());
+  std::vector<double> volume(pl.geom.volume.begin(), pl.geom.volume.begin() + long(owned));
+  if (size > 1) { // the owned rows (an owned row's entries map to entries of the same row of J1)
+    J = leading_rows(std::move(J), owned);
+    if (J1.rows() > 0) J1 = leading_rows(std::move(J1), owned);
+    if (!lump.empty()) lump.resize(J.col.size());
+    PetscCall(owned_rank_one<D>(pl, &vortex));
   }
   summary->seconds_assembly = MPI_Wtime() - t0;
   PetscCall(PetscLogEventEnd(ev.assembly, 0, 0, 0, 0));
   PetscCall(PetscLogEventBegin(ev.setup, 0, 0, 0, 0));
-  PetscCall(sys->solver.setup(comm, std::move(J), std::move(J1), diag, p.geom.volume, o.solver, o.pseudo_time,
-                              std::move(lump), vortex_coupling<D>(p.conn, scheme, p.geom, qbar.data())));
+  PetscCall(sys->solver.setup(comm, std::move(J), std::move(J1), diag, volume, o.solver, o.pseudo_time,
+                              std::move(lump), std::move(vortex), sys->halo));
   PetscCall(PetscLogEventEnd(ev.setup, 0, 0, 0, 0));
   summary->solver = pc_label + sys->solver.description();
   if (after_setup) PetscCall(after_setup());
@@ -145,13 +204,16 @@ template <int D>
 PetscErrorCode lfd_loads(const FlowProblem<D> &p, const std::vector<double> &qbar, const LfdSystem &sys,
                          std::size_t j, double rho, double omega, Vec x, LfdEntry *e) {
   LfdEvents ev;
-  const PetscScalar *xx;
+  std::vector<PetscScalar> xx;
   PetscFunctionBeginUser;
   PetscCall(lfd_events(&ev));
   std::vector<double> re(qbar.size()), im(qbar.size()), wx(p.X.size()), rx;
-  PetscCall(VecGetArrayRead(x, &xx));
+  // on more than one rank q̃ gathered: the loads, c_p and GAF of the global
+  // problem on every rank, the same sums in the same order as on one rank
+  PetscCall(global_values(x, &xx));
+  PetscCheck(xx.size() == qbar.size(), PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "lfd_loads: %zu values of q~ for %zu unknowns",
+             xx.size(), qbar.size());
   for (std::size_t i = 0; i < qbar.size(); ++i) re[i] = PetscRealPart(xx[i]), im[i] = PetscImaginaryPart(xx[i]);
-  PetscCall(VecRestoreArrayRead(x, &xx));
   // L̃ = [∂L/∂q Re q̃ + ∂L/∂x x̃ + ρ ∂L/∂ẋ x̃] + i[∂L/∂q Im q̃ + ω ∂L/∂ẋ x̃]; the
   // moment reference point and the virtual displacements move with x̃, in phase
   PetscCall(PetscLogEventBegin(ev.loads, 0, 0, 0, 0));
@@ -207,10 +269,9 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
       const double tj = MPI_Wtime();
       LfdEntry e;
       if (keep_fields) {
-        const PetscScalar *xx;
-        PetscCall(VecGetArrayRead(x[j], &xx));
-        e.field.assign(xx, xx + qbar.size());
-        PetscCall(VecRestoreArrayRead(x[j], &xx));
+        std::vector<PetscScalar> xx;
+        PetscCall(global_values(x[j], &xx));
+        e.field.assign(xx.begin(), xx.end());
       }
       PetscCall(lfd_loads<D>(p, qbar, sys, j, 0.0, omega, x[j], &e));
       e.k_red = k;

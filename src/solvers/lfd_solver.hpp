@@ -14,6 +14,7 @@
 #include "jacobian/motion_sensitivity.hpp"
 #include "mesh/mode_kinematics.hpp"
 #include "mesh/motion_modes.hpp"
+#include "parallel/halo.hpp"
 #include "precond/frequency_sweep_solver.hpp"
 #include "solvers/flow_problem.hpp"
 
@@ -71,6 +72,10 @@ struct LfdSystem {
   std::vector<std::array<double, 3>> dref; // moment reference point per unit mode amplitude
   GafWeights gaf;
   FrequencySweepSolver solver;
+  // on more than one rank: the halo of this rank's part. The sources and
+  // the solver hold its owned rows; modes, x̃ and the GAF weights are global
+  // (the grid is replicated), and lfd_loads gathers q̃ to every rank.
+  std::shared_ptr<const Halo> halo;
 };
 
 template <int D>

@@ -11,7 +11,7 @@
 #   - the same with the far-field vortex (a circulation summed over ranks),
 #     and on the 3D path (the grid extruded into 3 layers, one per rank);
 #   - block Jacobi and ASM sub-solvers come from options (-steady_pc_type asm);
-#   - the sub-commands not distributed yet refuse more than one rank, naming it.
+#   - the sub-commands not distributed yet (flutter) refuse more than one rank, naming it.
 set -euo pipefail
 source "$(dirname "$0")/lib.bash"
 MPI=(mpirun --allow-run-as-root --oversubscribe)
@@ -28,7 +28,7 @@ expect_ok "3D np 1" "$SDEU" steady "${CASE[@]}" -output_dir e1 -grid_extrude 1 -
 expect_ok "3D np 3" "${MPI[@]}" -np 3 "$SDEU" steady "${CASE[@]}" -output_dir e3 -grid_extrude 1 -grid_extrude_nk 3
 expect_ok "np 2 restart from np 1" "${MPI[@]}" -np 2 "$SDEU" steady "${CASE[@]}" -output_dir restart \
   -steady_restart np1/steady.state
-expect_fail "lfd on 2 ranks" "sdeu lfd runs on one process" "${MPI[@]}" -np 2 "$SDEU" lfd "${CASE[@]}" -output_dir np1
+expect_fail "flutter on 2 ranks" "sdeu flutter runs on one process" "${MPI[@]}" -np 2 "$SDEU" flutter "${CASE[@]}" -output_dir np1
 cat > check.py <<'PY'
 import json, sys
 L = lambda d: json.load(open(d + "/steady.json"))
