@@ -56,7 +56,8 @@ def dev(a, b):
 ok = True
 one, L1 = loads("np1")
 G1, C1 = gaf("np1"), cp("np1")
-print("  np1: %s; C_L pitch k 0.2 %s" % (one["solver"], one["results"][0]["CL"]))
+print("  np1: %s; C_L pitch k 0.2 %s, %d iterations"
+      % (one["solver"], one["results"][0]["CL"], sum(r["linear_iterations"] for r in one["results"])))
 for d, tol in (("np2", 1e-7), ("np3", 1e-7), ("asm2", 1e-7), ("asm3", 1e-7), ("stack2", 1e-7), ("run2", 1e-4)):
     j, L = loads(d)
     e = (dev(L1, L), dev(G1, gaf(d)), dev(C1, cp(d)))
