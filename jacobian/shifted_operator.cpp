@@ -94,15 +94,34 @@ PetscErrorCode ShiftedOperator::apply(double sigma, Vec x, Vec y, double rho) co
   const int m = int(len / (PetscInt(nb) * J_.nv)); // stacked vectors
   const std::size_t stride = 2 * nb * J_.nv;      // doubles per vector
   if (!halo_) shifted_product(J_, volume_.data(), sigma, xd, yd, m, stride, rho);
-  else { // each vector's owned part, its ghosts from their owners, then the owned rows
-    const std::size_t owned = nb * J_.nv;
+  else if (m == 1) { // x's owned part, its ghosts from their owners, then the owned rows
     xl_.resize(halo_->numbering().cell_global.size() * J_.nv);
-    for (int r = 0; r < m; ++r) {
-      std::copy(xx + r * owned, xx + (r + 1) * owned, xl_.begin());
-      PetscCall(halo_->exchange_scalars(xl_.data()));
-      shifted_product(J_, volume_.data(), sigma, reinterpret_cast<const double *>(xl_.data()), yd + r * stride, 1,
-                      stride, rho);
+    std::copy(xx, xx + nb * J_.nv, xl_.begin());
+    PetscCall(halo_->exchange_scalars(xl_.data()));
+    shifted_product(J_, volume_.data(), sigma, reinterpret_cast<const double *>(xl_.data()), yd, 1, stride, rho);
+  } else {
+    // m stacked vectors: one ghost exchange for all of them (each exchange
+    // is a message per neighbour, latency-bound), through a halo of m·nv
+    // values per cell, the vectors interleaved cell by cell
+    const std::size_t nv = std::size_t(J_.nv), nl = halo_->numbering().cell_global.size(), mm = std::size_t(m);
+    if (stacked_halo_m_ != m) {
+      PetscCall(Halo::create(halo_->comm(), m * J_.nv, halo_->global_cells(), halo_->numbering(), &stacked_halo_));
+      stacked_halo_m_ = m;
     }
+    xs_.resize(nl * mm * nv);
+    for (std::size_t r = 0; r < mm; ++r)
+      for (std::size_t c = 0; c < nb; ++c)
+        for (std::size_t k = 0; k < nv; ++k) xs_[(c * mm + r) * nv + k] = xx[(r * nb + c) * nv + k];
+    PetscCall(stacked_halo_->exchange_scalars(xs_.data()));
+    xl_.resize(mm * nl * nv); // back to one vector after another, local cells each
+    ys_.resize(mm * nl * nv);
+    for (std::size_t r = 0; r < mm; ++r)
+      for (std::size_t c = 0; c < nl; ++c)
+        for (std::size_t k = 0; k < nv; ++k) xl_[(r * nl + c) * nv + k] = xs_[(c * mm + r) * nv + k];
+    shifted_product(J_, volume_.data(), sigma, reinterpret_cast<const double *>(xl_.data()),
+                    reinterpret_cast<double *>(ys_.data()), m, 2 * nl * nv, rho);
+    for (std::size_t r = 0; r < mm; ++r)
+      std::copy(ys_.begin() + long(r * nl * nv), ys_.begin() + long((r * nl + nb) * nv), yy + r * nb * nv);
   }
   if (!rank_one_.empty()) { // y += u (wᵀx), x complex, u and w real
     std::vector<double> dot(2 * std::size_t(m), 0.0); // wᵀx per vector (re, im)

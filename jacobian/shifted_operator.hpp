@@ -66,7 +66,10 @@ private:
   double omega_ = 0.0, rho_ = 0.0;
   Mat shifted_ = nullptr, jacobian_ = nullptr;
   std::shared_ptr<const Halo> halo_;
-  mutable std::vector<PetscScalar> xl_; // x on the local cells, ghosts included (more than one rank)
+  mutable std::vector<PetscScalar> xl_, ys_; // x, y on the local cells, ghosts included (more than one rank)
+  mutable std::vector<PetscScalar> xs_;      // m stacked vectors interleaved by cell, for one exchange
+  mutable std::shared_ptr<const Halo> stacked_halo_; // its halo (m·nv values per cell)
+  mutable int stacked_halo_m_ = 0;
   PetscErrorCode create_shell(MPI_Comm comm, int m, bool shifted, Mat *A) const;
 };
 
