@@ -176,7 +176,7 @@ PetscErrorCode ensure_steady_state(const AppContext &ctx) {
   PetscCallMPI(MPI_Comm_size(ctx.comm, &size));
   PetscCheck(size == 1, ctx.comm, PETSC_ERR_FILE_OPEN,
              "steady state %s is missing; on %d MPI processes sdeu %s does not compute it: run "
-             "mpirun -np %d sdeu steady with the same options first",
+             "mpirun -np %d sdeu steady with the same options first (or sdeu run -run_mpiexec ...)",
              path.c_str(), int(size), ctx.command.c_str(), int(size));
   PetscCall(PetscPrintf(ctx.comm, "sdeu %s: %s is missing; running the steady solve first\n", ctx.command.c_str(),
                         path.c_str()));
