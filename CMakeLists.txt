@@ -67,7 +67,7 @@ if(NOT SDEU_PYTHON)
     endif()
   endforeach()
 endif()
-set_source_files_properties(src/cli/app_summary.cpp PROPERTIES COMPILE_DEFINITIONS SDEU_PYTHON="${SDEU_PYTHON}")
+set_source_files_properties(src/cli/run_report.cpp PROPERTIES COMPILE_DEFINITIONS SDEU_PYTHON="${SDEU_PYTHON}")
 
 # --- PETSc layer, once per flavour -------------------------------------------
 # shared by both flavours; then what only real (steady, time domain) and only
@@ -80,10 +80,10 @@ file(GLOB SDEU_PETSC_SOURCES CONFIGURE_DEPENDS
   src/solvers/steady_*.cpp src/solvers/newton_globalization.cpp src/solvers/grid_sequencing.cpp)
 file(GLOB SDEU_PETSC_REAL_SOURCES CONFIGURE_DEPENDS
   src/solvers/unsteady_*.cpp src/cli/app_steady.cpp
-  src/cli/app_unsteady.cpp src/cli/app_aeroelastic.cpp src/cli/app_summary.cpp)
+  src/cli/app_unsteady.cpp src/cli/app_aeroelastic.cpp)
 file(GLOB SDEU_PETSC_COMPLEX_SOURCES CONFIGURE_DEPENDS
   jacobian/shifted_operator.cpp src/solvers/lfd_*.cpp precond/frequency_sweep_solver.cpp precond/solution_space_guess.cpp
-  src/cli/app_lfd.cpp src/cli/app_flutter.cpp src/cli/flutter_schur_stage.cpp)
+  src/cli/app_lfd.cpp src/cli/app_flutter.cpp src/cli/flutter_schur_stage.cpp src/cli/run_report.cpp)
 
 function(sdeu_petsc_flavour flavour)
   set(pcdir ${PETSC_ARCH_DIR}/x86_64-linux-gnu-${flavour}/lib/pkgconfig)

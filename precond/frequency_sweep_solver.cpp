@@ -108,6 +108,61 @@ PetscErrorCode block_ordering(const BlockCsr &P, const char *type, std::vector<i
 }
 } // namespace
 
+namespace {
+// the context of the sweep's convergence test: PETSc's default test (its
+// own context) and the solver that watches the reused PCs
+struct SweepConvergence {
+  FrequencySweepSolver *solver;
+  void *default_ctx;
+};
+PetscErrorCode destroy_sweep_convergence(void *ctx) {
+  auto *c = static_cast<SweepConvergence *>(ctx);
+  PetscFunctionBeginUser;
+  PetscCall(KSPConvergedDefaultDestroy(c->default_ctx));
+  delete c;
+  PetscFunctionReturn(0);
+}
+} // namespace
+
+PetscErrorCode sweep_converged(KSP ksp, PetscInt it, PetscReal rnorm, KSPConvergedReason *reason, void *ctx) {
+  auto *c = static_cast<SweepConvergence *>(ctx);
+  PetscFunctionBeginUser;
+  PetscCall(KSPConvergedDefault(ksp, it, rnorm, reason, c->default_ctx));
+  PetscCall(c->solver->convergence_step(it, rnorm, reason));
+  PetscFunctionReturn(0);
+}
+
+// PETSc's default test plus the watch on reused PCs; after KSPSetFromOptions
+// (a -lfd_ksp_convergence_test ... from the options is then replaced)
+PetscErrorCode FrequencySweepSolver::watch_convergence(KSP ksp) {
+  void *dctx;
+  PetscFunctionBeginUser;
+  PetscCall(KSPConvergedDefaultCreate(&dctx));
+  PetscCall(KSPSetConvergenceTest(ksp, sweep_converged, new SweepConvergence{this, dctx}, destroy_sweep_convergence));
+  PetscFunctionReturn(0);
+}
+
+// Records the residual history of the solve; gives up a reused PC that has
+// fallen behind the break-even pace (see the header).
+PetscErrorCode FrequencySweepSolver::convergence_step(PetscInt it, PetscReal rnorm, KSPConvergedReason *reason) {
+  PetscFunctionBeginUser;
+  if (it == 0) probe_r0_ = rnorm, probe_best_ = rnorm, history_.clear();
+  probe_best_ = std::min<double>(probe_best_, rnorm);
+  history_.push_back(probe_r0_ > 0.0 ? probe_best_ / probe_r0_ : 0.0);
+  constexpr PetscInt kFirstCheck = 4; // BiCGStab's residual is erratic over the first iterations
+  if (!probing_ || *reason != KSP_CONVERGED_ITERATING || it < kFirstCheck || fresh_history_.size() < 2 ||
+      probe_limit_ <= 0)
+    PetscFunctionReturn(0);
+  const double fresh_its = double(fresh_history_.size() - 1);
+  const std::size_t j = std::size_t(double(it) * fresh_its / double(probe_limit_));
+  if (j < fresh_history_.size() && history_.back() > fresh_history_[j]) {
+    *reason = KSP_DIVERGED_ITS; // iterate() rebuilds the PC and goes on
+  }
+  PetscFunctionReturn(0);
+}
+
+double FrequencySweepSolver::pc_distance() const { return std::hypot(omega_ - pc_omega_, rho_ - pc_rho_); }
+
 // sdeu's block ILU as the KSP's preconditioner (a PCSHELL on this solver)
 PetscErrorCode FrequencySweepSolver::use_block_ilu(KSP ksp) {
   PC pc;
@@ -243,6 +298,7 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
   }
   PetscCall(KSPSetOperators(ksp_, op_.shifted(), pc_matrix()));
   PetscCall(KSPSetFromOptions(ksp_));
+  if (!pseudo_time) PetscCall(watch_convergence(ksp_));
   if (pseudo_time) { // the paper's method is the Richardson iteration; a case file's Krylov choice does not apply
     PetscBool richardson;
     PetscCall(PetscObjectTypeCompare((PetscObject)ksp_, KSPRICHARDSON, &richardson));
@@ -313,6 +369,13 @@ PetscErrorCode FrequencySweepSolver::set_shift(double rho, double omega, int fre
   if (opt_.policy == ReusePolicy::Sweep && !stale_ && opt_.rebuild_iterations == 0 && frequencies_left > 0 &&
       seconds_per_it_ > 0.0 && double(last_excess_) * frequencies_left > seconds_setup_ / seconds_per_it_)
     stale_ = true;
+  // memory: a PC was given up at twice this distance from its shift or
+  // closer. Half, because the steps of a sweep are alike but not equal (the
+  // 64A010's k_red 0.05, 0.1, 0.15, 0.202, 0.25: a failure at a step of 0.05
+  // says nothing certain about one of 0.048, and each new probe costs
+  // iterations), and the extra iterations of a reused PC grow with the
+  // distance: at half of it they would have to have been twice the set-up.
+  if (opt_.policy == ReusePolicy::Sweep && !stale_ && pc_distance() >= 0.5 * reuse_fail_distance_) stale_ = true;
   PetscFunctionReturn(0);
 }
 
@@ -365,6 +428,7 @@ PetscErrorCode FrequencySweepSolver::create_stacked(int m) {
   PetscCall(use_block_ilu(stacked_ksp_));
   PetscCall(KSPSetOperators(stacked_ksp_, stacked_op_, stacked_op_));
   PetscCall(KSPSetFromOptions(stacked_ksp_));
+  PetscCall(watch_convergence(stacked_ksp_));
   // each mode's right-hand side is scaled to norm 1, so ‖R‖ ≤ (rtol/√m)·‖B‖
   // = rtol bounds every mode's ‖r‖/‖b‖ by rtol
   PetscCall(KSPGetTolerances(stacked_ksp_, &rtol, &abstol, &dtol, nullptr));
@@ -470,10 +534,14 @@ PetscErrorCode FrequencySweepSolver::iterate(KSP ksp, Mat A, Mat P, Vec b, Vec x
     const bool reused = pc_omega_ != omega_ || pc_rho_ != rho_;
     PetscCall(KSPSetTolerances(ksp, rtol, abstol, dtol, reused ? reuse_limit() : max_its_));
     PetscCall(KSPSetInitialGuessNonzero(ksp, nonzero ? PETSC_TRUE : PETSC_FALSE));
+    // the early give-up only against the break-even count (not a user's -lfd_reuse_max_its)
+    probing_ = reused && opt_.rebuild_iterations == 0;
+    probe_limit_ = reuse_limit();
     double t0 = MPI_Wtime();
     PetscCall(PetscLogEventBegin(ev_solve_, 0, 0, 0, 0));
     PetscCall(KSPSolve(ksp, b, x));
     PetscCall(PetscLogEventEnd(ev_solve_, 0, 0, 0, 0));
+    probing_ = false;
     const double t_ksp = MPI_Wtime() - t0;
     s->seconds_ksp += t_ksp;
     PetscInt its;
@@ -483,7 +551,10 @@ PetscErrorCode FrequencySweepSolver::iterate(KSP ksp, Mat A, Mat P, Vec b, Vec x
     s->iterations += int(its);
     PetscCall(true_residual(&s->true_residual));
     const bool ok = reason > 0 && s->true_residual <= 10.0 * opt_.rtol;
-    if (ok && !reused && attempt == 0 && its > 0) fresh_its_ = int(its), seconds_per_it_ = t_ksp / double(its);
+    if (ok && !reused && attempt == 0 && its > 0) {
+      fresh_its_ = int(its), seconds_per_it_ = t_ksp / double(its);
+      fresh_history_ = history_;
+    }
     if (ok) break;
     // a reused preconditioner that was not good enough: rebuild it at this
     // frequency and go on from the current iterate
@@ -503,6 +574,9 @@ PetscErrorCode FrequencySweepSolver::iterate(KSP ksp, Mat A, Mat P, Vec b, Vec x
                     "method (-lfd_ksp_type fgmres or fbcgs) or -lfd_ilu_precision double"
                   : "");
     }
+    // remembered: reuse stops paying this far from the PC's shift
+    reuse_fail_distance_ = std::min(reuse_fail_distance_, pc_distance());
+    s->reuse_abandoned = true;
     stale_ = true;
     nonzero = true;
   }

@@ -24,13 +24,26 @@
 // stopped. N is -lfd_reuse_max_its, or by default the break-even count: the
 // iterations of the last solve with a fresh PC plus the PC set-up time in
 // iterations (a cheap ILU is rebuilt almost every frequency, an expensive
-// factorization is kept long). That bound looks at one solve; the sweep
-// also looks ahead: at a new frequency the PC is rebuilt at once when the
-// extra iterations it cost at the last frequency (over those at the
-// frequency it was built at), paid again at each frequency still to come,
-// would exceed its set-up time in iterations. A PC that degrades slowly
-// with the distance in ω is then renewed before the last frequencies, not
-// dragged to the end of the sweep.
+// factorization is kept long). With the break-even count a reused PC is
+// also given up early: from its 4th iteration on, when its best residual so
+// far (relative to the solve's initial one) lags behind the last fresh
+// solve's residual history run at the break-even pace (fresh iterations per
+// break-even count), it cannot reach the tolerance within N. That bound
+// looks at one solve; the sweep also looks ahead: at a new frequency the PC
+// is rebuilt at once when the extra iterations it cost at the last frequency
+// (over those at the frequency it was built at), paid again at each
+// frequency still to come, would exceed its set-up time in iterations. A PC
+// that degrades slowly with the distance in ω is then renewed before the
+// last frequencies, not dragged to the end of the sweep.
+//
+// And the sweep remembers where reuse stopped paying: the smallest distance
+// |Δs| (s = ρ + iω) between a PC's shift and a shift where it had to be
+// given up. A PC is not tried again at half that distance or farther from
+// its shift: it is rebuilt at once. On grids where a fresh ILU is cheaper than the
+// iterations a reused one costs (the C-grids), `sweep` then probes reuse
+// once, loses a few iterations, and builds a PC per frequency from there
+// on, as `frequency` does; where reuse pays it is never given up and the
+// distance is never set.
 //
 // Each solve starts from the minimal-residual combination of the solutions
 // found so far (precond/solution_space_guess.hpp, -lfd_guess_basis).
@@ -52,6 +65,7 @@
 #include "precond/block_ilu.hpp"
 #include "precond/solution_space_guess.hpp"
 
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -90,6 +104,7 @@ struct SolveStats {
   double true_residual = 0.0;
   double guess_residual = 1.0; // ‖b − A x0‖/‖b‖ of the initial guess
   bool preconditioner_built = false;
+  bool reuse_abandoned = false; // a PC from another frequency tried and given up in this solve
   double seconds_pc = 0.0, seconds_ksp = 0.0;
 };
 
@@ -167,6 +182,19 @@ private:
   bool freq_built_ = false, freq_rebuilt_ = false; // PC built at the start of / during this frequency
   double seconds_per_it_ = 0.0, seconds_setup_ = 0.0;
   PetscInt reuse_limit() const;
+  // the memory of reuse (above): the smallest shift distance at which a
+  // reused PC was given up (infinite: never)
+  double reuse_fail_distance_ = HUGE_VAL;
+  double pc_distance() const;
+  // the early give-up of a reused PC: the last fresh solve's residuals
+  // relative to its initial one, and the state of the reused solve running
+  std::vector<double> fresh_history_, history_;
+  bool probing_ = false;
+  PetscInt probe_limit_ = 0;
+  double probe_r0_ = 0.0, probe_best_ = 0.0;
+  PetscErrorCode watch_convergence(KSP ksp);
+  PetscErrorCode convergence_step(PetscInt it, PetscReal rnorm, KSPConvergedReason *reason);
+  friend PetscErrorCode sweep_converged(KSP, PetscInt, PetscReal, KSPConvergedReason *, void *);
   PetscErrorCode iterate(KSP ksp, Mat A, Mat P, Vec b, Vec x, bool nonzero,
                          const std::function<PetscErrorCode(double *)> &true_residual, SolveStats *s);
   PetscErrorCode create_stacked(int m);

@@ -40,6 +40,8 @@ import sys
 import tempfile
 
 PROG = "plot_results.py"
+DPI = 120       # of every figure, drawn and saved
+PNG_Z_RLE = 3   # zlib.Z_RLE, Pillow's compress_type
 
 
 def _import_matplotlib():
@@ -290,7 +292,10 @@ class Plotter:
         fd, tmp = tempfile.mkstemp(prefix="." + name + ".", suffix=".tmp", dir=self.outdir)
         try:
             with os.fdopen(fd, "wb") as f:
-                fig.savefig(f, format="png", dpi=120)
+                # dpi: the figure's own (DPI), so the renderer of tight_layout's text measurements is
+                # the one that draws (matplotlib caches text metrics per renderer); zlib's run-length
+                # strategy: lossless like the default, a quarter less encoding time, files ~15 % larger
+                fig.savefig(f, format="png", dpi=DPI, pil_kwargs={"compress_type": PNG_Z_RLE})
             os.replace(tmp, path)
         except BaseException:
             if os.path.exists(tmp):
@@ -693,6 +698,7 @@ def run_jobs(P, jobs, workers):
     figures are reported in the order of `jobs`; a worker that fails makes the
     whole run fail with its exit status."""
     workers = min(workers, len(jobs))
+    first = list(P.written)  # drawn before (run_report.py: the steady figures)
     if workers <= 1 or not hasattr(os, "fork"):
         for _, job in jobs:
             job()
@@ -747,12 +753,16 @@ def run_jobs(P, jobs, workers):
         written.update({int(k): v for k, v in json.loads(data.decode()).items()})
     if failed:
         sys.exit(failed if failed > 0 else 1)
-    P.written = [p for n in sorted(written) for p in written[n]]
+    P.written = first + [p for n in sorted(written) for p in written[n]]
 
 
 # ----------------------------------------------------------------------------
 
-def main(argv):
+def main(argv, part="all", drawn=None):
+    """part: "all" the figures; "steady" only those of the steady state, from its files alone (other
+    files may still be being written), into the list `drawn`; "rest" all but those, `drawn` put first
+    in the report (scripts/run_report.py draws the steady ones while the lfd stage runs)."""
+    steady_only = part == "steady"
     ap = argparse.ArgumentParser(prog=PROG, description="Plot sdeu results (PNG) into OUTPUT_DIR.")
     ap.add_argument("output_dir", metavar="OUTPUT_DIR")
     ap.add_argument("--title", default="", help="text put above every figure's own title")
@@ -784,14 +794,14 @@ def main(argv):
                 raise InputError("%s: top level should be an object" % path)
             steady_hdr["_file"] = name
         lfd_hdr, lfd = (None, [])
-        if os.path.exists(p_lfd):
+        if os.path.exists(p_lfd) and not steady_only:
             lfd_hdr, lfd = read_results(p_lfd)
         pseudo = []
         p_pseudo = os.path.join(outdir, "pseudo_time.json")
-        if os.path.exists(p_pseudo):
+        if os.path.exists(p_pseudo) and not steady_only:
             _, pseudo = read_results(p_pseudo)
         unsteady = []
-        for p in sorted(glob.glob(os.path.join(outdir, "unsteady*.json"))):
+        for p in [] if steady_only else sorted(glob.glob(os.path.join(outdir, "unsteady*.json"))):
             e = read_unsteady(p)
             # the solver writes unsteady.json (latest run) and unsteady_<mode>_k<k>.json: keep one of equal points
             if not any(u["mode"] == e["mode"] and u["k_red"] == e["k_red"] and u["CL"] == e["CL"]
@@ -807,7 +817,7 @@ def main(argv):
         steady_cp = read_steady_cp(p_cp) if os.path.exists(p_cp) else None
         hist, hist_src = steady_history(outdir, steady_hdr)
         files = []
-        for path in glob.glob(os.path.join(outdir, "lfd_cp_*.csv")):
+        for path in [] if steady_only else glob.glob(os.path.join(outdir, "lfd_cp_*.csv")):
             mt = CP_RE.match(os.path.basename(path))
             kval = None
             if mt:
@@ -826,10 +836,15 @@ def main(argv):
         fail("cannot read input: %s" % e, 2)
 
     matplotlib, plt = _import_matplotlib()
-    plt.rcParams.update({"font.size": 10, "axes.titlesize": 10, "legend.handlelength": 2.5})
+    plt.rcParams.update({"font.size": 10, "axes.titlesize": 10, "legend.handlelength": 2.5, "figure.dpi": DPI})
     P = Plotter(outdir, args.title, plt, matplotlib)
     cond = conditions(lfd_hdr, steady_hdr)
     jobs = []  # (estimated seconds, drawing function): drawn by run_jobs, in parallel
+    if steady_only:
+        if steady_cp is not None:
+            plot_cp_steady(P, steady_cp, cond, steady_hdr)
+        drawn.extend(P.written)
+        return 0
 
     # 1. loads per mode
     modes = []
@@ -845,7 +860,7 @@ def main(argv):
         if not has:
             P.skip("loads_%s.png" % mode_stem(m), "no results for mode %s" % m)
             continue
-        jobs.append((0.5, lambda m=m: plot_loads(P, m, lfd_hdr, lfd, pseudo, unsteady, refs, cond)))
+        jobs.append((0.3, lambda m=m: plot_loads(P, m, lfd_hdr, lfd, pseudo, unsteady, refs, cond)))
     for r in refs:
         if mode_stem(r["mode"]) not in [mode_stem(m) for m in modes]:
             print("note: reference '%s' is for mode %s, which has no results here" % (r["label"], r["mode"]))
@@ -855,8 +870,10 @@ def main(argv):
         print("note: no pseudo_time.json in %s" % outdir)
 
     # 2. steady cp
-    if steady_cp is not None:
-        jobs.append((0.2, lambda: plot_cp_steady(P, steady_cp, cond, steady_hdr)))
+    if part == "rest":
+        P.written = list(drawn)
+    elif steady_cp is not None:
+        jobs.append((0.1, lambda: plot_cp_steady(P, steady_cp, cond, steady_hdr)))
     else:
         P.skip("cp_steady.png", "no steady_cp.csv")
 
@@ -871,14 +888,18 @@ def main(argv):
     for stem, kval, ktxt, d in files:
         per_mode.setdefault(stem, []).append((stem, kval, ktxt, d))
     for stem, items in per_mode.items():
-        jobs.append((0.15 + 0.1 * len(items), lambda items=items: plot_cp_harmonics(P, items, known, cond, units)))
+        # in chunks of at most 4 files, each on its own reused figure, so that the workers get even shares
+        chunks = -(-len(items) // 4)
+        for c in range(chunks):
+            part = items[c::chunks]
+            jobs.append((0.04 + 0.065 * len(part), lambda part=part: plot_cp_harmonics(P, part, known, cond, units)))
         if len(items) > 1:
             ov = [(kval, d) for _, kval, _, d in items]
-            jobs.append((0.5, lambda stem=stem, ov=ov: plot_cp_overview(P, stem, ov, cond,
+            jobs.append((0.3, lambda stem=stem, ov=ov: plot_cp_overview(P, stem, ov, cond,
                                                                         units.get(stem, unit_of(stem)))))
 
     # 4. convergence
-    jobs.append((0.75, lambda: plot_convergence(P, hist, hist_src, steady_hdr, lfd, pseudo, cond)))
+    jobs.append((0.4, lambda: plot_convergence(P, hist, hist_src, steady_hdr, lfd, pseudo, cond)))
 
     # 5. a wing: planform c_p contours and the station c_p (scripts/plot_wing.py)
     if glob.glob(os.path.join(outdir, "steady_surface_cp.csv")) or glob.glob(os.path.join(outdir, "*_sections*.csv")):

@@ -14,7 +14,7 @@ namespace sdeu {
 
 struct AppContext {
   MPI_Comm comm = PETSC_COMM_WORLD;
-  std::string command;     // grid | steady | lfd | unsteady | summary | flutter
+  std::string command;     // grid | steady | lfd | unsteady | flutter
   std::string case_file;   // positional options file ("" if none)
   std::string case_name;   // basename of the case file, or "default"
   std::string output_dir;  // -output_dir, default out/<case_name>
@@ -28,7 +28,6 @@ PetscErrorCode app_grid(AppContext &ctx);
 PetscErrorCode app_steady(AppContext &ctx);
 PetscErrorCode app_lfd(AppContext &ctx);
 PetscErrorCode app_unsteady(AppContext &ctx);
-PetscErrorCode app_summary(AppContext &ctx);
 PetscErrorCode app_flutter(AppContext &ctx);
 
 // Every option given (case file or command line) must be one sdeu knows or a

@@ -14,6 +14,7 @@
 #include "cli/wing_sections.hpp"
 #include "io/cgns_fields.hpp"
 #include "cli/reference_json.hpp"
+#include "cli/run_report.hpp"
 #include "io/csv.hpp"
 #include "io/vtk.hpp"
 #include "solvers/lfd_solver.hpp"
@@ -133,6 +134,7 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOp
     r["true_residual"] = e.true_residual;
     r["guess_residual"] = e.guess_residual;
     r["preconditioner_built"] = e.preconditioner_built;
+    r["preconditioner_reuse_abandoned"] = e.reuse_abandoned;
     r["wall_seconds"] = e.wall_seconds;
     list.push(r);
   }
@@ -243,6 +245,9 @@ PetscErrorCode app_lfd(AppContext &ctx) {
   PetscCall(PetscLogStageGetId("FrequencyDomain", &stage));
   if (stage < 0) PetscCall(PetscLogStageRegister("FrequencyDomain", &stage));
   PetscCall(PetscLogStagePush(stage));
+  // a stage of `sdeu run`: the report starts now, beside the solves (run_report.hpp)
+  ReportProcess report;
+  if (ctx.caller == "run") PetscCall(report.start(ctx));
   PetscCall(make_case_grid(ctx, &grid));
   PetscCall(read_wing_stations(ctx.comm, grid.dim, &stations)); // before any solve: a bad station costs seconds
   PetscCall(read_flow_spec(&flow));
@@ -254,6 +259,7 @@ PetscErrorCode app_lfd(AppContext &ctx) {
   else PetscCall(run<3>(ctx, std::move(grid), flow, o, vtk_output, cgns_output, stations));
   PetscCall(PetscLogStagePop());
   PetscCall(check_options_used(ctx, "-lfd_", true));
+  if (ctx.caller == "run") PetscCall(report.finish(ctx));
   PetscFunctionReturn(0);
 }
 

@@ -36,7 +36,7 @@ unsigned command_bit(const std::string &command) {
   if (command == "steady") return kCmdSteady;
   if (command == "lfd") return kCmdLfd | kCmdSteady;
   if (command == "unsteady") return kCmdUnsteady | kCmdSteady;
-  if (command == "run" || command == "summary") return kCmdRun;
+  if (command == "run") return kCmdRun;
   if (command == "flutter") return kCmdFlutter | kCmdLfd | kCmdSteady;
   return 0;
 }

@@ -93,8 +93,11 @@ int main(int argc, char **argv) {
   if (cmd == "grid" || cmd == "steady" || cmd == "unsteady") return run_program(dir + "/sdeu-real", args);
   if (cmd == "lfd" || cmd == "flutter") return run_program(dir + "/sdeu-complex", args);
   if (cmd == "run") {
-    // run = steady (real) -> lfd (complex) -> figures; each stage its own
-    // process, told that it is a stage of run (it accepts run's options)
+    // run = steady (real) -> lfd (complex) -> summary and figures; the two
+    // solver stages their own processes, told that they are stages of run
+    // (they accept run's options); the lfd stage starts the report
+    // (scripts/run_report.py) as it begins and lets it finish when its
+    // results are written (cli/run_report.hpp)
     std::vector<std::string> stage(args);
     stage.push_back("-sdeu_caller");
     stage.push_back("run");
@@ -102,10 +105,7 @@ int main(int argc, char **argv) {
     int rc = run_program(dir + "/sdeu-real", stage);
     if (rc) return rc;
     stage[0] = "lfd";
-    rc = run_program(dir + "/sdeu-complex", stage);
-    if (rc) return rc;
-    stage[0] = "summary";
-    return run_program(dir + "/sdeu-real", stage);
+    return run_program(dir + "/sdeu-complex", stage);
   }
   std::fprintf(stderr, "sdeu: unknown command '%s' (commands: grid, steady, lfd, unsteady, run, flutter; see sdeu --help)\n",
                cmd.c_str());

@@ -102,7 +102,6 @@ int main(int argc, char **argv) {
 #else
     else if (ctx.command == "steady") ierr = sdeu::app_steady(ctx);
     else if (ctx.command == "unsteady") ierr = sdeu::app_unsteady(ctx);
-    else if (ctx.command == "summary") ierr = sdeu::app_summary(ctx);
 #endif
     else {
       std::fprintf(stderr, "sdeu: error: command '%s' is not served by %s\n", ctx.command.c_str(), argv[0]);

@@ -47,6 +47,7 @@ struct LfdEntry {
   int linear_iterations = 0;
   double true_residual = 0.0, guess_residual = 1.0, wall_seconds = 0.0;
   bool preconditioner_built = false;
+  bool reuse_abandoned = false; // a PC from another frequency was tried and given up (-lfd_reuse sweep)
 };
 
 struct LfdSummary {
