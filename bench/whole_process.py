@@ -23,6 +23,10 @@ Then where the time goes (--profile, on by default): OpenMPI's start-up of one p
 (sdeu-real with no work, with OpenMPI's defaults and with the singleton settings of
 src/cli/main.cpp), the PETSc events of the steady and lfd processes (-log_view: GridMake,
 the solver events, WriteOutput) and the report stage (scripts/run_report.py) alone.
+
+With `run` in --commands: its stages (steady process, lfd process, the report's tail). Unless
+--no-sweep: -lfd_reuse frequency against sweep on the three paper cases' 10-frequency sweeps,
+alternating runs (factorizations, reuses given up, Krylov iterations, lfd seconds).
 """
 import argparse
 import json
@@ -59,9 +63,11 @@ SINGLETON_ENV = {"OMPI_MCA_ess_singleton_isolated": "1", "OMPI_MCA_pml": "ob1",
 def timed(cmd, cwd, env=None):
     """(wall seconds, CPU seconds of the command's processes, completed process)."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t_start = time.time()
     t0 = time.perf_counter()
     p = subprocess.run(cmd, cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     wall = time.perf_counter() - t0
+    p.t_start = t_start
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     return wall, cpu, p
@@ -99,6 +105,13 @@ def measure(bindir, what, repeat, work, case=CASE):
             path = os.path.join(out, name + ".json")
             if os.path.exists(path):
                 r[name + "_solve"] = json.load(open(path))["wall_seconds"]
+        if what == "run":
+            # the stages from the times the files were written (same clock as t_start): the steady
+            # process ends after steady.json, the lfd process writes lfd.json last, then lets the
+            # report (started as it began) finish
+            t_s = os.stat(os.path.join(out, "steady.json")).st_mtime - p.t_start
+            t_l = os.stat(os.path.join(out, "lfd.json")).st_mtime - p.t_start
+            r.update(stage_steady=t_s, stage_lfd=t_l - t_s, stage_report=wall - t_l)
         r["loads"] = loads(out)
         rows.append(r)
     med = {k: statistics.median(r[k] for r in rows) for k in rows[0] if k != "loads"}
@@ -153,8 +166,41 @@ def profile(bindir, repeat, work):
     if os.path.isdir(rdir):
         py = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
         w = [timed([py, os.path.join(ROOT, "scripts", "run_report.py"), rdir], work)[:2] for _ in range(max(1, repeat // 2))]
-        rows.append(("run: report stage (scripts/run_report.py: summary + 20 figures)",
+        rows.append(("run: the report alone, no overlap (scripts/run_report.py OUTPUT_DIR: summary + 20 figures)",
                      statistics.median(x[0] for x in w), statistics.median(x[1] for x in w)))
+    return rows
+
+
+# the 10-frequency sweeps of bench/run_bench.py (both modes)
+SWEEPS = {"naca0012_m05": [0.4 * (i + 1) for i in range(10)],
+          "naca64a010_m0796": [0.05, 0.1, 0.15, 0.202, 0.25, 0.3, 0.404, 0.45, 0.5, 0.606],
+          "parabolic_m14": [0.2 * (i + 1) for i in range(10)]}
+
+
+def sweep_rule(bindir, repeat, work):
+    """-lfd_reuse frequency against sweep on each case's 10-frequency sweep, alternating (F S F S ...)
+    so that both see the same load: [(case, policy, builds, given up, Krylov its, median lfd s, walls)]."""
+    sdeu = os.path.join(bindir, "sdeu")
+    rows = []
+    for case, ks in SWEEPS.items():
+        out = os.path.join(work, "sweep_" + case)
+        cmd = [sdeu, "lfd", os.path.join(ROOT, "cases", case + ".opts"), "-lfd_k_red", ",".join("%g" % k for k in ks),
+               "-quiet", "-lfd_write_vtk", "0", "-lfd_write_cgns", "0", "-output_dir", out]
+        if timed(cmd, work)[2].returncode:  # the steady state first (not timed)
+            sys.exit("whole_process.py: %s failed" % " ".join(cmd))
+        got = {"frequency": [], "sweep": []}
+        for _ in range(repeat):
+            for pol in got:
+                p = timed(cmd + ["-lfd_reuse", pol], work)[2]
+                if p.returncode:
+                    sys.exit("whole_process.py: %s -lfd_reuse %s failed:\n%s" % (" ".join(cmd), pol, p.stdout[-2000:]))
+                got[pol].append(json.load(open(os.path.join(out, "lfd.json"))))
+        for pol, runs in got.items():
+            r = runs[0]["results"]
+            rows.append((case, pol, sum(1 for e in r if e["preconditioner_built"]),
+                         sum(1 for e in r if e.get("preconditioner_reuse_abandoned")),
+                         sum(e["linear_iterations"] for e in r), statistics.median(j["wall_seconds"] for j in runs),
+                         [j["wall_seconds"] for j in runs]))
     return rows
 
 
@@ -170,6 +216,7 @@ def main():
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--commands", default="steady,lfd,run")
     ap.add_argument("--no-profile", action="store_true")
+    ap.add_argument("--no-sweep", action="store_true", help="skip the -lfd_reuse frequency/sweep comparison")
     ap.add_argument("--out", default=os.path.join(ROOT, "bench", "results", "whole_process.md"))
     a = ap.parse_args()
     work = tempfile.mkdtemp(prefix="sdeu_whole_")
@@ -196,6 +243,16 @@ def main():
                 " ".join(os.path.relpath(x, ROOT) if x.startswith(ROOT) else x for x in COMMANDS[w]), label,
                 fmt(m["wall"]), fmt(m["cpu"]), fmt(m.get("steady_solve")), fmt(m.get("lfd_solve")),
                 PEER[w] / m["wall"], PEER_NOTE[w], ", ".join("%.2f" % x for x in m["runs"])))
+    if "run" in what:
+        lines += ["", "The stages of `sdeu run` (after; medians; from the times steady.json and lfd.json were written):"
+                  " steady process, lfd process up to lfd.json, then the rest of the report (started by the lfd"
+                  " stage as it began, src/cli/run_report.hpp) and the exits:", "",
+                  "| version | steady stage s | lfd stage s | report after lfd.json s | whole s |", "|---|---|---|---|---|"]
+        for label in ("before", "after"):
+            m = res.get(label, {}).get("run")
+            if m and "stage_steady" in m:
+                lines.append("| %s | %s | %s | %s | %s |" % (label, fmt(m["stage_steady"]), fmt(m["stage_lfd"]),
+                                                            fmt(m["stage_report"]), fmt(m["wall"])))
     if "before" in res and "after" in res:
         # the loads at a tight frequency-domain tolerance: at the case files' 1e-5 two runs whose steady
         # states differ in the last bits (another CFL path to the round-off floor) differ by up to that
@@ -220,6 +277,17 @@ def main():
             worst = max([worst] + [abs(A[k] - B[k]) for k in A])
         lines += ["", "Largest difference of the loads of the timed runs above (the case file's `-lfd_rtol`, 1e-5):"
                   " %.2e, within what that tolerance allows (|CL~| ≈ 6 here)." % worst]
+    if not a.no_sweep:
+        lines += ["", "## The sweep reuse rule (issue 14, item 5)", "",
+                  "`sdeu lfd CASE -lfd_k_red <10 frequencies of bench/run_bench.py> -lfd_reuse frequency|sweep -quiet"
+                  " -lfd_write_vtk 0 -lfd_write_cgns 0` (both modes; the case file's solver otherwise), %d runs of"
+                  " each, alternating; its = Krylov iterations summed over the 20 solves (stacked modes count per"
+                  " mode); lfd s = lfd.json wall_seconds (Jacobian, sources, preconditioners, solves), median:"
+                  % a.repeat, "", "| case | -lfd_reuse | factorizations | reuses given up | its | lfd s | lfd s of the runs |",
+                  "|---|---|---|---|---|---|---|"]
+        for case, pol, built, gave_up, its, med, walls in sweep_rule(os.path.abspath(a.bin), a.repeat, work):
+            lines.append("| %s | %s | %d | %d | %d | %.3f | %s |" % (case, pol, built, gave_up, its, med,
+                                                                     ", ".join("%.3f" % w for w in walls)))
     if not a.no_profile:
         lines += ["", "## Where the time goes (after)", "", "| what | wall s | CPU s |", "|---|---|---|"]
         for name, wall, cpu in profile(os.path.abspath(a.bin), a.repeat, work):

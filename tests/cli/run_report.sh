@@ -27,5 +27,14 @@ for f in cp_pitch_k1 loads_pitch loads_plunge cp_steady convergence; do
   if same r/$f.png fresh/$f.png; then echo "ok   $f.png: the same image"; else
     echo "FAIL $f.png differs between the run and one worker on a fresh figure"; failures=$((failures + 1)); fi
 done
+# the lfd stage starts the report (run_report.py --wait) as it begins: it draws
+# the steady figures, then waits for "go"; the end of its input without "go"
+# (the lfd stage failed) ends it with nothing more drawn
+mkdir early && cp r/steady.json r/steady_cp.csv r/steady_history.csv r/lfd.json early/
+expect_ok "--wait, the input ends without go: exit 0" sh -c "python3 '$SRC/scripts/run_report.py' early --wait < /dev/null"
+check "--wait without go: only the steady figure, no summary" \
+  "sorted(__import__('glob').glob('early/*.png')) == ['early/cp_steady.png'] and not __import__('os').path.exists('early/summary.txt')"
+expect_fail "run: the lfd stage fails, the report with it" "lfd_rtol" "$SDEU" run $SMALL -lfd_k_red 0.5 -lfd_rtol -1 -output_dir bad
+check "run failed in the lfd stage: no summary written" "not __import__('os').path.exists('bad/summary.txt')"
 expect_fail "a bad SDEU_PLOT_JOBS is refused" "SDEU_PLOT_JOBS" env SDEU_PLOT_JOBS=two python3 "$SRC/scripts/plot_results.py" fresh
 finish
