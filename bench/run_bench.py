@@ -194,8 +194,9 @@ def section_lfd(r, md, raw):
     md.append("One frequency = both modes (pitch, plunge) at one k_red; the sweep = 10 frequencies x 2 modes, "
               "the Krylov method and preconditioner of the case file (flexible BiCGStab + sdeu's block ILU(2) of the "
               "compact exact Jacobian in RCM order on the C-grids; FGMRES + its ILU(1) of the exact Jacobian in RCM "
-              "order on the H-grid; bfloat16 factors applied in float arithmetic), the preconditioner renewed at each "
-              "frequency on the C-grids and reused across the sweep on the H-grid (the case files' -lfd_reuse), "
+              "order on the H-grid; bfloat16 factors applied in float arithmetic), -lfd_reuse sweep (the default: "
+              "on the C-grids it gives reuse up after a probe and renews the preconditioner at each frequency, on the "
+              "H-grid it keeps one across the sweep while that pays), "
               "each solve started from the best combination of the earlier solutions, the operator "
               "J + i omega V applied with J in real arithmetic, to the default "
               "relative residual 1e-5 (loads to about 1e-5). Ratios to the steady solve "
@@ -298,7 +299,7 @@ def section_lfd(r, md, raw):
     md.append("\n'1 frequency' is the whole `sdeu lfd` run at one k_red (wall_seconds of lfd.json: Jacobian, motion "
               "sources, preconditioner, both solves, loads); 'each further freq' is (sweep - 1 frequency) / 9, the "
               "marginal cost of a frequency once the Jacobian and motion sources exist.\n")
-    md.append("\n### Krylov iterations against k_red (pitch; the case file's solver and reuse policy: flexible BiCGStab and a fresh preconditioner per frequency on the C-grids, FGMRES and sweep reuse on the H-grid)\n")
+    md.append("\n### Krylov iterations against k_red (pitch; the case file's solver and reuse policy: flexible BiCGStab on the C-grids, FGMRES on the H-grid, -lfd_reuse sweep on all)\n")
     md.append(table(["case", "k_red", "Krylov its", "seconds", "new preconditioner"], its_rows))
     def subsection(title, header, rows, text=None):
         md.append("\n### %s; best of %d runs)\n" % (title, REPEATS))

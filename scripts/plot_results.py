@@ -294,7 +294,8 @@ class Plotter:
             with os.fdopen(fd, "wb") as f:
                 # dpi: the figure's own (DPI), so the renderer of tight_layout's text measurements is
                 # the one that draws (matplotlib caches text metrics per renderer); zlib's run-length
-                # strategy: lossless like the default, a quarter less encoding time, files ~15 % larger
+                # strategy: lossless like the default, less time encoding (most of a figure is one
+                # colour) for slightly larger files
                 fig.savefig(f, format="png", dpi=DPI, pil_kwargs={"compress_type": PNG_Z_RLE})
             os.replace(tmp, path)
         except BaseException:
