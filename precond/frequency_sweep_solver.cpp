@@ -109,16 +109,19 @@ PetscErrorCode block_ordering(const BlockCsr &P, const char *type, std::vector<i
 } // namespace
 
 namespace {
-// the context of the sweep's convergence test: PETSc's default test (its
-// own context) and the solver that watches the reused PCs
+// the context of the sweep's convergence test: the KSP's own test (PETSc's
+// default, or one chosen by -lfd_ksp_convergence_test), wrapped, and the
+// solver that watches the reused PCs
 struct SweepConvergence {
   FrequencySweepSolver *solver;
-  void *default_ctx;
+  PetscErrorCode (*test)(KSP, PetscInt, PetscReal, KSPConvergedReason *, void *);
+  void *ctx;
+  PetscErrorCode (*destroy)(void *);
 };
 PetscErrorCode destroy_sweep_convergence(void *ctx) {
   auto *c = static_cast<SweepConvergence *>(ctx);
   PetscFunctionBeginUser;
-  PetscCall(KSPConvergedDefaultDestroy(c->default_ctx));
+  if (c->destroy) PetscCall(c->destroy(c->ctx));
   delete c;
   PetscFunctionReturn(0);
 }
@@ -127,18 +130,18 @@ PetscErrorCode destroy_sweep_convergence(void *ctx) {
 PetscErrorCode sweep_converged(KSP ksp, PetscInt it, PetscReal rnorm, KSPConvergedReason *reason, void *ctx) {
   auto *c = static_cast<SweepConvergence *>(ctx);
   PetscFunctionBeginUser;
-  PetscCall(KSPConvergedDefault(ksp, it, rnorm, reason, c->default_ctx));
+  PetscCall(c->test(ksp, it, rnorm, reason, c->ctx));
   PetscCall(c->solver->convergence_step(it, rnorm, reason));
   PetscFunctionReturn(0);
 }
 
-// PETSc's default test plus the watch on reused PCs; after KSPSetFromOptions
-// (a -lfd_ksp_convergence_test ... from the options is then replaced)
+// The KSP's convergence test plus the watch on reused PCs; after
+// KSPSetFromOptions, so that it wraps the test the options chose
 PetscErrorCode FrequencySweepSolver::watch_convergence(KSP ksp) {
-  void *dctx;
+  auto *c = new SweepConvergence{this, nullptr, nullptr, nullptr};
   PetscFunctionBeginUser;
-  PetscCall(KSPConvergedDefaultCreate(&dctx));
-  PetscCall(KSPSetConvergenceTest(ksp, sweep_converged, new SweepConvergence{this, dctx}, destroy_sweep_convergence));
+  PetscCall(KSPGetAndClearConvergenceTest(ksp, &c->test, &c->ctx, &c->destroy));
+  PetscCall(KSPSetConvergenceTest(ksp, sweep_converged, c, destroy_sweep_convergence));
   PetscFunctionReturn(0);
 }
 
