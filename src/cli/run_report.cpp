@@ -65,7 +65,7 @@ PetscErrorCode ReportProcess::finish(const AppContext &ctx) {
   fd_ = -1;
   const int rc = wait_child();
   PetscCheck(rc == 0, ctx.comm, PETSC_ERR_LIB, "run_report.py failed (exit %d%s) on %s", rc,
-             told ? "" : ", before the lfd results were written", ctx.output_dir.c_str());
+             told ? "" : "; it ended before it was told that the lfd results were written", ctx.output_dir.c_str());
   PetscFunctionReturn(0);
 }
 
