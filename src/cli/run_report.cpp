@@ -29,7 +29,11 @@ int ReportProcess::wait_child() {
 
 PetscErrorCode ReportProcess::start(const AppContext &ctx) {
   int p[2];
+  PetscMPIInt rank;
   PetscFunctionBeginUser;
+  // one report for the case, from the first rank (a stage run on several ranks)
+  PetscCallMPI(MPI_Comm_rank(ctx.comm, &rank));
+  if (rank != 0) PetscFunctionReturn(0);
   PetscCheck(::pipe(p) == 0, ctx.comm, PETSC_ERR_SYS, "cannot make a pipe for run_report.py: %s", std::strerror(errno));
   // SDEU_PYTHON: chosen when configured (CMakeLists.txt), an interpreter with matplotlib
   const std::string script = std::string(SDEU_SCRIPTS_DIR) + "/run_report.py";
@@ -52,18 +56,26 @@ PetscErrorCode ReportProcess::start(const AppContext &ctx) {
 }
 
 PetscErrorCode ReportProcess::finish(const AppContext &ctx) {
+  PetscMPIInt rank;
+  int rc = 0, told = 1; // (on the first rank; sent to all, so that all fail together)
   PetscFunctionBeginUser;
-  PetscCheck(pid_ > 0, ctx.comm, PETSC_ERR_ORDER, "the report process was not started");
-  // what this process printed comes before the summary
-  std::fflush(stdout);
-  std::fflush(stderr);
-  // a script that died early: its status says why (and no SIGPIPE here)
-  void (*old)(int) = std::signal(SIGPIPE, SIG_IGN);
-  const bool told = ::write(fd_, "go\n", 3) == 3;
-  std::signal(SIGPIPE, old);
-  ::close(fd_);
-  fd_ = -1;
-  const int rc = wait_child();
+  PetscCallMPI(MPI_Comm_rank(ctx.comm, &rank));
+  if (rank == 0 && pid_ <= 0) rc = -1, told = 0; // not started (a caller's error): fails below on all ranks
+  if (rank == 0 && pid_ > 0) {
+    // what this process printed comes before the summary
+    std::fflush(stdout);
+    std::fflush(stderr);
+    // a script that died early: its status says why (and no SIGPIPE here)
+    void (*old)(int) = std::signal(SIGPIPE, SIG_IGN);
+    told = ::write(fd_, "go\n", 3) == 3;
+    std::signal(SIGPIPE, old);
+    ::close(fd_);
+    fd_ = -1;
+    rc = wait_child();
+  }
+  int status[2] = {rc, told};
+  PetscCallMPI(MPI_Bcast(status, 2, MPI_INT, 0, ctx.comm));
+  rc = status[0], told = status[1];
   PetscCheck(rc == 0, ctx.comm, PETSC_ERR_LIB, "run_report.py failed (exit %d%s) on %s", rc,
              told ? "" : "; it ended before it was told that the lfd results were written", ctx.output_dir.c_str());
   PetscFunctionReturn(0);

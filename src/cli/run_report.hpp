@@ -23,9 +23,10 @@ public:
   // reads the end of its input, exits without drawing; waited for here
   ~ReportProcess();
   // run_report.py OUTPUT_DIR --wait, its standard input a pipe from here
+  // (on the first rank of ctx.comm only)
   PetscErrorCode start(const AppContext &ctx);
   // the lfd results are written: "go" to the script, then its exit status
-  // (an error naming it when not 0)
+  // (an error naming it when not 0, on every rank; collective)
   PetscErrorCode finish(const AppContext &ctx);
 
 private:
