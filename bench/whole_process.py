@@ -135,7 +135,7 @@ def log_events(text):
     return ev, total
 
 
-def profile(bindir, repeat, work):
+def profile(bindir, repeat, work, baseline_scripts=None):
     rows = []
     real = os.path.join(bindir, "sdeu-real")
     for label, env in (("OpenMPI defaults", {}), ("singleton settings (src/cli/main.cpp)", SINGLETON_ENV)):
@@ -164,10 +164,16 @@ def profile(bindir, repeat, work):
             rows.append(("  lfd: " + k, ev[k], None))
     rdir = os.path.join(work, "run_0")
     if os.path.isdir(rdir):
+        # this tree's scripts and, with a baseline, the baseline's, alternating on the same files
         py = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
-        w = [timed([py, os.path.join(ROOT, "scripts", "run_report.py"), rdir], work)[:2] for _ in range(max(1, repeat // 2))]
-        rows.append(("run: the report alone, no overlap (scripts/run_report.py OUTPUT_DIR: summary + 20 figures)",
-                     statistics.median(x[0] for x in w), statistics.median(x[1] for x in w)))
+        trees = [("", os.path.join(ROOT, "scripts"))] + ([("baseline's ", baseline_scripts)] if baseline_scripts else [])
+        w = {t: [] for t, _ in trees}
+        for _ in range(repeat):
+            for t, tree in trees:
+                w[t].append(timed([py, os.path.join(tree, "run_report.py"), rdir], work)[:2])
+        for t, tree in reversed(trees):
+            rows.append(("run: the report alone, no overlap (%sscripts/run_report.py OUTPUT_DIR: summary + 20 figures)"
+                         % t, statistics.median(x[0] for x in w[t]), statistics.median(x[1] for x in w[t])))
     return rows
 
 
@@ -290,7 +296,11 @@ def main():
                                                                      ", ".join("%.3f" % w for w in walls)))
     if not a.no_profile:
         lines += ["", "## Where the time goes (after)", "", "| what | wall s | CPU s |", "|---|---|---|"]
-        for name, wall, cpu in profile(os.path.abspath(a.bin), a.repeat, work):
+        base_scripts = None
+        if a.baseline_bin:  # the scripts of the baseline's tree (its build directory's parent)
+            base_scripts = os.path.join(os.path.dirname(os.path.abspath(a.baseline_bin)), "scripts")
+            base_scripts = base_scripts if os.path.exists(os.path.join(base_scripts, "run_report.py")) else None
+        for name, wall, cpu in profile(os.path.abspath(a.bin), a.repeat, work, base_scripts):
             lines.append("| %s | %s | %s |" % (name, fmt(wall, 3), fmt(cpu, 3)))
     shutil.rmtree(work, ignore_errors=True)
     text = "\n".join(lines) + "\n"
