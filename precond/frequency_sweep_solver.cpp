@@ -373,11 +373,10 @@ PetscErrorCode FrequencySweepSolver::set_shift(double rho, double omega, int fre
       seconds_per_it_ > 0.0 && double(last_excess_) * frequencies_left > seconds_setup_ / seconds_per_it_)
     stale_ = true;
   // memory: a PC was given up at twice this distance from its shift or
-  // closer. Half, because the steps of a sweep are alike but not equal (the
-  // 64A010's k_red 0.05, 0.1, 0.15, 0.202, 0.25: a failure at a step of 0.05
-  // says nothing certain about one of 0.048, and each new probe costs
-  // iterations), and the extra iterations of a reused PC grow with the
-  // distance: at half of it they would have to have been twice the set-up.
+  // closer. Half, not the distance itself: the steps of a sweep are alike but
+  // not equal (the 64A010's k_red 0.05, 0.1, 0.15, 0.202, 0.25), a reuse that
+  // did not pay at a step of 0.05 will hardly pay at one of 0.048, and every
+  // probe costs iterations.
   if (opt_.policy == ReusePolicy::Sweep && !stale_ && pc_distance() >= 0.5 * reuse_fail_distance_) stale_ = true;
   PetscFunctionReturn(0);
 }
