@@ -108,6 +108,64 @@ PetscErrorCode block_ordering(const BlockCsr &P, const char *type, std::vector<i
 }
 } // namespace
 
+namespace {
+// the context of the sweep's convergence test: the KSP's own test (PETSc's
+// default, or one chosen by -lfd_ksp_convergence_test), wrapped, and the
+// solver that watches the reused PCs
+struct SweepConvergence {
+  FrequencySweepSolver *solver;
+  PetscErrorCode (*test)(KSP, PetscInt, PetscReal, KSPConvergedReason *, void *);
+  void *ctx;
+  PetscErrorCode (*destroy)(void *);
+};
+PetscErrorCode destroy_sweep_convergence(void *ctx) {
+  auto *c = static_cast<SweepConvergence *>(ctx);
+  PetscFunctionBeginUser;
+  if (c->destroy) PetscCall(c->destroy(c->ctx));
+  delete c;
+  PetscFunctionReturn(0);
+}
+} // namespace
+
+PetscErrorCode sweep_converged(KSP ksp, PetscInt it, PetscReal rnorm, KSPConvergedReason *reason, void *ctx) {
+  auto *c = static_cast<SweepConvergence *>(ctx);
+  PetscFunctionBeginUser;
+  PetscCall(c->test(ksp, it, rnorm, reason, c->ctx));
+  PetscCall(c->solver->convergence_step(it, rnorm, reason));
+  PetscFunctionReturn(0);
+}
+
+// The KSP's convergence test plus the watch on reused PCs; after
+// KSPSetFromOptions, so that it wraps the test the options chose
+PetscErrorCode FrequencySweepSolver::watch_convergence(KSP ksp) {
+  auto *c = new SweepConvergence{this, nullptr, nullptr, nullptr};
+  PetscFunctionBeginUser;
+  PetscCall(KSPGetAndClearConvergenceTest(ksp, &c->test, &c->ctx, &c->destroy));
+  PetscCall(KSPSetConvergenceTest(ksp, sweep_converged, c, destroy_sweep_convergence));
+  PetscFunctionReturn(0);
+}
+
+// Records the residual history of the solve; gives up a reused PC that has
+// fallen behind the break-even pace (see the header).
+PetscErrorCode FrequencySweepSolver::convergence_step(PetscInt it, PetscReal rnorm, KSPConvergedReason *reason) {
+  PetscFunctionBeginUser;
+  if (it == 0) probe_r0_ = rnorm, probe_best_ = rnorm, history_.clear();
+  probe_best_ = std::min<double>(probe_best_, rnorm);
+  history_.push_back(probe_r0_ > 0.0 ? probe_best_ / probe_r0_ : 0.0);
+  constexpr PetscInt kFirstCheck = 4; // BiCGStab's residual is erratic over the first iterations
+  if (!probing_ || *reason != KSP_CONVERGED_ITERATING || it < kFirstCheck || fresh_history_.size() < 2 ||
+      probe_limit_ <= 0)
+    PetscFunctionReturn(0);
+  const double fresh_its = double(fresh_history_.size() - 1);
+  const std::size_t j = std::size_t(double(it) * fresh_its / double(probe_limit_));
+  if (j < fresh_history_.size() && history_.back() > fresh_history_[j]) {
+    *reason = KSP_DIVERGED_ITS; // iterate() rebuilds the PC and goes on
+  }
+  PetscFunctionReturn(0);
+}
+
+double FrequencySweepSolver::pc_distance() const { return std::hypot(omega_ - pc_omega_, rho_ - pc_rho_); }
+
 // sdeu's block ILU as the KSP's preconditioner (a PCSHELL on this solver)
 PetscErrorCode FrequencySweepSolver::use_block_ilu(KSP ksp) {
   PC pc;
@@ -257,6 +315,7 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
   }
   PetscCall(KSPSetOperators(ksp_, op_.shifted(), pc_matrix()));
   PetscCall(KSPSetFromOptions(ksp_));
+  if (!pseudo_time) PetscCall(watch_convergence(ksp_));
   if (pseudo_time) { // the paper's method is the Richardson iteration; a case file's Krylov choice does not apply
     PetscBool richardson;
     PetscCall(PetscObjectTypeCompare((PetscObject)ksp_, KSPRICHARDSON, &richardson));
@@ -327,6 +386,12 @@ PetscErrorCode FrequencySweepSolver::set_shift(double rho, double omega, int fre
   if (opt_.policy == ReusePolicy::Sweep && !stale_ && opt_.rebuild_iterations == 0 && frequencies_left > 0 &&
       seconds_per_it_ > 0.0 && double(last_excess_) * frequencies_left > seconds_setup_ / seconds_per_it_)
     stale_ = true;
+  // memory: a PC was given up at twice this distance from its shift or
+  // closer. Half, not the distance itself: the steps of a sweep are alike but
+  // not equal (the 64A010's k_red 0.05, 0.1, 0.15, 0.202, 0.25), a reuse that
+  // did not pay at a step of 0.05 will hardly pay at one of 0.048, and every
+  // probe costs iterations.
+  if (opt_.policy == ReusePolicy::Sweep && !stale_ && pc_distance() >= 0.5 * reuse_fail_distance_) stale_ = true;
   PetscFunctionReturn(0);
 }
 
@@ -379,6 +444,7 @@ PetscErrorCode FrequencySweepSolver::create_stacked(int m) {
   PetscCall(use_block_ilu(stacked_ksp_));
   PetscCall(KSPSetOperators(stacked_ksp_, stacked_op_, stacked_op_));
   PetscCall(KSPSetFromOptions(stacked_ksp_));
+  PetscCall(watch_convergence(stacked_ksp_));
   // each mode's right-hand side is scaled to norm 1, so ‖R‖ ≤ (rtol/√m)·‖B‖
   // = rtol bounds every mode's ‖r‖/‖b‖ by rtol
   PetscCall(KSPGetTolerances(stacked_ksp_, &rtol, &abstol, &dtol, nullptr));
@@ -487,10 +553,14 @@ PetscErrorCode FrequencySweepSolver::iterate(KSP ksp, Mat A, Mat P, Vec b, Vec x
     const bool reused = pc_omega_ != omega_ || pc_rho_ != rho_;
     PetscCall(KSPSetTolerances(ksp, rtol, abstol, dtol, reused ? reuse_limit() : max_its_));
     PetscCall(KSPSetInitialGuessNonzero(ksp, nonzero ? PETSC_TRUE : PETSC_FALSE));
+    // the early give-up only against the break-even count (not a user's -lfd_reuse_max_its)
+    probing_ = reused && opt_.rebuild_iterations == 0;
+    probe_limit_ = reuse_limit();
     double t0 = MPI_Wtime();
     PetscCall(PetscLogEventBegin(ev_solve_, 0, 0, 0, 0));
     PetscCall(KSPSolve(ksp, b, x));
     PetscCall(PetscLogEventEnd(ev_solve_, 0, 0, 0, 0));
+    probing_ = false;
     double t_ksp = MPI_Wtime() - t0;
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &t_ksp, 1, MPI_DOUBLE, MPI_MAX, comm_)); // as seconds_setup_
     s->seconds_ksp += t_ksp;
@@ -501,7 +571,10 @@ PetscErrorCode FrequencySweepSolver::iterate(KSP ksp, Mat A, Mat P, Vec b, Vec x
     s->iterations += int(its);
     PetscCall(true_residual(&s->true_residual));
     const bool ok = reason > 0 && s->true_residual <= 10.0 * opt_.rtol;
-    if (ok && !reused && attempt == 0 && its > 0) fresh_its_ = int(its), seconds_per_it_ = t_ksp / double(its);
+    if (ok && !reused && attempt == 0 && its > 0) {
+      fresh_its_ = int(its), seconds_per_it_ = t_ksp / double(its);
+      fresh_history_ = history_;
+    }
     if (ok) break;
     // a reused preconditioner that was not good enough: rebuild it at this
     // frequency and go on from the current iterate
@@ -521,6 +594,9 @@ PetscErrorCode FrequencySweepSolver::iterate(KSP ksp, Mat A, Mat P, Vec b, Vec x
                     "method (-lfd_ksp_type fgmres or fbcgs) or -lfd_ilu_precision double"
                   : "");
     }
+    // remembered: reuse stops paying this far from the PC's shift
+    reuse_fail_distance_ = std::min(reuse_fail_distance_, pc_distance());
+    s->reuse_abandoned = true;
     stale_ = true;
     nonzero = true;
   }

@@ -77,11 +77,10 @@ int main(int argc, char **argv) {
   ctx.case_name = ctx.case_file.empty() ? "default" : base_name(ctx.case_file);
   ctx.output_dir = "out/" + ctx.case_name;
   // Distributed over MPI ranks: the sub-commands of this list
-  // (parallel/distributed_problem.hpp; summary is run's report stage, which
-  // rank 0 runs). The others are not distributed yet (every process would
+  // (parallel/distributed_problem.hpp). The others are not distributed yet (every process would
   // assemble the whole grid into rows it does not own): refuse a parallel
   // run of them instead of computing a wrong answer.
-  const std::vector<std::string> distributed = {"steady", "lfd", "unsteady", "summary"};
+  const std::vector<std::string> distributed = {"steady", "lfd", "unsteady"};
   PetscMPIInt size = 1;
   MPI_Comm_size(ctx.comm, &size);
   if (size > 1 && std::find(distributed.begin(), distributed.end(), ctx.command) == distributed.end()) {
@@ -108,7 +107,6 @@ int main(int argc, char **argv) {
 #else
     else if (ctx.command == "steady") ierr = sdeu::app_steady(ctx);
     else if (ctx.command == "unsteady") ierr = sdeu::app_unsteady(ctx);
-    else if (ctx.command == "summary") ierr = sdeu::app_summary(ctx);
 #endif
     else {
       std::fprintf(stderr, "sdeu: error: command '%s' is not served by %s\n", ctx.command.c_str(), argv[0]);
