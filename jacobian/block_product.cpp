@@ -3,6 +3,7 @@
 #include "simd/simd.hpp"
 
 #include <algorithm>
+#include <cstring>
 
 namespace sdeu {
 
@@ -12,7 +13,8 @@ using simd::v4d;
 
 // y_b = Σ_c J_bc x_c + (ρ + iσ) V_b x_b for every block row b and each of
 // the m stacked vectors (`stride` doubles apart); x, y interleaved (re, im)
-void mult_blocks(int nv, std::size_t nb, const int *row, const int *col, const double *val, const double *vol,
+template <class T>
+void mult_blocks(int nv, std::size_t nb, const int *row, const int *col, const T *val, const double *vol,
                  double sigma, double rho, const double *x, double *y, int m, std::size_t stride) {
   double yr[8], yi[8];
   for (std::size_t b = 0; b < nb; ++b)
@@ -20,12 +22,12 @@ void mult_blocks(int nv, std::size_t nb, const int *row, const int *col, const d
       const double *xr_ = x + r * stride;
       for (int q = 0; q < nv; ++q) yr[q] = yi[q] = 0.0;
       for (int k = row[b]; k < row[b + 1]; ++k) {
-        const double *a = val + std::size_t(k) * nv * nv;
+        const T *a = val + std::size_t(k) * nv * nv;
         const double *xc = xr_ + 2 * std::size_t(col[k]) * nv;
         for (int q = 0; q < nv; ++q)
           for (int n = 0; n < nv; ++n) {
-            yr[q] += a[n * nv + q] * xc[2 * n];
-            yi[q] += a[n * nv + q] * xc[2 * n + 1];
+            yr[q] += double(a[n * nv + q]) * xc[2 * n];
+            yi[q] += double(a[n * nv + q]) * xc[2 * n + 1];
           }
       }
       const double w = sigma * vol[b], wr = rho * vol[b];
@@ -38,13 +40,21 @@ void mult_blocks(int nv, std::size_t nb, const int *row, const int *col, const d
     }
 }
 
+// four values of a block column as doubles (float storage: widened)
+SDEU_INLINE v4d load4(const double *p) { return simd::load4(p); }
+SDEU_INLINE v4d load4(const float *p) {
+  simd::v4f f;
+  std::memcpy(&f, p, sizeof f);
+  return __builtin_convertvector(f, v4d);
+}
+
 // Four-wide vectors over the rows of a block: the blocks are column-major,
 // so rows 0–3 of column n times the scalar x_n (re, im broadcast) are one
 // vector product each; a 5×5 block's row 4 (every fifth value) is scalar.
 // Per block row the real and imaginary sums are interleaved into y once. NR
 // stacked vectors at a time: each block is loaded once for all of them.
-template <int NV, int NR>
-SDEU_INLINE void mult_rows(std::size_t nb, const int *row, const int *col, const double *val, const double *vol,
+template <int NV, int NR, class T>
+SDEU_INLINE void mult_rows(std::size_t nb, const int *row, const int *col, const T *val, const double *vol,
                            double sigma, double rho, const double *x, double *y, std::size_t stride) {
   static_assert(NV == 4 || NV == 5, "vector kernels for 4×4 and 5×5 blocks");
   for (std::size_t b = 0; b < nb; ++b) {
@@ -53,10 +63,10 @@ SDEU_INLINE void mult_rows(std::size_t nb, const int *row, const int *col, const
 #pragma GCC unroll 4
     for (int r = 0; r < NR; ++r) yr[r] = v4d{0.0, 0.0, 0.0, 0.0}, yi[r] = yr[r], yr4[r] = yi4[r] = 0.0;
     for (int k = row[b]; k < row[b + 1]; ++k) {
-      const double *a = val + std::size_t(k) * NV * NV;
+      const T *a = val + std::size_t(k) * NV * NV;
       v4d an[NV];
 #pragma GCC unroll 5
-      for (int n = 0; n < NV; ++n) an[n] = simd::load4(a + NV * n);
+      for (int n = 0; n < NV; ++n) an[n] = load4(a + NV * n);
 #pragma GCC unroll 4
       for (int r = 0; r < NR; ++r) {
         const double *xc = x + r * stride + 2 * NV * std::size_t(col[k]);
@@ -64,7 +74,10 @@ SDEU_INLINE void mult_rows(std::size_t nb, const int *row, const int *col, const
         for (int n = 0; n < NV; ++n) {
           yr[r] += an[n] * xc[2 * n];
           yi[r] += an[n] * xc[2 * n + 1];
-          if constexpr (NV == 5) yr4[r] += a[5 * n + 4] * xc[2 * n], yi4[r] += a[5 * n + 4] * xc[2 * n + 1];
+          if constexpr (NV == 5) {
+            const double a4 = double(a[5 * n + 4]);
+            yr4[r] += a4 * xc[2 * n], yi4[r] += a4 * xc[2 * n + 1];
+          }
         }
       }
     }
@@ -83,34 +96,46 @@ SDEU_INLINE void mult_rows(std::size_t nb, const int *row, const int *col, const
 }
 
 // Compiled for x86-64-v3 (AVX2, FMA) and the baseline; the loader picks.
-template <int NV>
-SDEU_MULTIVERSION void mult_blocks_simd(std::size_t nb, const int *row, const int *col, const double *val,
+template <int NV, class T>
+SDEU_MULTIVERSION void mult_blocks_simd(std::size_t nb, const int *row, const int *col, const T *val,
                                         const double *vol, double sigma, double rho, const double *x, double *y, int nrhs,
                                         std::size_t stride) {
   for (int r = 0; r < nrhs;) { // up to four stacked vectors per pass over J
     const double *xs = x + r * stride;
     double *ys = y + r * stride;
     switch (std::min(nrhs - r, 4)) {
-    case 4: mult_rows<NV, 4>(nb, row, col, val, vol, sigma, rho, xs, ys, stride), r += 4; break;
-    case 3: mult_rows<NV, 3>(nb, row, col, val, vol, sigma, rho, xs, ys, stride), r += 3; break;
-    case 2: mult_rows<NV, 2>(nb, row, col, val, vol, sigma, rho, xs, ys, stride), r += 2; break;
-    default: mult_rows<NV, 1>(nb, row, col, val, vol, sigma, rho, xs, ys, stride), r += 1;
+    case 4: mult_rows<NV, 4, T>(nb, row, col, val, vol, sigma, rho, xs, ys, stride), r += 4; break;
+    case 3: mult_rows<NV, 3, T>(nb, row, col, val, vol, sigma, rho, xs, ys, stride), r += 3; break;
+    case 2: mult_rows<NV, 2, T>(nb, row, col, val, vol, sigma, rho, xs, ys, stride), r += 2; break;
+    default: mult_rows<NV, 1, T>(nb, row, col, val, vol, sigma, rho, xs, ys, stride), r += 1;
     }
   }
 }
 
 } // namespace
 
-void shifted_product(const BlockCsr &J, const double *volume, double sigma, const double *x, double *y, int m,
-                     std::size_t stride, double rho) {
+namespace {
+template <class T>
+void product_any(const BlockCsr &J, const T *val, const double *volume, double sigma, const double *x, double *y,
+                 int m, std::size_t stride, double rho) {
   const std::size_t nb = J.rows();
   const int *row = J.row.data(), *col = J.col.data();
-  const double *val = J.val.data();
   switch (J.nv) {
-  case 4: mult_blocks_simd<4>(nb, row, col, val, volume, sigma, rho, x, y, m, stride); break;
-  case 5: mult_blocks_simd<5>(nb, row, col, val, volume, sigma, rho, x, y, m, stride); break;
-  default: mult_blocks(J.nv, nb, row, col, val, volume, sigma, rho, x, y, m, stride);
+  case 4: mult_blocks_simd<4, T>(nb, row, col, val, volume, sigma, rho, x, y, m, stride); break;
+  case 5: mult_blocks_simd<5, T>(nb, row, col, val, volume, sigma, rho, x, y, m, stride); break;
+  default: mult_blocks<T>(J.nv, nb, row, col, val, volume, sigma, rho, x, y, m, stride);
   }
+}
+} // namespace
+
+void shifted_product(const BlockCsr &J, const double *volume, double sigma, const double *x, double *y, int m,
+                     std::size_t stride, double rho) {
+  product_any<double>(J, J.val.data(), volume, sigma, x, y, m, stride, rho);
+}
+
+void shifted_product(const BlockCsr &J, const float *values, const double *volume, double sigma, const double *x,
+                     double *y, int m, std::size_t stride, double rho) {
+  product_any<float>(J, values, volume, sigma, x, y, m, stride, rho);
 }
 
 } // namespace sdeu

@@ -23,4 +23,11 @@ namespace sdeu {
 void shifted_product(const BlockCsr &J, const double *volume, double sigma, const double *x, double *y, int m,
                      std::size_t stride, double rho = 0.0);
 
+// The same with J's values rounded to float (`values`: J.val as float, the
+// same layout) and the sums in double: half the bytes streamed per product,
+// an operator within float rounding (6e-8 relative per entry) of J
+// (ShiftedOperator's single-precision operator, -lfd_operator_precision).
+void shifted_product(const BlockCsr &J, const float *values, const double *volume, double sigma, const double *x,
+                     double *y, int m, std::size_t stride, double rho = 0.0);
+
 } // namespace sdeu

@@ -75,7 +75,13 @@ PetscErrorCode ShiftedOperator::create_stacked(int m, Mat *A) const {
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode ShiftedOperator::apply(double sigma, Vec x, Vec y, double rho) const {
+void ShiftedOperator::set_single_precision(bool on) {
+  val32_.clear();
+  if (on) val32_.assign(J_.val.begin(), J_.val.end());
+  val32_.shrink_to_fit();
+}
+
+PetscErrorCode ShiftedOperator::apply(double sigma, Vec x, Vec y, double rho, bool exact) const {
   PetscFunctionBeginUser;
   const PetscScalar *xx;
   PetscScalar *yy;
@@ -89,7 +95,8 @@ PetscErrorCode ShiftedOperator::apply(double sigma, Vec x, Vec y, double rho) co
   PetscCall(VecGetLocalSize(x, &len));
   const int m = int(len / (PetscInt(nb) * J_.nv)); // stacked vectors
   const std::size_t stride = 2 * nb * J_.nv;      // doubles per vector
-  shifted_product(J_, volume_.data(), sigma, xd, yd, m, stride, rho);
+  if (!exact && !val32_.empty()) shifted_product(J_, val32_.data(), volume_.data(), sigma, xd, yd, m, stride, rho);
+  else shifted_product(J_, volume_.data(), sigma, xd, yd, m, stride, rho);
   if (!rank_one_.empty()) // y += u (wᵀx), x complex, u and w real
     for (int r = 0; r < m; ++r) {
       const double *xr = xd + r * stride;

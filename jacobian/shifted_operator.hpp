@@ -50,11 +50,23 @@ public:
   // solved together): an m·n shell matrix, destroyed by the caller.
   PetscErrorCode create_stacked(int m, Mat *A) const;
 
-  // y = (J + (ρ + iσ)V) x, for x and y of 1 or m stacked vectors
-  PetscErrorCode apply(double sigma, Vec x, Vec y, double rho = 0.0) const;
+  // y = (J + (ρ + iσ)V) x, for x and y of 1 or m stacked vectors; with the
+  // single-precision operator on, J's values as float unless `exact`
+  PetscErrorCode apply(double sigma, Vec x, Vec y, double rho = 0.0, bool exact = false) const;
+
+  // The shell matrices' products with J's values rounded to float
+  // (-lfd_operator_precision single): a Krylov iteration streams J once or
+  // twice per iteration, bound by memory bandwidth, and float halves its
+  // bytes. The operator then differs from J by float rounding (6e-8
+  // relative per entry), far below the solve tolerance (1e-5); `exact`
+  // products (the true residual of every solution) keep J in double, which
+  // stays stored as well.
+  void set_single_precision(bool on);
+  bool single_precision() const { return !val32_.empty(); }
 
 private:
   BlockCsr J_;
+  std::vector<float> val32_; // J_.val as float (the single-precision operator), or empty
   RankOneTerm rank_one_;
   std::vector<double> volume_;
   double omega_ = 0.0, rho_ = 0.0;

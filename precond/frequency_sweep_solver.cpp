@@ -169,6 +169,7 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
   PetscCall(PetscLogEventRegister("LfdGuess", id, &ev_guess_));
   const int nv = J.nv;
   PetscCall(op_.setup(comm, std::move(J), volume, std::move(rank_one)));
+  op_.set_single_precision(o.single_operator);
   own_pc_matrix_ = P1.rows() > 0;
   P1_ = std::move(P1);
   lump_ = std::move(lump);
@@ -265,7 +266,8 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
   PetscCall(PCGetType(pc, &pt));
   if (!use_bilu_) pc_name = pt ? pt : "none";
   description_ = std::string(pseudo_time ? "pseudo-time: " : "") +
-                 kt + " + " + pc_name + ", reuse " + reuse_policy_name(opt_.policy);
+                 kt + " + " + pc_name + ", reuse " + reuse_policy_name(opt_.policy) +
+                 (o.single_operator ? ", single-precision operator" : "");
   PetscFunctionReturn(0);
 }
 
@@ -334,7 +336,7 @@ PetscErrorCode FrequencySweepSolver::solve(Vec b, Vec x, SolveStats *s) {
   auto true_residual = [&](double *res) -> PetscErrorCode {
     PetscReal nr;
     PetscFunctionBeginUser;
-    PetscCall(MatMult(op_.shifted(), x, r_));
+    PetscCall(op_.apply(op_.frequency(), x, r_, op_.real_shift(), true)); // J in double
     PetscCall(VecAYPX(r_, -1.0, b));
     PetscCall(VecNorm(r_, NORM_2, &nr));
     *res = nb > 0 ? nr / nb : nr;
@@ -412,7 +414,7 @@ PetscErrorCode FrequencySweepSolver::solve_stacked(int m, const Vec *b, Vec *x, 
       PetscCall(VecGetArrayWrite(x[r], &xx));
       for (PetscInt i = 0; i < n; ++i) xx[i] = scale * XX[r * n + i];
       PetscCall(VecRestoreArrayWrite(x[r], &xx));
-      PetscCall(MatMult(op_.shifted(), x[r], r_));
+      PetscCall(op_.apply(op_.frequency(), x[r], r_, op_.real_shift(), true)); // J in double
       PetscCall(VecAYPX(r_, -1.0, b[r]));
       PetscCall(VecNorm(r_, NORM_2, &nr));
       s[r].true_residual = nb[r] > 0 ? nr / nb[r] : nr;
@@ -485,6 +487,15 @@ PetscErrorCode FrequencySweepSolver::iterate(KSP ksp, Mat A, Mat P, Vec b, Vec x
     const bool ok = reason > 0 && s->true_residual <= 10.0 * opt_.rtol;
     if (ok && !reused && attempt == 0 && its > 0) fresh_its_ = int(its), seconds_per_it_ = t_ksp / double(its);
     if (ok) break;
+    // the single-precision operator converged, but its rounding keeps the
+    // true residual (J in double) above a tight tolerance (-lfd_rtol 1e-9,
+    // say): J in double from here on, continuing from the current iterate
+    if (op_.single_precision() && reason > 0 && !PetscIsNanReal(s->true_residual)) {
+      op_.set_single_precision(false);
+      nonzero = true;
+      --attempt; // once: the operator is double now
+      continue;
+    }
     // a reused preconditioner that was not good enough: rebuild it at this
     // frequency and go on from the current iterate
     if (!reused || PetscIsNanReal(s->true_residual)) {

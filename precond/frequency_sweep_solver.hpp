@@ -83,6 +83,10 @@ struct SweepSolverOptions {
   // The C-grid case files stack (bench/run_bench.py, table "Modes stacked
   // or one by one": at or below one by one there)
   bool stack_modes = false;
+  // the Krylov operator's J stored as float (-lfd_operator_precision single,
+  // ShiftedOperator::set_single_precision); the true residual of every
+  // solution is still taken with J in double
+  bool single_operator = false;
 };
 
 struct SolveStats {

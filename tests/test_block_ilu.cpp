@@ -390,3 +390,43 @@ TEST(BlockProduct, MatchesThePlainSum) {
       EXPECT_LT(err, 1e-14 * scale) << "nv " << nv << ", " << m << " vectors";
     }
 }
+
+// The single-precision operator (-lfd_operator_precision single): the product
+// with J's values as float is the exact product of the float-rounded matrix
+// (sums in double: to 1e-14), and within float rounding of J's own (below
+// 2^-24 relative per entry, so at most that times Σ|J||x| per row), but not
+// equal to it (the rounding is really there).
+TEST(BlockProduct, FloatValuesAreTheRoundedMatrixsProduct) {
+  for (int nv : {3, 4, 5})
+    for (int m : {1, 2, 5}) {
+      const BlockCsr J = grid_matrix(5, 4, nv, 50 + nv);
+      BlockCsr Jf = J; // J rounded to float, held in double
+      std::vector<float> f(J.val.begin(), J.val.end());
+      for (std::size_t e = 0; e < f.size(); ++e) Jf.val[e] = double(f[e]);
+      std::vector<double> V(J.rows());
+      for (std::size_t r = 0; r < V.size(); ++r) V[r] = 0.3 + 0.05 * double(r % 7);
+      const std::size_t n = J.rows() * nv;
+      std::vector<cplx> x(m * n), y(m * n), yf(m * n), yd(m * n);
+      for (std::size_t i = 0; i < x.size(); ++i) x[i] = cplx(std::sin(1.3 * i), std::cos(0.4 * i));
+      const double *xd = reinterpret_cast<const double *>(x.data());
+      shifted_product(J, f.data(), V.data(), 0.9, xd, reinterpret_cast<double *>(y.data()), m, 2 * n, 0.2);
+      shifted_product(Jf, V.data(), 0.9, xd, reinterpret_cast<double *>(yf.data()), m, 2 * n, 0.2);
+      shifted_product(J, V.data(), 0.9, xd, reinterpret_cast<double *>(yd.data()), m, 2 * n, 0.2);
+      double to_rounded = 0.0, to_exact = 0.0, bound = 0.0, scale = 0.0;
+      for (int v = 0; v < m; ++v)
+        for (std::size_t r = 0; r < J.rows(); ++r)
+          for (int a = 0; a < nv; ++a) {
+            const std::size_t i = v * n + nv * r + a;
+            double row_abs = 0.0; // Σ_c |J_ac| |x_c| of the row
+            for (int k = J.row[r]; k < J.row[r + 1]; ++k)
+              for (int c = 0; c < nv; ++c) row_abs += std::abs(J.entry(k, a, c)) * std::abs(x[v * n + nv * J.col[k] + c]);
+            to_rounded = std::max(to_rounded, std::abs(y[i] - yf[i]));
+            to_exact = std::max(to_exact, std::abs(y[i] - yd[i]) / row_abs);
+            bound = std::max(bound, row_abs);
+            scale = std::max(scale, std::abs(yd[i]));
+          }
+      EXPECT_LT(to_rounded, 1e-14 * scale) << "nv " << nv << ", " << m << " vectors";
+      EXPECT_LT(to_exact, 1.0 / (1 << 24)) << "nv " << nv << ", " << m << " vectors";
+      EXPECT_GT(to_exact, 1e-12) << "nv " << nv << ": float storage left J unrounded";
+    }
+}

@@ -54,6 +54,15 @@ void singleton_mpi_environment() {
   ::setenv("HWLOC_PLUGINS_BLACKLIST", "hwloc_gl,hwloc_opencl,hwloc_pci,hwloc_xml_libxml", 0); // no GPU/PCI discovery
 }
 
+// Transparent huge pages for the big arrays (Jacobian, ILU factors, Krylov
+// vectors: hundreds of MB on the LANN paper grid). The machine's THP mode is
+// `madvise`, so glibc's malloc only asks for them when told: with 4 KiB pages
+// a 3D frequency-domain process takes 390 000 page faults, 8 % of its CPU
+// time (one LANN frequency: 19.7 s CPU, 18.0 s with huge pages, 6 700 faults;
+// bench/results/lann_ratio.md). Never over a value the user set;
+// glibc before 2.35 ignores the tunable.
+void huge_page_environment() { ::setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1", 0); }
+
 int run_program(const std::string &program, const std::vector<std::string> &args) {
   std::vector<char *> argv;
   argv.push_back(const_cast<char *>(program.c_str()));
@@ -90,6 +99,7 @@ int main(int argc, char **argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   const std::string dir = program_dir();
   singleton_mpi_environment();
+  huge_page_environment();
   if (cmd == "grid" || cmd == "steady" || cmd == "unsteady") return run_program(dir + "/sdeu-real", args);
   if (cmd == "lfd" || cmd == "flutter") return run_program(dir + "/sdeu-complex", args);
   if (cmd == "run") {

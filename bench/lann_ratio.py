@@ -1,0 +1,96 @@
+#!/usr/bin/env python3
+"""The time-domain / lfd ratio of the LANN wing on the paper grid (issue 15, item 10), both legs in one run.
+
+usage: python3 bench/lann_ratio.py [--build build] [--out bench/results] [--scratch /tmp/sdeu_lann_ratio]
+                                  [--steps 48] [--periods 3] [--amplitude 0.1]
+
+From one steady state (`sdeu steady cases/lann_m082.opts`, run first when SCRATCH holds none),
+as three whole processes one after the other, each under /usr/bin/time:
+  lfd       sdeu lfd cases/lann_m082.opts -lfd_k_red 0.204 -lfd_modes pitch     (one frequency)
+  unsteady  sdeu unsteady cases/lann_m082.opts -unsteady_amplitude 0.1 (--steps x --periods: the
+            48 x 3 that put the 0.1 deg harmonics within 0.5 % of lfd, bench/results/lann_bench.md)
+  lfd       the same one frequency again
+The lfd leg runs before and after the time domain so that both see the load of the machine
+during the run (it is shared: the load average is printed at each start); its time is the mean
+of the two. The ratio is given of wall clocks and of CPU seconds (user + system: less disturbed
+by the other jobs of a shared machine than wall time). Both legs write their default outputs.
+Prints and writes lann_ratio.md / .json, with the time domain's first harmonics of the last
+period against lfd's (bench/td_harmonics.py).
+"""
+import argparse, json, os, platform, subprocess, sys, time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "bench"))
+import td_harmonics  # noqa: E402
+
+
+def timed(cmd, log):
+    """Runs cmd under /usr/bin/time, its output to `log`: wall s, CPU s (user + sys), peak RSS KiB,
+    and the 1-minute load average at its start."""
+    load = os.getloadavg()[0]
+    t0 = time.time()
+    with open(log, "w") as out:
+        p = subprocess.run(["/usr/bin/time", "-f", "TIME %U %S %M"] + cmd, stdout=out, stderr=subprocess.PIPE, text=True)
+    wall = time.time() - t0
+    if p.returncode != 0:
+        sys.exit("failed: %s\n%s" % (" ".join(cmd), p.stderr[-2000:]))
+    u, s, m = next(l.split()[1:] for l in p.stderr.splitlines() if l.startswith("TIME "))
+    return dict(wall=wall, cpu=float(u) + float(s), rss_kb=int(m), load=load)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "bench", "results"))
+    ap.add_argument("--scratch", default="/tmp/sdeu_lann_ratio")
+    ap.add_argument("--steps", type=int, default=48)
+    ap.add_argument("--periods", type=int, default=3)
+    ap.add_argument("--amplitude", default="0.1")
+    a = ap.parse_args()
+    sdeu, case, d = os.path.join(a.build, "sdeu"), os.path.join(ROOT, "cases", "lann_m082.opts"), a.scratch
+    os.makedirs(d, exist_ok=True)
+    cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "?")
+    machine = "%s, %d cores, %s" % (cpu, os.cpu_count(), platform.node())
+    if not os.path.exists(os.path.join(d, "steady.state")):
+        timed([sdeu, "steady", case, "-output_dir", d, "-steady_write_vtk", "0"], os.path.join(d, "steady.log"))
+    lfd_cmd = [sdeu, "lfd", case, "-output_dir", d, "-lfd_k_red", "0.204", "-lfd_modes", "pitch"]
+    td_cmd = [sdeu, "unsteady", case, "-output_dir", d, "-unsteady_amplitude", a.amplitude, "-unsteady_k_red", "0.204",
+              "-unsteady_steps_per_period", str(a.steps), "-unsteady_periods", str(a.periods)]
+    l1 = timed(lfd_cmd, os.path.join(d, "lfd1.log"))
+    lf1 = json.load(open(os.path.join(d, "lfd.json")))["results"][0]
+    td = timed(td_cmd, os.path.join(d, "unsteady.log"))
+    l2 = timed(lfd_cmd, os.path.join(d, "lfd2.log"))
+    lf = json.load(open(os.path.join(d, "lfd.json")))["results"][0]
+    end_load = os.getloadavg()[0]
+    un, per = td_harmonics.harmonics(d)
+    lfd_wall, lfd_cpu = (l1["wall"] + l2["wall"]) / 2, (l1["cpu"] + l2["cpu"]) / 2
+    lcl, lcm = complex(*lf["CL"]), complex(*lf["CM"])
+    cl, cm = per[-1]
+    rel = lambda u, l: 100 * abs(u - l) / abs(l)
+    md = ["# LANN wing, paper grid: time domain against one lfd frequency (%s)" % time.strftime("%Y-%m-%d"), "",
+          "Machine: %s. Command: `python3 bench/lann_ratio.py` (both legs from the same steady state, "
+          "one after the other: lfd, time domain, lfd). 1-minute load average at the start of each leg and "
+          "at the end: %.1f, %.1f, %.1f, %.1f (2 cores, shared)." % (machine, l1["load"], td["load"], l2["load"], end_load),
+          "", "| leg | command | wall s | CPU s (user + sys) | peak memory |", "|---|---|---|---|---|"]
+    for name, r, cmd in (("lfd (1st)", l1, lfd_cmd), ("time domain", td, td_cmd), ("lfd (2nd)", l2, lfd_cmd)):
+        md.append("| %s | `sdeu %s` | %.1f | %.1f | %.2f GiB |" % (name, " ".join(cmd[1:2] + ["cases/lann_m082.opts"] + cmd[5:]),
+                                                                    r["wall"], r["cpu"], r["rss_kb"] / 2**20))
+    md += ["", "Time domain: %d steps x %d periods at %s deg, %d inner Newton iterations, %d Krylov iterations, "
+           "%d ILU factorizations. lfd: %d Krylov iterations (then %d), true residual %.1e."
+           % (a.steps, a.periods, a.amplitude, un["newton_iterations"], un["linear_iterations"], un["pc_setups"],
+              lf1["linear_iterations"], lf["linear_iterations"], lf["true_residual"]),
+           "", "**Ratio time domain / one lfd frequency: %.0fx in wall clock, %.0fx in CPU time** (lfd: the mean of "
+           "its two runs, %.1f s wall, %.1f s CPU)." % (td["wall"] / lfd_wall, td["cpu"] / lfd_cpu, lfd_wall, lfd_cpu),
+           "", "| k 0.204, per rad | lfd | time domain (period %d) | difference |" % len(per), "|---|---|---|---|",
+           "| C_L | %.4f%+.4fi | %.4f%+.4fi | %.2f %% |" % (lcl.real, lcl.imag, cl.real, cl.imag, rel(cl, lcl)),
+           "| C_M | %.4f%+.4fi | %.4f%+.4fi | %.2f %% |" % (lcm.real, lcm.imag, cm.real, cm.imag, rel(cm, lcm))]
+    os.makedirs(a.out, exist_ok=True)
+    open(os.path.join(a.out, "lann_ratio.md"), "w").write("\n".join(md) + "\n")
+    json.dump(dict(machine=machine, lfd=[l1, l2], unsteady=td, lfd_result=lf, unsteady_result=un,
+                   ratio_wall=td["wall"] / lfd_wall, ratio_cpu=td["cpu"] / lfd_cpu),
+              open(os.path.join(a.out, "lann_ratio.json"), "w"), indent=1)
+    print("\n".join(md))
+
+
+if __name__ == "__main__":
+    main()
