@@ -79,7 +79,13 @@ PetscErrorCode ShiftedOperator::create_stacked(int m, Mat *A) const {
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode ShiftedOperator::apply(double sigma, Vec x, Vec y, double rho) const {
+void ShiftedOperator::set_single_precision(bool on) {
+  val32_.clear();
+  if (on) val32_.assign(J_.val.begin(), J_.val.end());
+  val32_.shrink_to_fit();
+}
+
+PetscErrorCode ShiftedOperator::apply(double sigma, Vec x, Vec y, double rho, bool exact) const {
   PetscFunctionBeginUser;
   const PetscScalar *xx;
   PetscScalar *yy;
@@ -93,12 +99,19 @@ PetscErrorCode ShiftedOperator::apply(double sigma, Vec x, Vec y, double rho) co
   PetscCall(VecGetLocalSize(x, &len));
   const int m = int(len / (PetscInt(nb) * J_.nv)); // stacked vectors
   const std::size_t stride = 2 * nb * J_.nv;      // doubles per vector
-  if (!halo_) shifted_product(J_, volume_.data(), sigma, xd, yd, m, stride, rho);
+  // J in float for the Krylov products (-lfd_operator_precision single), in
+  // double for the true residual (exact)
+  const bool single = !exact && !val32_.empty();
+  const auto product = [&](double sig, const double *xin, double *yout, int mm, std::size_t str, double rh) {
+    if (single) shifted_product(J_, val32_.data(), volume_.data(), sig, xin, yout, mm, str, rh);
+    else shifted_product(J_, volume_.data(), sig, xin, yout, mm, str, rh);
+  };
+  if (!halo_) product(sigma, xd, yd, m, stride, rho);
   else if (m == 1) { // x's owned part, its ghosts from their owners, then the owned rows
     xl_.resize(halo_->numbering().cell_global.size() * J_.nv);
     std::copy(xx, xx + nb * J_.nv, xl_.begin());
     PetscCall(halo_->exchange_scalars(xl_.data()));
-    shifted_product(J_, volume_.data(), sigma, reinterpret_cast<const double *>(xl_.data()), yd, 1, stride, rho);
+    product(sigma, reinterpret_cast<const double *>(xl_.data()), yd, 1, stride, rho);
   } else {
     // m stacked vectors: one ghost exchange for all of them (each exchange
     // is a message per neighbour, latency-bound), through a halo of m·nv
@@ -118,8 +131,8 @@ PetscErrorCode ShiftedOperator::apply(double sigma, Vec x, Vec y, double rho) co
     for (std::size_t r = 0; r < mm; ++r)
       for (std::size_t c = 0; c < nl; ++c)
         for (std::size_t k = 0; k < nv; ++k) xl_[(r * nl + c) * nv + k] = xs_[(c * mm + r) * nv + k];
-    shifted_product(J_, volume_.data(), sigma, reinterpret_cast<const double *>(xl_.data()),
-                    reinterpret_cast<double *>(ys_.data()), m, 2 * nl * nv, rho);
+    product(sigma, reinterpret_cast<const double *>(xl_.data()),
+            reinterpret_cast<double *>(ys_.data()), m, 2 * nl * nv, rho);
     for (std::size_t r = 0; r < mm; ++r)
       std::copy(ys_.begin() + long(r * nl * nv), ys_.begin() + long((r * nl + nb) * nv), yy + r * nb * nv);
   }
