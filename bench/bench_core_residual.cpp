@@ -1,6 +1,7 @@
 // Cost of the spatial discretization per cell: residual evaluation and
-// exact Jacobian blocks (the chain rule through the face state, beside the
-// full forward AD over the face stencil it replaced), for the 2D path
+// exact Jacobian blocks (the chain rule through the face state with the Roe
+// blocks by hand, beside the same with the Roe blocks by AD and the full
+// forward AD over the face stencil it replaced), for the 2D path
 // for the same grid extruded into one 3D layer and into nk layers (the 3D
 // path the LANN wing will take: few symmetry faces per cell), and the
 // assembly of the blocks into the block-CSR matrix of the frequency domain
@@ -40,10 +41,13 @@ template <int D> void measure(const Grid &grid, const char *label, double *res_u
   double sink = 0.0;
   const double tr = seconds_per_call([&] { residual<D>(conn, s, geo, q.data(), R.data()); sink += R[0]; });
   auto take = [&](std::size_t, const FaceJacobian<D> &J) { sink += J.dF[1](0, 0); };
-  // the chain rule and the full-AD reference alternately, best of three each
-  double tj = 1e30, ta = 1e30;
+  // the chain rule (Roe blocks by hand), the chain rule with the Roe blocks
+  // by AD, and the full-AD reference alternately, best of three each
+  double tj = 1e30, tr_ad = 1e30, ta = 1e30;
   for (int rep = 0; rep < 3; ++rep) {
     tj = std::min(tj, seconds_per_call([&] { for_each_face_jacobian<D>(conn, s, geo, q.data(), take); }, 0.3));
+    tr_ad = std::min(tr_ad, seconds_per_call(
+                                [&] { for_each_face_jacobian<D>(conn, s, geo, q.data(), take, RoeBlocks::ByAd); }, 0.3));
     ta = std::min(ta, seconds_per_call([&] { for_each_face_jacobian_full_ad<D>(conn, s, geo, q.data(), take); }, 0.3));
   }
   BlockCsr J = flow_matrix_pattern(conn, D + 2);
@@ -54,8 +58,10 @@ template <int D> void measure(const Grid &grid, const char *label, double *res_u
   *jac_us = 1e6 * tj / conn.cells;
   *csr_us = 1e6 * tc / conn.cells;
   std::printf("%-28s %8zu cells %8zu faces   residual %7.3f us/cell   Jacobian blocks %7.3f us/cell"
-              "   (full AD %7.3f us/cell, %.2fx)   assembled into block CSR %7.3f us/cell%s\n",
-              label, conn.cells, conn.faces.size(), *res_us, *jac_us, 1e6 * ta / conn.cells, ta / tj, *csr_us,
+              "   (Roe blocks by AD %7.3f us/cell, %.2fx; full AD %7.3f us/cell, %.2fx)   assembled into block CSR"
+              " %7.3f us/cell%s\n",
+              label, conn.cells, conn.faces.size(), *res_us, *jac_us, 1e6 * tr_ad / conn.cells, tr_ad / tj,
+              1e6 * ta / conn.cells, ta / tj, *csr_us,
               sink == 12345.678 ? " " : "");
 }
 

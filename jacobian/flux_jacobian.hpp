@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "jacobian/muscl_jacobian.hpp"
+#include "jacobian/roe_jacobian.hpp"
 #include "physics/residual.hpp"
 
 namespace sdeu {
@@ -95,12 +96,16 @@ void for_each_face_jacobian_full_ad_nc(const Connectivity &conn, const Scheme<D>
 //   ∂F/∂q_LL = A_l ∂q_left/∂q_LL,                ∂F/∂q_RR = A_r ∂q_right/∂q_RR,
 //   ∂F/∂q_L  = A_l ∂q_left/∂q_L + A_r ∂q_right/∂q_L,   likewise q_R,
 //
-// with A_l, A_r = ∂F/∂(q_left, q_right) from one AD pass of the Roe flux with
-// 2·NV derivatives (the reconstruction, whose derivatives are block diagonal,
-// stays out of the AD).
+// with A_l, A_r = ∂F/∂(q_left, q_right) of the Roe flux, by hand
+// (roe_jacobian.hpp; the assembly) or by one AD pass with 2·NV derivatives
+// (RoeBlocks::ByAd, the tests' and the bench's reference, which also takes
+// the wall and symmetry faces by AD); the reconstruction, whose derivatives
+// are block diagonal, stays out of either.
+enum class RoeBlocks { ByHand, ByAd };
+
 template <int D, int NC>
 void interior_face_jacobian(const Face &f, const Scheme<D> &s, const Geometry<double> &g, std::size_t fi,
-                            const double *q, FaceJacobian<D> &J) {
+                            const double *q, FaceJacobian<D> &J, RoeBlocks roe = RoeBlocks::ByHand) {
   constexpr int NV = D + 2;
   using Deriv = Eigen::Matrix<double, 2 * NV, 1>;
   using AD = Eigen::AutoDiffScalar<Deriv>;
@@ -117,15 +122,22 @@ void interior_face_jacobian(const Face &f, const Scheme<D> &s, const Geometry<do
   const MusclJacobian<D> right = rr ? muscl_face_state_jacobian<D>(qRR, qR, qL, s.muscl, eps)
                                     : muscl_face_state_one_sided_jacobian<D>(s.muscl);
 
-  State<AD, D> a, b;
-  for (int m = 0; m < NV; ++m) a[m] = AD(q_left[m], 2 * NV, m), b[m] = AD(q_right[m], 2 * NV, NV + m);
   const FaceFrame<D, double> fr = face_frame<D, double>(g.area[fi], g.grid_flux[fi]);
-  const State<AD, D> F = roe_flux<D>(a, b, fr.n, fr.v_n, s.gas, s.roe); // n, v_n plain numbers
   VariableBlock<D> Al, Ar;
-  for (int m = 0; m < NV; ++m) {
-    J.F[m] = F[m].value() * fr.area;
-    const Deriv &d = F[m].derivatives();
-    for (int k = 0; k < NV; ++k) Al(m, k) = d[k] * fr.area, Ar(m, k) = d[NV + k] * fr.area;
+  if (roe == RoeBlocks::ByHand) {
+    const RoeJacobian<D> rj = roe_flux_jacobian<D>(q_left, q_right, fr.n, fr.v_n, s.gas, s.roe);
+    for (int m = 0; m < NV; ++m) J.F[m] = rj.F[m] * fr.area;
+    Al = rj.dL * fr.area;
+    Ar = rj.dR * fr.area;
+  } else {
+    State<AD, D> a, b;
+    for (int m = 0; m < NV; ++m) a[m] = AD(q_left[m], 2 * NV, m), b[m] = AD(q_right[m], 2 * NV, NV + m);
+    const State<AD, D> F = roe_flux<D>(a, b, fr.n, fr.v_n, s.gas, s.roe); // n, v_n plain numbers
+    for (int m = 0; m < NV; ++m) {
+      J.F[m] = F[m].value() * fr.area;
+      const Deriv &d = F[m].derivatives();
+      for (int k = 0; k < NV; ++k) Al(m, k) = d[k] * fr.area, Ar(m, k) = d[NV + k] * fr.area;
+    }
   }
   using M = MusclJacobian<D>;
   if (ll) left.right_multiply(Al, M::kBehind, J.dF[0], false);
@@ -138,19 +150,56 @@ void interior_face_jacobian(const Face &f, const Scheme<D> &s, const Geometry<do
   else J.dF[3].setZero();
 }
 
+// A wall or symmetry face by the chain rule: F = |S| F_Roe(q_w, M(q_w)),
+// q_w = 1.5 q_L − 0.5 q_LL on a MUSCL wall with a second cell, q_L
+// otherwise (wall_face_state), M the slip-wall mirror (slip_wall_state:
+// u → u − 2Un, ρ and p kept), linear in q:
+//
+//   ρ' = ρ,   m' = m − 2(m·n − ρv_n) n,   E' = E − 2v_n(m·n − ρv_n),
+//
+// so ∂F/∂q_w = |S| (A_l + A_r ∂M/∂q), times 1.5 and −0.5 for L and LL.
+template <int D, int NC>
+void slip_face_jacobian(const Face &f, const Scheme<D> &s, const Geometry<double> &g, std::size_t fi, const double *q,
+                        FaceJacobian<D> &J) {
+  constexpr int NV = D + 2, E = D + 1;
+  const bool ll = NC == 4 && f.boundary == int(BoundaryKind::Wall) && f.cell[0] != kNoCell;
+  const State<double, D> qL = load_state<D>(q, f.cell[1]);
+  State<double, D> qLL;
+  if (ll) qLL = load_state<D>(q, f.cell[0]);
+  const FaceFrame<D, double> fr = face_frame<D, double>(g.area[fi], g.grid_flux[fi]);
+  const State<double, D> q_w = f.boundary == int(BoundaryKind::Wall) ? wall_face_state<D>(ll ? &qLL : nullptr, qL, s.muscl) : qL;
+  const State<double, D> q_m = slip_wall_state<D>(q_w, fr.n, fr.v_n, s.gas);
+  const RoeJacobian<D> rj = roe_flux_jacobian<D>(q_w, q_m, fr.n, fr.v_n, s.gas, s.roe);
+  VariableBlock<D> M = VariableBlock<D>::Identity();
+  for (int d = 0; d < D; ++d) {
+    M(1 + d, 0) = 2.0 * fr.v_n * fr.n[d];
+    for (int k = 0; k < D; ++k) M(1 + d, 1 + k) -= 2.0 * fr.n[d] * fr.n[k];
+    M(E, 1 + d) = -2.0 * fr.v_n * fr.n[d];
+  }
+  M(E, 0) = 2.0 * fr.v_n * fr.v_n;
+  const VariableBlock<D> B = fr.area * (rj.dL + rj.dR * M);
+  for (int m = 0; m < NV; ++m) J.F[m] = rj.F[m] * fr.area;
+  const bool muscl_wall = ll && s.muscl.order != Reconstruction::FirstOrder;
+  if (muscl_wall) J.dF[0] = -0.5 * B, J.dF[1] = 1.5 * B;
+  else J.dF[0].setZero(), J.dF[1] = B;
+  J.dF[2].setZero();
+  J.dF[3].setZero();
+}
+
 // The face blocks, the same as the reference above to round-off: interior
-// faces by the chain rule, boundary faces (the wall extrapolation, mirror and
-// far-field states; few) by AD of the whole face kernel, seeding only the
-// cells their flux sees (L, and LL of a MUSCL wall).
+// faces by the chain rule, wall and symmetry faces by the chain rule through
+// the mirror state, far-field faces (the characteristic state; few) by AD of
+// the whole face kernel, seeding only the cell their flux sees (L).
 template <int D, int NC, class Visit>
 void for_each_face_jacobian_nc(const Connectivity &conn, const Scheme<D> &s, const Geometry<double> &g, const double *q,
-                               Visit &&visit) {
+                               Visit &&visit, RoeBlocks roe = RoeBlocks::ByHand) {
   FaceJacobian<D> J;
   const double gamma = circulation<D, double>(conn, s, g, q); // Γ held fixed, as above
   for (std::size_t fi = 0; fi < conn.faces.size(); ++fi) {
     const Face &f = conn.faces[fi];
     set_face_cells<D, NC>(f, J);
-    if (f.cell[2] != kNoCell) interior_face_jacobian<D, NC>(f, s, g, fi, q, J);
+    if (f.cell[2] != kNoCell) interior_face_jacobian<D, NC>(f, s, g, fi, q, J, roe);
+    else if (f.boundary != int(BoundaryKind::FarField) && roe == RoeBlocks::ByHand) slip_face_jacobian<D, NC>(f, s, g, fi, q, J);
     else if (NC == 4 && f.boundary == int(BoundaryKind::Wall) && f.cell[0] != kNoCell)
       face_jacobian_by_ad<D, 2>(f, s, g, fi, q, gamma, 0, true, J);
     else face_jacobian_by_ad<D, 1>(f, s, g, fi, q, gamma, 1, NC == 4, J);
@@ -160,9 +209,9 @@ void for_each_face_jacobian_nc(const Connectivity &conn, const Scheme<D> &s, con
 
 template <int D, class Visit>
 void for_each_face_jacobian(const Connectivity &conn, const Scheme<D> &s, const Geometry<double> &g, const double *q,
-                            Visit &&visit) {
-  if (s.muscl.order == Reconstruction::FirstOrder) for_each_face_jacobian_nc<D, 2>(conn, s, g, q, visit);
-  else for_each_face_jacobian_nc<D, 4>(conn, s, g, q, visit);
+                            Visit &&visit, RoeBlocks roe = RoeBlocks::ByHand) {
+  if (s.muscl.order == Reconstruction::FirstOrder) for_each_face_jacobian_nc<D, 2>(conn, s, g, q, visit, roe);
+  else for_each_face_jacobian_nc<D, 4>(conn, s, g, q, visit, roe);
 }
 
 template <int D, class Visit>

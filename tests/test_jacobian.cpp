@@ -385,3 +385,112 @@ TEST(JacobianChainRule, MusclDerivativesMatchAd) {
     check_muscl_jacobian<3>(frozen);
   }
 }
+
+// The Roe blocks by hand (roe_jacobian.hpp) against one AD pass of roe_flux
+// with 2·NV derivatives (the path they replaced), on random states and
+// moving faces: value to 1e-14 and blocks to 1e-13 relative to the largest
+// entry, with states placed so that the entropy fix's smoothed branch is
+// taken for each of U − c, U and U + c (and the plain |λ| branch).
+template <int D> void check_roe_blocks_by_hand() {
+  constexpr int NV = D + 2;
+  using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, 2 * NV, 1>>;
+  const Gas gas;
+  RoeOptions opt;
+  std::mt19937 rng(33 + D);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int smoothed[3] = {0, 0, 0}, plain = 0;
+  double worst = 0.0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    Vector<double, D> n;
+    double nn = 0.0;
+    for (int d = 0; d < D; ++d) n[d] = u(rng), nn += n[d] * n[d];
+    for (int d = 0; d < D; ++d) n[d] /= std::sqrt(nn);
+    const double v_n = trial % 2 ? 0.2 * u(rng) : 0.0;
+    // side L: sound speed c ~ 1, normal velocity at a chosen wave's zero
+    // (−c, 0, +c) or anywhere; side R a perturbation of it of size `jump`
+    Primitive<double, D> wL;
+    wL.rho = 1.0 + 0.5 * u(rng);
+    wL.p = (1.0 + 0.5 * u(rng)) / gas.gamma;
+    const double cL = std::sqrt(gas.gamma * wL.p / wL.rho);
+    const int wave = trial % 4; // 0, 1, 2: near λ = U − c, U, U + c; 3: anywhere
+    const double target = wave == 3 ? 2.0 * u(rng) : v_n + (wave - 1) * cL + 0.02 * cL * u(rng);
+    for (int d = 0; d < D; ++d) wL.u[d] = 0.5 * u(rng);
+    double un = dot<D>(wL.u, n);
+    for (int d = 0; d < D; ++d) wL.u[d] += (target - un) * n[d];
+    const double jump = std::pow(10.0, -3.0 + 3.0 * u(rng) * u(rng));
+    Primitive<double, D> wR = wL;
+    wR.rho *= 1.0 + jump * u(rng);
+    wR.p *= 1.0 + jump * u(rng);
+    for (int d = 0; d < D; ++d) wR.u[d] += jump * u(rng);
+    const State<double, D> qL = to_conserved<D>(wL, gas), qR = to_conserved<D>(wR, gas);
+
+    const RoeJacobian<D> J = roe_flux_jacobian<D>(qL, qR, n, v_n, gas, opt);
+    State<AD, D> a, b;
+    for (int m = 0; m < NV; ++m) a[m] = AD(qL[m], 2 * NV, m), b[m] = AD(qR[m], 2 * NV, NV + m);
+    const State<AD, D> F = roe_flux<D>(a, b, n, v_n, gas, opt);
+    double fscale = 0.0, scale = 0.0;
+    for (int m = 0; m < NV; ++m) {
+      fscale = std::max(fscale, std::abs(F[m].value()));
+      for (int k = 0; k < 2 * NV; ++k) scale = std::max(scale, std::abs(F[m].derivatives()[k]));
+    }
+    double err = 0.0;
+    for (int m = 0; m < NV; ++m) {
+      ASSERT_LE(std::abs(J.F[m] - F[m].value()), 1e-14 * fscale) << "trial " << trial << " component " << m;
+      for (int k = 0; k < NV; ++k) {
+        err = std::max(err, std::abs(J.dL(m, k) - F[m].derivatives()[k]));
+        err = std::max(err, std::abs(J.dR(m, k) - F[m].derivatives()[NV + k]));
+      }
+    }
+    ASSERT_LE(err, 1e-13 * scale) << "trial " << trial << " (wave " << wave << ", jump " << jump << ")";
+    worst = std::max(worst, err / scale);
+    // which branch of the entropy fix each eigenvalue took (Roe average ≈ side L here)
+    const double sL = std::sqrt(wL.rho), sR = std::sqrt(wR.rho);
+    double U = -v_n, H = 0.0, u2 = 0.0;
+    for (int d = 0; d < D; ++d) {
+      const double ud = (sL * wL.u[d] + sR * wR.u[d]) / (sL + sR);
+      U += ud * n[d], u2 += ud * ud;
+    }
+    H = (sL * (qL[NV - 1] + wL.p) / wL.rho + sR * (qR[NV - 1] + wR.p) / wR.rho) / (sL + sR);
+    const double c = std::sqrt((gas.gamma - 1.0) * (H - 0.5 * u2));
+    const double delta = opt.entropy_fix * (std::sqrt(U * U + 1e-4 * c * c) + c);
+    for (int k = 0; k < 3; ++k)
+      if (std::abs(U + (k - 1) * c) < 0.99 * delta) ++smoothed[k];
+      else if (k == 1 && std::abs(U) > 1.01 * delta) ++plain;
+  }
+  for (int k = 0; k < 3; ++k) EXPECT_GT(smoothed[k], 50) << "eigenvalue " << k << ": smoothed branch rarely taken";
+  EXPECT_GT(plain, 500);
+  std::printf("  Roe blocks by hand vs AD (D = %d): worst block error / largest entry %.2e; smoothed branch taken "
+              "%d / %d / %d times for U - c / U / U + c\n",
+              D, worst, smoothed[0], smoothed[1], smoothed[2]);
+}
+
+TEST(JacobianChainRule, RoeBlocksByHandMatchAd) {
+  check_roe_blocks_by_hand<2>();
+  check_roe_blocks_by_hand<3>();
+}
+
+// The assembly path (Roe blocks by hand) against the chain rule with the Roe
+// blocks by AD, face by face on a rough 2D and 3D case: the same blocks to
+// round-off (both are checked against the full AD above).
+template <int D> void check_hand_against_ad_chain(const Case<D> &c) {
+  const auto g = compute_geometry(c.conn, c.X.data(), c.Xdot.data());
+  std::vector<FaceJacobian<D>> ref;
+  for_each_face_jacobian<D>(
+      c.conn, c.s, g, c.q.data(), [&](std::size_t, const FaceJacobian<D> &J) { ref.push_back(J); }, RoeBlocks::ByAd);
+  std::size_t n = 0;
+  for_each_face_jacobian<D>(c.conn, c.s, g, c.q.data(), [&](std::size_t fi, const FaceJacobian<D> &J) {
+    double scale = 0.0, err = 0.0;
+    for (int k = 0; k < 4; ++k) {
+      scale = std::max(scale, ref[fi].dF[k].cwiseAbs().maxCoeff());
+      err = std::max(err, (J.dF[k] - ref[fi].dF[k]).cwiseAbs().maxCoeff());
+    }
+    EXPECT_LE(err, 1e-13 * scale) << "face " << fi;
+    ++n;
+  });
+  EXPECT_EQ(n, ref.size());
+}
+
+TEST(JacobianChainRule, RoeBlocksByHandInTheAssemblyPath) {
+  check_hand_against_ad_chain<2>(make_case<2>(box_with_wall(12), 0.8, true, 51));
+  check_hand_against_ad_chain<3>(make_case<3>(test_grids::warped_c_wing(), 0.8, true, 52));
+}

@@ -61,7 +61,7 @@ public:
   // largest node move relative to the local j spacing (inf if non-finite).
   double iterate() {
     if (o_.orthogonality_control) update_wall_controls();
-    return std::max(sweep_j_lines(), sweep_i_lines());
+    return std::sqrt(std::max(sweep_j_lines(), sweep_i_lines()));
   }
 
 private:
@@ -217,15 +217,18 @@ private:
     return {xe * xe + ye * ye, xx * xx + yx * yx, phi, psi, 2 * be * xxe, 2 * be * yxe};
   }
 
+  // The node's move; returns its square relative to the shorter j spacing
+  // (squares: three hypot calls per node were a fifth of the smoothing's
+  // time; the sweeps take the largest and iterate() its root).
   double relax(int i, int j, double xs, double ys) {
     const std::size_t p = id(i, j);
     const double dx = o_.relaxation * (xs - X_[p]), dy = o_.relaxation * (ys - Y_[p]);
-    const double d = std::min(std::hypot(X_[p + w_] - X_[p], Y_[p + w_] - Y_[p]),
-                              std::hypot(X_[p] - X_[p - w_], Y_[p] - Y_[p - w_]));
+    const double ux = X_[p + w_] - X_[p], uy = Y_[p + w_] - Y_[p], lx = X_[p] - X_[p - w_], ly = Y_[p] - Y_[p - w_];
+    const double d2 = std::min(ux * ux + uy * uy, lx * lx + ly * ly);
     X_[p] += dx;
     Y_[p] += dy;
-    const double c = std::hypot(dx, dy) / d;
-    return std::isfinite(c) ? c : HUGE_VAL;
+    const double c2 = (dx * dx + dy * dy) / d2;
+    return std::isfinite(c2) ? c2 : HUGE_VAL;
   }
 
   // Implicit along j at fixed i: γ(1−ψ/2) r_{j−1} − 2(α+γ) r + γ(1+ψ/2) r_{j+1}
