@@ -29,7 +29,23 @@ template <int D> struct FaceJacobian {
   std::array<int, 4> cell;  // LL, L, R, RR (kNoCell where absent)
   std::array<Block, 4> dF;  // ∂F/∂q of each stencil cell
   State<double, D> F;       // the flux itself
+  // On the first-order stencil (L, R) at the face states (for_each_face_jacobian
+  // only, not the full-AD reference): ∂F/∂q_left, ∂F/∂q_right of the Roe flux
+  // (interior), ∂F/∂q_w (wall: LL lumped into L), ∂F/∂q_L (far field), zero
+  // for R of a boundary face. The steady preconditioning matrix taken from
+  // the exact matrix's pass (face_state_pc_blocks).
+  std::array<Block, 2> dP;
 };
+
+// The blocks of dP as a face Jacobian of cells {L, R}, for the assembly.
+template <int D> FaceJacobian<D> face_state_pc_blocks(const FaceJacobian<D> &J) {
+  FaceJacobian<D> P;
+  P.cell = {kNoCell, J.cell[1], J.cell[2], kNoCell};
+  P.dF[1] = J.dP[0];
+  P.dF[2] = J.dP[1];
+  P.F = J.F;
+  return P;
+}
 
 // One face by forward AD of the whole face kernel (face_flux), K·NV
 // derivatives: the stencil slots first .. first+K−1 (0..3 = LL, L, R, RR)
@@ -139,6 +155,8 @@ void interior_face_jacobian(const Face &f, const Scheme<D> &s, const Geometry<do
       for (int k = 0; k < NV; ++k) Al(m, k) = d[k] * fr.area, Ar(m, k) = d[NV + k] * fr.area;
     }
   }
+  J.dP[0] = Al;
+  J.dP[1] = Ar;
   using M = MusclJacobian<D>;
   if (ll) left.right_multiply(Al, M::kBehind, J.dF[0], false);
   else J.dF[0].setZero();
@@ -203,6 +221,7 @@ void for_each_face_jacobian_nc(const Connectivity &conn, const Scheme<D> &s, con
     else if (NC == 4 && f.boundary == int(BoundaryKind::Wall) && f.cell[0] != kNoCell)
       face_jacobian_by_ad<D, 2>(f, s, g, fi, q, gamma, 0, true, J);
     else face_jacobian_by_ad<D, 1>(f, s, g, fi, q, gamma, 1, NC == 4, J);
+    if (f.cell[2] == kNoCell) J.dP[0] = J.dF[0] + J.dF[1], J.dP[1].setZero();
     visit(fi, J);
   }
 }

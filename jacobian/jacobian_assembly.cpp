@@ -133,7 +133,7 @@ struct OpenBaij {
 // columns, compressed in ascending global order): ghost rows are skipped.
 template <int D>
 PetscErrorCode assemble_into_baij(const Connectivity &conn, const Scheme<D> &s, const Geometry<double> &g,
-                                  const double *q, const PetscScalar *diag, Mat A) {
+                                  const double *q, const PetscScalar *diag, Mat A, Mat P) {
   constexpr int NV = D + 2;
   Mat Ad = A, Ao = nullptr;
   PetscBool mpi = PETSC_FALSE;
@@ -159,49 +159,72 @@ PetscErrorCode assemble_into_baij(const Connectivity &conn, const Scheme<D> &s, 
     }
     PetscCall(ISLocalToGlobalMappingRestoreBlockIndices(map, &gid));
   }
-  OpenBaij d, o;
+  // P (optional, SeqBAIJ of the same structure): the face-state blocks of the
+  // same pass. Not on MPIBAIJ: P's off-diagonal part holds only the ghost
+  // columns its first assembly set (the first-order stencil), not A's.
+  PetscCheck(!P || !mpi, PETSC_COMM_SELF, PETSC_ERR_PLIB, "assemble_into_baij: a second matrix on more than one rank");
+  Mat Pd = P, Po = nullptr;
+  OpenBaij d, o, pd, po;
   PetscCall(d.open(Ad, NV));
   PetscCheck(d.n == owned, PETSC_COMM_SELF, PETSC_ERR_PLIB,
              "assemble_flow_jacobian: the BAIJ structure has %" PetscInt_FMT " block rows, the grid %d cells", d.n, owned);
   if (Ao) PetscCall(o.open(Ao, NV));
+  if (Pd) PetscCall(pd.open(Pd, NV));
+  PetscCheck(!Pd || pd.n == owned, PETSC_COMM_SELF, PETSC_ERR_PLIB,
+             "assemble_flow_jacobian: the preconditioning matrix has %" PetscInt_FMT " block rows, the grid %d cells", pd.n, owned);
+  if (Po) PetscCall(po.open(Po, NV));
   bool missing = false;
-  auto block = [&](int r, int c) -> PetscScalar * {
-    if (r >= owned) return nullptr;
-    PetscScalar *b = c < owned ? d.find(r, c) : ghost_col[c] >= 0 ? o.find(r, ghost_col[c]) : nullptr;
-    if (!b) missing = true;
-    return b;
+  auto block_of = [&](const OpenBaij &dd, const OpenBaij &oo) {
+    return [&](int r, int c) -> PetscScalar * {
+      if (r >= owned) return nullptr;
+      PetscScalar *b = c < owned ? dd.find(r, c) : ghost_col[c] >= 0 ? oo.find(r, ghost_col[c]) : nullptr;
+      if (!b) missing = true;
+      return b;
+    };
   };
-  for_each_face_jacobian<D>(conn, s, g, q, [&](std::size_t, const FaceJacobian<D> &J) { add_face_blocks<D>(J, block); });
+  auto block = block_of(d, o), block_p = block_of(pd, po);
+  for_each_face_jacobian<D>(conn, s, g, q, [&](std::size_t, const FaceJacobian<D> &J) {
+    add_face_blocks<D>(J, block);
+    if (Pd) add_face_blocks<D>(face_state_pc_blocks<D>(J), block_p);
+  });
   if (diag)
     for (int c = 0; c < owned && !missing; ++c) {
-      PetscScalar *b = block(c, c);
-      if (b)
-        for (int m = 0; m < NV; ++m) b[m * NV + m] += diag[c];
+      for (int k = 0; k < (Pd ? 2 : 1); ++k) {
+        PetscScalar *b = k == 0 ? block(c, c) : block_p(c, c);
+        if (b)
+          for (int m = 0; m < NV; ++m) b[m * NV + m] += diag[c];
+      }
     }
   PetscCall(d.close());
   if (Ao) PetscCall(o.close());
+  if (Pd) PetscCall(pd.close());
+  if (Po) PetscCall(po.close());
   PetscCheck(!missing, PETSC_COMM_SELF, PETSC_ERR_PLIB,
              "assemble_flow_jacobian: a stencil coupling outside the matrix's structure");
   PetscFunctionReturn(0); // the caller's MatAssemblyEnd marks the values changed (new object state)
 }
 
-template <int D>
-PetscErrorCode assemble_flow_jacobian(const Connectivity &conn, const Scheme<D> &s, const Geometry<double> &g,
-                                      const double *q, const PetscScalar *diag, Mat A) {
+// Whether M can be written in place (assemble_into_baij).
+template <int D> PetscErrorCode writable_baij(Mat M, bool *yes) {
+  PetscBool baij = PETSC_FALSE, assembled = PETSC_FALSE;
+  PetscInt bs = 0;
+  PetscFunctionBeginUser;
+  PetscCall(PetscObjectTypeCompareAny((PetscObject)M, &baij, MATSEQBAIJ, MATMPIBAIJ, ""));
+  PetscCall(MatAssembled(M, &assembled));
+  PetscCall(MatGetBlockSize(M, &bs));
+  *yes = baij && assembled && bs == D + 2;
+  PetscFunctionReturn(0);
+}
+
+// The general path (any matrix type, or its first assembly): through
+// MatSetValuesBlocked, the blocks `pick` takes of each face (the exact ones
+// or the face-state preconditioning blocks).
+template <int D, class Pick>
+PetscErrorCode assemble_by_set_values(const Connectivity &conn, const Scheme<D> &s, const Geometry<double> &g,
+                                      const double *q, const PetscScalar *diag, Mat A, Pick &&pick) {
   constexpr int NV = D + 2;
   PetscErrorCode err = 0;
   PetscFunctionBeginUser;
-  PetscBool baij = PETSC_FALSE, assembled = PETSC_FALSE;
-  PetscInt bs = 0;
-  PetscCall(PetscObjectTypeCompareAny((PetscObject)A, &baij, MATSEQBAIJ, MATMPIBAIJ, ""));
-  PetscCall(MatAssembled(A, &assembled));
-  PetscCall(MatGetBlockSize(A, &bs));
-  if (baij && assembled && bs == NV) {
-    PetscCall(assemble_into_baij<D>(conn, s, g, q, diag, A));
-    PetscCall(MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY));
-    PetscCall(MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY));
-    PetscFunctionReturn(0);
-  }
   PetscCall(MatZeroEntries(A));
   // a distributed matrix (create_flow_matrix with a numbering): local cell
   // ids through its local-to-global map, and only the rows it owns (a ghost
@@ -214,8 +237,9 @@ PetscErrorCode assemble_flow_jacobian(const Connectivity &conn, const Scheme<D> 
   const auto set_blocks = map ? MatSetValuesBlockedLocal : MatSetValuesBlocked;
   // rows {L, R} × stencil columns, row-oriented 2·NV × 4·NV
   PetscScalar v[2 * NV * 4 * NV];
-  for_each_face_jacobian<D>(conn, s, g, q, [&](std::size_t, const FaceJacobian<D> &J) {
+  for_each_face_jacobian<D>(conn, s, g, q, [&](std::size_t, const FaceJacobian<D> &face) {
     if (err) return;
+    const FaceJacobian<D> &J = pick(face);
     PetscInt rows[2], cols[4];
     int nr = 0, nc = 0, side[2];
     for (int k = 1; k <= 2; ++k)
@@ -248,6 +272,55 @@ PetscErrorCode assemble_flow_jacobian(const Connectivity &conn, const Scheme<D> 
   PetscFunctionReturn(0);
 }
 
+template <int D>
+PetscErrorCode assemble_flow_jacobian(const Connectivity &conn, const Scheme<D> &s, const Geometry<double> &g,
+                                      const double *q, const PetscScalar *diag, Mat A) {
+  bool in_place = false;
+  PetscFunctionBeginUser;
+  PetscCall(writable_baij<D>(A, &in_place));
+  if (in_place) {
+    PetscCall(assemble_into_baij<D>(conn, s, g, q, diag, A, nullptr));
+    PetscCall(MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY));
+    PetscCall(MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY));
+    PetscFunctionReturn(0);
+  }
+  PetscCall(assemble_by_set_values<D>(conn, s, g, q, diag, A, [](const FaceJacobian<D> &J) -> const FaceJacobian<D> & { return J; }));
+  PetscFunctionReturn(0);
+}
+
+template <int D>
+PetscErrorCode assemble_flow_jacobian_and_face_state_pc(const Connectivity &conn, const Scheme<D> &s,
+                                                        const Geometry<double> &g, const double *q,
+                                                        const PetscScalar *diag, Mat A, Mat P) {
+  bool a_in_place = false, p_in_place = false;
+  PetscFunctionBeginUser;
+  PetscBool seq = PETSC_FALSE;
+  PetscCall(writable_baij<D>(A, &a_in_place));
+  PetscCall(writable_baij<D>(P, &p_in_place));
+  PetscCall(PetscObjectTypeCompare((PetscObject)P, MATSEQBAIJ, &seq));
+  if (a_in_place && p_in_place && seq) { // one pass for both (one rank)
+    PetscCall(assemble_into_baij<D>(conn, s, g, q, diag, A, P));
+    for (Mat M : {A, P}) {
+      PetscCall(MatAssemblyBegin(M, MAT_FINAL_ASSEMBLY));
+      PetscCall(MatAssemblyEnd(M, MAT_FINAL_ASSEMBLY));
+    }
+    PetscFunctionReturn(0);
+  }
+  PetscCall(assemble_flow_jacobian<D>(conn, s, g, q, diag, A));
+  FaceJacobian<D> Jp;
+  PetscCall(assemble_by_set_values<D>(conn, s, g, q, diag, P, [&](const FaceJacobian<D> &J) -> const FaceJacobian<D> & {
+    Jp = face_state_pc_blocks<D>(J);
+    return Jp;
+  }));
+  PetscFunctionReturn(0);
+}
+
+template PetscErrorCode assemble_flow_jacobian_and_face_state_pc<2>(const Connectivity &, const Scheme<2> &,
+                                                                    const Geometry<double> &, const double *,
+                                                                    const PetscScalar *, Mat, Mat);
+template PetscErrorCode assemble_flow_jacobian_and_face_state_pc<3>(const Connectivity &, const Scheme<3> &,
+                                                                    const Geometry<double> &, const double *,
+                                                                    const PetscScalar *, Mat, Mat);
 template PetscErrorCode assemble_flow_jacobian<2>(const Connectivity &, const Scheme<2> &, const Geometry<double> &,
                                                   const double *, const PetscScalar *, Mat);
 template PetscErrorCode assemble_flow_jacobian<3>(const Connectivity &, const Scheme<3> &, const Geometry<double> &,

@@ -34,6 +34,17 @@ template <int D>
 PetscErrorCode assemble_flow_jacobian(const Connectivity &conn, const Scheme<D> &s, const Geometry<double> &g,
                                       const double *q, const PetscScalar *diag, Mat A);
 
+// The same A and, from the same pass over the faces, P = the Roe blocks of
+// the face states on the first-order stencil (FaceJacobian::dP) + diag(d_c)·I:
+// the steady preconditioning matrix of -steady_jacobian face_states, which
+// costs no second Jacobian pass (the first-order matrix needs one, at the
+// cell states). P from create_flow_matrix like A. On more than one rank
+// (MPIBAIJ) P takes a second pass, through MatSetValuesBlocked.
+template <int D>
+PetscErrorCode assemble_flow_jacobian_and_face_state_pc(const Connectivity &conn, const Scheme<D> &s,
+                                                        const Geometry<double> &g, const double *q,
+                                                        const PetscScalar *diag, Mat A, Mat P);
+
 // A = J + diag(d_c)·I as a PETSc matrix of the same pattern (type chosen as
 // in create_flow_matrix), J from the real block CSR; `diag` may be null.
 PetscErrorCode flow_matrix_from_csr(MPI_Comm comm, const BlockCsr &J, const PetscScalar *diag, const char *prefix,

@@ -22,7 +22,7 @@ namespace sdeu {
 namespace {
 
 PetscErrorCode read_steady_options(SteadyOptions *o, bool quiet) {
-  std::string jac = o->first_order_pc ? "first_order" : "exact";
+  std::string jac = !o->first_order_pc ? "exact" : o->face_state_pc ? "face_states" : "first_order";
   PetscFunctionBeginUser;
   PetscCall(opt::get_int("-steady_max_it", &o->max_it, 0, 100000));
   PetscCall(opt::get_real("-steady_rtol", &o->rtol, 0.0, 1.0));
@@ -35,8 +35,9 @@ PetscErrorCode read_steady_options(SteadyOptions *o, bool quiet) {
   PetscCall(opt::get_real("-steady_cfl_cut_floor", &o->cfl.cut_floor, 1e-3, 1.0));
   PetscCall(opt::get_real("-steady_cfl_fail_growth", &o->cfl.fail_growth, 0.0, 1e3));
   PetscCall(opt::get_bool("-steady_merit_steady", &o->steady_merit));
-  PetscCall(opt::get_choice("-steady_jacobian", {"exact", "first_order"}, &jac));
-  o->first_order_pc = jac == "first_order";
+  PetscCall(opt::get_choice("-steady_jacobian", {"exact", "first_order", "face_states"}, &jac));
+  o->first_order_pc = jac != "exact";
+  o->face_state_pc = jac == "face_states";
   PetscCall(opt::get_bool("-steady_monitor_detail", &o->monitor_detail));
   PetscCall(opt::get_real("-steady_limiter_smoothing", &o->smoothing, 0.0, 100.0));
   PetscCall(opt::get_int("-steady_smoothing_trigger", &o->smoothing_trigger, 0, 100000));

@@ -61,7 +61,7 @@ const std::vector<OptionInfo> &option_table() {
       {"-steady_cfl_cut_floor", "F", "0.1", "a step the line search cut leaves at least F of the CFL", kCmdSteady | kCmdRun},
       {"-steady_cfl_fail_growth", "G", "1.25", "CFL growth per step near the CFL of the last cut (0: unlimited)", kCmdSteady | kCmdRun},
       {"-steady_merit_steady", "", "false", "line search on |R| instead of the pseudo-time step's residual", kCmdSteady | kCmdRun},
-      {"-steady_jacobian", "exact|first_order", "first_order", "matrix the ILU preconditioner is built from", kCmdSteady | kCmdRun},
+      {"-steady_jacobian", "exact|first_order|face_states", "first_order", "matrix the ILU preconditioner is built from (face_states: the first-order stencil of the exact matrix's Roe blocks, no second pass)", kCmdSteady | kCmdRun},
       {"-steady_monitor_detail", "", "false", "print per step what limited it (guards, line search, linear solve, limiter)", kCmdSteady | kCmdRun},
       {"-steady_limiter_smoothing", "S", "5", "continuation on a smoother limiter (K x S) when steps get cut (<= 1: off)", kCmdSteady | kCmdRun},
       {"-steady_smoothing_trigger", "N", "3", "line-search cut steps before the limiter continuation starts", kCmdSteady | kCmdRun},

@@ -349,8 +349,12 @@ PetscErrorCode newton_ptc(MPI_Comm comm, const FlowProblem<D> &p, const SteadyOp
 
     PetscCall(PetscLogEventBegin(ev.assembly, 0, 0, 0, 0));
     t0 = MPI_Wtime();
-    PetscCall(assemble_flow_jacobian<D>(p.conn, cur->scheme, p.geom, q.data(), diag.data(), A));
-    if (P) PetscCall(assemble_flow_jacobian<D>(p.conn, first_order, p.geom, q.data(), diag.data(), P));
+    if (P && o.face_state_pc)
+      PetscCall(assemble_flow_jacobian_and_face_state_pc<D>(p.conn, cur->scheme, p.geom, q.data(), diag.data(), A, P));
+    else {
+      PetscCall(assemble_flow_jacobian<D>(p.conn, cur->scheme, p.geom, q.data(), diag.data(), A));
+      if (P) PetscCall(assemble_flow_jacobian<D>(p.conn, first_order, p.geom, q.data(), diag.data(), P));
+    }
     res->t_assembly += MPI_Wtime() - t0;
     PetscCall(PetscLogEventEnd(ev.assembly, 0, 0, 0, 0));
     if (Op) {

@@ -41,6 +41,10 @@ struct SteadyOptions {
   LineSearchOptions line_search;
   bool steady_merit = false; // line search on ‖R‖ instead of the pseudo-time step's residual
   bool first_order_pc = true; // ILU of the first-order Jacobian preconditions GMRES on the exact one
+  // with first_order_pc: that matrix from the exact one's pass, the Roe blocks
+  // at the face states on the first-order stencil (-steady_jacobian
+  // face_states), instead of a second pass at the cell states
+  bool face_state_pc = false;
   bool quiet = false;
   bool monitor_detail = false;
   // limiter continuation: ε × smoothing³ (≤ 1: off) after smoothing_trigger
