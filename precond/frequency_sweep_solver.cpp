@@ -285,6 +285,7 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
     try {
       bilu_.analyse(pc_csr(), int(levels), perm, o.bilu_storage);
       bilu_.set_relaxation(o.bilu_relax);
+      bilu_fill_ = int(levels), bilu_perm_ = perm;
     } catch (const std::exception &e) {
       SETERRQ(comm, PETSC_ERR_ARG_WRONG, "%s", e.what());
     }
@@ -585,6 +586,33 @@ PetscErrorCode FrequencySweepSolver::iterate(KSP ksp, Mat A, Mat P, Vec b, Vec x
       op_.set_single_precision(false);
       nonzero = true;
       --attempt; // once: the operator is double now
+      continue;
+    }
+    // a fresh block ILU with single or bfloat16 factors that failed (the fast
+    // setting can stall or diverge on a right-hand side it meets rarely: the
+    // plunge at k = 0 on a deformed grid, the fine transonic grid at low k):
+    // the same ILU with factors in double, once, from a zero start
+    if (!reused && use_bilu_ && opt_.bilu_storage != IluStorage::Double) {
+      PetscCall(PetscPrintf(comm_, "sdeu lfd: the block ILU with %s factors did not converge (%s after %d iterations, "
+                                   "true residual %.3e); factored again in double\n",
+                            opt_.bilu_storage == IluStorage::Half ? "bfloat16" : "single-precision",
+                            KSPConvergedReasons[reason], int(its), s->true_residual));
+      try {
+        bilu_.analyse(pc_csr(), bilu_fill_, bilu_perm_, IluStorage::Double);
+      } catch (const std::exception &e) {
+        SETERRQ(comm_, PETSC_ERR_ARG_WRONG, "%s", e.what());
+      }
+      opt_.bilu_storage = IluStorage::Double;
+      const std::string from = pc_name_.find("bfloat16") != std::string::npos ? "bfloat16" : "single";
+      const std::size_t at = pc_name_.find(from + "-precision factors");
+      if (at != std::string::npos) pc_name_.replace(at, from.size(), "double (after a failed " + from + ")");
+      // factored here: PCSetUp would skip a set-up whose operators did not change
+      const double t0f = MPI_Wtime();
+      PetscCall(factor_block_ilu());
+      s->seconds_pc += MPI_Wtime() - t0f;
+      s->ilu_fallback = true;
+      nonzero = false;
+      --attempt;
       continue;
     }
     // a reused preconditioner that was not good enough: rebuild it at this

@@ -110,6 +110,7 @@ struct SolveStats {
   double guess_residual = 1.0; // ‖b − A x0‖/‖b‖ of the initial guess
   bool preconditioner_built = false;
   bool reuse_abandoned = false; // a PC from another frequency tried and given up in this solve
+  bool ilu_fallback = false;    // the block ILU refactored in double after its single/bfloat16 factors failed
   double seconds_pc = 0.0, seconds_ksp = 0.0;
 };
 
@@ -181,6 +182,9 @@ private:
   Vec iV_ = nullptr, r_ = nullptr; // i·V on the diagonal; residual work vector
   KSP ksp_ = nullptr;
   SweepSolverOptions opt_;
+  // the block ILU's symbolic set-up, kept for the fallback to double factors
+  int bilu_fill_ = 0;
+  std::vector<int> bilu_perm_;
   bool stale_ = true, new_frequency_ = true;
   double omega_ = 0.0, pc_omega_ = -1.0; // current frequency, and the one the PC was built at
   double rho_ = 0.0, pc_rho_ = 0.0;      // the real parts of those shifts (0 at real frequencies)

@@ -49,6 +49,7 @@ struct LfdEntry {
   double true_residual = 0.0, guess_residual = 1.0, wall_seconds = 0.0;
   bool preconditioner_built = false;
   bool reuse_abandoned = false; // a PC from another frequency was tried and given up (-lfd_reuse sweep)
+  bool ilu_fallback = false;    // the block ILU refactored in double after its reduced-precision factors failed
 };
 
 struct LfdSummary {

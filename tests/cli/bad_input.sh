@@ -13,8 +13,9 @@ expect_fail "unknown ILU ordering" "-lfd_pc_factor_mat_ordering_type foo: not a 
   "$SDEU" lfd $SMALL -lfd_k_red 0.5 -output_dir o_opts -lfd_pc_factor_mat_ordering_type foo
 expect_fail "negative ILU fill level" "-lfd_pc_factor_levels -1: the fill level of the block ILU must be 0 to 20" \
   "$SDEU" lfd $SMALL -lfd_k_red 0.5 -output_dir o_opts -lfd_pc_factor_levels -1
-expect_fail "non-flexible Krylov method under the float block ILU" "use a flexible Krylov method" \
-  "$SDEU" lfd $SMALL -lfd_k_red 0.5 -output_dir o_opts -lfd_ksp_type gmres -lfd_rtol 1e-11
+# (a non-flexible Krylov method under the float block ILU, which stalls near
+# 1e-6, is no longer an error: the ILU is factored again in double,
+# tests/cli/lfd_ilu_fallback.sh)
 # not bad input: a case file's ILU levels do not apply once -lfd_pc_type lu is chosen
 printf -- '-lfd_pc_factor_levels 3\n' > ilu.opts
 if out=$("$SDEU" lfd ilu.opts $SMALL -lfd_k_red 0.5 -output_dir o_opts -lfd_pc_type lu 2>&1) &&
