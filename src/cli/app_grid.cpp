@@ -20,8 +20,10 @@ PetscErrorCode app_grid(AppContext &ctx) {
   Json j;
   PetscMPIInt rank;
   PetscCallMPI(MPI_Comm_rank(ctx.comm, &rank));
+  // under mpirun every rank holds the whole grid (made or read by each, as
+  // for the solvers); the first rank writes it
   PetscCall(guarded(ctx.comm, [&] {
-    write_plot3d(grid, ctx.output_dir + "/grid.xyz");
+    if (rank == 0) write_plot3d(grid, ctx.output_dir + "/grid.xyz");
     if (rank == 0) write_cgns(grid, {}, ctx.output_dir + "/grid.cgns");
     j = grid_summary(grid);
   }));

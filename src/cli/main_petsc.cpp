@@ -80,7 +80,7 @@ int main(int argc, char **argv) {
   // (parallel/distributed_problem.hpp). The others are not distributed yet (every process would
   // assemble the whole grid into rows it does not own): refuse a parallel
   // run of them instead of computing a wrong answer.
-  const std::vector<std::string> distributed = {"steady", "lfd", "unsteady"};
+  const std::vector<std::string> distributed = {"grid", "steady", "lfd", "unsteady"};
   PetscMPIInt size = 1;
   MPI_Comm_size(ctx.comm, &size);
   if (size > 1 && std::find(distributed.begin(), distributed.end(), ctx.command) == distributed.end()) {

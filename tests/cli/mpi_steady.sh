@@ -11,6 +11,7 @@
 #   - the same with the far-field vortex (a circulation summed over ranks),
 #     and on the 3D path (the grid extruded into 3 layers, one per rank);
 #   - block Jacobi and ASM sub-solvers come from options (-steady_pc_type asm);
+#   - sdeu grid on 2 ranks writes the same grid files as on one (rank 0 writes);
 #   - the sub-commands not distributed yet (flutter) refuse more than one rank, naming it.
 set -euo pipefail
 source "$(dirname "$0")/lib.bash"
@@ -28,6 +29,12 @@ expect_ok "3D np 1" "$SDEU" steady "${CASE[@]}" -output_dir e1 -grid_extrude 1 -
 expect_ok "3D np 3" "${MPI[@]}" -np 3 "$SDEU" steady "${CASE[@]}" -output_dir e3 -grid_extrude 1 -grid_extrude_nk 3
 expect_ok "np 2 restart from np 1" "${MPI[@]}" -np 2 "$SDEU" steady "${CASE[@]}" -output_dir restart \
   -steady_restart np1/steady.state
+GRID=(-grid_airfoil naca0012 -grid_ni_airfoil 32 -grid_ni_wake 8 -grid_nj 12 -quiet)
+expect_ok "grid np 1" "$SDEU" grid "${GRID[@]}" -output_dir g1
+expect_ok "grid np 2" "${MPI[@]}" -np 2 "$SDEU" grid "${GRID[@]}" -output_dir g2
+for f in grid.xyz grid.json; do
+  if cmp -s "g1/$f" "g2/$f"; then echo "ok   $f of np 2 equal to np 1's"; else echo "FAIL $f of np 2 differs"; failures=$((failures + 1)); fi
+done
 expect_fail "flutter on 2 ranks" "sdeu flutter runs on one process" "${MPI[@]}" -np 2 "$SDEU" flutter "${CASE[@]}" -output_dir np1
 cat > check.py <<'PY'
 import json, sys
