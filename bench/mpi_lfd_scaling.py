@@ -6,7 +6,7 @@
 Case: cases/naca0012_m05.opts (far-field vortex, the case file's lfd settings: compact Jacobian,
 bfloat16 block ILU(2) in RCM order, FBiCGStab, stacked pitch and plunge), one frequency k_red 0.5.
 Every lfd run reads the same one-rank steady state.
-1. Strong scaling 1 -> 2 ranks on 360 x 60 cells: the lfd process's wall time (lfd.json), the runs
+1. Strong scaling 1 -> 2 ranks on 360 x 60 and 720 x 120 cells: the lfd process's wall time (lfd.json), the runs
    alternating np 1, np 2, ... (--repeat pairs), medians; the load average is printed with them.
 2. Iteration growth of block Jacobi (sdeu's block ILU on each rank's block, the case's settings)
    and ASM (overlap 1, PETSc's ILU(1) per subdomain) with 1..16 partitions on the case file's
@@ -15,6 +15,7 @@ The machine is shared: wall times are disturbed by other jobs; counts are not.
 Results: <out>/mpi_lfd_scaling.md and .json.
 """
 import argparse
+import time
 import json
 import os
 import shutil
@@ -25,6 +26,10 @@ import tempfile
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CASE = os.path.join(ROOT, "cases/naca0012_m05.opts")
 FINE = ["-grid_ni", "360", "-grid_nj", "60", "-grid_ni_wake", "40", "-grid_wall_spacing", "0.002"]
+FINER = ["-grid_ni", "720", "-grid_nj", "120", "-grid_ni_wake", "80", "-grid_wall_spacing", "0.001"]
+# the strong-scaling grids: per-process costs (start-up, reading the state,
+# output on rank 0) weigh less on the larger one
+STRONG = (("360 x 60", FINE), ("720 x 120", FINER))
 MPI = ["mpirun", "--allow-run-as-root", "--oversubscribe"]
 ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
 ASM = ["-lfd_pc_type", "asm", "-lfd_pc_asm_overlap", "1", "-lfd_sub_pc_type", "ilu", "-lfd_sub_pc_factor_levels", "1"]
@@ -58,35 +63,37 @@ def main():
     scratch = tempfile.mkdtemp()
     res = {"strong": [], "growth": []}
     md = ["# MPI scaling of the frequency-domain solve (issue 16)", "",
-          "`python3 bench/mpi_lfd_scaling.py` (this file and mpi_lfd_scaling.json). A 2-core machine shared",
-          "with other jobs: wall times are disturbed (runs alternate np 1, np 2); iteration counts are exact.",
+          "`python3 bench/mpi_lfd_scaling.py` (this file and mpi_lfd_scaling.json), on a 2-core machine: runs",
+          "alternate np 1, np 2; the load average before each run is given (other jobs disturb the wall times;",
+          "iteration counts are exact). %s." % time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
           "Case: cases/naca0012_m05.opts (its lfd settings), pitch and plunge stacked, k_red 0.5.", ""]
-    state = steady_state(sdeu, FINE, os.path.join(scratch, "fine"))
-    runs = {1: [], 2: []}
     loads = []
-    for r in range(a.repeat):
+    for label, grid in STRONG:
+        state = steady_state(sdeu, grid, os.path.join(scratch, "fine" + label.split()[0]))
+        runs = {1: [], 2: []}
+        for r in range(a.repeat):
+            for np in (1, 2):
+                loads.append(os.getloadavg()[0])
+                runs[np].append(lfd(sdeu, np, grid, state, os.path.join(scratch, "s%s_%d_%d" % (label.split()[0], np, r))))
+        md += ["## Strong scaling, 1 -> 2 ranks, %s cells (+ wake)" % label, "",
+               "| ranks | lfd wall s (median of %d) | runs | Krylov its | C_L pitch (re, im) | solver |" % a.repeat,
+               "|---|---|---|---|---|---|"]
+        base = None
         for np in (1, 2):
-            loads.append(os.getloadavg()[0])
-            runs[np].append(lfd(sdeu, np, FINE, state, os.path.join(scratch, "s%d_%d" % (np, r))))
-    md += ["## Strong scaling, 1 -> 2 ranks, 360 x 60 cells (+ wake)", "",
-           "| ranks | lfd wall s (median of %d) | runs | Krylov its | C_L pitch (re, im) | solver |" % a.repeat,
-           "|---|---|---|---|---|---|"]
-    base = None
-    for np in (1, 2):
-        js = [j for j, _ in runs[np]]
-        wall = statistics.median(j["wall_seconds"] for j in js)
-        base = base or wall
-        j = js[0]
-        row = {"ranks": np, "wall_seconds": wall, "runs": [x["wall_seconds"] for x in js],
-               "iterations": j["results"][0]["linear_iterations"], "CL": j["results"][0]["CL"],
-               "solver": j["solver"], "command": runs[np][0][1]}
-        res["strong"].append(row)
-        md.append("| %d | %.2f (x %.2f) | %s | %d | (%.8f, %.8f) | %s |" % (
-            np, wall, wall / base, ", ".join("%.2f" % x for x in row["runs"]), row["iterations"], row["CL"][0],
-            row["CL"][1], row["solver"]))
+            js = [j for j, _ in runs[np]]
+            wall = statistics.median(j["wall_seconds"] for j in js)
+            base = base or wall
+            j = js[0]
+            row = {"grid": label, "ranks": np, "wall_seconds": wall, "runs": [x["wall_seconds"] for x in js],
+                   "iterations": j["results"][0]["linear_iterations"], "CL": j["results"][0]["CL"],
+                   "solver": j["solver"], "command": runs[np][0][1]}
+            res["strong"].append(row)
+            md.append("| %d | %.2f (x %.2f) | %s | %d | (%.8f, %.8f) | %s |" % (
+                np, wall, wall / base, ", ".join("%.2f" % x for x in row["runs"]), row["iterations"], row["CL"][0],
+                row["CL"][1], row["solver"]))
+        md += ["", "Command: `[mpirun -np 2] build/sdeu %s`" % res["strong"][-2]["command"], ""]
     res["load_average"] = loads
-    md += ["", "Load average (1 min) before each run: %s." % ", ".join("%.1f" % x for x in loads),
-           "Command: `[mpirun -np 2] build/sdeu %s`" % res["strong"][0]["command"], ""]
+    md += ["Load average (1 min) before each run: %s." % ", ".join("%.1f" % x for x in loads), ""]
 
     state = steady_state(sdeu, [], os.path.join(scratch, "coarse"))
     md += ["## Iteration growth with the number of partitions, 180 x 30 cells (+ wake)", "",

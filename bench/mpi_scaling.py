@@ -14,6 +14,7 @@ The machine is shared: wall times are disturbed by other jobs (medians); counts 
 Results: <out>/mpi_scaling.md and .json.
 """
 import argparse
+import time
 import json
 import os
 import statistics
@@ -23,6 +24,8 @@ import tempfile
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CASE = os.path.join(ROOT, "cases/naca0012_m05.opts")
 FINE = ["-grid_ni", "360", "-grid_nj", "60", "-grid_ni_wake", "40", "-grid_wall_spacing", "0.002"]
+FINER = ["-grid_ni", "720", "-grid_nj", "120", "-grid_ni_wake", "80", "-grid_wall_spacing", "0.001"]
+STRONG = (("360 x 60", FINE), ("720 x 120", FINER))
 MPI = ["mpirun", "--allow-run-as-root", "--oversubscribe"]
 
 
@@ -45,29 +48,38 @@ def main():
     scratch = tempfile.mkdtemp()
     res = {"strong": [], "growth": []}
     md = ["# MPI scaling of the steady solve (issue 16)", "",
-          "`python3 bench/mpi_scaling.py` (this file and mpi_scaling.json). A 2-core machine shared with",
-          "other jobs: wall times are medians and disturbed; iteration counts are exact.", ""]
-    md += ["## Strong scaling, 1 -> 2 ranks", "",
-           "NACA 0012, Mach 0.5, alpha 2 deg, far-field vortex, 360 x 60 cells (+ wake), grid sequencing",
-           "from the case file; np 1: GMRES + ILU(1), np 2: GMRES + block Jacobi (ILU(1) per rank).", "",
-           "| ranks | wall s (median of %d) | runs | Newton | GMRES its | residual s | assembly s | PC set-up s | KSP s | C_L |" % a.repeat,
-           "|---|---|---|---|---|---|---|---|---|---|"]
-    base = None
-    for np in (1, 2):
-        runs = [steady(sdeu, np, FINE, os.path.join(scratch, "s%d_%d" % (np, r))) for r in range(a.repeat)]
-        js = [j for j, _ in runs]
-        wall = statistics.median(j["wall_seconds"] for j in js)
-        med = lambda k: statistics.median(j["seconds"][k] for j in js)
-        j = js[0]
-        base = base or wall
-        row = {"ranks": np, "wall_seconds": wall, "runs": [x["wall_seconds"] for x in js],
-               "newton": j["nonlinear_iterations"], "linear": j["linear_iterations"], "CL": j["CL"],
-               "command": runs[0][1]}
-        res["strong"].append(row)
-        md.append("| %d | %.2f (x %.2f) | %s | %d | %d | %.2f | %.2f | %.2f | %.2f | %.10f |" % (
-            np, wall, wall / base, ", ".join("%.2f" % x for x in row["runs"]), row["newton"], row["linear"],
-            med("residual"), med("jacobian_assembly"), med("pc_setup"), med("ksp_solve"), j["CL"]))
-    md += ["", "Command: `[mpirun -np 2] build/sdeu %s`" % res["strong"][0]["command"].replace(os.path.join(ROOT, ""), ""), ""]
+          "`python3 bench/mpi_scaling.py` (this file and mpi_scaling.json), on a 2-core machine, %s: wall" % time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
+          "times are medians (other jobs disturb them: the load average is given); iteration counts are exact.", ""]
+    loads = []
+    for label, grid in STRONG:
+        md += ["## Strong scaling, 1 -> 2 ranks, %s cells" % label, "",
+               "NACA 0012, Mach 0.5, alpha 2 deg, far-field vortex, %s cells (+ wake), grid sequencing" % label,
+               "from the case file; np 1: GMRES + ILU(1), np 2: GMRES + block Jacobi (ILU(1) per rank); runs alternate np 1, np 2.", "",
+               "| ranks | wall s (median of %d) | runs | Newton | GMRES its | residual s | assembly s | PC set-up s | KSP s | C_L |" % a.repeat,
+               "|---|---|---|---|---|---|---|---|---|---|"]
+        tag = label.split()[0]
+        runs = {1: [], 2: []}
+        for r in range(a.repeat):
+            for np in (1, 2):
+                loads.append(os.getloadavg()[0])
+                runs[np].append(steady(sdeu, np, grid, os.path.join(scratch, "s%s_%d_%d" % (tag, np, r))))
+        base = None
+        for np in (1, 2):
+            js = [j for j, _ in runs[np]]
+            wall = statistics.median(j["wall_seconds"] for j in js)
+            med = lambda k: statistics.median(j["seconds"][k] for j in js)
+            j = js[0]
+            base = base or wall
+            row = {"grid": label, "ranks": np, "wall_seconds": wall, "runs": [x["wall_seconds"] for x in js],
+                   "newton": j["nonlinear_iterations"], "linear": j["linear_iterations"], "CL": j["CL"],
+                   "command": runs[np][0][1]}
+            res["strong"].append(row)
+            md.append("| %d | %.2f (x %.2f) | %s | %d | %d | %.2f | %.2f | %.2f | %.2f | %.10f |" % (
+                np, wall, wall / base, ", ".join("%.2f" % x for x in row["runs"]), row["newton"], row["linear"],
+                med("residual"), med("jacobian_assembly"), med("pc_setup"), med("ksp_solve"), j["CL"]))
+        md += ["", "Command: `[mpirun -np 2] build/sdeu %s`" % res["strong"][-2]["command"].replace(os.path.join(ROOT, ""), ""), ""]
+    res["load_average"] = loads
+    md += ["Load average (1 min) before each run: %s." % ", ".join("%.1f" % x for x in loads), ""]
     md += ["## Iteration growth with the number of partitions", "",
            "The case file's 180 x 30 grid, Mach 0.5, alpha 2 deg; partitions = ranks (oversubscribed past 2);",
            "Newton steps and GMRES iterations of the fine grid (the coarse grids of the sequencing start in",
