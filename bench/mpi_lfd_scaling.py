@@ -20,25 +20,11 @@ import json
 import os
 import shutil
 import statistics
-import subprocess
 import tempfile
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-CASE = os.path.join(ROOT, "cases/naca0012_m05.opts")
-FINE = ["-grid_ni", "360", "-grid_nj", "60", "-grid_ni_wake", "40", "-grid_wall_spacing", "0.002"]
-FINER = ["-grid_ni", "720", "-grid_nj", "120", "-grid_ni_wake", "80", "-grid_wall_spacing", "0.001"]
-# the strong-scaling grids: per-process costs (start-up, reading the state,
-# output on rank 0) weigh less on the larger one
-STRONG = (("360 x 60", FINE), ("720 x 120", FINER))
-MPI = ["mpirun", "--allow-run-as-root", "--oversubscribe"]
-ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+from mpi_bench import ROOT, STRONG, sdeu_run
+
 ASM = ["-lfd_pc_type", "asm", "-lfd_pc_asm_overlap", "1", "-lfd_sub_pc_type", "ilu", "-lfd_sub_pc_factor_levels", "1"]
-
-
-def sdeu_run(sdeu, np, command, extra, out):
-    cmd = ([] if np == 1 else MPI + ["-np", str(np)]) + [sdeu, command, CASE, "-quiet", "-output_dir", out] + extra
-    subprocess.run(cmd, check=True, capture_output=True, env=ENV)
-    return " ".join(cmd[cmd.index(command):]).replace(os.path.join(ROOT, ""), "")
 
 
 def lfd(sdeu, np, extra, state, out):

@@ -18,24 +18,15 @@ import time
 import json
 import os
 import statistics
-import subprocess
 import tempfile
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-CASE = os.path.join(ROOT, "cases/naca0012_m05.opts")
-FINE = ["-grid_ni", "360", "-grid_nj", "60", "-grid_ni_wake", "40", "-grid_wall_spacing", "0.002"]
-FINER = ["-grid_ni", "720", "-grid_nj", "120", "-grid_ni_wake", "80", "-grid_wall_spacing", "0.001"]
-STRONG = (("360 x 60", FINE), ("720 x 120", FINER))
-MPI = ["mpirun", "--allow-run-as-root", "--oversubscribe"]
+from mpi_bench import ROOT, STRONG, sdeu_run
 
 
 def steady(sdeu, np, extra, out):
-    cmd = ([] if np == 1 else MPI + ["-np", str(np)]) + [sdeu, "steady", CASE, "-mach", "0.5", "-alpha", "2",
-                                                        "-quiet", "-steady_write_vtk", "0", "-steady_write_cgns", "0",
-                                                        "-output_dir", out] + extra
-    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
-    subprocess.run(cmd, check=True, capture_output=True, env=env)
-    return json.load(open(os.path.join(out, "steady.json"))), " ".join(cmd[cmd.index("steady"):])
+    cmd = sdeu_run(sdeu, np, "steady", ["-mach", "0.5", "-alpha", "2", "-steady_write_vtk", "0", "-steady_write_cgns", "0"]
+                   + extra, out)
+    return json.load(open(os.path.join(out, "steady.json"))), cmd
 
 
 def main():

@@ -603,9 +603,6 @@ PetscErrorCode FrequencySweepSolver::iterate(KSP ksp, Mat A, Mat P, Vec b, Vec x
         SETERRQ(comm_, PETSC_ERR_ARG_WRONG, "%s", e.what());
       }
       opt_.bilu_storage = IluStorage::Double;
-      const std::string from = pc_name_.find("bfloat16") != std::string::npos ? "bfloat16" : "single";
-      const std::size_t at = pc_name_.find(from + "-precision factors");
-      if (at != std::string::npos) pc_name_.replace(at, from.size(), "double (after a failed " + from + ")");
       // factored here: PCSetUp would skip a set-up whose operators did not change
       const double t0f = MPI_Wtime();
       PetscCall(factor_block_ilu());

@@ -25,18 +25,13 @@
 #include "mesh/grid_factory.hpp"
 #include "mesh/motion_modes.hpp"
 #include "parallel/distributed_problem.hpp"
+#include "mpi_agreement_for_tests.hpp"
 #include "petsc_test_main.hpp"
 #include "solvers/steady_solver.hpp"
 
 using namespace sdeu;
 
 namespace {
-
-template <int D> std::vector<double> wavy_state(const FlowProblem<D> &p) {
-  std::vector<double> q = uniform_state<D>(p.conn, p.scheme.q_inf);
-  for (std::size_t i = 0; i < q.size(); ++i) q[i] *= 1.0 + 0.05 * std::sin(0.37 * double(i) + 0.11);
-  return q;
-}
 
 // x_i of the global vector (stacked vector r: another phase)
 PetscScalar test_vector(std::size_t i, int r) {
@@ -85,7 +80,7 @@ template <int D> void check_agreement(const Grid &grid, bool vortex = false) {
   f.alpha_deg = 2.0;
   f.farfield_vortex = vortex;
   const FlowProblem<D> g = make_flow_problem<D>(grid, f);
-  const std::vector<double> qg = wavy_state<D>(g);
+  const std::vector<double> qg = test_grids::wavy_state<D>(g);
   const std::size_t n = g.unknowns();
 
   // serial: the whole problem on this rank alone
@@ -207,27 +202,14 @@ template <int D> void check_agreement(const Grid &grid, bool vortex = false) {
 
 } // namespace
 
-TEST(MpiComplexAgreement, CGridOperatorAndSources) {
-  GridSpec gs;
-  gs.ni_airfoil = 40;
-  gs.ni_wake = 8;
-  gs.nj = 12;
-  check_agreement<2>(make_grid(gs));
-}
+TEST(MpiComplexAgreement, CGridOperatorAndSources) { check_agreement<2>(make_grid(test_grids::agreement_cgrid_spec(12))); }
 
 TEST(MpiComplexAgreement, CGridFarFieldVortex) {
-  GridSpec gs;
-  gs.ni_airfoil = 40;
-  gs.ni_wake = 8;
-  gs.nj = 4; // under two cell rings a rank on 3 ranks: wall faces whose LL cell is a ghost
+  // under two cell rings a rank on 3 ranks: wall faces whose LL cell is a ghost
+  GridSpec gs = test_grids::agreement_cgrid_spec(4);
   gs.farfield = 5.0;
   gs.wall_spacing = 0.1;
   check_agreement<2>(make_grid(gs), true);
 }
 
-TEST(MpiComplexAgreement, WingGridOperatorAndSources) {
-  CHGridOptions o = test_grids::lann_options(40, 8, 8, 10, 6, 0.01, 0.02, 0.02);
-  o.root_spacing = 0.1;
-  o.tip_spacing = 0.05;
-  check_agreement<3>(make_ch_grid(test_grids::lann_wing(), o));
-}
+TEST(MpiComplexAgreement, WingGridOperatorAndSources) { check_agreement<3>(test_grids::agreement_lann_grid()); }

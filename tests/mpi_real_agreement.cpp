@@ -26,6 +26,7 @@
 #include "mesh/motion_modes.hpp"
 #include "parallel/distributed_problem.hpp"
 #include "parallel/wall_reductions.hpp"
+#include "mpi_agreement_for_tests.hpp"
 #include "petsc_test_main.hpp"
 #include "physics/surface.hpp"
 #include "solvers/steady_solver.hpp"
@@ -34,13 +35,6 @@
 using namespace sdeu;
 
 namespace {
-
-// a smooth, physical, non-uniform state: the free stream times 1 + 5 % waves over the cell ids
-template <int D> std::vector<double> wavy_state(const FlowProblem<D> &p) {
-  std::vector<double> q = uniform_state<D>(p.conn, p.scheme.q_inf);
-  for (std::size_t i = 0; i < q.size(); ++i) q[i] *= 1.0 + 0.05 * std::sin(0.37 * double(i) + 0.11);
-  return q;
-}
 
 // The rank's MPIBAIJ matrix A = J(ql; geom) + diag (created here, the
 // caller destroys it and x, y), y = A x with x the owned entries of the
@@ -81,7 +75,7 @@ template <int D> void check_agreement(const Grid &grid, bool vortex = false) {
   f.alpha_deg = 2.0;
   f.farfield_vortex = vortex;
   const FlowProblem<D> g = make_flow_problem<D>(grid, f);
-  const std::vector<double> qg = wavy_state<D>(g);
+  const std::vector<double> qg = test_grids::wavy_state<D>(g);
   std::vector<double> Rg(g.unknowns());
   residual<D>(g.conn, g.scheme, g.geom, qg.data(), Rg.data());
   std::vector<double> diag_g(g.conn.cells), v(qg.size());
@@ -181,7 +175,7 @@ template <int D> void check_time_step(const Grid &grid) {
   std::vector<double> X1(g.X), X2(g.X);
   for (std::size_t i = 0; i < g.X.size(); ++i) X1[i] += 0.5 * a * dX[i], X2[i] += a * dX[i];
   const BdfCoefficients bdf = bdf_coefficients(true, dt);
-  const std::vector<double> qg = wavy_state<D>(g), qg_old = uniform_state<D>(g.conn, g.scheme.q_inf);
+  const std::vector<double> qg = test_grids::wavy_state<D>(g), qg_old = uniform_state<D>(g.conn, g.scheme.q_inf);
   const std::vector<double> ql = l.halo->local_part(qg), ql_old = l.halo->local_part(qg_old);
   struct Step {
     Geometry<double> geom;
@@ -247,36 +241,19 @@ template <int D> void check_time_step(const Grid &grid) {
   EXPECT_EQ(differ, 0u) << "gathered wall c_p that differs from the serial one";
 }
 
-// the grids of the tests: a 2D C-grid of 48 × 12 cells (nj 12) or 48 × 4
-// (nj 4, far field at 5 chords), and a coarse LANN C-H grid of 3200 cells
-GridSpec cgrid_spec(int nj) {
-  GridSpec gs;
-  gs.ni_airfoil = 40;
-  gs.ni_wake = 8;
-  gs.nj = nj;
-  return gs;
-}
-
-Grid lann_grid() {
-  CHGridOptions o = test_grids::lann_options(40, 8, 8, 10, 6, 0.01, 0.02, 0.02);
-  o.root_spacing = 0.1;
-  o.tip_spacing = 0.05;
-  return make_ch_grid(test_grids::lann_wing(), o);
-}
-
 } // namespace
 
-TEST(MpiAgreement, CGridTimeStep) { check_time_step<2>(make_grid(cgrid_spec(12))); }
+TEST(MpiAgreement, CGridTimeStep) { check_time_step<2>(make_grid(test_grids::agreement_cgrid_spec(12))); }
 
-TEST(MpiAgreement, WingGridTimeStep) { check_time_step<3>(lann_grid()); }
+TEST(MpiAgreement, WingGridTimeStep) { check_time_step<3>(test_grids::agreement_lann_grid()); }
 
-TEST(MpiAgreement, CGridResidualAndJacobian) { check_agreement<2>(make_grid(cgrid_spec(12))); }
+TEST(MpiAgreement, CGridResidualAndJacobian) { check_agreement<2>(make_grid(test_grids::agreement_cgrid_spec(12))); }
 
 TEST(MpiAgreement, CGridFarFieldVortex) {
-  GridSpec gs = cgrid_spec(4); // under two cell rings a rank on 3 ranks: wall faces whose LL cell is a ghost
+  GridSpec gs = test_grids::agreement_cgrid_spec(4); // under two cell rings a rank on 3 ranks: wall faces whose LL cell is a ghost
   gs.farfield = 5.0;
   gs.wall_spacing = 0.1;
   check_agreement<2>(make_grid(gs), true);
 }
 
-TEST(MpiAgreement, WingGridResidualAndJacobian) { check_agreement<3>(lann_grid()); }
+TEST(MpiAgreement, WingGridResidualAndJacobian) { check_agreement<3>(test_grids::agreement_lann_grid()); }

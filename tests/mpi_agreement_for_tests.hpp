@@ -1,0 +1,40 @@
+// What the MPI agreement tests share (mpi_real_agreement.cpp: residual,
+// Jacobian, time step; mpi_complex_agreement.cpp: the frequency-domain
+// operator and motion sources): a smooth non-uniform state and their grids.
+#pragma once
+
+#include <cmath>
+#include <vector>
+
+#include "lann_for_tests.hpp"
+#include "mesh/chgrid.hpp"
+#include "mesh/grid_factory.hpp"
+#include "solvers/steady_solver.hpp"
+
+namespace sdeu::test_grids {
+
+// a smooth, physical, non-uniform state: the free stream times 1 + 5 % waves over the cell ids
+template <int D> std::vector<double> wavy_state(const FlowProblem<D> &p) {
+  std::vector<double> q = uniform_state<D>(p.conn, p.scheme.q_inf);
+  for (std::size_t i = 0; i < q.size(); ++i) q[i] *= 1.0 + 0.05 * std::sin(0.37 * double(i) + 0.11);
+  return q;
+}
+
+// a 2D C-grid of 48 × nj cells
+inline GridSpec agreement_cgrid_spec(int nj) {
+  GridSpec gs;
+  gs.ni_airfoil = 40;
+  gs.ni_wake = 8;
+  gs.nj = nj;
+  return gs;
+}
+
+// a coarse LANN C-H grid of 3200 cells
+inline Grid agreement_lann_grid() {
+  CHGridOptions o = lann_options(40, 8, 8, 10, 6, 0.01, 0.02, 0.02);
+  o.root_spacing = 0.1;
+  o.tip_spacing = 0.05;
+  return make_ch_grid(lann_wing(), o);
+}
+
+} // namespace sdeu::test_grids
