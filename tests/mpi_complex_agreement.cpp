@@ -13,7 +13,12 @@
 //     the rank's numbering) times x equals the serial one's product to 1e-14;
 //   - the motion sources ∂R/∂x·x̃, ∂R/∂ẋ·x̃ and (∂V/∂x·x̃) q̄ of a pitch and a
 //     plunge mode, on the rank's local connectivity, equal the serial rows to
-//     1e-14 of their largest entry (with the vortex: ∂Γ summed over ranks).
+//     1e-14 of their largest entry (with the vortex: ∂Γ summed over ranks);
+//   - lfd_loads of a test q̃ (pitch and plunge modes): C_L, C_D, C_M and the
+//     generalized forces summed over the ranks' wall faces equal the serial
+//     ones to 1e-14 of the largest (the sums in another order), the c_p
+//     gathered on rank 0 equal the serial ones to 1e-14 (none on the other
+//     ranks), and no rank holds a whole-grid vector (Halo::holds_global_vector).
 #include <cmath>
 #include <complex>
 
@@ -27,6 +32,7 @@
 #include "parallel/distributed_problem.hpp"
 #include "mpi_agreement_for_tests.hpp"
 #include "petsc_test_main.hpp"
+#include "solvers/lfd_solver.hpp"
 #include "solvers/steady_solver.hpp"
 
 using namespace sdeu;
@@ -200,7 +206,71 @@ template <int D> void check_agreement(const Grid &grid, bool vortex = false) {
   for (Vec *v : {&xg, &yg, &xg2, &yg2, &zg, &xl, &yl, &xl2, &yl2, &zl}) VecDestroy(v);
 }
 
+// lfd_loads on the rank's wall faces, summed, against the serial loads
+template <int D> void check_loads(const Grid &grid, bool vortex = false) {
+  constexpr int NV = D + 2;
+  const MPI_Comm comm = PETSC_COMM_WORLD;
+  PetscMPIInt rank, size;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  FlowSpec f;
+  f.mach = 0.75;
+  f.alpha_deg = 2.0;
+  f.farfield_vortex = vortex;
+  const FlowProblem<D> g = make_flow_problem<D>(grid, f);
+  const std::vector<double> qg = test_grids::wavy_state<D>(g);
+  LfdOptions o;
+  o.modes = {"pitch", "plunge"};
+  o.quiet = true;
+  LfdSystem serial, dist;
+  LfdSummary summary;
+  ASSERT_EQ(setup_lfd_system<D>(PETSC_COMM_SELF, g, qg, o, &serial, &summary), 0);
+  ASSERT_EQ(setup_lfd_system<D>(comm, g, qg, o, &dist, &summary), 0);
+  Vec xg, xl;
+  ASSERT_EQ(VecCreateSeq(PETSC_COMM_SELF, PetscInt(g.unknowns()), &xg), 0);
+  ASSERT_EQ(fill(xg, 0, g.unknowns(), 1), 0);
+  std::size_t first = 0, owned = g.conn.cells;
+  if (dist.halo) first = dist.halo->numbering().first, owned = dist.halo->owned();
+  ASSERT_EQ(VecCreateMPI(comm, PetscInt(owned * NV), PetscInt(g.unknowns()), &xl), 0);
+  ASSERT_EQ(fill(xl, first * NV, owned * NV, 1), 0);
+  for (std::size_t j = 0; j < o.modes.size(); ++j) {
+    LfdEntry a, b;
+    ASSERT_EQ(lfd_loads<D>(g, qg, serial, j, 0.1, 0.37, xg, &a), 0);
+    ASSERT_EQ(lfd_loads<D>(g, qg, dist, j, 0.1, 0.37, xl, &b), 0);
+    std::vector<cplx> va = {a.CL, a.CD, a.CM}, vb = {b.CL, b.CD, b.CM};
+    va.insert(va.end(), a.generalized_force.begin(), a.generalized_force.end());
+    vb.insert(vb.end(), b.generalized_force.begin(), b.generalized_force.end());
+    ASSERT_EQ(va.size(), vb.size());
+    double scale = 0.0, err = 0.0, cp_scale = 0.0, cp_err = 0.0;
+    for (std::size_t i = 0; i < va.size(); ++i) scale = std::max(scale, std::abs(va[i])), err = std::max(err, std::abs(va[i] - vb[i]));
+    if (rank == 0) {
+      ASSERT_EQ(b.cp.size(), a.cp.size()) << "c_p gathered on rank 0";
+      for (std::size_t i = 0; i < a.cp.size(); ++i)
+        cp_scale = std::max(cp_scale, std::abs(a.cp[i])), cp_err = std::max(cp_err, std::abs(a.cp[i] - b.cp[i]));
+    } else
+      EXPECT_TRUE(b.cp.empty()) << "c_p on a rank other than 0";
+    PetscPrintf(comm, "  %dD%s, mode %s: loads and GAFs summed over %d ranks within %.2e of max = %.3e; c_p on rank 0 "
+                "within %.2e of max = %.3e\n", D, vortex ? " (vortex)" : "", o.modes[j].c_str(), int(size), err / scale,
+                scale, cp_err / cp_scale, cp_scale);
+    EXPECT_GT(scale, 0.0);
+    EXPECT_LE(err, 1e-14 * scale) << "loads of mode " << o.modes[j];
+    if (rank == 0) EXPECT_LE(cp_err, 1e-14 * cp_scale) << "c_p of mode " << o.modes[j];
+  }
+  if (dist.halo) EXPECT_FALSE(dist.halo->holds_global_vector()) << "a whole-grid vector on a rank of the lfd";
+  VecDestroy(&xg);
+  VecDestroy(&xl);
+}
+
 } // namespace
+
+TEST(MpiComplexAgreement, LfdLoadsSummedOverRanks) {
+  check_loads<2>(make_grid(test_grids::agreement_cgrid_spec(12)));
+  GridSpec gs = test_grids::agreement_cgrid_spec(4); // wall faces whose LL cell is a ghost on 3 ranks
+  gs.farfield = 5.0;
+  gs.wall_spacing = 0.1;
+  check_loads<2>(make_grid(gs), true);
+  check_loads<3>(test_grids::agreement_lann_grid());
+}
 
 TEST(MpiComplexAgreement, CGridOperatorAndSources) { check_agreement<2>(make_grid(test_grids::agreement_cgrid_spec(12))); }
 

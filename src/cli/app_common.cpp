@@ -9,6 +9,7 @@
 #include "io/grid_cache.hpp"
 #include "mesh/connectivity.hpp"
 #include "mesh/grid_quality.hpp"
+#include "parallel/spawned_stage.hpp"
 
 namespace sdeu {
 
@@ -167,21 +168,19 @@ PetscErrorCode ensure_steady_state(const AppContext &ctx) {
   bool run_steady = true;
   PetscFunctionBeginUser;
   const std::string path = ctx.output_dir + "/steady.state";
-  if (::stat(path.c_str(), &st) == 0) PetscFunctionReturn(0);
+  // one decision for all ranks (the spawn below is collective): present when every rank sees it
+  int present = ::stat(path.c_str(), &st) == 0, everywhere = 0;
+  PetscCallMPI(MPI_Allreduce(&present, &everywhere, 1, MPI_INT, MPI_LAND, ctx.comm));
+  if (everywhere) PetscFunctionReturn(0);
   PetscCall(opt::get_bool("-lfd_steady_command", &run_steady));
   PetscCheck(run_steady, ctx.comm, PETSC_ERR_FILE_OPEN, "steady state %s is missing (run sdeu steady first)",
              path.c_str());
-  // under mpirun every rank would start a one-process steady solve of its own
   PetscMPIInt size;
   PetscCallMPI(MPI_Comm_size(ctx.comm, &size));
-  PetscCheck(size == 1, ctx.comm, PETSC_ERR_FILE_OPEN,
-             "steady state %s is missing; on %d MPI processes sdeu %s does not compute it: run "
-             "mpirun -np %d sdeu steady with the same options first (or sdeu run -run_mpiexec ...)",
-             path.c_str(), int(size), ctx.command.c_str(), int(size));
-  PetscCall(PetscPrintf(ctx.comm, "sdeu %s: %s is missing; running the steady solve first\n", ctx.command.c_str(),
-                        path.c_str()));
+  PetscCall(PetscPrintf(ctx.comm, "sdeu %s: %s is missing; running the steady solve first%s\n", ctx.command.c_str(),
+                        path.c_str(), size > 1 ? " (a spawned job of as many MPI processes)" : ""));
   const std::string prog = program_dir() + "/sdeu-real";
-  std::vector<std::string> args = {prog, "steady"};
+  std::vector<std::string> args = {"steady"};
   if (!ctx.case_file.empty()) args.push_back(ctx.case_file);
   // the user asked for this command's results, not for the mean flow's fields
   // (lfd.cgns holds the mean flow too): no VTK or CGNS of the steady solve
@@ -195,18 +194,28 @@ PetscErrorCode ensure_steady_state(const AppContext &ctx) {
   // the steady solve accepts this command's options on its command line (see check_command_line)
   args.push_back("-sdeu_caller");
   args.push_back(ctx.caller.empty() ? ctx.command : ctx.caller);
-  std::vector<char *> cargs;
-  for (auto &a : args) cargs.push_back(const_cast<char *>(a.c_str()));
-  cargs.push_back(nullptr);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::execv(prog.c_str(), cargs.data());
-    std::_Exit(127);
+  int code = 0;
+  // under mpirun a forked solve would be a one-process job of its own on
+  // every rank (and fails to start MPI): the stage is spawned as a job of
+  // this one's size instead (parallel/spawned_stage.hpp); a process started
+  // without a launcher: a child process
+  if (size > 1 || started_by_launcher()) PetscCall(run_spawned_stage(ctx.comm, prog, args, &code));
+  else {
+    args.insert(args.begin(), prog);
+    std::vector<char *> cargs;
+    for (auto &a : args) cargs.push_back(const_cast<char *>(a.c_str()));
+    cargs.push_back(nullptr);
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      ::execv(prog.c_str(), cargs.data());
+      std::_Exit(127);
+    }
+    int status = 0;
+    if (pid > 0) ::waitpid(pid, &status, 0);
+    code = pid > 0 && WIFEXITED(status) ? WEXITSTATUS(status) : 1;
   }
-  int status = 0;
-  if (pid > 0) ::waitpid(pid, &status, 0);
-  PetscCheck(pid > 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0, ctx.comm, PETSC_ERR_NOT_CONVERGED,
-             "the steady solve needed by %s failed (see its messages above)", ctx.command.c_str());
+  PetscCheck(code == 0, ctx.comm, PETSC_ERR_NOT_CONVERGED, "the steady solve needed by %s failed (see its messages above)",
+             ctx.command.c_str());
   PetscFunctionReturn(0);
 }
 

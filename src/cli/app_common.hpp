@@ -56,7 +56,9 @@ StateHeader state_header(int dim, std::size_t cells, const Grid &grid, const Flo
 PetscErrorCode read_matching_state(const AppContext &ctx, const Grid &grid, const FlowSpec &flow, int dim,
                                    std::size_t cells, std::vector<double> *q);
 // Runs `sdeu-real steady` with this command's arguments when the state file
-// is missing (lfd and unsteady; -lfd_steady_command false: an error instead).
+// is missing (lfd and unsteady; -lfd_steady_command false: an error instead):
+// on more than one MPI process as a spawned job of as many processes
+// (parallel/spawned_stage.hpp), on one a child process.
 PetscErrorCode ensure_steady_state(const AppContext &ctx);
 PetscErrorCode write_json(const AppContext &ctx, const std::string &file, const Json &j);
 // The -lfd_ options (app_lfd.cpp, complex build): sdeu lfd and the Schur

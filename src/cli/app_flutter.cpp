@@ -4,7 +4,8 @@
 //   1. the lfd sub-command itself (app_lfd) with -mach M, the modes
 //      plunge,pitch about the elastic axis x/c = (1 + a)/2 and the k list,
 //      in <output_dir>/mach_M; it runs `sdeu-real steady` first, as `sdeu lfd`
-//      does when steady.state is missing (ensure_steady_state);
+//      does when steady.state is missing (ensure_steady_state: under mpirun
+//      a spawned job of as many processes, parallel/spawned_stage.hpp);
 //   2. the flutter solution (solvers/flutter_solver.hpp) on the spline of
 //      lfd_gaf.txt; unless -flutter_k_red is given, the k interval holding
 //      k_f is refined (two more k at its thirds, computed by the lfd
@@ -17,6 +18,9 @@
 //      of the table in step 2);
 // then flutter.json, summary.txt and the figures (scripts/plot_flutter.py).
 // A Mach number whose steady or lfd solve fails is reported and skipped.
+// On N MPI ranks every stage is distributed; every rank has the GAFs (summed
+// over the ranks, solvers/lfd_solver.cpp) and the same flutter solution;
+// rank 0 writes the files.
 #include <sys/stat.h>
 
 #include <sys/wait.h>
@@ -149,6 +153,33 @@ std::string read_text(const std::string &path) {
   return ss.str();
 }
 
+// The GAF table of lfd_gaf.txt, which rank 0 writes: read there and sent to
+// the other ranks (no rank reads a file another rank wrote: a cluster's
+// file system need not show it to them yet).
+PetscErrorCode read_gaf_table(MPI_Comm comm, const std::string &path, const std::vector<std::string> &modes,
+                              GafTable *table) {
+  PetscMPIInt rank;
+  std::string text;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (rank == 0) text = read_text(path);
+  unsigned long n = text.size();
+  PetscCallMPI(MPI_Bcast(&n, 1, MPI_UNSIGNED_LONG, 0, comm));
+  text.resize(n);
+  PetscCallMPI(MPI_Bcast(text.data(), int(n), MPI_CHAR, 0, comm));
+  PetscCall(guarded(comm, [&] { *table = read_gaf_text(text, path, modes); }));
+  PetscFunctionReturn(0);
+}
+
+// solve_flutter on the table of <dir>/lfd_gaf.txt
+PetscErrorCode flutter_from_gaf_file(MPI_Comm comm, const FlutterCase &c, const std::string &dir, FlutterResult *out) {
+  GafTable table;
+  PetscFunctionBeginUser;
+  PetscCall(read_gaf_table(comm, dir + "/lfd_gaf.txt", c.structure.lfd_modes, &table));
+  PetscCall(guarded(comm, [&] { *out = solve_flutter(c.structure, table, c.solve); }));
+  PetscFunctionReturn(0);
+}
+
 // The GAFs at more reduced frequencies from the lfd operator kept in this
 // process (created at the first call: no new grid, Jacobian or sweep for
 // each refinement pass), appended to lfd_gaf.txt in its own format.
@@ -174,7 +205,10 @@ PetscErrorCode in_process_gafs(AppContext &ctx, const FlutterCase &c,
       }
   }
   const std::string path = ctx.output_dir + "/lfd_gaf.txt";
-  if (!lines.empty()) PetscCall(guarded(ctx.comm, [&] { write_file_atomically(path, read_text(path) + lines); }));
+  PetscMPIInt rank; // every rank has the GAFs (summed over the ranks); rank 0 writes
+  PetscCallMPI(MPI_Comm_rank(ctx.comm, &rank));
+  if (!lines.empty() && rank == 0)
+    PetscCall(guarded(PETSC_COMM_SELF, [&] { write_file_atomically(path, read_text(path) + lines); }));
   *seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   PetscFunctionReturn(0);
 }
@@ -220,8 +254,7 @@ PetscErrorCode flutter_at_mach(AppContext &ctx, const FlutterCase &c, double mac
   PetscCall(run_lfd(ctx, c.k_red, base, common, &so, &out->seconds_lfd));
   const std::string dir = ctx.output_dir;
   std::unique_ptr<FlowStage> flow; // the lfd operator in this process, for refinement and schur
-  const std::vector<std::string> &modes = c.structure.lfd_modes;
-  PetscCall(guarded(ctx.comm, [&] { out->result = solve_flutter(c.structure, read_gaf_file(dir + "/lfd_gaf.txt", modes), c.solve); }));
+  PetscCall(flutter_from_gaf_file(ctx.comm, c, dir, &out->result));
   // refinement passes: the k interval holding k_f cut in thirds, until V_f
   // changes by less than -flutter_refine_tol (relative) or after 3 passes
   for (int pass = 0; c.refine && pass < 3 && !out->result.flutter.empty(); ++pass) {
@@ -236,9 +269,7 @@ PetscErrorCode flutter_at_mach(AppContext &ctx, const FlutterCase &c, double mac
     if (extra.empty()) break; // k_f outside the list: reported as extrapolated
     out->speed_index_before_refinement = vf;
     PetscCall(in_process_gafs(ctx, c, common, base, extra, &so, &flow, &out->seconds_lfd));
-    PetscCall(guarded(ctx.comm, [&] {
-      out->result = solve_flutter(c.structure, read_gaf_file(dir + "/lfd_gaf.txt", modes), c.solve);
-    }));
+    PetscCall(flutter_from_gaf_file(ctx.comm, c, dir, &out->result));
     out->k_red.insert(out->k_red.end(), extra.begin(), extra.end());
     out->refinement_passes = pass + 1;
     if (out->result.flutter.empty() || std::abs(out->result.flutter.front().speed_index - vf) < c.refine_tol * vf) break;
@@ -306,11 +337,17 @@ PetscErrorCode app_flutter(AppContext &ctx) {
   const std::string text = modal ? structure_text(c.structure, c.structure_file) : structure_text(c.section);
   PetscCall(write_json(ctx, "flutter.json", flutter_json(ctx.case_name, structure, c.method, results)));
   const std::string summary = flutter_summary(ctx.case_name, text, c.method, results);
-  PetscCall(guarded(ctx.comm, [&] { write_file_atomically(top + "/summary.txt", summary); }));
+  PetscMPIInt rank; // rank 0 writes the files and draws the figures (from flutter.json)
+  PetscCallMPI(MPI_Comm_rank(ctx.comm, &rank));
+  if (rank == 0) PetscCall(guarded(PETSC_COMM_SELF, [&] { write_file_atomically(top + "/summary.txt", summary); }));
   if (!ctx.quiet) PetscCall(PetscPrintf(ctx.comm, "\n%s", summary.c_str()));
   if (c.plots) {
-    const std::string cmd = std::string("python3 '") + SDEU_SCRIPTS_DIR + "/plot_flutter.py' '" + top + "'";
-    const int rc = std::system(cmd.c_str());
+    int rc = 0;
+    if (rank == 0) {
+      const std::string cmd = std::string("python3 '") + SDEU_SCRIPTS_DIR + "/plot_flutter.py' '" + top + "'";
+      rc = std::system(cmd.c_str());
+    }
+    PetscCallMPI(MPI_Bcast(&rc, 1, MPI_INT, 0, ctx.comm));
     PetscCheck(rc == 0, ctx.comm, PETSC_ERR_LIB, "plot_flutter.py failed (exit %d) on %s", WEXITSTATUS(rc), top.c_str());
   }
   PetscCall(check_options_used(ctx, nullptr, true));

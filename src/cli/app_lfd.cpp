@@ -105,6 +105,7 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOp
     PetscCallMPI(MPI_Comm_size(ctx.comm, &size));
     j["ranks"] = int(size);
   }
+  PetscCallMPI(MPI_Comm_rank(ctx.comm, &rank));
   Json modes = Json::array();
   for (const auto &m : o.modes) modes.push(m);
   j["modes"] = modes;
@@ -131,7 +132,7 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOp
     Json q = Json::array();
     for (const auto &z : e.generalized_force) q.push(complex_json(z));
     r["generalized_force"] = q;
-    if (!wing.sections.empty()) {
+    if (!wing.sections.empty() && rank == 0) { // from the wall c_p, gathered on rank 0 (lfd_loads)
       const std::size_t jm = std::find(o.modes.begin(), o.modes.end(), e.mode) - o.modes.begin();
       PetscCall(guarded(ctx.comm, [&] {
         r["sections"] = lfd_sections_json(wing, p.X, summary.grid_perturbation.at(jm), summary.modes.at(jm), wall_cp,
@@ -154,9 +155,9 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOp
 
   PetscCall(app_event_begin("WriteOutput"));
   PetscCall(prepare_output(ctx));
-  PetscCallMPI(MPI_Comm_rank(ctx.comm, &rank));
-  // on more than one rank every rank has the gathered results (lfd_loads):
-  // rank 0 writes every file, as on one rank
+  // on more than one rank every rank has the loads and GAFs (summed over
+  // the ranks' wall faces), rank 0 the c_p and the fields (gathered there,
+  // lfd_loads and solve_lfd): rank 0 writes every file, as on one rank
   if (rank == 0) PetscCall(guarded(PETSC_COMM_SELF, [&] {
     // GAF matrix Q_ij(k): generalized force in mode i due to unit motion in
     // mode j, per q∞ c (2D) or q∞ × span × chord (3D); the definition is

@@ -15,6 +15,7 @@
 
 #include "cli/option_table.hpp"
 #include "cli/program_dir.hpp"
+#include "parallel/launcher.hpp"
 
 namespace {
 
@@ -43,11 +44,10 @@ void usage(std::FILE *out) {
 // (bench/whole_process.py, table "MPI start-up"). A singleton never spawns
 // processes and talks to no one, so it needs none of that. Set only when this
 // process was not itself started by a launcher (mpirun/srun set the variables
-// tested below), and never over a value the user set; a child that starts
+// parallel/launcher.hpp tests), and never over a value the user set; a child that starts
 // mpirun itself must not inherit them.
 void singleton_mpi_environment() {
-  for (const char *launched : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE", "SLURM_STEP_ID"})
-    if (std::getenv(launched)) return;
+  if (sdeu::started_by_launcher()) return;
   if (std::getenv("SDEU_MPI_DEFAULTS")) return; // SDEU_MPI_DEFAULTS=1: OpenMPI's own start-up (for measuring it)
   ::setenv("OMPI_MCA_ess_singleton_isolated", "1", 0); // no orted daemon
   ::setenv("OMPI_MCA_pml", "ob1", 0);                   // no UCX transport probing

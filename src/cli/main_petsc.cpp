@@ -3,7 +3,6 @@
 // case file is PETSc's options file, so the command line overrides it.
 #include <petscsys.h>
 
-#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -13,6 +12,7 @@
 #include "cli/app_common.hpp"
 #include "cli/option_table.hpp"
 #include "cli/options.hpp"
+#include "parallel/spawned_stage.hpp"
 
 namespace {
 
@@ -76,22 +76,6 @@ int main(int argc, char **argv) {
   ctx.argv = args.data();
   ctx.case_name = ctx.case_file.empty() ? "default" : base_name(ctx.case_file);
   ctx.output_dir = "out/" + ctx.case_name;
-  // Distributed over MPI ranks: the sub-commands of this list
-  // (parallel/distributed_problem.hpp). The others are not distributed yet (every process would
-  // assemble the whole grid into rows it does not own): refuse a parallel
-  // run of them instead of computing a wrong answer.
-  const std::vector<std::string> distributed = {"grid", "steady", "lfd", "unsteady"};
-  PetscMPIInt size = 1;
-  MPI_Comm_size(ctx.comm, &size);
-  if (size > 1 && std::find(distributed.begin(), distributed.end(), ctx.command) == distributed.end()) {
-    std::string which;
-    for (const auto &c : distributed) which += (which.empty() ? "" : ", ") + c;
-    PetscPrintf(ctx.comm, "sdeu: error: %d MPI processes: sdeu %s runs on one process (distributed yet: %s; "
-                          "sdeu run through -run_mpiexec)\n",
-                int(size), ctx.command.c_str(), which.c_str());
-    PetscFinalize();
-    return 1;
-  }
   ierr = sdeu::opt::get_string("-output_dir", &ctx.output_dir);
   if (!ierr) ierr = sdeu::opt::get_bool("-quiet", &ctx.quiet);
   if (!ierr) ierr = sdeu::opt::get_string("-sdeu_caller", &ctx.caller);
@@ -114,6 +98,8 @@ int main(int argc, char **argv) {
     }
   }
   PetscOptionsSetValue(nullptr, "-options_left", "0"); // sdeu checks its own options
+  // a stage spawned by a distributed sdeu (a missing steady state): its exit code to that job
+  if (sdeu::report_to_parent(ierr ? 1 : 0)) ierr = PETSC_ERR_LIB;
   const PetscErrorCode fin = PetscFinalize();
   return ierr || fin ? 1 : 0;
 }

@@ -20,7 +20,6 @@ PetscErrorCode Halo::create(MPI_Comm comm, int nv, std::size_t global_cells, Loc
   PetscCall(ISCreateBlock(PETSC_COMM_SELF, nv, PetscInt(ng), ids.data(), PETSC_COPY_VALUES, &is));
   PetscCall(VecScatterCreate(h->owned_, is, h->ghosts_, nullptr, &h->to_ghosts_));
   PetscCall(ISDestroy(&is));
-  PetscCall(VecScatterCreateToAll(h->owned_, &h->to_all_, &h->all_));
   *out = std::move(h);
   PetscFunctionReturn(0);
 }
@@ -90,6 +89,9 @@ PetscErrorCode Halo::add_ghosts_to_owners(double *v) const {
 PetscErrorCode Halo::gather_all(const double *q, std::vector<double> *global) const {
   const PetscScalar *a;
   PetscFunctionBeginUser;
+  // created at the first gather: a run that gathers nothing (lfd) never
+  // holds a whole-grid vector
+  if (!to_all_) PetscCall(VecScatterCreateToAll(owned_, &to_all_, &all_));
   PetscCall(fill_owned(q));
   PetscCall(VecScatterBegin(to_all_, owned_, all_, INSERT_VALUES, SCATTER_FORWARD));
   PetscCall(VecScatterEnd(to_all_, owned_, all_, INSERT_VALUES, SCATTER_FORWARD));

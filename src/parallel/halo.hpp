@@ -43,6 +43,8 @@ public:
   // The owned parts of every rank in the global order, on every rank
   // (output and input gathers: not scalable, see README).
   PetscErrorCode gather_all(const double *q, std::vector<double> *global) const;
+  // Whether this rank holds a whole-grid vector (made by the first gather_all).
+  bool holds_global_vector() const { return all_ != nullptr; }
   // The local cells' entries of a global array (no communication).
   std::vector<double> local_part(const std::vector<double> &global) const;
 
@@ -57,8 +59,10 @@ private:
   int nv_ = 0;
   std::size_t global_cells_ = 0;
   LocalNumbering num_;
-  Vec owned_ = nullptr, ghosts_ = nullptr, all_ = nullptr;
-  VecScatter to_ghosts_ = nullptr, to_all_ = nullptr;
+  Vec owned_ = nullptr, ghosts_ = nullptr;
+  VecScatter to_ghosts_ = nullptr;
+  mutable Vec all_ = nullptr; // made by the first gather_all
+  mutable VecScatter to_all_ = nullptr;
   PetscErrorCode fill_owned(const double *q) const;
 };
 

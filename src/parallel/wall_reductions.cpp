@@ -6,7 +6,7 @@
 namespace sdeu {
 
 PetscErrorCode gather_face_rows(const Halo *halo, const std::vector<std::size_t> &faces, int width,
-                                std::vector<double> *values) {
+                                std::vector<double> *values, int root) {
   PetscMPIInt size;
   PetscFunctionBeginUser;
   if (!halo) PetscFunctionReturn(0);
@@ -25,10 +25,16 @@ PetscErrorCode gather_face_rows(const Halo *halo, const std::vector<std::size_t>
   const std::size_t ranks = static_cast<std::size_t>(size);
   std::vector<int> counts(ranks), offsets(ranks, 0);
   const int n = int(mine.size());
-  PetscCallMPI(MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm));
+  PetscMPIInt rank;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (root < 0) PetscCallMPI(MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm));
+  else PetscCallMPI(MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, root, comm));
   std::partial_sum(counts.begin(), counts.end() - 1, offsets.begin() + 1);
-  std::vector<double> all(std::size_t(offsets.back() + counts.back()));
-  PetscCallMPI(MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, comm));
+  std::vector<double> all(root < 0 || rank == root ? std::size_t(offsets.back() + counts.back()) : 0);
+  if (root < 0)
+    PetscCallMPI(MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, comm));
+  else
+    PetscCallMPI(MPI_Gatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, root, comm));
   const std::size_t rows = all.size() / std::size_t(w);
   std::vector<std::size_t> order(rows);
   std::iota(order.begin(), order.end(), std::size_t(0));

@@ -26,10 +26,11 @@ Loads<double> loads_over_ranks(const FlowProblem<D> &p, const Geometry<double> &
   return L;
 }
 
-// `values`: `width` numbers per local face of `faces` (local face ids, in
-// increasing order); on return, the rows of every rank's faces in the
-// global face order, on every rank. No halo: values unchanged.
+// `values`: `width` numbers per local face of `faces` (local face ids);
+// on return, the rows of every rank's faces in the global face order, on
+// every rank (root < 0) or on rank `root` only (the others: empty; what
+// only rank 0 writes need not be on every rank). No halo: values unchanged.
 PetscErrorCode gather_face_rows(const Halo *halo, const std::vector<std::size_t> &faces, int width,
-                                std::vector<double> *values);
+                                std::vector<double> *values, int root = -1);
 
 } // namespace sdeu

@@ -67,6 +67,13 @@ Eigen::MatrixXcd GafTable::at(double k) const {
 GafTable read_gaf_file(const std::string &path, const std::vector<std::string> &modes) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read " + path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return read_gaf_text(text.str(), path, modes);
+}
+
+GafTable read_gaf_text(const std::string &text, const std::string &path, const std::vector<std::string> &modes) {
+  std::istringstream in(text);
   const int n = int(modes.size());
   std::string line;
   std::vector<int> index(n, -1); // the file's index of each wanted mode

@@ -41,5 +41,9 @@ class GafTable {
 // order -lfd_modes gave (default: plunge, pitch, the typical section's).
 // Throws std::runtime_error naming the file and what is missing.
 GafTable read_gaf_file(const std::string &path, const std::vector<std::string> &modes = {"plunge", "pitch"});
+// The same from the file's text (read by one MPI rank, sent to the others);
+// `path` names it in the messages.
+GafTable read_gaf_text(const std::string &text, const std::string &path,
+                       const std::vector<std::string> &modes = {"plunge", "pitch"});
 
 } // namespace sdeu

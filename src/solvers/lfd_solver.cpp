@@ -4,6 +4,7 @@
 #include "jacobian/motion_sensitivity.hpp"
 #include "mesh/mode_kinematics.hpp"
 #include "parallel/distributed_problem.hpp"
+#include "parallel/wall_reductions.hpp"
 #include "physics/surface.hpp"
 
 namespace sdeu {
@@ -33,9 +34,10 @@ PetscErrorCode lfd_events(LfdEvents *out) {
   PetscFunctionReturn(0);
 }
 
-// The values of x in the global order, on every rank (one rank: x's own;
-// more than one: gathered, as the loads and the field output want them)
-PetscErrorCode global_values(Vec x, std::vector<PetscScalar> *out) {
+// The values of x in the global order on rank 0 (one rank: x's own; more
+// than one: gathered there, for the field output that rank 0 writes; the
+// other ranks get none)
+PetscErrorCode values_on_rank0(Vec x, std::vector<PetscScalar> *out) {
   PetscInt n, N;
   const PetscScalar *a;
   PetscFunctionBeginUser;
@@ -47,15 +49,16 @@ PetscErrorCode global_values(Vec x, std::vector<PetscScalar> *out) {
     PetscCall(VecRestoreArrayRead(x, &a));
     PetscFunctionReturn(0);
   }
-  VecScatter to_all;
+  VecScatter to_zero;
   Vec all;
-  PetscCall(VecScatterCreateToAll(x, &to_all, &all));
-  PetscCall(VecScatterBegin(to_all, x, all, INSERT_VALUES, SCATTER_FORWARD));
-  PetscCall(VecScatterEnd(to_all, x, all, INSERT_VALUES, SCATTER_FORWARD));
+  PetscCall(VecScatterCreateToZero(x, &to_zero, &all));
+  PetscCall(VecScatterBegin(to_zero, x, all, INSERT_VALUES, SCATTER_FORWARD));
+  PetscCall(VecScatterEnd(to_zero, x, all, INSERT_VALUES, SCATTER_FORWARD));
+  PetscCall(VecGetLocalSize(all, &n));
   PetscCall(VecGetArrayRead(all, &a));
-  out->assign(a, a + N);
+  out->assign(a, a + n);
   PetscCall(VecRestoreArrayRead(all, &a));
-  PetscCall(VecScatterDestroy(&to_all));
+  PetscCall(VecScatterDestroy(&to_zero));
   PetscCall(VecDestroy(&all));
   PetscFunctionReturn(0);
 }
@@ -185,6 +188,22 @@ PetscErrorCode setup_lfd_system(MPI_Comm comm, const FlowProblem<D> &p, const st
                               std::move(lump), std::move(vortex), sys->halo));
   PetscCall(PetscLogEventEnd(ev.setup, 0, 0, 0, 0));
   summary->solver = pc_label + sys->solver.description();
+  if (size > 1) { // the rank's part stays, for the loads of its wall faces
+    auto w = std::make_shared<WallPart<D>>();
+    std::vector<std::size_t> global_faces, local_faces;
+    for (const auto &pt : sp) global_faces.push_back(pt.face);
+    for (const auto &pt : surface_pressure<D, double>(part.conn, part.scheme, part.geom, part.X.data(), q_part.data(),
+                                                      part.axes.q_inf))
+      local_faces.push_back(pt.face);
+    try {
+      set_wall_faces<D>(*w, local_faces, part.halo->numbering().face_global, global_faces, sys->gaf);
+    } catch (const std::exception &e) {
+      SETERRQ(comm, PETSC_ERR_PLIB, "%s", e.what());
+    }
+    w->problem = std::move(part);
+    w->qbar = std::move(q_part);
+    sys->wall = std::move(w);
+  }
   if (after_setup) PetscCall(after_setup());
   PetscFunctionReturn(0);
 }
@@ -200,38 +219,84 @@ PetscErrorCode lfd_right_hand_side(const LfdSystem &sys, std::size_t j, double r
   PetscFunctionReturn(0);
 }
 
+namespace {
+
+// The loads' tangents of mode j along q̃ = re + i im (on the cells of p:
+// the whole problem, or a rank's part with its ghosts), h and H the GAF
+// weights at p's wall faces: L̃ = [∂L/∂q Re q̃ + ∂L/∂x x̃ + ρ ∂L/∂ẋ x̃] +
+// i[∂L/∂q Im q̃ + ω ∂L/∂ẋ x̃]; the moment reference point and the virtual
+// displacements move with x̃, in phase
 template <int D>
-PetscErrorCode lfd_loads(const FlowProblem<D> &p, const std::vector<double> &qbar, const LfdSystem &sys,
-                         std::size_t j, double rho, double omega, Vec x, LfdEntry *e) {
-  LfdEvents ev;
-  std::vector<PetscScalar> xx;
-  PetscFunctionBeginUser;
-  PetscCall(lfd_events(&ev));
-  std::vector<double> re(qbar.size()), im(qbar.size()), wx(p.X.size()), rx;
-  // on more than one rank q̃ gathered: the loads, c_p and GAF of the global
-  // problem on every rank, the same sums in the same order as on one rank
-  PetscCall(global_values(x, &xx));
-  PetscCheck(xx.size() == qbar.size(), PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "lfd_loads: %zu values of q~ for %zu unknowns",
-             xx.size(), qbar.size());
-  for (std::size_t i = 0; i < qbar.size(); ++i) re[i] = PetscRealPart(xx[i]), im[i] = PetscImaginaryPart(xx[i]);
-  // L̃ = [∂L/∂q Re q̃ + ∂L/∂x x̃ + ρ ∂L/∂ẋ x̃] + i[∂L/∂q Im q̃ + ω ∂L/∂ẋ x̃]; the
-  // moment reference point and the virtual displacements move with x̃, in phase
-  PetscCall(PetscLogEventBegin(ev.loads, 0, 0, 0, 0));
+void wall_tangents(const FlowProblem<D> &p, const std::vector<double> &qbar, const LfdSystem &sys, const GafWeights &gaf,
+                   std::size_t j, double rho, double omega, const std::vector<double> &re, const std::vector<double> &im,
+                   LoadTangent<D> *t_re, LoadTangent<D> *t_im) {
   const std::vector<double> &dX = sys.dX.at(j);
+  std::vector<double> wx(dX.size()), rx;
   for (std::size_t i = 0; i < wx.size(); ++i) wx[i] = omega * dX[i];
   if (rho != 0.0)
     for (double v : dX) rx.push_back(rho * v);
-  const auto t_re = load_tangent<D>(p.conn, p.scheme, p.axes, p.X, qbar, &re, &dX, rx.empty() ? nullptr : &rx,
-                                    sys.gaf.h, sys.dref[j].data(), &sys.gaf.H[j]);
-  const auto t_im = load_tangent<D>(p.conn, p.scheme, p.axes, p.X, qbar, &im, nullptr, &wx, sys.gaf.h);
-  PetscCall(PetscLogEventEnd(ev.loads, 0, 0, 0, 0));
+  *t_re = load_tangent<D>(p.conn, p.scheme, p.axes, p.X, qbar, &re, &dX, rx.empty() ? nullptr : &rx, gaf.h,
+                          sys.dref[j].data(), &gaf.H[j]);
+  *t_im = load_tangent<D>(p.conn, p.scheme, p.axes, p.X, qbar, &im, nullptr, &wx, gaf.h);
+}
+
+} // namespace
+
+template <int D>
+PetscErrorCode lfd_loads(const FlowProblem<D> &p, const std::vector<double> &qbar, const LfdSystem &sys,
+                         std::size_t j, double rho, double omega, Vec x, LfdEntry *e) {
+  constexpr int NV = D + 2;
+  LfdEvents ev;
+  LoadTangent<D> t_re, t_im;
+  const PetscScalar *xa;
+  PetscInt n;
+  PetscFunctionBeginUser;
+  PetscCall(lfd_events(&ev));
+  PetscCall(PetscLogEventBegin(ev.loads, 0, 0, 0, 0));
+  // one rank: the whole problem; more: the rank's part, q̃ on its owned
+  // cells and its ghosts (the wall faces' MUSCL stencils reach one cell in)
+  const auto *wall = dynamic_cast<const WallPart<D> *>(sys.wall.get());
+  const FlowProblem<D> &pl = wall ? wall->problem : p;
+  const std::vector<double> &ql = wall ? wall->qbar : qbar;
+  std::vector<PetscScalar> xl(ql.size());
+  PetscCall(VecGetLocalSize(x, &n));
+  PetscCheck(std::size_t(n) == pl.owned() * NV, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ,
+             "lfd_loads: %d local values of q~ for %zu owned unknowns", int(n), pl.owned() * NV);
+  PetscCall(VecGetArrayRead(x, &xa));
+  std::copy(xa, xa + n, xl.begin());
+  PetscCall(VecRestoreArrayRead(x, &xa));
+  if (wall) PetscCall(pl.halo->exchange_scalars(xl.data()));
+  std::vector<double> re(xl.size()), im(xl.size());
+  for (std::size_t i = 0; i < xl.size(); ++i) re[i] = PetscRealPart(xl[i]), im[i] = PetscImaginaryPart(xl[i]);
+  try {
+    wall_tangents<D>(pl, ql, sys, wall ? wall->gaf : sys.gaf, j, rho, omega, re, im, &t_re, &t_im);
+  } catch (const std::exception &ex) {
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_PLIB, "%s", ex.what());
+  }
   e->mode = sys.modes[j].name;
+  e->cp.clear();
+  e->generalized_force.clear();
+  if (wall) {
+    // every wall face on one rank: the coefficients and Q (linear in the
+    // face loads) summed over the ranks, on every rank; c_p to rank 0
+    std::vector<double> mine = {t_re.CL, t_im.CL, t_re.CD, t_im.CD, t_re.CM, t_im.CM}, sum(mine.size());
+    for (std::size_t i = 0; i < t_re.generalized_force.size(); ++i)
+      mine.push_back(t_re.generalized_force[i]), mine.push_back(t_im.generalized_force[i]);
+    sum.resize(mine.size());
+    PetscCallMPI(MPI_Allreduce(mine.data(), sum.data(), int(mine.size()), MPI_DOUBLE, MPI_SUM, pl.halo->comm()));
+    t_re.CL = sum[0], t_im.CL = sum[1], t_re.CD = sum[2], t_im.CD = sum[3], t_re.CM = sum[4], t_im.CM = sum[5];
+    for (std::size_t i = 0; i < t_re.generalized_force.size(); ++i)
+      t_re.generalized_force[i] = sum[6 + 2 * i], t_im.generalized_force[i] = sum[7 + 2 * i];
+    std::vector<double> rows;
+    for (std::size_t f = 0; f < t_re.cp.size(); ++f) rows.push_back(t_re.cp[f]), rows.push_back(t_im.cp[f]);
+    PetscCall(gather_face_rows(pl.halo.get(), wall->faces, 2, &rows, 0));
+    for (std::size_t f = 0; 2 * f < rows.size(); ++f) e->cp.push_back(cplx(rows[2 * f], rows[2 * f + 1]));
+  } else
+    for (std::size_t f = 0; f < t_re.cp.size(); ++f) e->cp.push_back(cplx(t_re.cp[f], t_im.cp[f]));
+  PetscCall(PetscLogEventEnd(ev.loads, 0, 0, 0, 0));
   e->CL = cplx(t_re.CL, t_im.CL);
   e->CD = cplx(t_re.CD, t_im.CD);
   e->CM = cplx(t_re.CM, t_im.CM);
-  e->cp.clear();
-  for (std::size_t f = 0; f < t_re.cp.size(); ++f) e->cp.push_back(cplx(t_re.cp[f], t_im.cp[f]));
-  e->generalized_force.clear();
   for (std::size_t i = 0; i < t_re.generalized_force.size(); ++i)
     e->generalized_force.push_back(cplx(t_re.generalized_force[i], t_im.generalized_force[i]));
   PetscFunctionReturn(0);
@@ -270,7 +335,7 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
       LfdEntry e;
       if (keep_fields) {
         std::vector<PetscScalar> xx;
-        PetscCall(global_values(x[j], &xx));
+        PetscCall(values_on_rank0(x[j], &xx));
         e.field.assign(xx.begin(), xx.end());
       }
       PetscCall(lfd_loads<D>(p, qbar, sys, j, 0.0, omega, x[j], &e));

@@ -15,6 +15,7 @@
 #include "mesh/mode_kinematics.hpp"
 #include "mesh/motion_modes.hpp"
 #include "parallel/halo.hpp"
+#include "parallel/wall_part.hpp"
 #include "precond/frequency_sweep_solver.hpp"
 #include "solvers/flow_problem.hpp"
 
@@ -42,9 +43,9 @@ struct LfdEntry {
   std::string mode;
   double k_red = 0.0;
   cplx CL, CD, CM;
-  std::vector<cplx> cp;                 // per wall face (order of surface_pressure)
+  std::vector<cplx> cp;                 // per wall face (order of surface_pressure; on rank 0 only)
   std::vector<cplx> generalized_force;  // Q_ij for i over all modes, this mode j
-  std::vector<cplx> field;              // q̃ per cell (kept only if asked)
+  std::vector<cplx> field;              // q̃ per cell (kept only if asked; on rank 0 only)
   int linear_iterations = 0;
   double true_residual = 0.0, guess_residual = 1.0, wall_seconds = 0.0;
   bool preconditioner_built = false;
@@ -76,8 +77,10 @@ struct LfdSystem {
   FrequencySweepSolver solver;
   // on more than one rank: the halo of this rank's part. The sources and
   // the solver hold its owned rows; modes, x̃ and the GAF weights are global
-  // (the grid is replicated), and lfd_loads gathers q̃ to every rank.
+  // (the grid is replicated); lfd_loads evaluates the loads on the rank's
+  // wall faces (`wall`, a WallPart<D> of parallel/wall_part.hpp) and sums them.
   std::shared_ptr<const Halo> halo;
+  std::shared_ptr<const WallPartBase> wall;
 };
 
 template <int D>
@@ -92,7 +95,9 @@ PetscErrorCode lfd_right_hand_side(const LfdSystem &sys, std::size_t j, double r
 // The first-harmonic loads of mode j's solution q̃ = x at s = rho + i omega:
 // L̃ = ∂L/∂q q̃ + ∂L/∂x x̃ + s ∂L/∂ẋ x̃ (+ the mean load's work along the
 // change of the virtual displacements, in phase with x̃). Fills CL, CD, CM,
-// cp and generalized_force of e (Q_ij for i over all modes).
+// cp and generalized_force of e (Q_ij for i over all modes). On more than
+// one rank: the loads and Q summed over the ranks' wall faces (on every
+// rank), c_p gathered in the global wall-face order on rank 0 only.
 template <int D>
 PetscErrorCode lfd_loads(const FlowProblem<D> &p, const std::vector<double> &qbar, const LfdSystem &sys,
                          std::size_t j, double rho, double omega, Vec x, LfdEntry *e);

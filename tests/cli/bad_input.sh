@@ -80,8 +80,6 @@ cp keep/steady.json good.json
 expect_fail "non-convergence" "did not converge" "$SDEU" steady $SMALL -output_dir keep -steady_max_it 2
 check "earlier steady.json untouched" "open('keep/steady.json').read() == open('good.json').read()"
 check "partial results marked" "__import__('json').load(open('keep/steady.unconverged.json'))['converged'] == False"
-# a parallel run of a sub-command not distributed yet is refused, not solved wrongly
-expect_fail "parallel run refused" "sdeu flutter runs on one process" mpirun --allow-run-as-root -n 2 "$SDEU" flutter $SMALL -output_dir par
 # the frequency domain refuses a state of another flow
 expect_fail "state of another flow" "steady state keep/steady.state .*-mach is 1.4 in the state file, 1.5 in this run" \
   "$SDEU" lfd $SMALL -mach 1.5 -output_dir keep

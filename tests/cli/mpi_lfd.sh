@@ -14,7 +14,9 @@
 #     report on one process, end with summary.txt, the loads within 1e-4 of
 #     one rank (default rtol 1e-5); `mpirun sdeu run` is refused, naming it
 #     (OpenMPI starts a rank once; run's stages are separate MPI programs);
-#   - a missing steady state under mpirun is an error naming the fix.
+#   - a missing steady state under mpirun: the steady solve runs first as a
+#     job of as many processes, spawned by the lfd job (spawn2), whose loads
+#     are those of one rank within 1e-7 as well.
 set -euo pipefail
 source "$(dirname "$0")/lib.bash"
 MPI=(mpirun --allow-run-as-root --oversubscribe)
@@ -31,8 +33,8 @@ expect_ok "lfd np 2, ASM" "${MPI[@]}" -np 2 "$SDEU" lfd "${CASE[@]}" "${LFD[@]}"
 expect_ok "lfd np 3, ASM" "${MPI[@]}" -np 3 "$SDEU" lfd "${CASE[@]}" "${LFD[@]}" "${ASM[@]}" -output_dir asm3
 expect_ok "lfd np 2, stacked modes" "${MPI[@]}" -np 2 "$SDEU" lfd "${CASE[@]}" "${LFD[@]}" -lfd_stack_modes 1 \
   -output_dir stack2
-expect_fail "lfd np 2 without a steady state" "on 2 MPI processes sdeu lfd does not compute it" \
-  "${MPI[@]}" -np 2 "$SDEU" lfd "${CASE[@]}" "${LFD[@]}" -output_dir none
+expect_ok "lfd np 2 without a steady state (the steady solve spawned on 2 processes)" \
+  "${MPI[@]}" -np 2 "$SDEU" lfd "${CASE[@]}" "${LFD[@]}" -output_dir spawn2
 expect_ok "run, stages on 2 ranks" "$SDEU" run "${CASE[@]}" -lfd_k_red 0.2,0.5 -lfd_modes pitch,plunge -output_dir run2 \
   -run_mpiexec "${MPI[*]} -np 2"
 expect_fail "run under mpirun" "give the launcher to run instead" "${MPI[@]}" -np 2 "$SDEU" run "${CASE[@]}" -output_dir run2
@@ -58,7 +60,7 @@ one, L1 = loads("np1")
 G1, C1 = gaf("np1"), cp("np1")
 print("  np1: %s; C_L pitch k 0.2 %s, %d iterations"
       % (one["solver"], one["results"][0]["CL"], sum(r["linear_iterations"] for r in one["results"])))
-for d, tol in (("np2", 1e-7), ("np3", 1e-7), ("asm2", 1e-7), ("asm3", 1e-7), ("stack2", 1e-7), ("run2", 1e-4)):
+for d, tol in (("np2", 1e-7), ("np3", 1e-7), ("asm2", 1e-7), ("asm3", 1e-7), ("stack2", 1e-7), ("spawn2", 1e-7), ("run2", 1e-4)):
     j, L = loads(d)
     e = (dev(L1, L), dev(G1, gaf(d)), dev(C1, cp(d)))
     its = sum(r["linear_iterations"] for r in j["results"])

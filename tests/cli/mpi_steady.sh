@@ -11,8 +11,7 @@
 #   - the same with the far-field vortex (a circulation summed over ranks),
 #     and on the 3D path (the grid extruded into 3 layers, one per rank);
 #   - block Jacobi and ASM sub-solvers come from options (-steady_pc_type asm);
-#   - sdeu grid on 2 ranks writes the same grid files as on one (rank 0 writes);
-#   - the sub-commands not distributed yet (flutter) refuse more than one rank, naming it.
+#   - sdeu grid on 2 ranks writes the same grid files as on one (rank 0 writes).
 set -euo pipefail
 source "$(dirname "$0")/lib.bash"
 MPI=(mpirun --allow-run-as-root --oversubscribe)
@@ -35,7 +34,6 @@ expect_ok "grid np 2" "${MPI[@]}" -np 2 "$SDEU" grid "${GRID[@]}" -output_dir g2
 for f in grid.xyz grid.json; do
   if cmp -s "g1/$f" "g2/$f"; then echo "ok   $f of np 2 equal to np 1's"; else echo "FAIL $f of np 2 differs"; failures=$((failures + 1)); fi
 done
-expect_fail "flutter on 2 ranks" "sdeu flutter runs on one process" "${MPI[@]}" -np 2 "$SDEU" flutter "${CASE[@]}" -output_dir np1
 cat > check.py <<'PY'
 import json, sys
 L = lambda d: json.load(open(d + "/steady.json"))

@@ -19,7 +19,8 @@
 #     summed loads): h, α, C_up, C_M and the fitted growth rate and
 #     frequency within 1e-8 on 2 ranks;
 #   - the 3D path (the LANN wing on a coarse C-H grid, 4 steps, inner Newton to 1e-10) on 2 ranks, within 1e-8;
-#   - a missing steady state under mpirun is an error naming the command to run.
+#   - a missing steady state under mpirun: the steady solve runs first, a job
+#     of 2 processes spawned by the unsteady job, then the time domain.
 set -euo pipefail
 source "$(dirname "$0")/lib.bash"
 MPI=(mpirun --allow-run-as-root --oversubscribe)
@@ -57,8 +58,10 @@ mkdir -p e2 && cp e1/steady.state e2/
 expect_ok "3D unsteady np 1" "$SDEU" unsteady "${LANN[@]}" "${LTD[@]}" -output_dir e1
 expect_ok "3D unsteady np 2" "${MPI[@]}" -np 2 "$SDEU" unsteady "${LANN[@]}" "${LTD[@]}" -output_dir e2
 
-expect_fail "missing state on 2 ranks" "on 2 MPI processes sdeu unsteady does not compute it: run mpirun -np 2 sdeu steady" \
-  "${MPI[@]}" -np 2 "$SDEU" unsteady "${CASE[@]}" "${TD[@]}" -output_dir none
+expect_ok "missing state on 2 ranks: the steady solve spawned on 2 processes first" \
+  "${MPI[@]}" -np 2 "$SDEU" unsteady "${CASE[@]}" "${TD[@]}" -output_dir spawn2
+check "the spawned steady state and the time domain on 2 ranks" \
+  "__import__('os').path.exists('spawn2/steady.state') and __import__('json').load(open('spawn2/unsteady.json'))['unconverged_steps'] == 0"
 
 cat > check.py <<'PY'
 import csv, json, sys
