@@ -19,6 +19,10 @@
 // The stage's side (report_to_parent, main_petsc.cpp): its rank 0 sends the
 // exit code to every spawning rank, and all its ranks disconnect before
 // MPI_Finalize (a connected job would otherwise finalize together with us).
+// A stage that dies without reporting (a signal, an exit before MPI_Init)
+// does not leave us waiting: OpenMPI 4.1 aborts the whole job then
+// (checked with a scratch program: a crash after MPI_Init and an exit(3)
+// before it both ended the spawning job within a second).
 #pragma once
 
 #include <petscsys.h>
