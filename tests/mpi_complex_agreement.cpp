@@ -229,10 +229,18 @@ template <int D> void check_loads(const Grid &grid, bool vortex = false) {
   Vec xg, xl;
   ASSERT_EQ(VecCreateSeq(PETSC_COMM_SELF, PetscInt(g.unknowns()), &xg), 0);
   ASSERT_EQ(fill(xg, 0, g.unknowns(), 1), 0);
-  std::size_t first = 0, owned = g.conn.cells;
-  if (dist.halo) first = dist.halo->numbering().first, owned = dist.halo->owned();
+  const std::size_t owned = dist.halo ? dist.halo->owned() : g.conn.cells;
   ASSERT_EQ(VecCreateMPI(comm, PetscInt(owned * NV), PetscInt(g.unknowns()), &xl), 0);
-  ASSERT_EQ(fill(xl, first * NV, owned * NV, 1), 0);
+  { // the serial vector's values at the owned cells' global ids
+    PetscScalar *a;
+    ASSERT_EQ(VecGetArray(xl, &a), 0);
+    for (std::size_t c = 0; c < owned; ++c)
+      for (int m = 0; m < NV; ++m) {
+        const std::size_t id = dist.halo ? std::size_t(dist.halo->numbering().cell_global[c]) : c;
+        a[NV * c + m] = test_vector(NV * id + std::size_t(m), 0);
+      }
+    ASSERT_EQ(VecRestoreArray(xl, &a), 0);
+  }
   for (std::size_t j = 0; j < o.modes.size(); ++j) {
     LfdEntry a, b;
     ASSERT_EQ(lfd_loads<D>(g, qg, serial, j, 0.1, 0.37, xg, &a), 0);

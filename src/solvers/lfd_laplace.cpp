@@ -58,12 +58,14 @@ template <int D> PetscErrorCode LaplaceGaf<D>::evaluate(cplx kappa, Eigen::Matri
   }
   if (dQ) {
     // b1 − V w: b1 = rhs(s = 1) − rhs(s = 0)
-    // on more than one rank the vectors hold this rank's owned cells, global
-    // ids [first, first + owned)
+    // on more than one rank the vectors hold this rank's owned cells, the
+    // local cells [0, owned) (their global ids: the numbering's cell_global)
     const std::vector<double> &vol = p.geom.volume;
     const std::size_t nv = D + 2;
-    const std::size_t first = sys_.halo ? sys_.halo->numbering().first : 0;
     const std::size_t owned = sys_.halo ? sys_.halo->owned() : vol.size();
+    const auto global = [&](std::size_t c) {
+      return sys_.halo ? std::size_t(sys_.halo->numbering().cell_global[c]) : c;
+    };
     for (std::size_t j = 0; j < nm; ++j) {
       PetscCall(lfd_right_hand_side(sys_, j, 1.0, 0.0, db_[j]));
       PetscCall(lfd_right_hand_side(sys_, j, 0.0, 0.0, dx_[j]));
@@ -73,7 +75,7 @@ template <int D> PetscErrorCode LaplaceGaf<D>::evaluate(cplx kappa, Eigen::Matri
       PetscCall(VecGetArray(db_[j], &bb));
       PetscCall(VecGetArrayRead(x_[j], &ww));
       for (std::size_t c = 0; c < owned; ++c)
-        for (std::size_t m = 0; m < nv; ++m) bb[nv * c + m] -= vol[first + c] * ww[nv * c + m];
+        for (std::size_t m = 0; m < nv; ++m) bb[nv * c + m] -= vol[global(c)] * ww[nv * c + m];
       PetscCall(VecRestoreArrayRead(x_[j], &ww));
       PetscCall(VecRestoreArray(db_[j], &bb));
     }
