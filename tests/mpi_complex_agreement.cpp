@@ -262,9 +262,13 @@ template <int D> void check_loads(const Grid &grid, bool vortex = false) {
                 scale, cp_err / cp_scale, cp_scale);
     EXPECT_GT(scale, 0.0);
     EXPECT_LE(err, 1e-14 * scale) << "loads of mode " << o.modes[j];
-    if (rank == 0) EXPECT_LE(cp_err, 1e-14 * cp_scale) << "c_p of mode " << o.modes[j];
+    if (rank == 0) {
+      EXPECT_LE(cp_err, 1e-14 * cp_scale) << "c_p of mode " << o.modes[j];
+    }
   }
-  if (dist.halo) EXPECT_FALSE(dist.halo->holds_global_vector()) << "a whole-grid vector on a rank of the lfd";
+  if (dist.halo) {
+    EXPECT_FALSE(dist.halo->holds_global_vector()) << "a whole-grid vector on a rank of the lfd";
+  }
   VecDestroy(&xg);
   VecDestroy(&xl);
 }
