@@ -49,7 +49,9 @@ void assemble_flow_jacobian(const Connectivity &conn, const Scheme<D> &s, const 
                             BlockCsr &J) {
   constexpr int NV = D + 2;
   if (J.nv != NV || J.rows() != conn.cells) throw std::logic_error("assemble_flow_jacobian: pattern of another grid");
-  std::fill(J.val.begin(), J.val.end(), 0.0);
+  // zeroed (and allocated, for a pattern made without values: one pass over
+  // the largest array of an lfd set-up instead of two)
+  J.val.assign(J.col.size() * NV * NV, 0.0);
   auto block = [&](int r, int c) {
     const int pos = J.find(r, c);
     if (pos < 0) throw std::logic_error("assemble_flow_jacobian: stencil cell outside the pattern");

@@ -36,7 +36,8 @@ struct BlockCsr {
 BlockCsr flow_matrix_pattern(const Connectivity &conn, int nv, bool first_order = false, bool values = true);
 
 // J ← ∂R/∂q(q) on the pattern of flow_matrix_pattern(conn, D + 2, first order?)
-// (the scheme's reconstruction order must fit the pattern).
+// (the scheme's reconstruction order must fit the pattern); J's values are
+// allocated here when the pattern was made without them.
 template <int D>
 void assemble_flow_jacobian(const Connectivity &conn, const Scheme<D> &s, const Geometry<double> &g, const double *q,
                             BlockCsr &J);

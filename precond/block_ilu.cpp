@@ -336,20 +336,35 @@ template <int NV, bool Sub, class S> SDEU_INLINE void planar_times(int nvr, cons
 // dropped fill: with `relax` = ω, ω times their sum goes to the diagonal
 // block); then the diagonal block is inverted and the row rounded into
 // storage.
+// With `drop` = τ > 0, a fill block (fill[p]: level > 0) of L or U whose
+// Frobenius norm is below τ times that of the row's diagonal block of P(ω)
+// is dropped as it arises: left out of the updates of its own row (an L
+// block) and of the rows below (a U block), and not stored. The rows are
+// written compacted, the kept blocks one after another, with their pattern
+// srow/scol/sdiag (without dropping: the analysed pattern): a row only reads
+// the rows above it, already compacted, so the factors take the memory of
+// the kept blocks alone, and memory not reached is never touched.
 // Returns the (original) block row of a singular pivot, or −1; no exception
 // leaves a multiversioned function (with GCC 12, one thrown through a target_clones function ended the program).
 template <int NV, class S>
 SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int> &row, const std::vector<int> &col,
                  const std::vector<int> &diag, const std::vector<int> &perm,
                  const BlockCsr &Jp, const int *lump, const int *at, const std::vector<double> &volume,
-                 double sigma, double real_shift, double relax, S *F) {
+                 double sigma, double real_shift, double relax, double drop, const char *fill,
+                 std::vector<int> &srow, std::vector<int> &scol, std::vector<int> &sdiag, S *F) {
   const int nv = NV ? NV : nvr, nb2 = nv * nv, pb = 2 * nb2; // doubles per planar block
   std::vector<int> pos(n, -1);
-  std::vector<double> W, L(pb), drop(pb);
+  std::vector<double> W, L(pb), dropped(pb);
+  std::vector<char> keep;
   std::vector<cd> D(nb2);
+  srow.assign(1, 0);
+  scol.clear();
+  scol.reserve(col.size());
+  sdiag.assign(n, -1);
   for (std::size_t i = 0; i < n; ++i) {
     const int p0 = row[i], p1 = row[i + 1], len = p1 - p0;
     W.assign(std::size_t(pb) * len, 0.0);
+    keep.assign(len, 1);
     for (int p = p0; p < p1; ++p) pos[col[p]] = p - p0;
     // the blocks of the row (column-major real), each added to its position:
     // its own entry, or the one a lumping map sends it to
@@ -360,33 +375,58 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
         for (int m = 0; m < nv; ++m) w[slot<NV>(nv, c, 0, m)] += a[c * nv + m];
     }
     double *Wd = W.data() + std::size_t(pb) * (diag[i] - p0);
-    if (relax != 0.0) std::fill(drop.begin(), drop.end(), 0.0);
+    if (relax != 0.0) std::fill(dropped.begin(), dropped.end(), 0.0);
     for (int m = 0; m < nv; ++m) {
       Wd[slot<NV>(nv, m, 0, m)] += real_shift * volume[perm[i]];
       Wd[slot<NV>(nv, m, 1, m)] += sigma * volume[perm[i]];
     }
+    // the drop threshold, squared: (τ ‖P_ii‖_F)²
+    double drop2 = 0.0;
+    if (drop > 0.0) {
+      for (int e = 0; e < pb; ++e) drop2 += Wd[e] * Wd[e];
+      drop2 *= drop * drop;
+    }
+    const auto small = [&](int p) {
+      if (drop2 == 0.0 || !fill[p]) return false;
+      const double *w = W.data() + std::size_t(pb) * (p - p0);
+      double s2 = 0.0;
+      for (int e = 0; e < pb; ++e) s2 += w[e] * w[e];
+      return s2 < drop2;
+    };
     for (int p = p0; p < diag[i]; ++p) { // L part, ascending columns k < i
+      if (small(p)) {
+        keep[p - p0] = 0;
+        continue;
+      }
       const int k = col[p];
       double *Wp = W.data() + std::size_t(pb) * (p - p0);
-      planar_times<NV, false>(nv, Wp, F + std::size_t(pb) * diag[k], L.data()); // L_ik = W_ik U_kk⁻¹
+      planar_times<NV, false>(nv, Wp, F + std::size_t(pb) * sdiag[k], L.data()); // L_ik = W_ik U_kk⁻¹
       std::copy(L.begin(), L.end(), Wp);
-      for (int q = diag[k] + 1; q < row[k + 1]; ++q) {
-        const int j = pos[col[q]];
+      for (int q = sdiag[k] + 1; q < srow[k + 1]; ++q) { // the kept U blocks of row k
+        const int j = pos[scol[q]];
         if (j >= 0) planar_times<NV, true>(nv, L.data(), F + std::size_t(pb) * q, W.data() + std::size_t(pb) * j);
-        else if (relax != 0.0) planar_times<NV, true>(nv, L.data(), F + std::size_t(pb) * q, drop.data());
+        else if (relax != 0.0) planar_times<NV, true>(nv, L.data(), F + std::size_t(pb) * q, dropped.data());
       }
     }
     if (relax != 0.0) // relaxed modified ILU: ω × the fill dropped from the row onto its diagonal block
-      for (int e = 0; e < pb; ++e) Wd[e] += relax * drop[e];
+      for (int e = 0; e < pb; ++e) Wd[e] += relax * dropped[e];
+    for (int p = diag[i] + 1; p < p1; ++p) keep[p - p0] = !small(p); // U part: the small fill dropped
     for (int m = 0; m < nv; ++m) // row-major interleaved for the inversion
       for (int c = 0; c < nv; ++c) D[m * nv + c] = cd(Wd[slot<NV>(nv, c, 0, m)], Wd[slot<NV>(nv, c, 1, m)]);
     if (!invert_block<NV>(nv, D.data())) return perm[i];
     for (int m = 0; m < nv; ++m)
       for (int c = 0; c < nv; ++c)
         Wd[slot<NV>(nv, c, 0, m)] = D[m * nv + c].real(), Wd[slot<NV>(nv, c, 1, m)] = D[m * nv + c].imag();
-    S *out = F + std::size_t(pb) * p0; // the row's blocks are contiguous, in the layout of W
-    for (std::size_t e = 0; e < std::size_t(pb) * len; ++e) out[e] = S(W[e]);
-    for (int p = p0; p < p1; ++p) pos[col[p]] = -1;
+    for (int p = p0; p < p1; ++p) { // the kept blocks rounded into storage, in the layout of W
+      pos[col[p]] = -1;
+      if (!keep[p - p0]) continue;
+      if (p == diag[i]) sdiag[i] = int(scol.size());
+      S *out = F + std::size_t(pb) * scol.size();
+      const double *w = W.data() + std::size_t(pb) * (p - p0);
+      for (int e = 0; e < pb; ++e) out[e] = S(w[e]);
+      scol.push_back(col[p]);
+    }
+    srow.push_back(int(scol.size()));
   }
   return -1;
 }
@@ -466,6 +506,8 @@ void BlockIlu::analyse(const BlockCsr &Jp, int levels, const std::vector<int> &p
   std::vector<int> next(n_ + 1), lev(n_), mark(n_, -1), srcidx(n_, -1), levs;
   row_.assign(1, 0);
   col_.clear();
+  fill_.clear();
+  srow_.clear(), scol_.clear(), sdiag_.clear();
   diag_.assign(n_, -1);
   at_.assign(Jp.col.size(), -1);
   std::vector<std::pair<int, int>> orig;
@@ -508,19 +550,28 @@ void BlockIlu::analyse(const BlockCsr &Jp, int levels, const std::vector<int> &p
       if (c == int(i)) diag_[i] = int(col_.size());
       col_.push_back(c);
       levs.push_back(lev[c]);
+      fill_.push_back(lev[c] > 0);
       if (srcidx[c] >= 0) at_[srcidx[c]] = int(col_.size()) - 1;
     }
     row_.push_back(int(col_.size()));
   }
   const std::size_t values = 2 * std::size_t(nv_) * nv_ * col_.size(); // planar: re and im
+  // allocated, not written: factor() writes the kept blocks, and the pages
+  // of dropped ones are never touched (a fresh page costs its zeroing by the
+  // kernel, on this VM about as much as a pass of the solves over it); the
+  // overread past the last block zeroed
   f32_.clear();
   f64_.clear();
   f16_.clear();
   switch (storage_) {
-  case IluStorage::Double: f64_.assign(values, 0.0); break;
-  case IluStorage::Single: f32_.assign(values + kOverread, 0.0f); break;
-  case IluStorage::Half: f16_.assign(values + kOverread, Bf16(0.0)); break;
+  case IluStorage::Double: f64_.resize(values + kOverread); break;
+  case IluStorage::Single: f32_.resize(values + kOverread); break;
+  case IluStorage::Half: f16_.resize(values + kOverread); break;
   }
+  auto zero_tail = [](auto &v) {
+    if (!v.empty()) std::fill(v.end() - kOverread, v.end(), typename std::decay_t<decltype(v)>::value_type(0.0));
+  };
+  zero_tail(f32_), zero_tail(f64_), zero_tail(f16_);
 }
 
 void BlockIlu::factor(const BlockCsr &Jp, const std::vector<double> &volume, double sigma, double real_shift) {
@@ -551,18 +602,21 @@ void BlockIlu::factor_any(const BlockCsr &Jp, const std::vector<int> *lump, cons
   const int *lp = lump ? lump->data() : nullptr;
   auto run = [&](auto *F) {
     using S = std::remove_pointer_t<decltype(F)>;
+    const char *fl = fill_.data();
     switch (nv_) {
-    case 4: return factor_rows<4, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, F);
-    case 5: return factor_rows<5, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, F);
-    default: return factor_rows<0, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, F);
+    case 4: return factor_rows<4, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, drop_, fl, srow_, scol_, sdiag_, F);
+    case 5: return factor_rows<5, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, drop_, fl, srow_, scol_, sdiag_, F);
+    default: return factor_rows<0, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, drop_, fl, srow_, scol_, sdiag_, F);
     }
   };
   const int bad = storage_ == IluStorage::Single ? run(f32_.data())
                   : storage_ == IluStorage::Half ? run(f16_.data())
                                                  : run(f64_.data());
-  if (bad >= 0)
+  if (bad >= 0) {
+    srow_.clear(), scol_.clear(), sdiag_.clear(); // no factors to solve with
     throw std::runtime_error("block ILU: singular pivot block at row " + std::to_string(bad) +
                              " (a zero or non-finite diagonal of the preconditioning matrix)");
+  }
 }
 
 void BlockIlu::solve(const std::complex<double> *b, std::complex<double> *x) const { solve(&b, &x, 1); }
@@ -578,10 +632,12 @@ void BlockIlu::solve(const std::complex<double> *const *b, std::complex<double> 
       else return work32_;
     }();
     if (work.size() < need + kOverread) work.resize(need + kOverread);
+    if (scol_.empty()) throw std::runtime_error("block ILU: solve() before a successful factor()");
+    const std::vector<int> &R = srow_, &C = scol_, &Dg = sdiag_; // the kept blocks
     switch (nv_) {
-    case 4: solve_rows<4, S>(nv_, n_, row_, col_, diag_, perm_, F, b, nrhs, work.data(), x); break;
-    case 5: solve_rows<5, S>(nv_, n_, row_, col_, diag_, perm_, F, b, nrhs, work.data(), x); break;
-    default: solve_rows<0, S>(nv_, n_, row_, col_, diag_, perm_, F, b, nrhs, work.data(), x);
+    case 4: solve_rows<4, S>(nv_, n_, R, C, Dg, perm_, F, b, nrhs, work.data(), x); break;
+    case 5: solve_rows<5, S>(nv_, n_, R, C, Dg, perm_, F, b, nrhs, work.data(), x); break;
+    default: solve_rows<0, S>(nv_, n_, R, C, Dg, perm_, F, b, nrhs, work.data(), x);
     }
   };
   switch (storage_) {
@@ -591,9 +647,10 @@ void BlockIlu::solve(const std::complex<double> *const *b, std::complex<double> 
   }
 }
 
-std::size_t BlockIlu::bytes() const {
-  return f32_.size() * sizeof(float) + f64_.size() * sizeof(double) + f16_.size() * sizeof(Bf16) +
-         (col_.size() + at_.size() + row_.size() + diag_.size()) * sizeof(int);
+std::size_t BlockIlu::bytes() const { // of what the solves read: the kept blocks and their pattern
+  const std::size_t values = 2 * std::size_t(nv_) * nv_ * blocks();
+  const std::size_t S = storage_ == IluStorage::Double ? sizeof(double) : storage_ == IluStorage::Single ? sizeof(float) : sizeof(Bf16);
+  return values * S + (blocks() + n_ + 1 + n_) * sizeof(int);
 }
 
 } // namespace sdeu

@@ -28,6 +28,9 @@
 #include <complex>
 #include <cstdint>
 #include <cstring>
+#include <memory>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "jacobian/jacobian_csr.hpp"
@@ -48,7 +51,7 @@ inline const char *ilu_storage_name(IluStorage s) {
 
 // bfloat16: the upper half of a float, rounded to nearest even
 struct Bf16 {
-  std::uint16_t bits = 0;
+  std::uint16_t bits; // left uninitialized by default (a factor buffer is allocated, then written)
   Bf16() = default;
   explicit Bf16(double d) {
     const float f = float(d);
@@ -63,6 +66,17 @@ struct Bf16 {
     std::memcpy(&f, &u, 4);
     return double(f);
   }
+};
+
+// An allocator whose resize() leaves trivial elements uninitialized: a
+// buffer of hundreds of MB is then not written twice, and pages never
+// written are never faulted in.
+template <class T> struct DefaultInit : std::allocator<T> {
+  template <class U> struct rebind { using other = DefaultInit<U>; };
+  DefaultInit() = default;
+  template <class U> DefaultInit(const DefaultInit<U> &) noexcept {}
+  template <class U> void construct(U *p) noexcept(std::is_nothrow_default_constructible_v<U>) { ::new (static_cast<void *>(p)) U; }
+  template <class U, class... A> void construct(U *p, A &&...a) { ::new (static_cast<void *>(p)) U(std::forward<A>(a)...); }
 };
 
 class BlockIlu {
@@ -94,25 +108,43 @@ public:
   void set_relaxation(double omega) { relax_ = omega; }
   double relaxation() const { return relax_; }
 
+  // Block dropping of the fill (τ = 0: none, ILU(k) as analysed): a fill
+  // block of L or U whose Frobenius norm is below τ times that of its row's
+  // diagonal block of P(ω) is dropped as the factorization reaches it (not
+  // used in later updates), and the solves skip it: ILU(2)'s fill beyond the
+  // compact stencil is mostly small, the triangular solves are bound by the
+  // bytes of the factors, so dropping buys speed at nearly the iteration
+  // count of the full ILU(k). Applies to the next factor().
+  void set_drop_tolerance(double tau) { drop_ = tau; }
+  double drop_tolerance() const { return drop_; }
+
   std::size_t rows() const { return n_; }
-  std::size_t blocks() const { return col_.size(); }      // stored blocks of L + U (diagonal included)
-  std::size_t bytes() const;                              // of the stored factors
+  // stored blocks of L + U (diagonal included) that the solves read: after
+  // a factor() with dropping the kept ones, otherwise the analysed pattern's
+  std::size_t blocks() const { return scol_.empty() ? col_.size() : scol_.size(); }
+  // (before the first factor(): the analysed pattern's)
+  std::size_t pattern_blocks() const { return col_.size(); } // of the analysed ILU(k) pattern
+  std::size_t bytes() const;                              // of the stored factors the solves read
   int levels() const { return levels_; }
   IluStorage storage() const { return storage_; }
 
 private:
   int nv_ = 0, levels_ = 0;
-  double relax_ = 0.0;
+  double relax_ = 0.0, drop_ = 0.0;
   IluStorage storage_ = IluStorage::Single;
   std::size_t n_ = 0;
   std::vector<int> perm_, iperm_;       // new → old, old → new
   std::vector<int> row_, col_, diag_;   // factor pattern in the new ordering; diag_[i] = position of (i, i)
   std::vector<int> at_;                 // per block of the analysed Jp: its position in the factors
+  std::vector<char> fill_;              // per factor block: a fill block (level > 0)
+  std::vector<int> srow_, scol_, sdiag_; // the stored (kept) blocks' pattern, made by factor()
   void factor_any(const BlockCsr &A, const std::vector<int> *lump, const std::vector<double> &volume, double sigma,
                   double real_shift);
-  std::vector<float> f32_;  // factor blocks, planar (re, im), single
-  std::vector<Bf16> f16_;   // factor blocks, planar, bfloat16
-  std::vector<double> f64_; // factor blocks, planar, double
+  // factor blocks, planar (re, im), in single, bfloat16 or double; sized for
+  // the analysed pattern, not initialized (analyse())
+  std::vector<float, DefaultInit<float>> f32_;
+  std::vector<Bf16, DefaultInit<Bf16>> f16_;
+  std::vector<double, DefaultInit<double>> f64_;
   mutable std::vector<double> work_;  // planar work vector of the solves with double factors
   mutable std::vector<float> work32_; // ... with single or bfloat16 factors (float arithmetic)
 };

@@ -187,6 +187,9 @@ PetscErrorCode FrequencySweepSolver::factor_block_ilu() {
   } catch (const std::exception &e) {
     SETERRQ(comm_, PETSC_ERR_MAT_LU_ZRPVT, "%s (at omega = %g, real shift %g)", e.what(), omega_, rho_);
   }
+  PetscCall(PetscInfo(nullptr, "block ILU at omega %g: %zu of %zu blocks kept (%.2f a row), %.1f MB\n", omega_,
+                      bilu_.blocks(), bilu_.pattern_blocks(), double(bilu_.blocks()) / double(bilu_.rows()),
+                      double(bilu_.bytes()) / 1e6));
   PetscFunctionReturn(0);
 }
 
@@ -285,16 +288,19 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
     try {
       bilu_.analyse(pc_csr(), int(levels), perm, o.bilu_storage);
       bilu_.set_relaxation(o.bilu_relax);
+      bilu_.set_drop_tolerance(o.bilu_drop);
       bilu_fill_ = int(levels), bilu_perm_ = perm;
     } catch (const std::exception &e) {
       SETERRQ(comm, PETSC_ERR_ARG_WRONG, "%s", e.what());
     }
-    char relax_text[32];
+    char relax_text[32], drop_text[64];
     std::snprintf(relax_text, sizeof relax_text, "%g", o.bilu_relax);
+    std::snprintf(drop_text, sizeof drop_text, ", fill blocks below %g of the diagonal dropped", o.bilu_drop);
     pc_name = "sdeu block ILU(" + std::to_string(levels) + "), " +
               (o.bilu_storage == IluStorage::Half ? "bfloat16" : ilu_storage_name(o.bilu_storage)) +
               "-precision factors, " + ordering + " ordering" +
-              (o.bilu_relax > 0.0 ? std::string(", relaxed MILU ") + relax_text : std::string());
+              (o.bilu_relax > 0.0 ? std::string(", relaxed MILU ") + relax_text : std::string()) +
+              (o.bilu_drop > 0.0 ? drop_text : "");
     if (halo_) {
       PetscMPIInt size;
       PetscCallMPI(MPI_Comm_size(comm, &size));

@@ -93,6 +93,7 @@ struct SweepSolverOptions {
   std::string bilu_ordering = "natural"; // a PETSc MatOrderingType
   IluStorage bilu_storage = IluStorage::Single; // how the factors are stored (block_ilu.hpp)
   double bilu_relax = 0.0; // relaxed modified ILU: ω of the dropped fill onto the diagonal (block_ilu.hpp)
+  double bilu_drop = 0.0;  // block dropping of small fill: τ (BlockIlu::set_drop_tolerance; 0: none)
   // the modes of a frequency in one stacked system (solve_modes); off by
   // default: each mode starts from the solutions of the modes before it.
   // The C-grid case files stack (bench/run_bench.py, table "Modes stacked

@@ -430,3 +430,56 @@ TEST(BlockProduct, FloatValuesAreTheRoundedMatrixsProduct) {
       EXPECT_GT(to_exact, 1e-12) << "nv " << nv << ": float storage left J unrounded";
     }
 }
+
+// Block dropping of small fill (-lfd_ilu_drop): a tolerance below every
+// fill block keeps ILU(k) exactly; one above all of them leaves the ILU(0)
+// pattern and factors (an ILU(k) with all its fill dropped as it arises is
+// ILU(0), the same updates in the same order); one in between keeps some
+// fill, with a residual between the two. A second factor() on the same
+// analysed pattern, after the first compacted its storage, is a fresh one.
+TEST(BlockIlu, DroppingSmallFill) {
+  for (int nv : {4, 5})
+    for (IluStorage st : {IluStorage::Double, IluStorage::Half}) {
+      SCOPED_TRACE("block size " + std::to_string(nv) + ", storage " + ilu_storage_name(st));
+      const BlockCsr J = grid_matrix(9, 7, nv, 5);
+      const std::vector<double> V(J.rows(), 0.6);
+      BlockIlu ilu0, ilu2, keep, none, some;
+      ilu0.analyse(J, 0, {}, st);
+      ilu0.factor(J, V, 0.8);
+      ilu2.analyse(J, 2, {}, st);
+      ilu2.factor(J, V, 0.8);
+      for (BlockIlu *p : {&keep, &none, &some}) p->analyse(J, 2, {}, st);
+      keep.set_drop_tolerance(1e-300);
+      none.set_drop_tolerance(1e3);
+      some.set_drop_tolerance(0.04);
+      for (BlockIlu *p : {&keep, &none, &some}) p->factor(J, V, 0.8);
+      const std::size_t n = J.rows() * nv;
+      std::vector<cplx> b(n), x(n), y(n);
+      for (std::size_t i = 0; i < n; ++i) b[i] = cplx(std::sin(0.9 * i), std::cos(0.4 * i));
+      const auto same = [&](const BlockIlu &a, const BlockIlu &c) {
+        a.solve(b.data(), x.data());
+        c.solve(b.data(), y.data());
+        return max_rel_diff(x, y);
+      };
+      EXPECT_EQ(keep.blocks(), ilu2.blocks());
+      EXPECT_EQ(same(keep, ilu2), 0.0);
+      EXPECT_EQ(none.blocks(), ilu0.blocks());
+      EXPECT_EQ(none.pattern_blocks(), ilu2.blocks());
+      EXPECT_LT(none.bytes(), ilu2.bytes());
+      EXPECT_LT(same(none, ilu0), st == IluStorage::Double ? 1e-13 : 1e-6);
+      EXPECT_GT(some.blocks(), ilu0.blocks());
+      EXPECT_LT(some.blocks(), ilu2.blocks());
+      const double r0 = residual_of_solve(ilu0, J, V, 0.8), r2 = residual_of_solve(ilu2, J, V, 0.8),
+                   rs = residual_of_solve(some, J, V, 0.8);
+      EXPECT_LT(rs, r0);
+      EXPECT_GT(rs, r2);
+      // refactored at another shift on the compacted storage = analysed and factored afresh
+      BlockIlu fresh;
+      fresh.analyse(J, 2, {}, st);
+      fresh.set_drop_tolerance(0.04);
+      fresh.factor(J, V, 1.7);
+      some.factor(J, V, 1.7);
+      EXPECT_EQ(some.blocks(), fresh.blocks());
+      EXPECT_EQ(same(some, fresh), 0.0);
+    }
+}

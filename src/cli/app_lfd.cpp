@@ -39,6 +39,7 @@ PetscErrorCode read_lfd_options(LfdOptions *o, bool quiet) {
   std::string precision = ilu_storage_name(o->solver.bilu_storage);
   PetscCall(opt::get_choice("-lfd_ilu_precision", {"single", "double", "half"}, &precision));
   PetscCall(opt::get_real("-lfd_ilu_relax", &o->solver.bilu_relax, 0.0, 1.0));
+  PetscCall(opt::get_real("-lfd_ilu_drop", &o->solver.bilu_drop, 0.0, 1.0));
   PetscCall(opt::get_bool("-lfd_stack_modes", &o->solver.stack_modes));
   std::string op_precision = o->solver.single_operator ? "single" : "double";
   PetscCall(opt::get_choice("-lfd_operator_precision", {"double", "single"}, &op_precision));

@@ -87,6 +87,7 @@ const std::vector<OptionInfo> &option_table() {
       {"-lfd_guess_basis", "N", "10", "start each solve from the best combination of the last N solutions", kCmdLfd | kCmdRun},
       {"-lfd_stack_modes", "true|false", "false", "solve the modes of a frequency as one stacked system (sdeu's ILU)", kCmdLfd | kCmdRun},
       {"-lfd_ilu_relax", "W", "0", "relaxed modified ILU for sdeu's block ILU: W times the fill dropped from a row is added to its diagonal block (0: ILU(k), 1: modified ILU)", kCmdLfd | kCmdRun},
+      {"-lfd_ilu_drop", "TAU", "0", "block dropping of the fill of sdeu's block ILU: a fill block of L or U below TAU times its row's diagonal block (Frobenius norms) is dropped, and the solves skip it (0: ILU(k) as is)", kCmdLfd | kCmdRun},
       {"-lfd_ilu_precision", "single|double|half", "single", "storage of the factors of sdeu's block ILU (the default PC); half: bfloat16; single and half are applied in float arithmetic (use a flexible Krylov method)", kCmdLfd | kCmdRun},
       {"-lfd_operator_precision", "double|single", "double", "storage of the Krylov operator's Jacobian: single halves the bytes each product streams (float rounding, 6e-8 relative per entry); the true residual of every solution is taken in double", kCmdLfd | kCmdRun},
       {"-lfd_jacobian", "exact|first_order|compact", "exact", "matrix the ILU preconditioner is built from (+ i omega V); compact: the exact one on the face-neighbour stencil", kCmdLfd | kCmdRun},

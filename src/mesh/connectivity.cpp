@@ -218,12 +218,24 @@ Connectivity build_connectivity(const Grid &grid) {
   // the inside of another unmatched face is a mismatched interface: the
   // blocks touch but their nodes differ (walls and other patched faces are
   // not candidates).
+  // Candidates b: within a.size + b.size of a's centroid (a point of b's
+  // face lies within b.size of b's centroid), so within a.size + max_size in
+  // x: a window of `order`, sorted by x, found by bisection (a scan of every
+  // face for every unmatched one took 6 % of a LANN lfd run, 14 000 far-field
+  // faces each against all).
+  const auto centroid_x_below = [&](int f, double x) { return bfaces[f].centroid[0] < x; };
   for (std::size_t oa = 0; oa < order.size(); ++oa) {
     const BoundaryFaceInfo &a = bfaces[order[oa]];
     if (a.matched) continue;
-    for (std::size_t ob = 0; ob < order.size(); ++ob) {
+    const double reach = a.size + max_size;
+    const std::size_t first = std::size_t(
+        std::lower_bound(order.begin(), order.end(), a.centroid[0] - reach, centroid_x_below) - order.begin());
+    for (std::size_t ob = first; ob < order.size() && bfaces[order[ob]].centroid[0] <= a.centroid[0] + reach; ++ob) {
       const BoundaryFaceInfo &b = bfaces[order[ob]];
       if (ob == oa || b.matched || std::abs(b.centroid[0] - a.centroid[0]) > b.size + a.size) continue;
+      double r2 = 0.0;
+      for (int d = 0; d < 3; ++d) r2 += (a.centroid[d] - b.centroid[d]) * (a.centroid[d] - b.centroid[d]);
+      if (r2 > (a.size + b.size) * (a.size + b.size)) continue;
       int bn[4];
       side_nodes(b.cell, b.side, bn);
       // distance of a's centroid to b's face: 2D segment, 3D plane within b's extent

@@ -143,7 +143,7 @@ PetscErrorCode setup_lfd_system(MPI_Comm comm, const FlowProblem<D> &p, const st
   scheme.muscl.frozen_limiter = o.frozen_limiter;
   t0 = MPI_Wtime();
   PetscCall(PetscLogEventBegin(ev.assembly, 0, 0, 0, 0));
-  BlockCsr J = flow_matrix_pattern(pl.conn, NV);
+  BlockCsr J = flow_matrix_pattern(pl.conn, NV, false, false); // values: allocated by the assembly
   assemble_flow_jacobian<D>(pl.conn, scheme, pl.geom, ql.data(), J);
 
   // the preconditioning matrix: J itself, the first-order Jacobian (always
@@ -157,7 +157,7 @@ PetscErrorCode setup_lfd_system(MPI_Comm comm, const FlowProblem<D> &p, const st
     pc_label = "first-order Jacobian: ";
     Scheme<D> first = scheme;
     first.muscl.order = Reconstruction::FirstOrder;
-    J1 = flow_matrix_pattern(pl.conn, NV, true);
+    J1 = flow_matrix_pattern(pl.conn, NV, true, false);
     assemble_flow_jacobian<D>(pl.conn, first, pl.geom, ql.data(), J1);
   } else if (o.pc_matrix == LfdOptions::PcMatrix::Compact) {
     pc_label = "compact Jacobian: ";
