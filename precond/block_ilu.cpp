@@ -183,12 +183,20 @@ SDEU_INLINE float lane_sum(v8f v) {
 // block row, or y ← A y (Assign true, p1 = p0 + 1: the inverted diagonal),
 // float arithmetic, x and y planar per cell [Re 0..4; Im 0..4]. Per block
 // and right-hand side: ten multiply-adds on rows 0–3, four on row 4.
-template <bool Assign, class S>
+// Down: the blocks in descending order. The solves are bound by the latency
+// from one row's result to the next row's (each row couples to its
+// neighbour cell i ∓ 1, just solved), not by the bytes of the factors: the
+// accumulation is one chain of multiply-adds, so the block of that
+// neighbour goes last, where only its own products wait for it (ascending
+// columns in L, descending in U; with the U blocks ascending, the whole
+// row's chain waited for cell i + 1).
+template <bool Assign, class S, bool Down = false>
 SDEU_INLINE void row5(const S *F, const int *col, int p0, int p1, const float *y, std::size_t cell, float *yi,
                       int nrhs, std::size_t stride) {
   for (int r = 0; r < nrhs; ++r) {
     v8f t = {}, u = {}, P = {}, Q = {};
-    for (int p = p0; p < p1; ++p) {
+    for (int s = 0; s < p1 - p0; ++s) {
+      const int p = Down ? p1 - 1 - s : p0 + s;
       const S *a = F + 50 * std::size_t(p);
       const float *x = Assign ? yi + stride * r : y + cell * col[p] + stride * r;
 #pragma GCC unroll 5
@@ -213,13 +221,14 @@ SDEU_INLINE void row5(const S *F, const int *col, int p0, int p1, const float *y
 }
 
 // the same in double (double factors): rows 0–3 four-wide, row 4 scalar
-template <bool Assign>
+template <bool Assign, bool Down = false>
 SDEU_INLINE void row5(const double *F, const int *col, int p0, int p1, const double *y, std::size_t cell, double *yi,
                       int nrhs, std::size_t stride) {
   for (int r = 0; r < nrhs; ++r) {
     v4d tr = {0.0, 0.0, 0.0, 0.0}, ti = tr;
     double r4 = 0.0, i4 = 0.0;
-    for (int p = p0; p < p1; ++p) {
+    for (int s = 0; s < p1 - p0; ++s) {
+      const int p = Down ? p1 - 1 - s : p0 + s;
       const double *a = F + 50 * std::size_t(p);
       const double *x = Assign ? yi + stride * r : y + cell * col[p] + stride * r;
 #pragma GCC unroll 5
@@ -458,11 +467,12 @@ SDEU_MULTIVERSION void solve_rows(int nvr, std::size_t n, const std::vector<int>
   for (std::size_t i = n; i-- > 0;) { // U x = y, the diagonal blocks stored inverted
     W *yi = y + cell * i;
     if constexpr (NV == 5) {
-      row5<false>(F, col.data(), diag[i] + 1, row[i + 1], y, cell, yi, nrhs, stride);
+      if constexpr (std::is_same_v<W, float>) row5<false, S, true>(F, col.data(), diag[i] + 1, row[i + 1], y, cell, yi, nrhs, stride);
+      else row5<false, true>(F, col.data(), diag[i] + 1, row[i + 1], y, cell, yi, nrhs, stride);
       row5<true>(F, col.data(), diag[i], diag[i] + 1, y, cell, yi, nrhs, stride);
       continue;
     }
-    for (int p = diag[i] + 1; p < row[i + 1]; ++p) {
+    for (int p = row[i + 1] - 1; p > diag[i]; --p) { // descending: cell i + 1 last (row5)
       if constexpr (NV == 4) sub4(F + 2 * std::size_t(nb2) * p, y + cell * col[p], yi, nrhs, stride);
       else sub_n(nv, F + 2 * std::size_t(nb2) * p, y + cell * col[p], yi, nrhs, stride);
     }
