@@ -167,6 +167,8 @@ template <int NV> SDEU_INLINE int slot(int nv, int n, int p, int m) {
 // work vector past its last cell): the row-4 loads read eight values where
 // five count, the three others masked to zero.
 constexpr std::size_t kOverread = 8;
+// floats per cell and right-hand side in the 5×5 float solves' work vector
+constexpr std::size_t kPad5 = 16;
 
 SDEU_INLINE v8f first5(v8f v) { // lanes 5–7 cleared (bitwise: safe for any bits there)
   return (v8f)((v8i)v & v8i{-1, -1, -1, -1, -1, 0, 0, 0});
@@ -181,8 +183,13 @@ SDEU_INLINE float lane_sum(v8f v) {
 
 // y ← y − Σ_p A_p x_{col p} (Assign false) over the blocks [p0, p1) of a
 // block row, or y ← A y (Assign true, p1 = p0 + 1: the inverted diagonal),
-// float arithmetic, x and y planar per cell [Re 0..4; Im 0..4]. Per block
-// and right-hand side: ten multiply-adds on rows 0–3, four on row 4.
+// float arithmetic, x and y planar per cell and padded to whole vectors,
+// [Re 0..4, 0, 0, 0; Im 0..4, 0, 0, 0] (kPad5 floats): a cell is written by
+// two eight-wide stores and read by loads that each lie in one of them, so
+// the next row reads it straight from the store buffer (a vector load over
+// several scalar stores cannot be forwarded and waits for them to reach the
+// cache, on the critical path from row to row). Per block and right-hand
+// side: ten multiply-adds on rows 0–3, four on row 4.
 // Down: the blocks in descending order. The solves are bound by the latency
 // from one row's result to the next row's (each row couples to its
 // neighbour cell i ∓ 1, just solved), not by the bytes of the factors: the
@@ -202,21 +209,17 @@ SDEU_INLINE void row5(const S *F, const int *col, int p0, int p1, const float *y
 #pragma GCC unroll 5
       for (int n = 0; n < 5; ++n) {
         const v8f c = load8(a + 8 * n);
-        t += c * x[n], u += c * x[5 + n];
+        t += c * x[n], u += c * x[8 + n];
       }
-      const v8f X = first5(load8(x)), Xi = first5(load8(x + 5)), a4 = load8(a + 40), b4 = first5(load8(a + 45));
-      P += a4 * X - b4 * Xi, Q += a4 * Xi + b4 * X;
+      const v8f X = load8(x), Xi = load8(x + 8), a4 = load8(a + 40), b4 = first5(load8(a + 45));
+      P += a4 * X - b4 * Xi, Q += a4 * Xi + b4 * X; // lanes 5–7 of X, Xi: the zero padding
     }
     const v8f v = t + rotate_j(u); // [Re (A x)(0..3); Im (A x)(0..3)]
-    const float re4 = lane_sum(P), im4 = lane_sum(Q);
+    const v8f re = __builtin_shuffle(v, v8f{lane_sum(P)}, v8i{0, 1, 2, 3, 8, 9, 9, 9}); // [Re 0..4, 0, 0, 0]
+    const v8f im = __builtin_shuffle(v, v8f{lane_sum(Q)}, v8i{4, 5, 6, 7, 8, 9, 9, 9});
     float *z = yi + stride * r;
-    if constexpr (Assign) {
-      for (int m = 0; m < 4; ++m) z[m] = v[m], z[5 + m] = v[4 + m];
-      z[4] = re4, z[9] = im4;
-    } else {
-      for (int m = 0; m < 4; ++m) z[m] -= v[m], z[5 + m] -= v[4 + m];
-      z[4] -= re4, z[9] -= im4;
-    }
+    if constexpr (Assign) store8(z, re), store8(z + 8, im);
+    else store8(z, load8(z) - re), store8(z + 8, load8(z + 8) - im);
   }
 }
 
@@ -450,12 +453,18 @@ SDEU_MULTIVERSION void solve_rows(int nvr, std::size_t n, const std::vector<int>
                                   const std::vector<int> &diag, const std::vector<int> &perm, const S *F,
                                   const cd *const *b, int nrhs, W *y, cd *const *x) {
   const int nv = NV ? NV : nvr, nb2 = nv * nv;
-  const std::size_t stride = 2 * std::size_t(nv), cell = stride * nrhs;
+  // per cell and right-hand side: re parts at [0, nv), im parts from `io`
+  // (the 5×5 float kernel's padded layout, row5)
+  constexpr bool padded = NV == 5 && std::is_same_v<W, float>;
+  const int io = padded ? 8 : nv;
+  const std::size_t stride = padded ? kPad5 : 2 * std::size_t(nv), cell = stride * nrhs;
   for (std::size_t i = 0; i < n; ++i) { // L y = P b (unit lower)
     W *yi = y + cell * i;
     for (int r = 0; r < nrhs; ++r) {
       const cd *bi = b[r] + std::size_t(nv) * perm[i];
-      for (int m = 0; m < nv; ++m) yi[stride * r + m] = W(bi[m].real()), yi[stride * r + nv + m] = W(bi[m].imag());
+      W *z = yi + stride * r;
+      if constexpr (padded) std::fill(z, z + kPad5, 0.0f);
+      for (int m = 0; m < nv; ++m) z[m] = W(bi[m].real()), z[io + m] = W(bi[m].imag());
     }
     if constexpr (NV == 5) row5<false>(F, col.data(), row[i], diag[i], y, cell, yi, nrhs, stride);
     else
@@ -483,7 +492,7 @@ SDEU_MULTIVERSION void solve_rows(int nvr, std::size_t n, const std::vector<int>
     for (int r = 0; r < nrhs; ++r) {
       cd *xi = x[r] + std::size_t(nv) * perm[i];
       const W *yi = y + cell * i + stride * r;
-      for (int m = 0; m < nv; ++m) xi[m] = cd(yi[m], yi[nv + m]);
+      for (int m = 0; m < nv; ++m) xi[m] = cd(yi[m], yi[io + m]);
     }
 }
 
@@ -633,7 +642,8 @@ void BlockIlu::solve(const std::complex<double> *b, std::complex<double> *x) con
 
 void BlockIlu::solve(const std::complex<double> *const *b, std::complex<double> *const *x, int nrhs) const {
   if (nrhs < 1) return;
-  const std::size_t need = n_ * nv_ * 2 * std::size_t(nrhs);
+  const std::size_t per_cell = storage_ != IluStorage::Double && nv_ == 5 ? kPad5 : 2 * std::size_t(nv_);
+  const std::size_t need = n_ * per_cell * std::size_t(nrhs);
   auto run = [&](const auto *F) {
     using S = std::remove_const_t<std::remove_pointer_t<decltype(F)>>;
     using W = SolveReal<S>;
