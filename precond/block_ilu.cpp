@@ -201,7 +201,7 @@ template <bool Assign, class S, bool Down = false>
 SDEU_INLINE void row5(const S *F, const int *col, int p0, int p1, const float *y, std::size_t cell, float *yi,
                       int nrhs, std::size_t stride) {
   for (int r = 0; r < nrhs; ++r) {
-    v8f t = {}, u = {}, P = {}, Q = {};
+    v8f t = {}, u = {}, t1 = {}, u1 = {}, P = {}, Q = {}; // two chains each: 3 and 2 products a block
     for (int s = 0; s < p1 - p0; ++s) {
       const int p = Down ? p1 - 1 - s : p0 + s;
       const S *a = F + 50 * std::size_t(p);
@@ -209,12 +209,13 @@ SDEU_INLINE void row5(const S *F, const int *col, int p0, int p1, const float *y
 #pragma GCC unroll 5
       for (int n = 0; n < 5; ++n) {
         const v8f c = load8(a + 8 * n);
-        t += c * x[n], u += c * x[8 + n];
+        if (n % 2 == 0) t += c * x[n], u += c * x[8 + n];
+        else t1 += c * x[n], u1 += c * x[8 + n];
       }
       const v8f X = load8(x), Xi = load8(x + 8), a4 = load8(a + 40), b4 = first5(load8(a + 45));
       P += a4 * X - b4 * Xi, Q += a4 * Xi + b4 * X; // lanes 5–7 of X, Xi: the zero padding
     }
-    const v8f v = t + rotate_j(u); // [Re (A x)(0..3); Im (A x)(0..3)]
+    const v8f v = (t + t1) + rotate_j(u + u1); // [Re (A x)(0..3); Im (A x)(0..3)]
     const v8f re = __builtin_shuffle(v, v8f{lane_sum(P)}, v8i{0, 1, 2, 3, 8, 9, 9, 9}); // [Re 0..4, 0, 0, 0]
     const v8f im = __builtin_shuffle(v, v8f{lane_sum(Q)}, v8i{4, 5, 6, 7, 8, 9, 9, 9});
     float *z = yi + stride * r;
