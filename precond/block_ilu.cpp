@@ -201,7 +201,11 @@ template <bool Assign, class S, bool Down = false>
 SDEU_INLINE void row5(const S *F, const int *col, int p0, int p1, const float *y, std::size_t cell, float *yi,
                       int nrhs, std::size_t stride) {
   for (int r = 0; r < nrhs; ++r) {
-    v8f t = {}, u = {}, t1 = {}, u1 = {}, P = {}, Q = {}; // two chains each: 3 and 2 products a block
+    // bfloat16 factors: two chains each for rows 0–3, of 3 and 2 products a
+    // block (bench_core_blocks, 3D 7-point ILU(2): the bfloat16 solve faster,
+    // the float one slower than with one chain of 5; float keeps one)
+    constexpr bool two = std::is_same_v<S, Bf16>;
+    v8f t = {}, u = {}, t1 = {}, u1 = {}, P = {}, Q = {};
     for (int s = 0; s < p1 - p0; ++s) {
       const int p = Down ? p1 - 1 - s : p0 + s;
       const S *a = F + 50 * std::size_t(p);
@@ -209,7 +213,7 @@ SDEU_INLINE void row5(const S *F, const int *col, int p0, int p1, const float *y
 #pragma GCC unroll 5
       for (int n = 0; n < 5; ++n) {
         const v8f c = load8(a + 8 * n);
-        if (n % 2 == 0) t += c * x[n], u += c * x[8 + n];
+        if (!two || n % 2 == 0) t += c * x[n], u += c * x[8 + n];
         else t1 += c * x[n], u1 += c * x[8 + n];
       }
       const v8f X = load8(x), Xi = load8(x + 8), a4 = load8(a + 40), b4 = first5(load8(a + 45));
@@ -377,7 +381,7 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
   for (std::size_t i = 0; i < n; ++i) {
     const int p0 = row[i], p1 = row[i + 1], len = p1 - p0;
     W.assign(std::size_t(pb) * len, 0.0);
-    keep.assign(len, 1);
+    if (drop > 0.0) keep.assign(len, 1);
     for (int p = p0; p < p1; ++p) pos[col[p]] = p - p0;
     // the blocks of the row (column-major real), each added to its position:
     // its own entry, or the one a lumping map sends it to
@@ -423,13 +427,23 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
     }
     if (relax != 0.0) // relaxed modified ILU: ω × the fill dropped from the row onto its diagonal block
       for (int e = 0; e < pb; ++e) Wd[e] += relax * dropped[e];
-    for (int p = diag[i] + 1; p < p1; ++p) keep[p - p0] = !small(p); // U part: the small fill dropped
+    if (drop2 > 0.0) // U part: the small fill dropped
+      for (int p = diag[i] + 1; p < p1; ++p) keep[p - p0] = !small(p);
     for (int m = 0; m < nv; ++m) // row-major interleaved for the inversion
       for (int c = 0; c < nv; ++c) D[m * nv + c] = cd(Wd[slot<NV>(nv, c, 0, m)], Wd[slot<NV>(nv, c, 1, m)]);
     if (!invert_block<NV>(nv, D.data())) return perm[i];
     for (int m = 0; m < nv; ++m)
       for (int c = 0; c < nv; ++c)
         Wd[slot<NV>(nv, c, 0, m)] = D[m * nv + c].real(), Wd[slot<NV>(nv, c, 1, m)] = D[m * nv + c].imag();
+    if (drop2 == 0.0) { // nothing dropped: the row as it is, one contiguous rounding
+      sdiag[i] = int(scol.size()) + (diag[i] - p0);
+      S *out = F + std::size_t(pb) * scol.size();
+      for (std::size_t e = 0; e < std::size_t(pb) * len; ++e) out[e] = S(W[e]);
+      scol.insert(scol.end(), col.begin() + p0, col.begin() + p1);
+      for (int p = p0; p < p1; ++p) pos[col[p]] = -1;
+      srow.push_back(int(scol.size()));
+      continue;
+    }
     for (int p = p0; p < p1; ++p) { // the kept blocks rounded into storage, in the layout of W
       pos[col[p]] = -1;
       if (!keep[p - p0]) continue;
