@@ -196,7 +196,9 @@ SDEU_INLINE float lane_sum(v8f v) {
 // accumulation is one chain of multiply-adds, so the block of that
 // neighbour goes last, where only its own products wait for it (ascending
 // columns in L, descending in U; with the U blocks ascending, the whole
-// row's chain waited for cell i + 1).
+// row's chain waited for cell i + 1). Measured (bench_core_blocks, 3D
+// 7-point ILU(2)): faster with bfloat16 factors, slower with float ones,
+// which keep the ascending order.
 template <bool Assign, class S, bool Down = false>
 SDEU_INLINE void row5(const S *F, const int *col, int p0, int p1, const float *y, std::size_t cell, float *yi,
                       int nrhs, std::size_t stride) {
@@ -491,7 +493,7 @@ SDEU_MULTIVERSION void solve_rows(int nvr, std::size_t n, const std::vector<int>
   for (std::size_t i = n; i-- > 0;) { // U x = y, the diagonal blocks stored inverted
     W *yi = y + cell * i;
     if constexpr (NV == 5) {
-      if constexpr (std::is_same_v<W, float>) row5<false, S, true>(F, col.data(), diag[i] + 1, row[i + 1], y, cell, yi, nrhs, stride);
+      if constexpr (std::is_same_v<W, float>) row5<false, S, std::is_same_v<S, Bf16>>(F, col.data(), diag[i] + 1, row[i + 1], y, cell, yi, nrhs, stride);
       else row5<false, true>(F, col.data(), diag[i] + 1, row[i + 1], y, cell, yi, nrhs, stride);
       row5<true>(F, col.data(), diag[i], diag[i] + 1, y, cell, yi, nrhs, stride);
       continue;
