@@ -167,6 +167,8 @@ template <int NV> SDEU_INLINE int slot(int nv, int n, int p, int m) {
 // work vector past its last cell): the row-4 loads read eight values where
 // five count, the three others masked to zero.
 constexpr std::size_t kOverread = 8;
+// floats per cell and right-hand side in the 5×5 float solves' work vector
+constexpr std::size_t kPad5 = 16;
 
 SDEU_INLINE v8f first5(v8f v) { // lanes 5–7 cleared (bitwise: safe for any bits there)
   return (v8f)((v8i)v & v8i{-1, -1, -1, -1, -1, 0, 0, 0});
@@ -181,45 +183,62 @@ SDEU_INLINE float lane_sum(v8f v) {
 
 // y ← y − Σ_p A_p x_{col p} (Assign false) over the blocks [p0, p1) of a
 // block row, or y ← A y (Assign true, p1 = p0 + 1: the inverted diagonal),
-// float arithmetic, x and y planar per cell [Re 0..4; Im 0..4]. Per block
-// and right-hand side: ten multiply-adds on rows 0–3, four on row 4.
-template <bool Assign, class S>
+// float arithmetic, x and y planar per cell and padded to whole vectors,
+// [Re 0..4, 0, 0, 0; Im 0..4, 0, 0, 0] (kPad5 floats): a cell is written by
+// two eight-wide stores and read by loads that each lie in one of them, so
+// the next row reads it straight from the store buffer (a vector load over
+// several scalar stores cannot be forwarded and waits for them to reach the
+// cache, on the critical path from row to row). Per block and right-hand
+// side: ten multiply-adds on rows 0–3, four on row 4.
+// Down: the blocks in descending order. The solves are bound by the latency
+// from one row's result to the next row's (each row couples to its
+// neighbour cell i ∓ 1, just solved), not by the bytes of the factors: the
+// accumulation is one chain of multiply-adds, so the block of that
+// neighbour goes last, where only its own products wait for it (ascending
+// columns in L, descending in U; with the U blocks ascending, the whole
+// row's chain waited for cell i + 1). Measured (bench_core_blocks, 3D
+// 7-point ILU(2)): faster with bfloat16 factors, slower with float ones,
+// which keep the ascending order.
+template <bool Assign, class S, bool Down = false>
 SDEU_INLINE void row5(const S *F, const int *col, int p0, int p1, const float *y, std::size_t cell, float *yi,
                       int nrhs, std::size_t stride) {
   for (int r = 0; r < nrhs; ++r) {
-    v8f t = {}, u = {}, P = {}, Q = {};
-    for (int p = p0; p < p1; ++p) {
+    // bfloat16 factors: two chains each for rows 0–3, of 3 and 2 products a
+    // block (bench_core_blocks, 3D 7-point ILU(2): the bfloat16 solve faster,
+    // the float one slower than with one chain of 5; float keeps one)
+    constexpr bool two = std::is_same_v<S, Bf16>;
+    v8f t = {}, u = {}, t1 = {}, u1 = {}, P = {}, Q = {};
+    for (int s = 0; s < p1 - p0; ++s) {
+      const int p = Down ? p1 - 1 - s : p0 + s;
       const S *a = F + 50 * std::size_t(p);
       const float *x = Assign ? yi + stride * r : y + cell * col[p] + stride * r;
 #pragma GCC unroll 5
       for (int n = 0; n < 5; ++n) {
         const v8f c = load8(a + 8 * n);
-        t += c * x[n], u += c * x[5 + n];
+        if (!two || n % 2 == 0) t += c * x[n], u += c * x[8 + n];
+        else t1 += c * x[n], u1 += c * x[8 + n];
       }
-      const v8f X = first5(load8(x)), Xi = first5(load8(x + 5)), a4 = load8(a + 40), b4 = first5(load8(a + 45));
-      P += a4 * X - b4 * Xi, Q += a4 * Xi + b4 * X;
+      const v8f X = load8(x), Xi = load8(x + 8), a4 = load8(a + 40), b4 = first5(load8(a + 45));
+      P += a4 * X - b4 * Xi, Q += a4 * Xi + b4 * X; // lanes 5–7 of X, Xi: the zero padding
     }
-    const v8f v = t + rotate_j(u); // [Re (A x)(0..3); Im (A x)(0..3)]
-    const float re4 = lane_sum(P), im4 = lane_sum(Q);
+    const v8f v = (t + t1) + rotate_j(u + u1); // [Re (A x)(0..3); Im (A x)(0..3)]
+    const v8f re = __builtin_shuffle(v, v8f{lane_sum(P)}, v8i{0, 1, 2, 3, 8, 9, 9, 9}); // [Re 0..4, 0, 0, 0]
+    const v8f im = __builtin_shuffle(v, v8f{lane_sum(Q)}, v8i{4, 5, 6, 7, 8, 9, 9, 9});
     float *z = yi + stride * r;
-    if constexpr (Assign) {
-      for (int m = 0; m < 4; ++m) z[m] = v[m], z[5 + m] = v[4 + m];
-      z[4] = re4, z[9] = im4;
-    } else {
-      for (int m = 0; m < 4; ++m) z[m] -= v[m], z[5 + m] -= v[4 + m];
-      z[4] -= re4, z[9] -= im4;
-    }
+    if constexpr (Assign) store8(z, re), store8(z + 8, im);
+    else store8(z, load8(z) - re), store8(z + 8, load8(z + 8) - im);
   }
 }
 
 // the same in double (double factors): rows 0–3 four-wide, row 4 scalar
-template <bool Assign>
+template <bool Assign, bool Down = false>
 SDEU_INLINE void row5(const double *F, const int *col, int p0, int p1, const double *y, std::size_t cell, double *yi,
                       int nrhs, std::size_t stride) {
   for (int r = 0; r < nrhs; ++r) {
     v4d tr = {0.0, 0.0, 0.0, 0.0}, ti = tr;
     double r4 = 0.0, i4 = 0.0;
-    for (int p = p0; p < p1; ++p) {
+    for (int s = 0; s < p1 - p0; ++s) {
+      const int p = Down ? p1 - 1 - s : p0 + s;
       const double *a = F + 50 * std::size_t(p);
       const double *x = Assign ? yi + stride * r : y + cell * col[p] + stride * r;
 #pragma GCC unroll 5
@@ -336,20 +355,35 @@ template <int NV, bool Sub, class S> SDEU_INLINE void planar_times(int nvr, cons
 // dropped fill: with `relax` = ω, ω times their sum goes to the diagonal
 // block); then the diagonal block is inverted and the row rounded into
 // storage.
+// With `drop` = τ > 0, a fill block (fill[p]: level > 0) of L or U whose
+// Frobenius norm is below τ times that of the row's diagonal block of P(ω)
+// is dropped as it arises: left out of the updates of its own row (an L
+// block) and of the rows below (a U block), and not stored. The rows are
+// written compacted, the kept blocks one after another, with their pattern
+// srow/scol/sdiag (without dropping: the analysed pattern): a row only reads
+// the rows above it, already compacted, so the factors take the memory of
+// the kept blocks alone, and memory not reached is never touched.
 // Returns the (original) block row of a singular pivot, or −1; no exception
 // leaves a multiversioned function (with GCC 12, one thrown through a target_clones function ended the program).
 template <int NV, class S>
 SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int> &row, const std::vector<int> &col,
                  const std::vector<int> &diag, const std::vector<int> &perm,
                  const BlockCsr &Jp, const int *lump, const int *at, const std::vector<double> &volume,
-                 double sigma, double real_shift, double relax, S *F) {
+                 double sigma, double real_shift, double relax, double drop, const char *fill,
+                 std::vector<int> &srow, std::vector<int> &scol, std::vector<int> &sdiag, S *F) {
   const int nv = NV ? NV : nvr, nb2 = nv * nv, pb = 2 * nb2; // doubles per planar block
   std::vector<int> pos(n, -1);
-  std::vector<double> W, L(pb), drop(pb);
+  std::vector<double> W, L(pb), dropped(pb);
+  std::vector<char> keep;
   std::vector<cd> D(nb2);
+  srow.assign(1, 0);
+  scol.clear();
+  scol.reserve(col.size());
+  sdiag.assign(n, -1);
   for (std::size_t i = 0; i < n; ++i) {
     const int p0 = row[i], p1 = row[i + 1], len = p1 - p0;
     W.assign(std::size_t(pb) * len, 0.0);
+    if (drop > 0.0) keep.assign(len, 1);
     for (int p = p0; p < p1; ++p) pos[col[p]] = p - p0;
     // the blocks of the row (column-major real), each added to its position:
     // its own entry, or the one a lumping map sends it to
@@ -360,33 +394,68 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
         for (int m = 0; m < nv; ++m) w[slot<NV>(nv, c, 0, m)] += a[c * nv + m];
     }
     double *Wd = W.data() + std::size_t(pb) * (diag[i] - p0);
-    if (relax != 0.0) std::fill(drop.begin(), drop.end(), 0.0);
+    if (relax != 0.0) std::fill(dropped.begin(), dropped.end(), 0.0);
     for (int m = 0; m < nv; ++m) {
       Wd[slot<NV>(nv, m, 0, m)] += real_shift * volume[perm[i]];
       Wd[slot<NV>(nv, m, 1, m)] += sigma * volume[perm[i]];
     }
+    // the drop threshold, squared: (τ ‖P_ii‖_F)²
+    double drop2 = 0.0;
+    if (drop > 0.0) {
+      for (int e = 0; e < pb; ++e) drop2 += Wd[e] * Wd[e];
+      drop2 *= drop * drop;
+    }
+    const auto small = [&](int p) {
+      if (drop2 == 0.0 || !fill[p]) return false;
+      const double *w = W.data() + std::size_t(pb) * (p - p0);
+      double s2 = 0.0;
+      for (int e = 0; e < pb; ++e) s2 += w[e] * w[e];
+      return s2 < drop2;
+    };
     for (int p = p0; p < diag[i]; ++p) { // L part, ascending columns k < i
+      if (small(p)) {
+        keep[p - p0] = 0;
+        continue;
+      }
       const int k = col[p];
       double *Wp = W.data() + std::size_t(pb) * (p - p0);
-      planar_times<NV, false>(nv, Wp, F + std::size_t(pb) * diag[k], L.data()); // L_ik = W_ik U_kk⁻¹
+      planar_times<NV, false>(nv, Wp, F + std::size_t(pb) * sdiag[k], L.data()); // L_ik = W_ik U_kk⁻¹
       std::copy(L.begin(), L.end(), Wp);
-      for (int q = diag[k] + 1; q < row[k + 1]; ++q) {
-        const int j = pos[col[q]];
+      for (int q = sdiag[k] + 1; q < srow[k + 1]; ++q) { // the kept U blocks of row k
+        const int j = pos[scol[q]];
         if (j >= 0) planar_times<NV, true>(nv, L.data(), F + std::size_t(pb) * q, W.data() + std::size_t(pb) * j);
-        else if (relax != 0.0) planar_times<NV, true>(nv, L.data(), F + std::size_t(pb) * q, drop.data());
+        else if (relax != 0.0) planar_times<NV, true>(nv, L.data(), F + std::size_t(pb) * q, dropped.data());
       }
     }
     if (relax != 0.0) // relaxed modified ILU: ω × the fill dropped from the row onto its diagonal block
-      for (int e = 0; e < pb; ++e) Wd[e] += relax * drop[e];
+      for (int e = 0; e < pb; ++e) Wd[e] += relax * dropped[e];
+    if (drop2 > 0.0) // U part: the small fill dropped
+      for (int p = diag[i] + 1; p < p1; ++p) keep[p - p0] = !small(p);
     for (int m = 0; m < nv; ++m) // row-major interleaved for the inversion
       for (int c = 0; c < nv; ++c) D[m * nv + c] = cd(Wd[slot<NV>(nv, c, 0, m)], Wd[slot<NV>(nv, c, 1, m)]);
     if (!invert_block<NV>(nv, D.data())) return perm[i];
     for (int m = 0; m < nv; ++m)
       for (int c = 0; c < nv; ++c)
         Wd[slot<NV>(nv, c, 0, m)] = D[m * nv + c].real(), Wd[slot<NV>(nv, c, 1, m)] = D[m * nv + c].imag();
-    S *out = F + std::size_t(pb) * p0; // the row's blocks are contiguous, in the layout of W
-    for (std::size_t e = 0; e < std::size_t(pb) * len; ++e) out[e] = S(W[e]);
-    for (int p = p0; p < p1; ++p) pos[col[p]] = -1;
+    if (drop2 == 0.0) { // nothing dropped: the row as it is, one contiguous rounding
+      sdiag[i] = int(scol.size()) + (diag[i] - p0);
+      S *out = F + std::size_t(pb) * scol.size();
+      for (std::size_t e = 0; e < std::size_t(pb) * len; ++e) out[e] = S(W[e]);
+      scol.insert(scol.end(), col.begin() + p0, col.begin() + p1);
+      for (int p = p0; p < p1; ++p) pos[col[p]] = -1;
+      srow.push_back(int(scol.size()));
+      continue;
+    }
+    for (int p = p0; p < p1; ++p) { // the kept blocks rounded into storage, in the layout of W
+      pos[col[p]] = -1;
+      if (!keep[p - p0]) continue;
+      if (p == diag[i]) sdiag[i] = int(scol.size());
+      S *out = F + std::size_t(pb) * scol.size();
+      const double *w = W.data() + std::size_t(pb) * (p - p0);
+      for (int e = 0; e < pb; ++e) out[e] = S(w[e]);
+      scol.push_back(col[p]);
+    }
+    srow.push_back(int(scol.size()));
   }
   return -1;
 }
@@ -401,12 +470,18 @@ SDEU_MULTIVERSION void solve_rows(int nvr, std::size_t n, const std::vector<int>
                                   const std::vector<int> &diag, const std::vector<int> &perm, const S *F,
                                   const cd *const *b, int nrhs, W *y, cd *const *x) {
   const int nv = NV ? NV : nvr, nb2 = nv * nv;
-  const std::size_t stride = 2 * std::size_t(nv), cell = stride * nrhs;
+  // per cell and right-hand side: re parts at [0, nv), im parts from `io`
+  // (the 5×5 float kernel's padded layout, row5)
+  constexpr bool padded = NV == 5 && std::is_same_v<W, float>;
+  const int io = padded ? 8 : nv;
+  const std::size_t stride = padded ? kPad5 : 2 * std::size_t(nv), cell = stride * nrhs;
   for (std::size_t i = 0; i < n; ++i) { // L y = P b (unit lower)
     W *yi = y + cell * i;
     for (int r = 0; r < nrhs; ++r) {
       const cd *bi = b[r] + std::size_t(nv) * perm[i];
-      for (int m = 0; m < nv; ++m) yi[stride * r + m] = W(bi[m].real()), yi[stride * r + nv + m] = W(bi[m].imag());
+      W *z = yi + stride * r;
+      if constexpr (padded) std::fill(z, z + kPad5, 0.0f);
+      for (int m = 0; m < nv; ++m) z[m] = W(bi[m].real()), z[io + m] = W(bi[m].imag());
     }
     if constexpr (NV == 5) row5<false>(F, col.data(), row[i], diag[i], y, cell, yi, nrhs, stride);
     else
@@ -418,11 +493,12 @@ SDEU_MULTIVERSION void solve_rows(int nvr, std::size_t n, const std::vector<int>
   for (std::size_t i = n; i-- > 0;) { // U x = y, the diagonal blocks stored inverted
     W *yi = y + cell * i;
     if constexpr (NV == 5) {
-      row5<false>(F, col.data(), diag[i] + 1, row[i + 1], y, cell, yi, nrhs, stride);
+      if constexpr (std::is_same_v<W, float>) row5<false, S, std::is_same_v<S, Bf16>>(F, col.data(), diag[i] + 1, row[i + 1], y, cell, yi, nrhs, stride);
+      else row5<false, true>(F, col.data(), diag[i] + 1, row[i + 1], y, cell, yi, nrhs, stride);
       row5<true>(F, col.data(), diag[i], diag[i] + 1, y, cell, yi, nrhs, stride);
       continue;
     }
-    for (int p = diag[i] + 1; p < row[i + 1]; ++p) {
+    for (int p = row[i + 1] - 1; p > diag[i]; --p) { // descending: cell i + 1 last (row5)
       if constexpr (NV == 4) sub4(F + 2 * std::size_t(nb2) * p, y + cell * col[p], yi, nrhs, stride);
       else sub_n(nv, F + 2 * std::size_t(nb2) * p, y + cell * col[p], yi, nrhs, stride);
     }
@@ -433,7 +509,7 @@ SDEU_MULTIVERSION void solve_rows(int nvr, std::size_t n, const std::vector<int>
     for (int r = 0; r < nrhs; ++r) {
       cd *xi = x[r] + std::size_t(nv) * perm[i];
       const W *yi = y + cell * i + stride * r;
-      for (int m = 0; m < nv; ++m) xi[m] = cd(yi[m], yi[nv + m]);
+      for (int m = 0; m < nv; ++m) xi[m] = cd(yi[m], yi[io + m]);
     }
 }
 
@@ -466,6 +542,8 @@ void BlockIlu::analyse(const BlockCsr &Jp, int levels, const std::vector<int> &p
   std::vector<int> next(n_ + 1), lev(n_), mark(n_, -1), srcidx(n_, -1), levs;
   row_.assign(1, 0);
   col_.clear();
+  fill_.clear();
+  srow_.clear(), scol_.clear(), sdiag_.clear();
   diag_.assign(n_, -1);
   at_.assign(Jp.col.size(), -1);
   std::vector<std::pair<int, int>> orig;
@@ -508,19 +586,28 @@ void BlockIlu::analyse(const BlockCsr &Jp, int levels, const std::vector<int> &p
       if (c == int(i)) diag_[i] = int(col_.size());
       col_.push_back(c);
       levs.push_back(lev[c]);
+      fill_.push_back(lev[c] > 0);
       if (srcidx[c] >= 0) at_[srcidx[c]] = int(col_.size()) - 1;
     }
     row_.push_back(int(col_.size()));
   }
   const std::size_t values = 2 * std::size_t(nv_) * nv_ * col_.size(); // planar: re and im
+  // allocated, not written: factor() writes the kept blocks, and the pages
+  // of dropped ones are never touched (a fresh page costs its zeroing by the
+  // kernel, on this VM about as much as a pass of the solves over it); the
+  // overread past the last block zeroed
   f32_.clear();
   f64_.clear();
   f16_.clear();
   switch (storage_) {
-  case IluStorage::Double: f64_.assign(values, 0.0); break;
-  case IluStorage::Single: f32_.assign(values + kOverread, 0.0f); break;
-  case IluStorage::Half: f16_.assign(values + kOverread, Bf16(0.0)); break;
+  case IluStorage::Double: f64_.resize(values + kOverread); break;
+  case IluStorage::Single: f32_.resize(values + kOverread); break;
+  case IluStorage::Half: f16_.resize(values + kOverread); break;
   }
+  auto zero_tail = [](auto &v) {
+    if (!v.empty()) std::fill(v.end() - kOverread, v.end(), typename std::decay_t<decltype(v)>::value_type(0.0));
+  };
+  zero_tail(f32_), zero_tail(f64_), zero_tail(f16_);
 }
 
 void BlockIlu::factor(const BlockCsr &Jp, const std::vector<double> &volume, double sigma, double real_shift) {
@@ -551,25 +638,29 @@ void BlockIlu::factor_any(const BlockCsr &Jp, const std::vector<int> *lump, cons
   const int *lp = lump ? lump->data() : nullptr;
   auto run = [&](auto *F) {
     using S = std::remove_pointer_t<decltype(F)>;
+    const char *fl = fill_.data();
     switch (nv_) {
-    case 4: return factor_rows<4, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, F);
-    case 5: return factor_rows<5, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, F);
-    default: return factor_rows<0, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, F);
+    case 4: return factor_rows<4, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, drop_, fl, srow_, scol_, sdiag_, F);
+    case 5: return factor_rows<5, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, drop_, fl, srow_, scol_, sdiag_, F);
+    default: return factor_rows<0, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, drop_, fl, srow_, scol_, sdiag_, F);
     }
   };
   const int bad = storage_ == IluStorage::Single ? run(f32_.data())
                   : storage_ == IluStorage::Half ? run(f16_.data())
                                                  : run(f64_.data());
-  if (bad >= 0)
+  if (bad >= 0) {
+    srow_.clear(), scol_.clear(), sdiag_.clear(); // no factors to solve with
     throw std::runtime_error("block ILU: singular pivot block at row " + std::to_string(bad) +
                              " (a zero or non-finite diagonal of the preconditioning matrix)");
+  }
 }
 
 void BlockIlu::solve(const std::complex<double> *b, std::complex<double> *x) const { solve(&b, &x, 1); }
 
 void BlockIlu::solve(const std::complex<double> *const *b, std::complex<double> *const *x, int nrhs) const {
   if (nrhs < 1) return;
-  const std::size_t need = n_ * nv_ * 2 * std::size_t(nrhs);
+  const std::size_t per_cell = storage_ != IluStorage::Double && nv_ == 5 ? kPad5 : 2 * std::size_t(nv_);
+  const std::size_t need = n_ * per_cell * std::size_t(nrhs);
   auto run = [&](const auto *F) {
     using S = std::remove_const_t<std::remove_pointer_t<decltype(F)>>;
     using W = SolveReal<S>;
@@ -578,10 +669,12 @@ void BlockIlu::solve(const std::complex<double> *const *b, std::complex<double> 
       else return work32_;
     }();
     if (work.size() < need + kOverread) work.resize(need + kOverread);
+    if (scol_.empty()) throw std::runtime_error("block ILU: solve() before a successful factor()");
+    const std::vector<int> &R = srow_, &C = scol_, &Dg = sdiag_; // the kept blocks
     switch (nv_) {
-    case 4: solve_rows<4, S>(nv_, n_, row_, col_, diag_, perm_, F, b, nrhs, work.data(), x); break;
-    case 5: solve_rows<5, S>(nv_, n_, row_, col_, diag_, perm_, F, b, nrhs, work.data(), x); break;
-    default: solve_rows<0, S>(nv_, n_, row_, col_, diag_, perm_, F, b, nrhs, work.data(), x);
+    case 4: solve_rows<4, S>(nv_, n_, R, C, Dg, perm_, F, b, nrhs, work.data(), x); break;
+    case 5: solve_rows<5, S>(nv_, n_, R, C, Dg, perm_, F, b, nrhs, work.data(), x); break;
+    default: solve_rows<0, S>(nv_, n_, R, C, Dg, perm_, F, b, nrhs, work.data(), x);
     }
   };
   switch (storage_) {
@@ -591,9 +684,10 @@ void BlockIlu::solve(const std::complex<double> *const *b, std::complex<double> 
   }
 }
 
-std::size_t BlockIlu::bytes() const {
-  return f32_.size() * sizeof(float) + f64_.size() * sizeof(double) + f16_.size() * sizeof(Bf16) +
-         (col_.size() + at_.size() + row_.size() + diag_.size()) * sizeof(int);
+std::size_t BlockIlu::bytes() const { // of what the solves read: the kept blocks and their pattern
+  const std::size_t values = 2 * std::size_t(nv_) * nv_ * blocks();
+  const std::size_t S = storage_ == IluStorage::Double ? sizeof(double) : storage_ == IluStorage::Single ? sizeof(float) : sizeof(Bf16);
+  return values * S + (blocks() + n_ + 1 + n_) * sizeof(int);
 }
 
 } // namespace sdeu
