@@ -44,7 +44,7 @@ PetscErrorCode create_preallocated(MPI_Comm comm, const BlockCsr &pattern, const
   PetscCall(MatSetOption(*A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
   if (numbering) {
     ISLocalToGlobalMapping map;
-    std::vector<PetscInt> ids(numbering->cell_global.begin(), numbering->cell_global.end());
+    std::vector<PetscInt> ids(numbering->cell_petsc.begin(), numbering->cell_petsc.end());
     PetscCall(ISLocalToGlobalMappingCreate(comm, nv, PetscInt(ids.size()), ids.data(), PETSC_COPY_VALUES, &map));
     PetscCall(MatSetLocalToGlobalMapping(*A, map, map));
     PetscCall(ISLocalToGlobalMappingDestroy(&map));
@@ -133,7 +133,7 @@ struct OpenBaij {
 // order. The same sums in the same order as the general path below. An
 // MPIBAIJ matrix (create_flow_matrix with a numbering) is its diagonal part
 // (owned columns, local id = column) and its off-diagonal part (the ghosts'
-// columns, compressed in ascending global order): ghost rows are skipped.
+// columns, compressed in ascending PETSc id order, mesh/partition.hpp): ghost rows are skipped.
 template <int D>
 PetscErrorCode assemble_into_baij(const Connectivity &conn, const Scheme<D> &s, const Geometry<double> &g,
                                   const double *q, const PetscScalar *diag, Mat A, Mat P) {

@@ -38,6 +38,13 @@ foreach(flavour real complex)
                ${MPIEXEC_PREFLAGS} $<TARGET_FILE:${name}> ${MPIEXEC_POSTFLAGS})
       set_tests_properties(${name}_np${np} PROPERTIES ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
     endforeach()
+    # the permuted partitions (mesh/partition.hpp): halves along j then i
+    # slabs; 3 ranks: one half whole, the other cut in two
+    foreach(np 2 3)
+      add_test(NAME ${name}_np${np}_ji COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe
+               ${MPIEXEC_PREFLAGS} $<TARGET_FILE:${name}> ${MPIEXEC_POSTFLAGS} -grid_partition ji)
+      set_tests_properties(${name}_np${np}_ji PROPERTIES ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+    endforeach()
   endforeach()
 endforeach()
 

@@ -8,10 +8,17 @@
 
 #include "lann_for_tests.hpp"
 #include "mesh/chgrid.hpp"
+#include "mesh/partition.hpp"
 #include "mesh/grid_factory.hpp"
 #include "solvers/steady_solver.hpp"
 
 namespace sdeu::test_grids {
+
+// where entry i of a rank's owned unknowns (cell i / nv) is in a global array
+// in natural order (the partition may permute the cells, mesh/partition.hpp)
+inline std::size_t natural_entry(const LocalNumbering &n, std::size_t i, int nv) {
+  return std::size_t(n.cell_global[i / std::size_t(nv)]) * std::size_t(nv) + i % std::size_t(nv);
+}
 
 // a smooth, physical, non-uniform state: the free stream times 1 + 5 % waves over the cell ids
 template <int D> std::vector<double> wavy_state(const FlowProblem<D> &p) {

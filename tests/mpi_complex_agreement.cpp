@@ -43,8 +43,8 @@ double owned_error(const Halo &h, const PetscScalar *local, const std::vector<Pe
                    double *scale) {
   double s = 0.0, e = 0.0;
   for (const auto &a : global) s = std::max(s, std::abs(a));
-  const std::size_t first = h.numbering().first * nv;
-  for (std::size_t i = 0; i < h.owned() * nv; ++i) e = std::max(e, std::abs(local[i] - global[first + i]));
+  for (std::size_t i = 0; i < h.owned() * nv; ++i)
+    e = std::max(e, std::abs(local[i] - global[test_grids::natural_entry(h.numbering(), i, nv)]));
   *scale = s;
   return h.max(e);
 }
@@ -60,13 +60,14 @@ PetscErrorCode values(Vec v, std::vector<PetscScalar> *out) {
   PetscFunctionReturn(0);
 }
 
-// fill a (local part of a) vector of m stacked global vectors of n unknowns each
-PetscErrorCode fill(Vec v, std::size_t first, std::size_t n_local, std::size_t m) {
+// fill a (local part of a) vector of m stacked global vectors of n unknowns
+// each; num: the rank's numbering (null: the global vector)
+PetscErrorCode fill(Vec v, const LocalNumbering *num, std::size_t n_local, std::size_t m, int nv) {
   PetscScalar *a;
   PetscFunctionBeginUser;
   PetscCall(VecGetArray(v, &a));
   for (std::size_t r = 0; r < m; ++r)
-    for (std::size_t i = 0; i < n_local; ++i) a[r * n_local + i] = test_vector(first + i, int(r));
+    for (std::size_t i = 0; i < n_local; ++i) a[r * n_local + i] = test_vector(num ? test_grids::natural_entry(*num, i, nv) : i, int(r));
   PetscCall(VecRestoreArray(v, &a));
   PetscFunctionReturn(0);
 }
@@ -94,8 +95,8 @@ template <int D> void check_agreement(const Grid &grid, bool vortex = false) {
   Vec xg, yg, xg2, yg2;
   ASSERT_EQ(MatCreateVecs(opg.shifted(), &xg, &yg), 0);
   ASSERT_EQ(MatCreateVecs(stacked_g, &xg2, &yg2), 0);
-  ASSERT_EQ(fill(xg, 0, n, 1), 0);
-  ASSERT_EQ(fill(xg2, 0, n, 2), 0);
+  ASSERT_EQ(fill(xg, nullptr, n, 1, NV), 0);
+  ASSERT_EQ(fill(xg2, nullptr, n, 2, NV), 0);
   ASSERT_EQ(MatMult(opg.shifted(), xg, yg), 0);
   ASSERT_EQ(MatMult(stacked_g, xg2, yg2), 0);
   std::vector<PetscScalar> diag_g(g.conn.cells);
@@ -116,7 +117,7 @@ template <int D> void check_agreement(const Grid &grid, bool vortex = false) {
   ASSERT_EQ(distribute_problem<D>(comm, g, &l), 0);
   const Halo &h = *l.halo;
   const std::vector<double> ql = h.local_part(qg);
-  const std::size_t owned = l.owned(), first = h.numbering().first;
+  const std::size_t owned = l.owned();
   BlockCsr Jl = flow_matrix_pattern(l.conn, NV);
   assemble_flow_jacobian<D>(l.conn, l.scheme, l.geom, ql.data(), Jl);
   Jl = leading_rows(std::move(Jl), owned);
@@ -131,13 +132,13 @@ template <int D> void check_agreement(const Grid &grid, bool vortex = false) {
   Vec xl, yl, xl2, yl2;
   ASSERT_EQ(MatCreateVecs(opl.shifted(), &xl, &yl), 0);
   ASSERT_EQ(MatCreateVecs(stacked_l, &xl2, &yl2), 0);
-  ASSERT_EQ(fill(xl, first * NV, owned * NV, 1), 0);
+  ASSERT_EQ(fill(xl, &h.numbering(), owned * NV, 1, NV), 0);
   ASSERT_EQ(MatMult(opl.shifted(), xl, yl), 0);
   {
     PetscScalar *a;
     ASSERT_EQ(VecGetArray(xl2, &a), 0);
     for (int r = 0; r < 2; ++r)
-      for (std::size_t i = 0; i < owned * NV; ++i) a[r * owned * NV + i] = test_vector(first * NV + i, r);
+      for (std::size_t i = 0; i < owned * NV; ++i) a[r * owned * NV + i] = test_vector(test_grids::natural_entry(h.numbering(), i, NV), r);
     ASSERT_EQ(VecRestoreArray(xl2, &a), 0);
   }
   ASSERT_EQ(MatMult(stacked_l, xl2, yl2), 0);
@@ -161,7 +162,7 @@ template <int D> void check_agreement(const Grid &grid, bool vortex = false) {
 
   // the MPIBAIJ preconditioning matrix (a PETSc PC's: block Jacobi, ASM)
   std::vector<PetscScalar> diag_l(owned);
-  for (std::size_t c = 0; c < owned; ++c) diag_l[c] = diag_g[first + c];
+  for (std::size_t c = 0; c < owned; ++c) diag_l[c] = diag_g[std::size_t(h.numbering().cell_global[c])];
   Mat Pl;
   Vec zl;
   ASSERT_EQ(flow_matrix_from_csr(comm, Jl, diag_l.data(), "agreement_", &Pl, nullptr, &h.numbering()), 0);

@@ -51,7 +51,7 @@ void distributed_product(const FlowProblem<D> &l, const Geometry<double> &geom, 
   ASSERT_EQ(MatCreateVecs(*A, x, y), 0);
   PetscScalar *xx;
   ASSERT_EQ(VecGetArray(*x, &xx), 0);
-  for (std::size_t i = 0; i < l.owned() * NV; ++i) xx[i] = v[num.first * NV + i];
+  for (std::size_t i = 0; i < l.owned() * NV; ++i) xx[i] = v[test_grids::natural_entry(num, i, NV)];
   ASSERT_EQ(VecRestoreArray(*x, &xx), 0);
   ASSERT_EQ(MatMult(*A, *x, *y), 0);
   const PetscScalar *yy;
@@ -59,7 +59,7 @@ void distributed_product(const FlowProblem<D> &l, const Geometry<double> &geom, 
   *scale = 0.0;
   for (double a : yg) *scale = std::max(*scale, std::abs(a));
   ASSERT_EQ(VecGetArrayRead(*y, &yy), 0);
-  for (std::size_t i = 0; i < l.owned() * NV; ++i) err = std::max(err, std::abs(PetscRealPart(yy[i]) - yg[num.first * NV + i]));
+  for (std::size_t i = 0; i < l.owned() * NV; ++i) err = std::max(err, std::abs(PetscRealPart(yy[i]) - yg[test_grids::natural_entry(num, i, NV)]));
   ASSERT_EQ(VecRestoreArrayRead(*y, &yy), 0);
   *rel = l.halo->max(err) / *scale;
 }
@@ -100,8 +100,8 @@ template <int D> void check_agreement(const Grid &grid, bool vortex = false) {
   double r_scale = 0.0, r_err = 0.0;
   for (double a : Rg) r_scale = std::max(r_scale, std::abs(a));
   for (std::size_t i = 0; i < l.owned() * NV; ++i) {
-    differ += Rl[i] != Rg[num.first * NV + i];
-    r_err = std::max(r_err, std::abs(Rl[i] - Rg[num.first * NV + i]));
+    differ += Rl[i] != Rg[test_grids::natural_entry(num, i, NV)];
+    r_err = std::max(r_err, std::abs(Rl[i] - Rg[test_grids::natural_entry(num, i, NV)]));
   }
   if (vortex) EXPECT_LE(l.halo->max(r_err), 1e-14 * r_scale);
   else EXPECT_EQ(differ, 0u) << "owned residual rows that differ from the serial ones";
@@ -113,8 +113,8 @@ template <int D> void check_agreement(const Grid &grid, bool vortex = false) {
     double u_scale = 0.0, w_scale = 0.0, u_err = 0.0, w_err = 0.0;
     for (std::size_t i = 0; i < tg.u.size(); ++i) u_scale = std::max(u_scale, std::abs(tg.u[i])), w_scale = std::max(w_scale, std::abs(tg.w[i]));
     for (std::size_t i = 0; i < l.owned() * NV; ++i) {
-      u_err = std::max(u_err, std::abs(tl.u[i] - tg.u[num.first * NV + i]));
-      w_err = std::max(w_err, std::abs(tl.w[i] - tg.w[num.first * NV + i]));
+      u_err = std::max(u_err, std::abs(tl.u[i] - tg.u[test_grids::natural_entry(num, i, NV)]));
+      w_err = std::max(w_err, std::abs(tl.w[i] - tg.w[test_grids::natural_entry(num, i, NV)]));
     }
     EXPECT_GT(w_scale, 0.0);
     EXPECT_LE(l.halo->max(u_err), 1e-14 * u_scale);
@@ -199,7 +199,7 @@ template <int D> void check_time_step(const Grid &grid) {
   for (std::size_t k = 0; k < num.face_global.size(); ++k) differ += sl.geom.grid_flux[k] != sg.geom.grid_flux[num.face_global[k]];
   EXPECT_EQ(differ, 0u) << "local BDF2 grid fluxes that differ from the serial ones";
   differ = 0;
-  for (std::size_t i = 0; i < l.owned() * NV; ++i) differ += sl.R[i] != sg.R[num.first * NV + i];
+  for (std::size_t i = 0; i < l.owned() * NV; ++i) differ += sl.R[i] != sg.R[test_grids::natural_entry(num, i, NV)];
   EXPECT_EQ(differ, 0u) << "owned rows of the dual-time residual that differ from the serial ones";
 
   // J v with the time term c_new V: the matrix of the inner Newton iteration

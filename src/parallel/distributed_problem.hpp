@@ -8,6 +8,7 @@
 
 #include "jacobian/vortex_coupling.hpp"
 #include "parallel/halo.hpp"
+#include "parallel/partition_options.hpp"
 #include "solvers/flow_problem.hpp"
 
 namespace sdeu {
@@ -18,7 +19,9 @@ template <int D> PetscErrorCode distribute_problem(MPI_Comm comm, const FlowProb
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCallMPI(MPI_Comm_size(comm, &size));
   LocalNumbering num;
-  l->conn = local_connectivity(g.conn, contiguous_range(g.conn.cells, rank, size), &num);
+  PartitionCut cut;
+  PetscCall(partition_cut_from_options(comm, g.conn, &cut));
+  l->conn = local_connectivity(g.conn, partition_cells(g.conn, size, cut), rank, &num);
   l->X = g.X;
   l->geom.area.clear();
   l->geom.grid_flux.clear();
@@ -58,7 +61,7 @@ template <int D> PetscErrorCode owned_rank_one(const FlowProblem<D> &p, RankOneT
 template <int D> double sum_over_ranks(const FlowProblem<D> &p, double x) { return p.halo ? p.halo->sum(x) : x; }
 template <int D> double max_over_ranks(const FlowProblem<D> &p, double x) { return p.halo ? p.halo->max(x) : x; }
 template <int D> bool all_ranks(const FlowProblem<D> &p, bool x) { return p.halo ? p.halo->all(x) : x; }
-// The global id of a local cell.
+// The global (natural) id of a local cell.
 template <int D> long global_cell(const FlowProblem<D> &p, long c) {
   return p.halo && c >= 0 ? long(p.halo->numbering().cell_global[std::size_t(c)]) : c;
 }

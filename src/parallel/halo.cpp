@@ -15,7 +15,7 @@ PetscErrorCode Halo::create(MPI_Comm comm, int nv, std::size_t global_cells, Loc
   const std::size_t ng = h->num_.ghosts();
   PetscCall(VecCreateMPI(comm, PetscInt(h->num_.owned) * nv, PetscInt(global_cells) * nv, &h->owned_));
   PetscCall(VecCreateSeq(PETSC_COMM_SELF, PetscInt(ng) * nv, &h->ghosts_));
-  std::vector<PetscInt> ids(h->num_.cell_global.begin() + long(h->num_.owned), h->num_.cell_global.end());
+  std::vector<PetscInt> ids(h->num_.cell_petsc.begin() + long(h->num_.owned), h->num_.cell_petsc.end());
   IS is;
   PetscCall(ISCreateBlock(PETSC_COMM_SELF, nv, PetscInt(ng), ids.data(), PETSC_COPY_VALUES, &is));
   PetscCall(VecScatterCreate(h->owned_, is, h->ghosts_, nullptr, &h->to_ghosts_));
@@ -95,9 +95,24 @@ PetscErrorCode Halo::gather_all(const double *q, std::vector<double> *global) co
   PetscCall(VecScatterEnd(to_all_, owned_, all_, INSERT_VALUES, SCATTER_FORWARD));
   global->resize(global_cells_ * nv_);
   PetscCall(VecGetArrayRead(all_, &a));
-  for (std::size_t i = 0; i < global->size(); ++i) (*global)[i] = PetscRealPart(a[i]);
+  const std::vector<int> &natural = num_.natural_of_petsc; // the PETSc order back to the natural one
+  if (natural.empty())
+    for (std::size_t i = 0; i < global->size(); ++i) (*global)[i] = PetscRealPart(a[i]);
+  else
+    for (std::size_t c = 0; c < global_cells_; ++c)
+      for (int m = 0; m < nv_; ++m) (*global)[std::size_t(nv_) * natural[c] + m] = PetscRealPart(a[nv_ * c + m]);
   PetscCall(VecRestoreArrayRead(all_, &a));
   PetscFunctionReturn(0);
+}
+
+void Halo::to_natural_order(std::vector<PetscScalar> *v) const {
+  const std::vector<int> &natural = num_.natural_of_petsc;
+  if (natural.empty()) return;
+  const std::size_t per = v->size() / global_cells_;
+  std::vector<PetscScalar> out(v->size());
+  for (std::size_t c = 0; c < global_cells_; ++c)
+    std::copy_n(v->begin() + long(c * per), per, out.begin() + long(std::size_t(natural[c]) * per));
+  v->swap(out);
 }
 
 std::vector<double> Halo::local_part(const std::vector<double> &global) const {

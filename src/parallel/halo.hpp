@@ -5,7 +5,7 @@
 // values, bit for bit, so every rank evaluates the same arithmetic on them.
 //
 // The exchange goes through a PETSc VecScatter from the owned parts (a
-// distributed Vec in the global numbering) to a sequential Vec of the ghost
+// distributed Vec in the PETSc numbering, mesh/partition.hpp) to a sequential Vec of the ghost
 // cells; arrays stay plain std::vector<double> of local cells × nv as the
 // face loops want them.
 #pragma once
@@ -40,10 +40,13 @@ public:
   // The same for PETSc scalars (complex in sdeu-complex: the frequency
   // domain's q̃), local cells × nv: the ghosts get their owners' values.
   PetscErrorCode exchange_scalars(PetscScalar *q) const;
-  // The owned parts of every rank in the global order, on every rank
+  // The owned parts of every rank in the natural order, on every rank
   // (output and input gathers: not scalable, see README).
   PetscErrorCode gather_all(const double *q, std::vector<double> *global) const;
-  // The local cells' entries of a global array (no communication).
+  // A gathered array of PETSc scalars (every cell's values, any number per
+  // cell) from the PETSc order (a VecScatterCreateToAll) into the natural one.
+  void to_natural_order(std::vector<PetscScalar> *gathered) const;
+  // The local cells' entries of a global array in natural order (no communication).
   std::vector<double> local_part(const std::vector<double> &global) const;
 
   double sum(double x) const;

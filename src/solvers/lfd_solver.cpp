@@ -33,9 +33,10 @@ PetscErrorCode lfd_events(LfdEvents *out) {
   PetscFunctionReturn(0);
 }
 
-// The values of x in the global order, on every rank (one rank: x's own;
-// more than one: gathered, as the loads and the field output want them)
-PetscErrorCode global_values(Vec x, std::vector<PetscScalar> *out) {
+// The values of x in the global (natural) order, on every rank (one rank:
+// x's own; more than one: gathered, as the loads and the field output want
+// them, and ordered back from the partition's PETSc order by the halo)
+PetscErrorCode global_values(Vec x, const Halo *halo, std::vector<PetscScalar> *out) {
   PetscInt n, N;
   const PetscScalar *a;
   PetscFunctionBeginUser;
@@ -55,6 +56,7 @@ PetscErrorCode global_values(Vec x, std::vector<PetscScalar> *out) {
   PetscCall(VecGetArrayRead(all, &a));
   out->assign(a, a + N);
   PetscCall(VecRestoreArrayRead(all, &a));
+  if (halo) halo->to_natural_order(out);
   PetscCall(VecScatterDestroy(&to_all));
   PetscCall(VecDestroy(&all));
   PetscFunctionReturn(0);
@@ -210,7 +212,7 @@ PetscErrorCode lfd_loads(const FlowProblem<D> &p, const std::vector<double> &qba
   std::vector<double> re(qbar.size()), im(qbar.size()), wx(p.X.size()), rx;
   // on more than one rank q̃ gathered: the loads, c_p and GAF of the global
   // problem on every rank, the same sums in the same order as on one rank
-  PetscCall(global_values(x, &xx));
+  PetscCall(global_values(x, sys.halo.get(), &xx));
   PetscCheck(xx.size() == qbar.size(), PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "lfd_loads: %zu values of q~ for %zu unknowns",
              xx.size(), qbar.size());
   for (std::size_t i = 0; i < qbar.size(); ++i) re[i] = PetscRealPart(xx[i]), im[i] = PetscImaginaryPart(xx[i]);
@@ -270,7 +272,7 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
       LfdEntry e;
       if (keep_fields) {
         std::vector<PetscScalar> xx;
-        PetscCall(global_values(x[j], &xx));
+        PetscCall(global_values(x[j], sys.halo.get(), &xx));
         e.field.assign(xx.begin(), xx.end());
       }
       PetscCall(lfd_loads<D>(p, qbar, sys, j, 0.0, omega, x[j], &e));

@@ -9,7 +9,8 @@
 #     1e-9, and a restart from it on another rank count (np 1 → np 2) starts
 #     converged: at most one Newton step;
 #   - the same with the far-field vortex (a circulation summed over ranks),
-#     and on the 3D path (the grid extruded into 3 layers, one per rank);
+#     and on the 3D path (the grid extruded into 3 layers; its default cut on
+#     3 ranks, ji, permutes the cells: the state file stays in natural order);
 #   - block Jacobi and ASM sub-solvers come from options (-steady_pc_type asm);
 #   - sdeu grid on 2 ranks writes the same grid files as on one (rank 0 writes);
 #   - the sub-commands not distributed yet (flutter) refuse more than one rank, naming it.
@@ -54,10 +55,11 @@ def state(d):  # the text state file: the values between "data" and "end"
     lines = open(d + "/steady.state").read().split("\n")
     i = lines.index("data")
     return [float(v) for l in lines[i + 1:lines.index("end")] for v in l.split()]
-a, b = state("np1"), state("np3")
-dq = max(abs(x - y) for x, y in zip(a, b))
-print("  state np 3 against np 1: max |dq| %.1e" % dq)
-ok = ok and dq <= 1e-9
+for d, ref in (("np3", "np1"), ("e3", "e1")):  # e3: the 3D grid's default cut ji permutes the cells (mesh/partition.hpp)
+    a, b = state(ref), state(d)
+    dq = max(abs(x - y) for x, y in zip(a, b))
+    print("  state %s against %s: max |dq| %.1e" % (d, ref, dq))
+    ok = ok and len(a) == len(b) and dq <= 1e-9
 sys.exit(0 if ok else 1)
 PY
 if python3 check.py; then echo "ok   loads within 1e-10 of np 1, state within 1e-9, restart converged"
