@@ -11,7 +11,7 @@ CASE = os.path.join(ROOT, "cases/naca0012_m05.opts")
 LANN = os.path.join(ROOT, "cases/lann_m082.opts")
 # partitions of the LANN iteration-growth tables; the cuts compared there
 GROWTH_RANKS = (1, 2, 4, 8)
-LANN_CUTS = (("natural (k slabs)", ["-grid_partition", "natural"]), ("default (j / ji)", []))
+LANN_CUTS = (("natural (k slabs)", ["-grid_partition", "natural"]), ("default (j / jk)", []))
 FINE = ["-grid_ni", "360", "-grid_nj", "60", "-grid_ni_wake", "40", "-grid_wall_spacing", "0.002"]
 FINER = ["-grid_ni", "720", "-grid_nj", "120", "-grid_ni_wake", "80", "-grid_wall_spacing", "0.001"]
 # the strong-scaling grids: per-process costs (start-up, reading the state,

@@ -15,7 +15,7 @@ Every lfd run reads the same one-rank steady state.
 --lann instead: the LANN wing on its paper grid (cases/lann_m082.opts, 204 800 cells), pitch at
 k_red 0.204 from one one-rank steady state: strong scaling 1 -> 2 ranks (default partition, runs
 alternating) and the iteration growth over 1, 2, 4, 8 partitions for the natural cut (k slabs) and
-the default (j on 2 ranks, ji on more). Results: <out>/mpi_lfd_scaling_lann.md and .json.
+the default (j on 2 ranks, jk on more). Results: <out>/mpi_lfd_scaling_lann.md and .json.
 The machine is shared: wall times are disturbed by other jobs; counts are not.
 Results: <out>/mpi_lfd_scaling.md and .json.
 """

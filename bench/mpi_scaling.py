@@ -14,7 +14,7 @@
 --lann instead: the LANN wing on its paper grid (cases/lann_m082.opts, 204 800 cells): strong
 scaling 1 -> 2 ranks (default partition and preconditioner, runs alternating), and the iteration
 growth over 1, 2, 4, 8 partitions for today's natural cut (k slabs) and the default (j on 2 ranks,
-ji on more, mesh/partition.hpp). Results: <out>/mpi_scaling_lann.md and .json.
+jk on more, mesh/partition.hpp). Results: <out>/mpi_scaling_lann.md and .json.
 The machine is shared: wall times are disturbed by other jobs (medians); counts are not.
 Results: <out>/mpi_scaling.md and .json.
 """

@@ -37,7 +37,7 @@ const std::vector<OptionInfo> &option_table() {
       {"-grid_band", "X0,X1", "", "surface clustering band (e.g. the shock region), x/c", kCmdAll},
       {"-grid_band_spacing", "H", "0.01", "surface cell size in the band, chords", kCmdAll},
       {"-grid_blunt_te", "", "false", "NACA 4-digit: keep the blunt original trailing edge", kCmdAll},
-      {"-grid_partition", "CUT", "natural (C-H wing grid: j on 2 ranks, ji on more)", "mpirun: how the cells are split over the ranks: natural (ranges of the natural order), i, j, k (slabs along that index), or two of them, e.g. ji (halves along j, each cut into slabs along i)", kCmdFlow},
+      {"-grid_partition", "CUT", "natural (C-H wing grid: j on 2 ranks, jk on more)", "mpirun: how the cells are split over the ranks: natural (ranges of the natural order), i, j, k (slabs along that index), or two of them, e.g. jk (halves along j, each cut into slabs along k)", kCmdFlow},
       {"-grid_smoothing_iterations", "N", "400", "elliptic smoothing sweeps (0: algebraic grid)", kCmdAll},
       {"-grid_pitch", "DEG", "0", "rotate the whole grid nose-up (a rigid incidence change)", kCmdAll},
       {"-grid_cache", "", "true", "keep a generated grid in OUTPUT_DIR/grid.cache and read it back when its options match", kCmdAll},

@@ -7,9 +7,9 @@
 // then k). Cut "natural" is today's contiguous range of the natural order
 // (on the C- and C-H grids a cut across the slowest index: j rings round the
 // airfoil in 2D, k layers along the span in 3D). Cuts "i", "j", "k" are slabs
-// along that index; two letters, e.g. "ji", bisect along the first (on the
+// along that index; two letters, e.g. "jk", bisect along the first (on the
 // C-H grid j: the cells near the wing from the outer ones), then cut each
-// half into slabs along the second (i: round the C). Why the cut matters:
+// half into slabs along the second (k: along the span). Why the cut matters:
 // block Jacobi and ASM lose the coupling across it, and their iteration
 // counts grow with it (bench/results/mpi_scaling.md, LANN section).
 //

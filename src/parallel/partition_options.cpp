@@ -9,11 +9,13 @@ PartitionCut default_partition_cut(const Connectivity &g, int size) {
   const bool single_3d_block = g.dim == 3 && g.block_cell_offset.size() == 1;
   if (!single_3d_block || size == 1) return cut;
   // The C-H wing grid: its natural ranges are k slabs (a cut across the span).
-  // GMRES iterations of the steady LANN solve with ILU(1) per part (block
-  // Jacobi; 1 part: 428): 2 parts, cut along k 626, i 569, j 475; 4 parts:
-  // j 688, jk 660, ji 600 (bench/results/mpi_scaling.md, LANN section).
+  // Block Jacobi's iterations on the LANN paper grid (README, "The LANN wing
+  // on 2 ranks"), steady GMRES (1 rank 428) and lfd FBiCGStab (1 rank 48):
+  // 2 parts, cut k 626 / 80, i 569 / 182, j 475 / 60; 4 parts: k 100 (lfd),
+  // j 688 / 90, ji 600 / 182, jk 660 / 89. A cut round the C (i, at the
+  // leading edge) costs lfd most; jk is the best of both past 2 ranks.
   cut.first = 'j';
-  if (size > 2) cut.then = 'i';
+  if (size > 2) cut.then = 'k';
   return cut;
 }
 
