@@ -34,10 +34,11 @@ PetscErrorCode lfd_events(LfdEvents *out) {
   PetscFunctionReturn(0);
 }
 
-// The values of x in the global order on rank 0 (one rank: x's own; more
-// than one: gathered there, for the field output that rank 0 writes; the
-// other ranks get none)
-PetscErrorCode values_on_rank0(Vec x, std::vector<PetscScalar> *out) {
+// The values of x in the global (natural) order on rank 0 (one rank: x's
+// own; more than one: gathered there, for the field output that rank 0
+// writes, and ordered back from the partition's PETSc order by the halo;
+// the other ranks get none)
+PetscErrorCode values_on_rank0(Vec x, const Halo *halo, std::vector<PetscScalar> *out) {
   PetscInt n, N;
   const PetscScalar *a;
   PetscFunctionBeginUser;
@@ -58,6 +59,7 @@ PetscErrorCode values_on_rank0(Vec x, std::vector<PetscScalar> *out) {
   PetscCall(VecGetArrayRead(all, &a));
   out->assign(a, a + n);
   PetscCall(VecRestoreArrayRead(all, &a));
+  if (halo) halo->to_natural_order(out);
   PetscCall(VecScatterDestroy(&to_zero));
   PetscCall(VecDestroy(&all));
   PetscFunctionReturn(0);
@@ -335,7 +337,7 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
       LfdEntry e;
       if (keep_fields) {
         std::vector<PetscScalar> xx;
-        PetscCall(values_on_rank0(x[j], &xx));
+        PetscCall(values_on_rank0(x[j], sys.halo.get(), &xx));
         e.field.assign(xx.begin(), xx.end());
       }
       PetscCall(lfd_loads<D>(p, qbar, sys, j, 0.0, omega, x[j], &e));
