@@ -229,7 +229,7 @@ template <int D> void check_loads(const Grid &grid, bool vortex = false) {
   ASSERT_EQ(setup_lfd_system<D>(comm, g, qg, o, &dist, &summary), 0);
   Vec xg, xl;
   ASSERT_EQ(VecCreateSeq(PETSC_COMM_SELF, PetscInt(g.unknowns()), &xg), 0);
-  ASSERT_EQ(fill(xg, 0, g.unknowns(), 1), 0);
+  ASSERT_EQ(fill(xg, nullptr, g.unknowns(), 1, NV), 0);
   const std::size_t owned = dist.halo ? dist.halo->owned() : g.conn.cells;
   ASSERT_EQ(VecCreateMPI(comm, PetscInt(owned * NV), PetscInt(g.unknowns()), &xl), 0);
   { // the serial vector's values at the owned cells' global ids
