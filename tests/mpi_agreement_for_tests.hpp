@@ -20,6 +20,15 @@ inline std::size_t natural_entry(const LocalNumbering &n, std::size_t i, int nv)
   return std::size_t(n.cell_global[i / std::size_t(nv)]) * std::size_t(nv) + i % std::size_t(nv);
 }
 
+// the agreement tests' flow: Mach 0.75, alpha 2 deg, on `grid`
+template <int D> FlowProblem<D> agreement_problem(const Grid &grid, bool vortex = false) {
+  FlowSpec f;
+  f.mach = 0.75;
+  f.alpha_deg = 2.0;
+  f.farfield_vortex = vortex;
+  return make_flow_problem<D>(grid, f);
+}
+
 // a smooth, physical, non-uniform state: the free stream times 1 + 5 % waves over the cell ids
 template <int D> std::vector<double> wavy_state(const FlowProblem<D> &p) {
   std::vector<double> q = uniform_state<D>(p.conn, p.scheme.q_inf);

@@ -82,11 +82,7 @@ template <int D> void check_agreement(const Grid &grid, bool vortex = false) {
   constexpr int NV = D + 2;
   const MPI_Comm comm = PETSC_COMM_WORLD;
   const double omega = 0.37, rho = 0.0;
-  FlowSpec f;
-  f.mach = 0.75;
-  f.alpha_deg = 2.0;
-  f.farfield_vortex = vortex;
-  const FlowProblem<D> g = make_flow_problem<D>(grid, f);
+  const FlowProblem<D> g = test_grids::agreement_problem<D>(grid, vortex);
   const std::vector<double> qg = test_grids::wavy_state<D>(g);
   const std::size_t n = g.unknowns();
 
@@ -214,11 +210,7 @@ template <int D> void check_loads(const Grid &grid, bool vortex = false) {
   PetscMPIInt rank, size;
   MPI_Comm_rank(comm, &rank);
   MPI_Comm_size(comm, &size);
-  FlowSpec f;
-  f.mach = 0.75;
-  f.alpha_deg = 2.0;
-  f.farfield_vortex = vortex;
-  const FlowProblem<D> g = make_flow_problem<D>(grid, f);
+  const FlowProblem<D> g = test_grids::agreement_problem<D>(grid, vortex);
   const std::vector<double> qg = test_grids::wavy_state<D>(g);
   LfdOptions o;
   o.modes = {"pitch", "plunge"};

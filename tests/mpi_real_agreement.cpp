@@ -70,11 +70,7 @@ void distributed_product(const FlowProblem<D> &l, const Geometry<double> &geom, 
 template <int D> void check_agreement(const Grid &grid, bool vortex = false) {
   constexpr int NV = D + 2;
   const MPI_Comm comm = PETSC_COMM_WORLD;
-  FlowSpec f;
-  f.mach = 0.75;
-  f.alpha_deg = 2.0;
-  f.farfield_vortex = vortex;
-  const FlowProblem<D> g = make_flow_problem<D>(grid, f);
+  const FlowProblem<D> g = test_grids::agreement_problem<D>(grid, vortex);
   const std::vector<double> qg = test_grids::wavy_state<D>(g);
   std::vector<double> Rg(g.unknowns());
   residual<D>(g.conn, g.scheme, g.geom, qg.data(), Rg.data());
@@ -163,10 +159,7 @@ template <int D> void check_agreement(const Grid &grid, bool vortex = false) {
 template <int D> void check_time_step(const Grid &grid) {
   constexpr int NV = D + 2;
   const MPI_Comm comm = PETSC_COMM_WORLD;
-  FlowSpec f;
-  f.mach = 0.75;
-  f.alpha_deg = 2.0;
-  const FlowProblem<D> g = make_flow_problem<D>(grid, f);
+  const FlowProblem<D> g = test_grids::agreement_problem<D>(grid);
   FlowProblem<D> l;
   ASSERT_EQ(distribute_problem<D>(comm, g, &l), 0);
   const LocalNumbering &num = l.halo->numbering();
