@@ -112,9 +112,11 @@ public:
   // block of L or U whose Frobenius norm is below τ times that of its row's
   // diagonal block of P(ω) is dropped as the factorization reaches it (not
   // used in later updates), and the solves skip it: ILU(2)'s fill beyond the
-  // compact stencil is mostly small, the triangular solves are bound by the
-  // bytes of the factors, so dropping buys speed at nearly the iteration
-  // count of the full ILU(k). Applies to the next factor().
+  // compact stencil is mostly small, so the factors shrink at nearly the
+  // iteration count of the full ILU(k) (LANN, τ 0.02: 22.2 -> 15.3 blocks a
+  // row, 48 -> 50 iterations). Measured, it saves memory, not time: the
+  // solves wait on the row-to-row dependence more than on the factors'
+  // bytes (README, block dropping). Applies to the next factor().
   void set_drop_tolerance(double tau) { drop_ = tau; }
   double drop_tolerance() const { return drop_; }
 
