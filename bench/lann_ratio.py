@@ -2,14 +2,19 @@
 """The time-domain / lfd ratio of the LANN wing on the paper grid (issue 15, item 10), both legs in one run.
 
 usage: python3 bench/lann_ratio.py [--build build] [--out bench/results] [--scratch /tmp/sdeu_lann_ratio]
-                                  [--steps 48] [--periods 3] [--amplitude 0.1]
+                                  [--steps 48] [--periods 3] [--amplitude 0.1] [--no-sweep]
 
-From one steady state (`sdeu steady cases/lann_m082.opts`, run first when SCRATCH holds none),
+From one steady state (`sdeu steady cases/lann_m082.opts`, run first when SCRATCH holds none)
+and one grid (`sdeu grid`, untimed, first: it refreshes SCRATCH/grid.cache, which names the
+build that wrote it, so that every timed leg reads the same cached grid and none generates it),
 as three whole processes one after the other, each under /usr/bin/time:
   lfd       sdeu lfd cases/lann_m082.opts -lfd_k_red 0.204 -lfd_modes pitch     (one frequency)
   unsteady  sdeu unsteady cases/lann_m082.opts -unsteady_amplitude 0.1 (--steps x --periods: the
             48 x 3 that put the 0.1 deg harmonics within 0.5 % of lfd, bench/results/lann_bench.md)
   lfd       the same one frequency again
+  sweep     sdeu lfd cases/lann_m082.opts -lfd_modes pitch: the case file's 7 frequencies in one
+            process (not with --no-sweep); its time over 7 is one frequency's share in a sweep,
+            where the Jacobian, the motion sources and the process are shared
 The lfd leg runs before and after the time domain so that both see the load of the machine
 during the run (it is shared: the load average is printed at each start); its time is the mean
 of the two. The ratio is given of wall clocks and of CPU seconds (user + system: less disturbed
@@ -46,6 +51,7 @@ def main():
     ap.add_argument("--steps", type=int, default=48)
     ap.add_argument("--periods", type=int, default=3)
     ap.add_argument("--amplitude", default="0.1")
+    ap.add_argument("--no-sweep", action="store_true", help="leave out the 7-frequency sweep leg")
     a = ap.parse_args()
     sdeu, case, d = os.path.join(a.build, "sdeu"), os.path.join(ROOT, "cases", "lann_m082.opts"), a.scratch
     os.makedirs(d, exist_ok=True)
@@ -53,6 +59,7 @@ def main():
     machine = "%s, %d cores, %s" % (cpu, os.cpu_count(), platform.node())
     if not os.path.exists(os.path.join(d, "steady.state")):
         timed([sdeu, "steady", case, "-output_dir", d, "-steady_write_vtk", "0"], os.path.join(d, "steady.log"))
+    subprocess.run([sdeu, "grid", case, "-output_dir", d], stdout=subprocess.DEVNULL, check=True)
     lfd_cmd = [sdeu, "lfd", case, "-output_dir", d, "-lfd_k_red", "0.204", "-lfd_modes", "pitch"]
     td_cmd = [sdeu, "unsteady", case, "-output_dir", d, "-unsteady_amplitude", a.amplitude, "-unsteady_k_red", "0.204",
               "-unsteady_steps_per_period", str(a.steps), "-unsteady_periods", str(a.periods)]
@@ -61,6 +68,14 @@ def main():
     td = timed(td_cmd, os.path.join(d, "unsteady.log"))
     l2 = timed(lfd_cmd, os.path.join(d, "lfd2.log"))
     lf = json.load(open(os.path.join(d, "lfd.json")))["results"][0]
+    sweep_cmd = [sdeu, "lfd", case, "-output_dir", os.path.join(d, "sweep"), "-lfd_modes", "pitch"]
+    sw = None
+    if not a.no_sweep:
+        os.makedirs(sweep_cmd[4], exist_ok=True)
+        for f in ("steady.state", "grid.cache"):
+            subprocess.run(["cp", os.path.join(d, f), sweep_cmd[4]], check=True)
+        sw = timed(sweep_cmd, os.path.join(d, "sweep.log"))
+        sw["frequencies"] = len(json.load(open(os.path.join(sweep_cmd[4], "lfd.json")))["results"])
     end_load = os.getloadavg()[0]
     un, per = td_harmonics.harmonics(d)
     lfd_wall, lfd_cpu = (l1["wall"] + l2["wall"]) / 2, (l1["cpu"] + l2["cpu"]) / 2
@@ -84,9 +99,16 @@ def main():
            "", "| k 0.204, per rad | lfd | time domain (period %d) | difference |" % len(per), "|---|---|---|---|",
            "| C_L | %.4f%+.4fi | %.4f%+.4fi | %.2f %% |" % (lcl.real, lcl.imag, cl.real, cl.imag, rel(cl, lcl)),
            "| C_M | %.4f%+.4fi | %.4f%+.4fi | %.2f %% |" % (lcm.real, lcm.imag, cm.real, cm.imag, rel(cm, lcm))]
+    if sw:
+        n = sw["frequencies"]
+        md += ["", "Sweep leg, `sdeu lfd cases/lann_m082.opts -lfd_modes pitch` (the case file's %d frequencies in one "
+               "process, after the legs above; load %.1f at its start): %.1f s wall, %.1f s CPU, %.2f GiB; per frequency "
+               "%.1f s wall, %.1f s CPU, so the time domain takes **%.0fx (wall) / %.0fx (CPU)** one frequency's share "
+               "of a sweep." % (n, sw["load"], sw["wall"], sw["cpu"], sw["rss_kb"] / 2**20, sw["wall"] / n, sw["cpu"] / n,
+                                td["wall"] * n / sw["wall"], td["cpu"] * n / sw["cpu"])]
     os.makedirs(a.out, exist_ok=True)
     open(os.path.join(a.out, "lann_ratio.md"), "w").write("\n".join(md) + "\n")
-    json.dump(dict(machine=machine, lfd=[l1, l2], unsteady=td, lfd_result=lf, unsteady_result=un,
+    json.dump(dict(machine=machine, lfd=[l1, l2], unsteady=td, sweep=sw, lfd_result=lf, unsteady_result=un,
                    ratio_wall=td["wall"] / lfd_wall, ratio_cpu=td["cpu"] / lfd_cpu),
               open(os.path.join(a.out, "lann_ratio.json"), "w"), indent=1)
     print("\n".join(md))
