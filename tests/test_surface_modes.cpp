@@ -40,6 +40,39 @@ TEST(KdTree, NearestAgreeWithBruteForce) {
   }
 }
 
+// started from candidate points (the previous query's neighbours along a
+// line of queries, as the grid deformation does, or far-off ones), the same
+// k squared distances as the brute force, no point twice
+TEST(KdTree, NearestFromHintAgreeWithBruteForce) {
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> pts(3 * 500);
+  for (auto &v : pts) v = u(rng);
+  for (int k = 0; k < 100; ++k) pts[3 * k + 2] = 0.0;
+  const KdTree tree(pts);
+  std::vector<std::pair<double, int>> near;
+  std::vector<int> hint;
+  const std::vector<int> far = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16};
+  for (int t = 0; t < 200; ++t) {
+    const double p[3] = {-1.5 + 3.0 * t / 200, 0.3 * std::sin(0.1 * t), 0.2}; // a line of nearby queries
+    std::vector<double> d2;
+    for (std::size_t i = 0; i < pts.size() / 3; ++i)
+      d2.push_back(std::pow(p[0] - pts[3 * i], 2) + std::pow(p[1] - pts[3 * i + 1], 2) + std::pow(p[2] - pts[3 * i + 2], 2));
+    std::sort(d2.begin(), d2.end());
+    const std::vector<int> *hints[] = {&hint, &far};
+    for (const std::vector<int> *h : hints) {
+      tree.nearest(p, 17, *h, &near);
+      ASSERT_EQ(near.size(), 17u);
+      std::vector<int> ids;
+      for (int i = 0; i < 17; ++i) EXPECT_EQ(near[i].first, d2[i]) << t << " " << i, ids.push_back(near[i].second);
+      std::sort(ids.begin(), ids.end());
+      EXPECT_TRUE(std::adjacent_find(ids.begin(), ids.end()) == ids.end()) << t;
+    }
+    hint.clear();
+    for (const auto &e : near) hint.push_back(e.second);
+  }
+}
+
 namespace {
 
 std::vector<double> random_points(int n, unsigned seed, bool coplanar) {

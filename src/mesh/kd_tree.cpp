@@ -47,7 +47,7 @@ double KdTree::box_distance2(const Node &n, const double *p) const {
 }
 
 // `heap`: a max-heap on the squared distance of the best k so far
-void KdTree::search(int id, const double *p, int k, std::vector<std::pair<double, int>> &heap) const {
+void KdTree::search(int id, const double *p, int k, std::vector<std::pair<double, int>> &heap, bool seeded) const {
   const Node &n = nodes_[id];
   if (n.leaf) {
     for (int i = n.lo; i < n.hi; ++i) {
@@ -58,6 +58,8 @@ void KdTree::search(int id, const double *p, int k, std::vector<std::pair<double
         heap.emplace_back(r2, j);
         std::push_heap(heap.begin(), heap.end());
       } else if (r2 < heap.front().first) {
+        if (seeded && std::any_of(heap.begin(), heap.end(), [j](const std::pair<double, int> &h) { return h.second == j; }))
+          continue; // a hint point, already in
         std::pop_heap(heap.begin(), heap.end());
         heap.back() = {r2, j};
         std::push_heap(heap.begin(), heap.end());
@@ -68,14 +70,29 @@ void KdTree::search(int id, const double *p, int k, std::vector<std::pair<double
   const double dl = box_distance2(nodes_[n.left], p), dr = box_distance2(nodes_[n.right], p);
   const int first = dl <= dr ? n.left : n.right, second = dl <= dr ? n.right : n.left;
   const double d_second = std::max(dl, dr);
-  if (int(heap.size()) < k || std::min(dl, dr) < heap.front().first) search(first, p, k, heap);
-  if (int(heap.size()) < k || d_second < heap.front().first) search(second, p, k, heap);
+  if (int(heap.size()) < k || std::min(dl, dr) < heap.front().first) search(first, p, k, heap, seeded);
+  if (int(heap.size()) < k || d_second < heap.front().first) search(second, p, k, heap, seeded);
 }
 
 void KdTree::nearest(const double *p, int k, std::vector<std::pair<double, int>> *out) const {
   out->clear();
   if (nodes_.empty() || k <= 0) return;
-  search(0, p, k, *out);
+  search(0, p, k, *out, false);
+  std::sort_heap(out->begin(), out->end());
+}
+
+void KdTree::nearest(const double *p, int k, const std::vector<int> &hint,
+                     std::vector<std::pair<double, int>> *out) const {
+  out->clear();
+  if (nodes_.empty() || k <= 0) return;
+  // only a full heap of k hint points bounds the search (fewer: the plain search)
+  if (int(hint.size()) != k) return nearest(p, k, out);
+  for (int j : hint) {
+    const double dx = p[0] - pts_[3 * j], dy = p[1] - pts_[3 * j + 1], dz = p[2] - pts_[3 * j + 2];
+    out->emplace_back(dx * dx + dy * dy + dz * dz, j);
+  }
+  std::make_heap(out->begin(), out->end());
+  search(0, p, k, *out, true);
   std::sort_heap(out->begin(), out->end());
 }
 

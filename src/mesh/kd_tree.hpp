@@ -16,6 +16,12 @@ public:
   // the k nearest points (all of them if fewer) as (squared distance,
   // index), nearest first
   void nearest(const double *p, int k, std::vector<std::pair<double, int>> *out) const;
+  // the same, started from candidate points (indices, distinct): with the
+  // neighbours of a nearby query they bound the k-th distance from the start
+  // and most subtrees are pruned at once (the grid deformation queries node
+  // after node along grid lines). The same k points as without the hint,
+  // up to the choice among points at exactly the k-th distance.
+  void nearest(const double *p, int k, const std::vector<int> &hint, std::vector<std::pair<double, int>> *out) const;
   std::size_t size() const { return pts_.size() / 3; }
   // squared distance from p to the bounding box of all points (a lower
   // bound of the distance to the nearest)
@@ -30,7 +36,8 @@ private:
   };
   double box_distance2(const Node &n, const double *p) const;
   int build(int lo, int hi);
-  void search(int node, const double *p, int k, std::vector<std::pair<double, int>> &heap) const;
+  // `seeded`: the heap may hold points the leaves meet again (skipped)
+  void search(int node, const double *p, int k, std::vector<std::pair<double, int>> &heap, bool seeded) const;
   std::vector<double> pts_;
   std::vector<int> perm_;
   std::vector<Node> nodes_;

@@ -136,10 +136,13 @@ std::vector<std::vector<double>> grid_perturbations(const Connectivity &conn, co
   const KdTree tree(wxyz);
   const int kq = int(std::min<std::size_t>(kBlendNeighbours + 1, wn.size()));
   std::vector<std::pair<double, int>> near;
+  std::vector<int> hint; // the previous query's neighbours: nodes come along grid lines, neighbour after neighbour
   std::vector<double> acc(3 * nm);
   for (std::size_t n = 0; n < conn.nodes; ++n) {
     if (is_wall[n] || tree.distance2_to_bounds(&X[3 * n]) >= opt.decay_radius * opt.decay_radius) continue;
-    tree.nearest(&X[3 * n], kq, &near);
+    tree.nearest(&X[3 * n], kq, hint, &near);
+    hint.clear();
+    for (const auto &e : near) hint.push_back(e.second);
     const double d0 = std::sqrt(near[0].first);
     const double s = std::min(1.0, d0 / opt.decay_radius);
     const double phi = 1.0 - 3.0 * s * s + 2.0 * s * s * s;
