@@ -50,18 +50,23 @@ struct MotionSource {
 // volumes), slot 1 gives them the velocity x̃ (face velocities, grid
 // fluxes). The face velocities are zero on the mean grid, so slot 0 sees no
 // grid flux, as ∂R/∂x at ẋ = 0 should.
+// `mean`: the geometry of X when the caller has it (compute_geometry(conn,
+// X), a FlowProblem's geom), else computed here.
 template <int D>
 std::vector<MotionSource> motion_sources(const Connectivity &conn, const Scheme<D> &s, const std::vector<double> &X,
                                          const std::vector<double> &q,
-                                         const std::vector<std::vector<double>> &dX) {
+                                         const std::vector<std::vector<double>> &dX,
+                                         const Geometry<double> *mean = nullptr) {
   constexpr int NV = D + 2, NG = D + 1; // NG: S_0..S_{D-1}, g
   using ADg = Eigen::AutoDiffScalar<Eigen::Matrix<double, NG, 1>>;
   using Dual2 = Eigen::AutoDiffScalar<Eigen::Matrix<double, 2, 1>>;
   const std::size_t nf = conn.faces.size();
   // ∂F_f/∂(S_f, g_f), NV × NG per face, column-major
   std::vector<double> dF(nf * NV * NG);
+  Geometry<double> own;
+  if (!mean) own = compute_geometry<double>(conn, X.data()), mean = &own;
   {
-    const Geometry<double> g = compute_geometry<double>(conn, X.data());
+    const Geometry<double> &g = *mean;
     // Γ held (its own motion sensitivity is added by the caller through the
     // rank-one coupling, vortex_coupling.hpp)
     const double gamma = circulation<D, double>(conn, s, g, q.data());
@@ -85,7 +90,7 @@ std::vector<MotionSource> motion_sources(const Connectivity &conn, const Scheme<
   // the far-field vortex: Γ moves with the wall metrics, and R with Γ
   // (vortex_coupling.hpp): ∂R/∂x·x̃ gains u·(∂Γ/∂(S,g) of the wall faces · (S̃, g̃))
   RankOneTerm vortex;
-  if (s.vortex.on) vortex = vortex_coupling<D>(conn, s, compute_geometry<double>(conn, X.data()), q.data());
+  if (s.vortex.on) vortex = vortex_coupling<D>(conn, s, *mean, q.data());
   const int up = up_axis<D>();
   const double rho = s.q_inf[kDensity], ux = s.q_inf[kMomentum] / rho, uup = s.q_inf[kMomentum + up] / rho;
   const double ru2 = rho * (ux * ux + uup * uup);

@@ -300,6 +300,10 @@ Connectivity build_connectivity(const Grid &grid) {
     f.boundary = kind;
     return f;
   };
+  // room for every face at once (each interior face is seen from its two
+  // sides): the growth of a vector of ~600 k faces was a third of this
+  // function's time on the LANN grid (perf)
+  conn.faces.reserve(conn.cells * nsides / 2 + bfaces.size());
   for (std::size_t c = 0; c < conn.cells; ++c)
     for (int s = 0; s < nsides; ++s) {
       const SideRef r = nb[c * nsides + s];

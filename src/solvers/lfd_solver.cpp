@@ -101,7 +101,9 @@ PetscErrorCode setup_lfd_system(MPI_Comm comm, const FlowProblem<D> &p, const st
     DeformationOptions deformation = o.deformation;
     deformation.decay_radius *= p.ref.chord; // given in c_ref
     sys->dX = grid_perturbations(p.conn, p.X, modes, deformation);
-    sys->source = motion_sources<D>(pl.conn, pl.scheme, pl.X, ql, sys->dX);
+    // one rank: p's geometry is compute_geometry(conn, X) (not recomputed);
+    // a rank's part holds a subset of the global one, recomputed here as before
+    sys->source = motion_sources<D>(pl.conn, pl.scheme, pl.X, ql, sys->dX, size > 1 ? nullptr : &p.geom);
     for (MotionSource &m : sys->source) {
       owned_part(m.dR_dx);
       owned_part(m.dR_dxdot);
