@@ -262,13 +262,9 @@ SDEU_INLINE void row5(const double *F, const int *col, int p0, int p1, const dou
 
 // in place inverse of a complex nv×nv block by Gauss–Jordan with partial
 // pivoting; false when singular (no usable pivot)
-// (inlined into the multiversioned factorization, on the stack: a call of
-// its own was compiled for baseline x86-64 and made two heap allocations a
-// block row)
-template <int NV> SDEU_INLINE bool invert_block(int nvr, std::complex<double> *A) {
+template <int NV> bool invert_block(int nvr, std::complex<double> *A) {
   const int nv = NV ? NV : nvr;
-  std::complex<double> M[64], I[64]; // nv ≤ 8
-  for (int e = 0; e < nv * nv; ++e) M[e] = A[e], I[e] = 0.0;
+  std::vector<std::complex<double>> M(A, A + nv * nv), I(nv * nv, 0.0);
   for (int i = 0; i < nv; ++i) I[i * nv + i] = 1.0;
   // pivots compared by |z|² (no square root; libstdc++'s std::norm takes one)
   auto norm = [](const std::complex<double> &z) { return z.real() * z.real() + z.imag() * z.imag(); };
@@ -291,7 +287,7 @@ template <int NV> SDEU_INLINE bool invert_block(int nvr, std::complex<double> *A
       for (int k = 0; k < nv; ++k) M[r * nv + k] -= f * M[c * nv + k], I[r * nv + k] -= f * I[c * nv + k];
     }
   }
-  std::copy(I, I + nv * nv, A);
+  std::copy(I.begin(), I.end(), A);
   return true;
 }
 
