@@ -11,6 +11,12 @@ namespace {
 
 using simd::v4d;
 
+// The blocks of row b + kAhead are prefetched while row b is multiplied
+// (bench_core_blocks 160 32 40, 3D 7-point stencil, float J, 1 vector:
+// 7.2 -> 6.0 ns per block; 16 rows ahead the same; prefetching the gathered
+// x blocks as well was slower)
+constexpr std::size_t kAhead = 8;
+
 // y_b = Σ_c J_bc x_c + (ρ + iσ) V_b x_b for every block row b and each of
 // the m stacked vectors (`stride` doubles apart); x, y interleaved (re, im)
 template <class T>
@@ -58,6 +64,8 @@ SDEU_INLINE void mult_rows(std::size_t nb, const int *row, const int *col, const
                            double sigma, double rho, const double *x, double *y, std::size_t stride) {
   static_assert(NV == 4 || NV == 5, "vector kernels for 4×4 and 5×5 blocks");
   for (std::size_t b = 0; b < nb; ++b) {
+    if (b + kAhead < nb)
+      simd::prefetch_lines(val + std::size_t(row[b + kAhead]) * NV * NV, val + std::size_t(row[b + kAhead + 1]) * NV * NV);
     v4d yr[NR], yi[NR];
     double yr4[NR], yi4[NR];
 #pragma GCC unroll 4

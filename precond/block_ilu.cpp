@@ -190,15 +190,17 @@ SDEU_INLINE float lane_sum(v8f v) {
 // several scalar stores cannot be forwarded and waits for them to reach the
 // cache, on the critical path from row to row). Per block and right-hand
 // side: ten multiply-adds on rows 0–3, four on row 4.
-// Down: the blocks in descending order. The solves are bound by the latency
-// from one row's result to the next row's (each row couples to its
-// neighbour cell i ∓ 1, just solved), not by the bytes of the factors: the
-// accumulation is one chain of multiply-adds, so the block of that
-// neighbour goes last, where only its own products wait for it (ascending
-// columns in L, descending in U; with the U blocks ascending, the whole
-// row's chain waited for cell i + 1). Measured (bench_core_blocks, 3D
-// 7-point ILU(2)): faster with bfloat16 factors, slower with float ones,
-// which keep the ascending order.
+// Down: the blocks in descending order. Each row couples to its neighbour
+// cell i ∓ 1, just solved, so the block of that neighbour goes last, where
+// only its own products wait for it (ascending columns in L, descending in
+// U). Measured (bench_core_blocks, 3D 7-point ILU(2)): faster with bfloat16
+// factors, slower with float ones, which keep the ascending order.
+// What bounds the solves is the factor stream, not that latency: without
+// prefetch a quarter of the samples sat on each block's first load; with
+// the row-ahead prefetch (solve_rows, kAhead) the bfloat16 solve takes 9.5
+// instead of 14.4 ns a block (bench_core_blocks 160 32 40), while more
+// accumulator chains per row (one per column, row 4 split in two) changed
+// nothing (within noise).
 template <bool Assign, class S, bool Down = false>
 SDEU_INLINE void row5(const S *F, const int *col, int p0, int p1, const float *y, std::size_t cell, float *yi,
                       int nrhs, std::size_t stride) {
@@ -460,6 +462,17 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
   return -1;
 }
 
+// The 5×5 reduced-precision solves prefetch the factor blocks of the row
+// kAhead rows ahead (and, going down, that row's right-hand side, gathered
+// through the ordering's permutation): each sweep reads only its half of a
+// row's blocks (L going down, the diagonal and U going up), so the stream
+// has a gap per row that the hardware prefetcher does not bridge, and the
+// first load of each block missed the cache (perf annotate: a quarter of
+// the samples). Measured (bench_core_blocks 160 32 40, bfloat16, natural
+// order): 1 right-hand side 14.4 -> 9.5 ns per block, 2: 16 -> 7.3 ns per
+// block and right-hand side; 2, 3, 5 and 8 rows ahead within noise of 4.
+constexpr std::size_t kAhead = 4;
+
 // the solves' arithmetic: double for double factors, float otherwise
 template <class S> using SolveReal = std::conditional_t<std::is_same_v<S, double>, double, float>;
 
@@ -477,6 +490,12 @@ SDEU_MULTIVERSION void solve_rows(int nvr, std::size_t n, const std::vector<int>
   const std::size_t stride = padded ? kPad5 : 2 * std::size_t(nv), cell = stride * nrhs;
   for (std::size_t i = 0; i < n; ++i) { // L y = P b (unit lower)
     W *yi = y + cell * i;
+    if constexpr (NV == 5 && !std::is_same_v<S, double>)
+      if (i + kAhead < n) {
+        const std::size_t a = i + kAhead;
+        simd::prefetch_lines(F + 50 * std::size_t(row[a]), F + 50 * std::size_t(diag[a]));
+        for (int r = 0; r < nrhs; ++r) simd::prefetch_lines(b[r] + 5 * std::size_t(perm[a]), b[r] + 5 * std::size_t(perm[a]) + 5);
+      }
     for (int r = 0; r < nrhs; ++r) {
       const cd *bi = b[r] + std::size_t(nv) * perm[i];
       W *z = yi + stride * r;
@@ -492,6 +511,11 @@ SDEU_MULTIVERSION void solve_rows(int nvr, std::size_t n, const std::vector<int>
   }
   for (std::size_t i = n; i-- > 0;) { // U x = y, the diagonal blocks stored inverted
     W *yi = y + cell * i;
+    if constexpr (NV == 5 && !std::is_same_v<S, double>)
+      if (i >= kAhead) {
+        const std::size_t a = i - kAhead;
+        simd::prefetch_lines(F + 50 * std::size_t(diag[a]), F + 50 * std::size_t(row[a + 1]));
+      }
     if constexpr (NV == 5) {
       if constexpr (std::is_same_v<W, float>) row5<false, S, std::is_same_v<S, Bf16>>(F, col.data(), diag[i] + 1, row[i + 1], y, cell, yi, nrhs, stride);
       else row5<false, true>(F, col.data(), diag[i] + 1, row[i + 1], y, cell, yi, nrhs, stride);

@@ -9,6 +9,7 @@
 // inlined into each clone and get its instruction set.
 #pragma once
 
+#include <cstdint>
 #include <cstring>
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
@@ -39,5 +40,17 @@ SDEU_INLINE v8f load8(const float *p) {
 }
 SDEU_INLINE void store8(float *p, v8f v) { std::memcpy(p, &v, sizeof v); }
 SDEU_INLINE double sum(v4d v) { return (v[0] + v[1]) + (v[2] + v[3]); }
+
+// Software prefetch of every 64-byte line that holds a byte of [lo, hi), for
+// data read once per pass (locality 0, prefetchnta: the streamed matrix
+// blocks should not evict the reused vectors; bench_core_blocks: no slower
+// than locality 3, the bfloat16 solve ~10 % faster). The addresses are
+// computed as integers, so no pointer leaves its array; a prefetch never
+// faults, not even on the line's start before `lo`.
+SDEU_INLINE void prefetch_lines(const void *lo, const void *hi) {
+  const std::uintptr_t e = reinterpret_cast<std::uintptr_t>(hi);
+  for (std::uintptr_t a = reinterpret_cast<std::uintptr_t>(lo) & ~std::uintptr_t(63); a < e; a += 64)
+    __builtin_prefetch(reinterpret_cast<const void *>(a), 0, 0);
+}
 
 } // namespace sdeu::simd
