@@ -470,7 +470,9 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
 // first load of each block missed the cache (perf annotate: a quarter of
 // the samples). Measured (bench_core_blocks 160 32 40, bfloat16, natural
 // order): 1 right-hand side 14.4 -> 9.5 ns per block, 2: 16 -> 7.3 ns per
-// block and right-hand side; 2, 3, 5 and 8 rows ahead within noise of 4.
+// block and right-hand side; 2, 3, 5 and 8 rows ahead within noise of 4;
+// on the LANN wing (RCM order) 8 and 16 no better than 4, whose PCApply is
+// 68 -> 48 ms (bench/results/lann_kernels.md).
 constexpr std::size_t kAhead = 4;
 
 // the solves' arithmetic: double for double factors, float otherwise
