@@ -372,7 +372,8 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
                  const std::vector<int> &diag, const std::vector<int> &perm,
                  const BlockCsr &Jp, const int *lump, const int *at, const std::vector<double> &volume,
                  double sigma, double real_shift, double relax, double drop, const char *fill,
-                 std::vector<int> &srow, std::vector<int> &scol, std::vector<int> &sdiag, S *F) {
+                 std::vector<int> &srow, std::vector<int> &scol, std::vector<int> &sdiag, const std::ptrdiff_t *loff,
+                 const std::ptrdiff_t *duoff, S *F) {
   const int nv = NV ? NV : nvr, nb2 = nv * nv, pb = 2 * nb2; // doubles per planar block
   std::vector<int> pos(n, -1);
   std::vector<double> W, L(pb), dropped(pb);
@@ -421,12 +422,14 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
       }
       const int k = col[p];
       double *Wp = W.data() + std::size_t(pb) * (p - p0);
-      planar_times<NV, false>(nv, Wp, F + std::size_t(pb) * sdiag[k], L.data()); // L_ik = W_ik U_kk⁻¹
+      const std::ptrdiff_t du = duoff ? duoff[k] : 0; // where row k's diagonal and U blocks are stored
+      planar_times<NV, false>(nv, Wp, F + std::size_t(pb) * std::size_t(sdiag[k] + du), L.data()); // L_ik = W_ik U_kk⁻¹
       std::copy(L.begin(), L.end(), Wp);
       for (int q = sdiag[k] + 1; q < srow[k + 1]; ++q) { // the kept U blocks of row k
         const int j = pos[scol[q]];
-        if (j >= 0) planar_times<NV, true>(nv, L.data(), F + std::size_t(pb) * q, W.data() + std::size_t(pb) * j);
-        else if (relax != 0.0) planar_times<NV, true>(nv, L.data(), F + std::size_t(pb) * q, dropped.data());
+        const S *U = F + std::size_t(pb) * std::size_t(q + du);
+        if (j >= 0) planar_times<NV, true>(nv, L.data(), U, W.data() + std::size_t(pb) * j);
+        else if (relax != 0.0) planar_times<NV, true>(nv, L.data(), U, dropped.data());
       }
     }
     if (relax != 0.0) // relaxed modified ILU: ω × the fill dropped from the row onto its diagonal block
@@ -439,10 +442,17 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
     for (int m = 0; m < nv; ++m)
       for (int c = 0; c < nv; ++c)
         Wd[slot<NV>(nv, c, 0, m)] = D[m * nv + c].real(), Wd[slot<NV>(nv, c, 1, m)] = D[m * nv + c].imag();
-    if (drop2 == 0.0) { // nothing dropped: the row as it is, one contiguous rounding
+    if (drop2 == 0.0) { // nothing dropped: the row as it is, one contiguous rounding (or two: L, and D U)
       sdiag[i] = int(scol.size()) + (diag[i] - p0);
-      S *out = F + std::size_t(pb) * scol.size();
-      for (std::size_t e = 0; e < std::size_t(pb) * len; ++e) out[e] = S(W[e]);
+      if (loff) {
+        const std::size_t nl = std::size_t(pb) * std::size_t(diag[i] - p0);
+        S *outl = F + std::size_t(pb) * std::size_t(p0 + loff[i]), *outu = F + std::size_t(pb) * std::size_t(diag[i] + duoff[i]);
+        for (std::size_t e = 0; e < nl; ++e) outl[e] = S(W[e]);
+        for (std::size_t e = nl; e < std::size_t(pb) * len; ++e) outu[e - nl] = S(W[e]);
+      } else {
+        S *out = F + std::size_t(pb) * scol.size();
+        for (std::size_t e = 0; e < std::size_t(pb) * len; ++e) out[e] = S(W[e]);
+      }
       scol.insert(scol.end(), col.begin() + p0, col.begin() + p1);
       for (int p = p0; p < p1; ++p) pos[col[p]] = -1;
       srow.push_back(int(scol.size()));
@@ -465,10 +475,13 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
 // The 5×5 reduced-precision solves prefetch the factor blocks of the row
 // kAhead rows ahead (and, going down, that row's right-hand side, gathered
 // through the ordering's permutation): each sweep reads only its half of a
-// row's blocks (L going down, the diagonal and U going up), so the stream
-// has a gap per row that the hardware prefetcher does not bridge, and the
-// first load of each block missed the cache (perf annotate: a quarter of
-// the samples). Measured (bench_core_blocks 160 32 40, bfloat16, natural
+// row's blocks (L going down, the diagonal and U going up), so with the
+// rows stored whole the stream had a gap per row that the hardware
+// prefetcher did not bridge, and the first load of each block missed the
+// cache (perf annotate: a quarter of the samples). Since then the factors
+// without dropping are stored as two streams (analyse(): L of all rows,
+// then D U of all rows), which took the LANN PCApply a further 45 -> 35 ms
+// (two alternating pairs, bench/results/lann_ratio.md). Measured (bench_core_blocks 160 32 40, bfloat16, natural
 // order): 1 right-hand side 14.4 -> 9.5 ns per block, 2: 16 -> 7.3 ns per
 // block and right-hand side; 2, 3, 5 and 8 rows ahead within noise of 4;
 // on the LANN wing (RCM order) 8 and 16 no better than 4, whose PCApply is
@@ -483,7 +496,8 @@ template <class S> using SolveReal = std::conditional_t<std::is_same_v<S, double
 template <int NV, class S, class W = SolveReal<S>>
 SDEU_MULTIVERSION void solve_rows(int nvr, std::size_t n, const std::vector<int> &row, const std::vector<int> &col,
                                   const std::vector<int> &diag, const std::vector<int> &perm, const S *F,
-                                  const cd *const *b, int nrhs, W *y, cd *const *x) {
+                                  const std::ptrdiff_t *loff, const std::ptrdiff_t *duoff, const cd *const *b,
+                                  int nrhs, W *y, cd *const *x) {
   const int nv = NV ? NV : nvr, nb2 = nv * nv;
   // per cell and right-hand side: re parts at [0, nv), im parts from `io`
   // (the 5×5 float kernel's padded layout, row5)
@@ -495,7 +509,8 @@ SDEU_MULTIVERSION void solve_rows(int nvr, std::size_t n, const std::vector<int>
     if constexpr (NV == 5 && !std::is_same_v<S, double>)
       if (i + kAhead < n) {
         const std::size_t a = i + kAhead;
-        simd::prefetch_lines(F + 50 * std::size_t(row[a]), F + 50 * std::size_t(diag[a]));
+        const std::ptrdiff_t sh = loff ? loff[a] : 0;
+        simd::prefetch_lines(F + 50 * std::size_t(row[a] + sh), F + 50 * std::size_t(diag[a] + sh));
         for (int r = 0; r < nrhs; ++r) simd::prefetch_lines(b[r] + 5 * std::size_t(perm[a]), b[r] + 5 * std::size_t(perm[a]) + 5);
       }
     for (int r = 0; r < nrhs; ++r) {
@@ -504,11 +519,13 @@ SDEU_MULTIVERSION void solve_rows(int nvr, std::size_t n, const std::vector<int>
       if constexpr (padded) std::fill(z, z + kPad5, 0.0f);
       for (int m = 0; m < nv; ++m) z[m] = W(bi[m].real()), z[io + m] = W(bi[m].imag());
     }
-    if constexpr (NV == 5) row5<false>(F, col.data(), row[i], diag[i], y, cell, yi, nrhs, stride);
+    const std::ptrdiff_t sl = loff ? loff[i] : 0; // row i's L blocks are stored at p + sl
+    if constexpr (NV == 5)
+      row5<false>(F + 50 * std::size_t(row[i] + sl), col.data() + row[i], 0, diag[i] - row[i], y, cell, yi, nrhs, stride);
     else
       for (int p = row[i]; p < diag[i]; ++p) {
-        if constexpr (NV == 4) sub4(F + 2 * std::size_t(nb2) * p, y + cell * col[p], yi, nrhs, stride);
-        else sub_n(nv, F + 2 * std::size_t(nb2) * p, y + cell * col[p], yi, nrhs, stride);
+        if constexpr (NV == 4) sub4(F + 2 * std::size_t(nb2) * std::size_t(p + sl), y + cell * col[p], yi, nrhs, stride);
+        else sub_n(nv, F + 2 * std::size_t(nb2) * std::size_t(p + sl), y + cell * col[p], yi, nrhs, stride);
       }
   }
   for (std::size_t i = n; i-- > 0;) { // U x = y, the diagonal blocks stored inverted
@@ -516,20 +533,24 @@ SDEU_MULTIVERSION void solve_rows(int nvr, std::size_t n, const std::vector<int>
     if constexpr (NV == 5 && !std::is_same_v<S, double>)
       if (i >= kAhead) {
         const std::size_t a = i - kAhead;
-        simd::prefetch_lines(F + 50 * std::size_t(diag[a]), F + 50 * std::size_t(row[a + 1]));
+        const std::ptrdiff_t sh = duoff ? duoff[a] : 0;
+        simd::prefetch_lines(F + 50 * std::size_t(diag[a] + sh), F + 50 * std::size_t(row[a + 1] + sh));
       }
+    const std::ptrdiff_t su = duoff ? duoff[i] : 0; // row i's diagonal and U blocks are stored at p + su
     if constexpr (NV == 5) {
-      if constexpr (std::is_same_v<W, float>) row5<false, S, std::is_same_v<S, Bf16>>(F, col.data(), diag[i] + 1, row[i + 1], y, cell, yi, nrhs, stride);
-      else row5<false, true>(F, col.data(), diag[i] + 1, row[i + 1], y, cell, yi, nrhs, stride);
-      row5<true>(F, col.data(), diag[i], diag[i] + 1, y, cell, yi, nrhs, stride);
+      const S *Fd = F + 50 * std::size_t(diag[i] + su);
+      const int *cd0 = col.data() + diag[i], nu = row[i + 1] - diag[i];
+      if constexpr (std::is_same_v<W, float>) row5<false, S, std::is_same_v<S, Bf16>>(Fd, cd0, 1, nu, y, cell, yi, nrhs, stride);
+      else row5<false, true>(Fd, cd0, 1, nu, y, cell, yi, nrhs, stride);
+      row5<true>(Fd, cd0, 0, 1, y, cell, yi, nrhs, stride);
       continue;
     }
     for (int p = row[i + 1] - 1; p > diag[i]; --p) { // descending: cell i + 1 last (row5)
-      if constexpr (NV == 4) sub4(F + 2 * std::size_t(nb2) * p, y + cell * col[p], yi, nrhs, stride);
-      else sub_n(nv, F + 2 * std::size_t(nb2) * p, y + cell * col[p], yi, nrhs, stride);
+      if constexpr (NV == 4) sub4(F + 2 * std::size_t(nb2) * std::size_t(p + su), y + cell * col[p], yi, nrhs, stride);
+      else sub_n(nv, F + 2 * std::size_t(nb2) * std::size_t(p + su), y + cell * col[p], yi, nrhs, stride);
     }
-    if constexpr (NV == 4) diag4(F + 2 * std::size_t(nb2) * diag[i], yi, nrhs, stride);
-    else diag_n(nv, F + 2 * std::size_t(nb2) * diag[i], yi, nrhs, stride);
+    if constexpr (NV == 4) diag4(F + 2 * std::size_t(nb2) * std::size_t(diag[i] + su), yi, nrhs, stride);
+    else diag_n(nv, F + 2 * std::size_t(nb2) * std::size_t(diag[i] + su), yi, nrhs, stride);
   }
   for (std::size_t i = 0; i < n; ++i)
     for (int r = 0; r < nrhs; ++r) {
@@ -617,6 +638,23 @@ void BlockIlu::analyse(const BlockCsr &Jp, int levels, const std::vector<int> &p
     }
     row_.push_back(int(col_.size()));
   }
+  // Storage without dropping (factor()): the L blocks of all rows first, row
+  // after row, then the diagonal and U blocks of all rows. Each sweep of the
+  // solves then reads one contiguous stream (going down the L part, up the
+  // D U part) instead of every other half-row of one, and the hardware
+  // prefetcher follows it. Block p of row i is stored at p + loff_[i] (L)
+  // or p + duoff_[i] (D, U).
+  loff_.resize(n_), duoff_.resize(n_);
+  {
+    std::ptrdiff_t nl = 0, ndu = 0, total_l = 0;
+    for (std::size_t i = 0; i < n_; ++i) total_l += diag_[i] - row_[i];
+    for (std::size_t i = 0; i < n_; ++i) {
+      loff_[i] = nl - row_[i];
+      duoff_[i] = total_l + ndu - diag_[i];
+      nl += diag_[i] - row_[i];
+      ndu += row_[i + 1] - diag_[i];
+    }
+  }
   const std::size_t values = 2 * std::size_t(nv_) * nv_ * col_.size(); // planar: re and im
   // allocated, not written: factor() writes the kept blocks, and the pages
   // of dropped ones are never touched (a fresh page costs its zeroing by the
@@ -662,13 +700,18 @@ void BlockIlu::factor_any(const BlockCsr &Jp, const std::vector<int> *lump, cons
   if (Jp.rows() != n_ || Jp.nv != nv_ || volume.size() != n_)
     throw std::runtime_error("block ILU: factor() on a matrix other than the analysed one");
   const int *lp = lump ? lump->data() : nullptr;
+  // without dropping the pattern is the analysed one, and each sweep's blocks get a stream of their own:
+  // for 5×5 blocks (3D) only; the 2D 4×4 solve, whose factors mostly stay in cache, measured 4 % slower
+  // with it (bench_core_blocks, 4.00 -> 4.17 ns a block)
+  split_ = drop_ == 0.0 && nv_ == 5;
+  const std::ptrdiff_t *lo = split_ ? loff_.data() : nullptr, *du = split_ ? duoff_.data() : nullptr;
   auto run = [&](auto *F) {
     using S = std::remove_pointer_t<decltype(F)>;
     const char *fl = fill_.data();
     switch (nv_) {
-    case 4: return factor_rows<4, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, drop_, fl, srow_, scol_, sdiag_, F);
-    case 5: return factor_rows<5, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, drop_, fl, srow_, scol_, sdiag_, F);
-    default: return factor_rows<0, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, drop_, fl, srow_, scol_, sdiag_, F);
+    case 4: return factor_rows<4, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, drop_, fl, srow_, scol_, sdiag_, lo, du, F);
+    case 5: return factor_rows<5, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, drop_, fl, srow_, scol_, sdiag_, lo, du, F);
+    default: return factor_rows<0, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, drop_, fl, srow_, scol_, sdiag_, lo, du, F);
     }
   };
   const int bad = storage_ == IluStorage::Single ? run(f32_.data())
@@ -697,10 +740,11 @@ void BlockIlu::solve(const std::complex<double> *const *b, std::complex<double> 
     if (work.size() < need + kOverread) work.resize(need + kOverread);
     if (scol_.empty()) throw std::runtime_error("block ILU: solve() before a successful factor()");
     const std::vector<int> &R = srow_, &C = scol_, &Dg = sdiag_; // the kept blocks
+    const std::ptrdiff_t *lo = split_ ? loff_.data() : nullptr, *du = split_ ? duoff_.data() : nullptr;
     switch (nv_) {
-    case 4: solve_rows<4, S>(nv_, n_, R, C, Dg, perm_, F, b, nrhs, work.data(), x); break;
-    case 5: solve_rows<5, S>(nv_, n_, R, C, Dg, perm_, F, b, nrhs, work.data(), x); break;
-    default: solve_rows<0, S>(nv_, n_, R, C, Dg, perm_, F, b, nrhs, work.data(), x);
+    case 4: solve_rows<4, S>(nv_, n_, R, C, Dg, perm_, F, lo, du, b, nrhs, work.data(), x); break;
+    case 5: solve_rows<5, S>(nv_, n_, R, C, Dg, perm_, F, lo, du, b, nrhs, work.data(), x); break;
+    default: solve_rows<0, S>(nv_, n_, R, C, Dg, perm_, F, lo, du, b, nrhs, work.data(), x);
     }
   };
   switch (storage_) {

@@ -26,6 +26,7 @@
 #pragma once
 
 #include <complex>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <memory>
@@ -140,6 +141,10 @@ private:
   std::vector<int> at_;                 // per block of the analysed Jp: its position in the factors
   std::vector<char> fill_;              // per factor block: a fill block (level > 0)
   std::vector<int> srow_, scol_, sdiag_; // the stored (kept) blocks' pattern, made by factor()
+  // where the blocks are stored without dropping (analyse(): L of all rows,
+  // then D U of all rows), and whether the last factor() used that layout
+  std::vector<std::ptrdiff_t> loff_, duoff_;
+  bool split_ = false;
   void factor_any(const BlockCsr &A, const std::vector<int> *lump, const std::vector<double> &volume, double sigma,
                   double real_shift);
   // factor blocks, planar (re, im), in single, bfloat16 or double; sized for
