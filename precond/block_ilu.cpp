@@ -481,11 +481,17 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
 // cache (perf annotate: a quarter of the samples). Since then the factors
 // without dropping are stored as two streams (analyse(): L of all rows,
 // then D U of all rows), which took the LANN PCApply a further 45 -> 35 ms
-// (two alternating pairs, bench/results/lann_ratio.md). Measured (bench_core_blocks 160 32 40, bfloat16, natural
-// order): 1 right-hand side 14.4 -> 9.5 ns per block, 2: 16 -> 7.3 ns per
-// block and right-hand side; 2, 3, 5 and 8 rows ahead within noise of 4;
-// on the LANN wing (RCM order) 8 and 16 no better than 4, whose PCApply is
-// 68 -> 48 ms (bench/results/lann_kernels.md).
+// (two alternating pairs, bench/results/lann_ratio.md). Measured with the
+// rows stored whole (bench_core_blocks 160 32 40, bfloat16, natural order):
+// 1 right-hand side 14.4 -> 9.5 ns per block, 2: 16 -> 7.3 ns per block and
+// right-hand side; 2, 3, 5 and 8 rows ahead within noise of 4; on the LANN
+// wing (RCM order) 8 and 16 no better than 4, whose PCApply is 68 -> 48 ms
+// (bench/results/lann_kernels.md). With the two streams, the prefetch on
+// against off (the same bench, two alternating pairs): float factors 8.1 /
+// 8.5 against 12.2 / 13.0 ns per block, bfloat16 7.1 / 7.1 against 7.1 /
+// 7.0 (1 right-hand side) and 6.3 / 6.4 against 5.7 / 5.8 (2): it pays for
+// float factors only; whether to keep it for bfloat16 is not yet measured
+// on the LANN wing.
 constexpr std::size_t kAhead = 4;
 
 // the solves' arithmetic: double for double factors, float otherwise
