@@ -22,7 +22,7 @@ by the other jobs of a shared machine than wall time). Both legs write their def
 Prints and writes lann_ratio.md / .json, with the time domain's first harmonics of the last
 period against lfd's (bench/td_harmonics.py).
 """
-import argparse, json, os, platform, subprocess, sys, time
+import argparse, json, os, platform, shutil, subprocess, sys, time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "bench"))
@@ -68,14 +68,15 @@ def main():
     td = timed(td_cmd, os.path.join(d, "unsteady.log"))
     l2 = timed(lfd_cmd, os.path.join(d, "lfd2.log"))
     lf = json.load(open(os.path.join(d, "lfd.json")))["results"][0]
-    sweep_cmd = [sdeu, "lfd", case, "-output_dir", os.path.join(d, "sweep"), "-lfd_modes", "pitch"]
+    sweep_dir = os.path.join(d, "sweep")
+    sweep_cmd = [sdeu, "lfd", case, "-output_dir", sweep_dir, "-lfd_modes", "pitch"]
     sw = None
     if not a.no_sweep:
-        os.makedirs(sweep_cmd[4], exist_ok=True)
+        os.makedirs(sweep_dir, exist_ok=True)
         for f in ("steady.state", "grid.cache"):
-            subprocess.run(["cp", os.path.join(d, f), sweep_cmd[4]], check=True)
+            shutil.copy(os.path.join(d, f), sweep_dir)
         sw = timed(sweep_cmd, os.path.join(d, "sweep.log"))
-        sw["frequencies"] = len(json.load(open(os.path.join(sweep_cmd[4], "lfd.json")))["results"])
+        sw["frequencies"] = len(json.load(open(os.path.join(sweep_dir, "lfd.json")))["results"])
     end_load = os.getloadavg()[0]
     un, per = td_harmonics.harmonics(d)
     lfd_wall, lfd_cpu = (l1["wall"] + l2["wall"]) / 2, (l1["cpu"] + l2["cpu"]) / 2
