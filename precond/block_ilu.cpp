@@ -181,9 +181,9 @@ SDEU_INLINE float lane_sum(v8f v) {
   return (s[0] + s[2]) + (s[1] + s[3]);
 }
 
-// y ← y − Σ_p A_p x_{col p} (Assign false) over the blocks [p0, p1) of a
-// block row, or y ← A y (Assign true, p1 = p0 + 1: the inverted diagonal),
-// float arithmetic, x and y planar per cell and padded to whole vectors,
+// Float factors: y ← y − Σ_p A_p x_{col p} (Assign false) over the blocks
+// [p0, p1) of a block row, or y ← A y (Assign true, p1 = p0 + 1: the
+// inverted diagonal), float arithmetic, x and y planar per cell and padded to whole vectors,
 // [Re 0..4, 0, 0, 0; Im 0..4, 0, 0, 0] (kPad5 floats): a cell is written by
 // two eight-wide stores and read by loads that each lie in one of them, so
 // the next row reads it straight from the store buffer (a vector load over
@@ -194,22 +194,16 @@ SDEU_INLINE float lane_sum(v8f v) {
 // cell i ∓ 1, just solved, so the block of that neighbour goes last, where
 // only its own products wait for it (ascending columns in L, descending in
 // U). Measured (bench_core_blocks, 3D 7-point ILU(2)): faster with bfloat16
-// factors, slower with float ones, which keep the ascending order.
-// What bounds the solves is the factor stream, not that latency: without
-// prefetch a quarter of the samples sat on each block's first load; with
-// the row-ahead prefetch (solve_rows, kAhead) the bfloat16 solve takes 9.5
-// instead of 14.4 ns a block (bench_core_blocks 160 32 40), while more
-// accumulator chains per row (one per column, row 4 split in two) changed
-// nothing (within noise).
+// factors (row5_paired uses it), slower with float ones.
+// Without prefetch a quarter of the samples sat on each block's first load;
+// with the row-ahead prefetch (solve_rows, kAhead) the bfloat16 solve took
+// 9.5 instead of 14.4 ns a block (bench_core_blocks 160 32 40, rows stored
+// whole), while more accumulator chains per row changed nothing then.
 template <bool Assign, class S, bool Down = false>
 SDEU_INLINE void row5(const S *F, const int *col, int p0, int p1, const float *y, std::size_t cell, float *yi,
                       int nrhs, std::size_t stride) {
   for (int r = 0; r < nrhs; ++r) {
-    // bfloat16 factors: two chains each for rows 0–3, of 3 and 2 products a
-    // block (bench_core_blocks, 3D 7-point ILU(2): the bfloat16 solve faster,
-    // the float one slower than with one chain of 5; float keeps one)
-    constexpr bool two = std::is_same_v<S, Bf16>;
-    v8f t = {}, u = {}, t1 = {}, u1 = {}, P = {}, Q = {};
+    v8f t = {}, u = {}, P = {}, Q = {};
     for (int s = 0; s < p1 - p0; ++s) {
       const int p = Down ? p1 - 1 - s : p0 + s;
       const S *a = F + 50 * std::size_t(p);
@@ -217,18 +211,118 @@ SDEU_INLINE void row5(const S *F, const int *col, int p0, int p1, const float *y
 #pragma GCC unroll 5
       for (int n = 0; n < 5; ++n) {
         const v8f c = load8(a + 8 * n);
-        if (!two || n % 2 == 0) t += c * x[n], u += c * x[8 + n];
-        else t1 += c * x[n], u1 += c * x[8 + n];
+        t += c * x[n], u += c * x[8 + n];
       }
       const v8f X = load8(x), Xi = load8(x + 8), a4 = load8(a + 40), b4 = first5(load8(a + 45));
       P += a4 * X - b4 * Xi, Q += a4 * Xi + b4 * X; // lanes 5–7 of X, Xi: the zero padding
     }
-    const v8f v = (t + t1) + rotate_j(u + u1); // [Re (A x)(0..3); Im (A x)(0..3)]
+    const v8f v = t + rotate_j(u); // [Re (A x)(0..3); Im (A x)(0..3)]
     const v8f re = __builtin_shuffle(v, v8f{lane_sum(P)}, v8i{0, 1, 2, 3, 8, 9, 9, 9}); // [Re 0..4, 0, 0, 0]
     const v8f im = __builtin_shuffle(v, v8f{lane_sum(Q)}, v8i{4, 5, 6, 7, 8, 9, 9, 9});
     float *z = yi + stride * r;
     if constexpr (Assign) store8(z, re), store8(z + 8, im);
     else store8(z, load8(z) - re), store8(z + 8, load8(z + 8) - im);
+  }
+}
+
+// bfloat16 5×5 blocks are stored paired, so that one 32-byte load and one
+// integer operation give a whole column as floats: a bfloat16 is the upper
+// half of a float, and a 32-bit word holding two of them is both a float (the
+// upper one, its lower half masked) and, shifted left by 16, the other. With
+// the plain layout each column took a 16-byte load and five operations to
+// widen (GCC 12 splits the 8 × 16 -> 8 × 32-bit conversion into two halves),
+// more than the multiply-adds it fed. The 50 values of a block, as 25 words
+// (lower, upper):
+//   words  0– 7  (c0[j], c1[j])   c_n = [Re a(0..3, n); Im a(0..3, n)]
+//   words  8–15  (c2[j], c3[j])
+//   words 16–23  (c4[j], r[j])    r = [Re a(4, 0..3); Im a(4, 0..3)]
+//   word  24     (Re a(4, 4), Im a(4, 4))
+// paired_index maps a position of the planar work layout (slot<5>) to its
+// place in the stored block; the factorization writes and reads the stored
+// factors through it, the solves read them as above. The solves' work
+// vector is laid out to match, per cell and right-hand side
+// [Re y(0..3), Im y(0..3), Re y4, Im y4, 0 × 6] (kPad5 floats): rows 0–3 of
+// a block times x are the 4×4 kernel's column products, row 4 is r times
+// [Re x(0..3), Im x(0..3)] (and that vector with its halves swapped) summed
+// across lanes once per cell, plus a(4, 4) x4 on the side.
+constexpr int paired_index(int s) {
+  if (s < 40) { // column n = s / 8, value j = s % 8
+    const int n = s / 8, j = s % 8;
+    return n < 4 ? 16 * (n / 2) + 2 * j + n % 2 : 32 + 2 * j;
+  }
+  const int p = (s - 40) / 5, n = (s - 40) % 5; // row 4: part p of a(4, n)
+  return n < 4 ? 33 + 2 * (4 * p + n) : 48 + p;
+}
+struct PairedTable {
+  int at[50];
+  constexpr PairedTable() : at() {
+    for (int e = 0; e < 50; ++e) at[e] = paired_index(e);
+  }
+};
+constexpr PairedTable kPaired;
+template <int NV, class S> constexpr bool paired_layout() { return NV == 5 && std::is_same_v<S, Bf16>; }
+// the stored place of work-layout position s within a block
+template <int NV, class S> SDEU_INLINE int stored(int s) {
+  if constexpr (paired_layout<NV, S>()) return kPaired.at[s];
+  else return s;
+}
+
+typedef unsigned int v8ui __attribute__((vector_size(32)));
+// eight words of bfloat16 pairs: their lower halves as floats, their upper halves as floats
+SDEU_INLINE void widen_pairs(const Bf16 *p, v8f &lo, v8f &hi) {
+  v8ui w;
+  std::memcpy(&w, p, sizeof w);
+  const v8ui upper = w & 0xFFFF0000u, lower = w << 16;
+  std::memcpy(&lo, &lower, sizeof lo);
+  std::memcpy(&hi, &upper, sizeof hi);
+}
+SDEU_INLINE float upper_float(std::uint32_t w) {
+  const std::uint32_t u = w & 0xFFFF0000u;
+  float f;
+  std::memcpy(&f, &u, sizeof f);
+  return f;
+}
+
+// row5 for paired bfloat16 blocks (layout above): y ← y − Σ_p A_p x_{col p},
+// or y ← A y (Assign, the inverted diagonal). Three accumulator chains for
+// rows 0–3 (columns 0 and 3, 1 and 4, 2), each two products deep per block.
+template <bool Assign, bool Down = false>
+SDEU_INLINE void row5_paired(const Bf16 *F, const int *col, int p0, int p1, const float *y, std::size_t cell,
+                             float *yi, int nrhs, std::size_t stride) {
+  for (int r = 0; r < nrhs; ++r) {
+    v8f t0 = {}, u0 = {}, t1 = {}, u1 = {}, t2 = {}, u2 = {}, P = {}, Q = {};
+    float p4 = 0.0f, q4 = 0.0f; // a(4, 4) x4
+    for (int s = 0; s < p1 - p0; ++s) {
+      const int p = Down ? p1 - 1 - s : p0 + s;
+      const Bf16 *a = F + 50 * std::size_t(p);
+      const float *x = Assign ? yi + stride * r : y + cell * col[p] + stride * r;
+      v8f c0, c1, c2, c3, c4, rr;
+      widen_pairs(a, c0, c1);
+      widen_pairs(a + 16, c2, c3);
+      widen_pairs(a + 32, c4, rr);
+      std::uint32_t w44;
+      std::memcpy(&w44, a + 48, sizeof w44);
+      const float ar = upper_float(w44 << 16), ai = upper_float(w44);
+      const float xr4 = x[8], xi4 = x[9];
+      t0 += c0 * x[0], u0 += c0 * x[4];
+      t1 += c1 * x[1], u1 += c1 * x[5];
+      t2 += c2 * x[2], u2 += c2 * x[6];
+      t0 += c3 * x[3], u0 += c3 * x[7];
+      t1 += c4 * xr4, u1 += c4 * xi4;
+      const v8f Z = load8(x); // [Re x(0..3), Im x(0..3)]
+      P += rr * Z, Q += rr * __builtin_shuffle(Z, v8i{4, 5, 6, 7, 0, 1, 2, 3});
+      p4 += ar * xr4 - ai * xi4, q4 += ar * xi4 + ai * xr4;
+    }
+    const v8f v = (t0 + t1 + t2) + rotate_j(u0 + u1 + u2); // [Re (A x)(0..3); Im (A x)(0..3)]
+    // Re (A x)4: lanes 0–3 of P less lanes 4–7; Im: every lane of Q
+    simd::v4f plo, phi;
+    std::memcpy(&plo, &P, sizeof plo);
+    std::memcpy(&phi, reinterpret_cast<const char *>(&P) + sizeof plo, sizeof phi);
+    const simd::v4f d = plo - phi;
+    const float re4 = (d[0] + d[2]) + (d[1] + d[3]) + p4, im4 = lane_sum(Q) + q4;
+    float *z = yi + stride * r;
+    if constexpr (Assign) store8(z, v), z[8] = re4, z[9] = im4;
+    else store8(z, load8(z) - v), z[8] -= re4, z[9] -= im4;
   }
 }
 
@@ -317,11 +411,13 @@ template <int NV, bool Sub, class S> SDEU_INLINE void planar_times(int nvr, cons
     double r4[5], i4[5];
     for (int k = 0; k < 5; ++k)
       ar[k] = load4(A + 8 * k), ai[k] = load4(A + 8 * k + 4), r4[k] = A[40 + k], i4[k] = A[45 + k];
+#pragma GCC unroll 5
     for (int n = 0; n < 5; ++n) {
       v4d cr = {0.0, 0.0, 0.0, 0.0}, ci = cr;
       double sr = 0.0, si = 0.0;
+#pragma GCC unroll 5
       for (int k = 0; k < 5; ++k) {
-        const double br = double(B[slot<5>(5, n, 0, k)]), bi = double(B[slot<5>(5, n, 1, k)]);
+        const double br = double(B[stored<5, S>(slot<5>(5, n, 0, k))]), bi = double(B[stored<5, S>(slot<5>(5, n, 1, k))]);
         cr += ar[k] * br - ai[k] * bi, ci += ar[k] * bi + ai[k] * br;
         sr += r4[k] * br - i4[k] * bi, si += r4[k] * bi + i4[k] * br;
       }
@@ -367,6 +463,16 @@ template <int NV, bool Sub, class S> SDEU_INLINE void planar_times(int nvr, cons
 // the kept blocks alone, and memory not reached is never touched.
 // Returns the (original) block row of a singular pivot, or −1; no exception
 // leaves a multiversioned function (with GCC 12, one thrown through a target_clones function ended the program).
+// `blocks` finished planar blocks of the work row rounded into storage (the
+// paired bfloat16 layout: each value to its stored place)
+template <int NV, class S> SDEU_INLINE void round_blocks(int pb, const double *w, std::size_t blocks, S *out) {
+  if constexpr (paired_layout<NV, S>())
+    for (std::size_t b = 0; b < blocks; ++b, w += pb, out += pb)
+      for (int e = 0; e < pb; ++e) out[kPaired.at[e]] = S(w[e]);
+  else
+    for (std::size_t e = 0; e < std::size_t(pb) * blocks; ++e) out[e] = S(w[e]);
+}
+
 template <int NV, class S>
 SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int> &row, const std::vector<int> &col,
                  const std::vector<int> &diag, const std::vector<int> &perm,
@@ -445,14 +551,12 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
     if (drop2 == 0.0) { // nothing dropped: the row as it is, one contiguous rounding (or two: L, and D U)
       sdiag[i] = int(scol.size()) + (diag[i] - p0);
       if (loff) {
-        const std::size_t nl = std::size_t(pb) * std::size_t(diag[i] - p0);
+        const std::size_t nl = std::size_t(diag[i] - p0); // L blocks
         S *outl = F + std::size_t(pb) * std::size_t(p0 + loff[i]), *outu = F + std::size_t(pb) * std::size_t(diag[i] + duoff[i]);
-        for (std::size_t e = 0; e < nl; ++e) outl[e] = S(W[e]);
-        for (std::size_t e = nl; e < std::size_t(pb) * len; ++e) outu[e - nl] = S(W[e]);
-      } else {
-        S *out = F + std::size_t(pb) * scol.size();
-        for (std::size_t e = 0; e < std::size_t(pb) * len; ++e) out[e] = S(W[e]);
-      }
+        round_blocks<NV>(pb, W.data(), nl, outl);
+        round_blocks<NV>(pb, W.data() + std::size_t(pb) * nl, std::size_t(len) - nl, outu);
+      } else
+        round_blocks<NV>(pb, W.data(), std::size_t(len), F + std::size_t(pb) * scol.size());
       scol.insert(scol.end(), col.begin() + p0, col.begin() + p1);
       for (int p = p0; p < p1; ++p) pos[col[p]] = -1;
       srow.push_back(int(scol.size()));
@@ -462,9 +566,7 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
       pos[col[p]] = -1;
       if (!keep[p - p0]) continue;
       if (p == diag[i]) sdiag[i] = int(scol.size());
-      S *out = F + std::size_t(pb) * scol.size();
-      const double *w = W.data() + std::size_t(pb) * (p - p0);
-      for (int e = 0; e < pb; ++e) out[e] = S(w[e]);
+      round_blocks<NV>(pb, W.data() + std::size_t(pb) * (p - p0), 1, F + std::size_t(pb) * scol.size());
       scol.push_back(col[p]);
     }
     srow.push_back(int(scol.size()));
@@ -508,7 +610,10 @@ SDEU_MULTIVERSION void solve_rows(int nvr, std::size_t n, const std::vector<int>
   // per cell and right-hand side: re parts at [0, nv), im parts from `io`
   // (the 5×5 float kernel's padded layout, row5)
   constexpr bool padded = NV == 5 && std::is_same_v<W, float>;
+  constexpr bool paired = paired_layout<NV, S>(); // [Re 0..3, Im 0..3, Re 4, Im 4, 0 × 6] (row5_paired)
   const int io = padded ? 8 : nv;
+  const auto re_at = [&](int m) { return paired ? (m < 4 ? m : 8) : m; };
+  const auto im_at = [&](int m) { return paired ? (m < 4 ? 4 + m : 9) : io + m; };
   const std::size_t stride = padded ? kPad5 : 2 * std::size_t(nv), cell = stride * nrhs;
   for (std::size_t i = 0; i < n; ++i) { // L y = P b (unit lower)
     W *yi = y + cell * i;
@@ -523,10 +628,12 @@ SDEU_MULTIVERSION void solve_rows(int nvr, std::size_t n, const std::vector<int>
       const cd *bi = b[r] + std::size_t(nv) * perm[i];
       W *z = yi + stride * r;
       if constexpr (padded) std::fill(z, z + kPad5, 0.0f);
-      for (int m = 0; m < nv; ++m) z[m] = W(bi[m].real()), z[io + m] = W(bi[m].imag());
+      for (int m = 0; m < nv; ++m) z[re_at(m)] = W(bi[m].real()), z[im_at(m)] = W(bi[m].imag());
     }
     const std::ptrdiff_t sl = loff ? loff[i] : 0; // row i's L blocks are stored at p + sl
-    if constexpr (NV == 5)
+    if constexpr (paired)
+      row5_paired<false>(F + 50 * std::size_t(row[i] + sl), col.data() + row[i], 0, diag[i] - row[i], y, cell, yi, nrhs, stride);
+    else if constexpr (NV == 5)
       row5<false>(F + 50 * std::size_t(row[i] + sl), col.data() + row[i], 0, diag[i] - row[i], y, cell, yi, nrhs, stride);
     else
       for (int p = row[i]; p < diag[i]; ++p) {
@@ -546,7 +653,12 @@ SDEU_MULTIVERSION void solve_rows(int nvr, std::size_t n, const std::vector<int>
     if constexpr (NV == 5) {
       const S *Fd = F + 50 * std::size_t(diag[i] + su);
       const int *cd0 = col.data() + diag[i], nu = row[i + 1] - diag[i];
-      if constexpr (std::is_same_v<W, float>) row5<false, S, std::is_same_v<S, Bf16>>(Fd, cd0, 1, nu, y, cell, yi, nrhs, stride);
+      if constexpr (paired) {
+        row5_paired<false, true>(Fd, cd0, 1, nu, y, cell, yi, nrhs, stride);
+        row5_paired<true>(Fd, cd0, 0, 1, y, cell, yi, nrhs, stride);
+        continue;
+      }
+      if constexpr (std::is_same_v<W, float>) row5<false, S>(Fd, cd0, 1, nu, y, cell, yi, nrhs, stride);
       else row5<false, true>(Fd, cd0, 1, nu, y, cell, yi, nrhs, stride);
       row5<true>(Fd, cd0, 0, 1, y, cell, yi, nrhs, stride);
       continue;
@@ -562,7 +674,7 @@ SDEU_MULTIVERSION void solve_rows(int nvr, std::size_t n, const std::vector<int>
     for (int r = 0; r < nrhs; ++r) {
       cd *xi = x[r] + std::size_t(nv) * perm[i];
       const W *yi = y + cell * i + stride * r;
-      for (int m = 0; m < nv; ++m) xi[m] = cd(yi[m], yi[io + m]);
+      for (int m = 0; m < nv; ++m) xi[m] = cd(yi[re_at(m)], yi[im_at(m)]);
     }
 }
 
