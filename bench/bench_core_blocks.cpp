@@ -72,12 +72,12 @@ void measure(const char *label, const BlockCsr &J) {
                 1e6 * t2 / rows, 1e9 * t2 / nb / 2);
   }
   std::vector<double> y(4 * n);
-  const std::vector<float> Jf(J.val.begin(), J.val.end()); // -lfd_operator_precision single
+  const FloatBlocks Jf = float_blocks(J); // -lfd_operator_precision single
   for (bool single : {false, true})
     for (int m : {1, 2}) {
       const double *xd = reinterpret_cast<const double *>(b.data());
       const double t = bench::best_of_three([&] {
-        if (single) shifted_product(J, Jf.data(), V.data(), 0.7, xd, y.data(), m, 2 * n);
+        if (single) shifted_product(J, Jf, V.data(), 0.7, xd, y.data(), m, 2 * n);
         else shifted_product(J, V.data(), 0.7, xd, y.data(), m, 2 * n);
       });
       std::printf("  product (J + i sigma V) x, %-6s J, %d vector%s: %6.3f us/row (%4.2f ns/block/vector)\n",

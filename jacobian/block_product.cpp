@@ -120,6 +120,102 @@ SDEU_MULTIVERSION void mult_blocks_simd(std::size_t nb, const int *row, const in
   }
 }
 
+// 5×5 float blocks (float_blocks layout: a(0..3, n) at 4n, a(4, 0..4) at
+// 20), float arithmetic: per cell and vector the work copy of x is
+// X = [Re x(0..3), Im x(0..3)], then [Re x4, Im x4, 0 × 6] (16 floats). A
+// block times x, rows 0–3, as one eight-wide vector [Re; Im]:
+//   Σ_n [a(0..3, n); a(0..3, n)] · [Re x_n × 4; Im x_n × 4],
+// the column loaded into both halves, the x pattern a permutation of X;
+// row 4 lane-wise, [a(4, 0..3); a(4, 0..3)] · X summed over halves once per
+// row, plus a(4, 4) x4. Seven multiply-adds a block instead of twenty, and no
+// widening of J's values to double.
+typedef float v8f __attribute__((vector_size(32)));
+typedef int v8i __attribute__((vector_size(32)));
+typedef float v4f __attribute__((vector_size(16)));
+SDEU_INLINE v8f both_halves(const float *p) { // p[0..3] into both halves
+  v4f h;
+  std::memcpy(&h, p, sizeof h);
+  return __builtin_shufflevector(h, h, 0, 1, 2, 3, 0, 1, 2, 3);
+}
+SDEU_INLINE v8f load8f(const float *p) {
+  v8f v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+template <int NR>
+SDEU_INLINE void mult_rows5_float(std::size_t nb, std::size_t ncx, const int *row, const int *col, const float *val, const double *vol,
+                                  double sigma, double rho, const float *xw, const double *x, double *y,
+                                  std::size_t stride) {
+  constexpr std::size_t kCell = 16;
+  const std::size_t wstride = kCell * ncx; // floats per vector in xw
+  for (std::size_t b = 0; b < nb; ++b) {
+    if (b + kAhead < nb)
+      simd::prefetch_lines(val + std::size_t(row[b + kAhead]) * 25, val + std::size_t(row[b + kAhead + 1]) * 25);
+    v8f t0[NR], t1[NR], P[NR], S4[NR];
+#pragma GCC unroll 4
+    for (int r = 0; r < NR; ++r) t0[r] = v8f{}, t1[r] = v8f{}, P[r] = v8f{}, S4[r] = v8f{};
+    for (int k = row[b]; k < row[b + 1]; ++k) {
+      const float *a = val + std::size_t(k) * 25;
+      const v8f c0 = both_halves(a), c1 = both_halves(a + 4), c2 = both_halves(a + 8), c3 = both_halves(a + 12),
+                c4 = both_halves(a + 16), r4 = both_halves(a + 20);
+      const float a44 = a[24];
+#pragma GCC unroll 4
+      for (int r = 0; r < NR; ++r) {
+        const float *xc = xw + r * wstride + kCell * std::size_t(col[k]);
+        const v8f X = load8f(xc), X4 = load8f(xc + 8); // [Re 0..3, Im 0..3], [Re 4, Im 4, 0...]
+        t0[r] += c0 * __builtin_shuffle(X, v8i{0, 0, 0, 0, 4, 4, 4, 4});
+        t1[r] += c1 * __builtin_shuffle(X, v8i{1, 1, 1, 1, 5, 5, 5, 5});
+        t0[r] += c2 * __builtin_shuffle(X, v8i{2, 2, 2, 2, 6, 6, 6, 6});
+        t1[r] += c3 * __builtin_shuffle(X, v8i{3, 3, 3, 3, 7, 7, 7, 7});
+        t0[r] += c4 * __builtin_shuffle(X4, v8i{0, 0, 0, 0, 1, 1, 1, 1});
+        P[r] += r4 * X;
+        S4[r] += a44 * X4;
+      }
+    }
+    const double w = sigma * vol[b], wr = rho * vol[b];
+#pragma GCC unroll 4
+    for (int r = 0; r < NR; ++r) {
+      const v8f v = t0[r] + t1[r];
+      const double *xb = x + r * stride + 10 * b;
+      double *yb = y + r * stride + 10 * b;
+      for (int m = 0; m < 4; ++m) {
+        yb[2 * m] = double(v[m]) + wr * xb[2 * m] - w * xb[2 * m + 1];
+        yb[2 * m + 1] = double(v[4 + m]) + wr * xb[2 * m + 1] + w * xb[2 * m];
+      }
+      const float re4 = (P[r][0] + P[r][1]) + (P[r][2] + P[r][3]) + S4[r][0];
+      const float im4 = (P[r][4] + P[r][5]) + (P[r][6] + P[r][7]) + S4[r][1];
+      yb[8] = double(re4) + wr * xb[8] - w * xb[9], yb[9] = double(im4) + wr * xb[9] + w * xb[8];
+    }
+  }
+}
+
+SDEU_MULTIVERSION void mult_blocks5_float(std::size_t nb, std::size_t ncx, const int *row, const int *col, const float *val,
+                                          const double *vol, double sigma, double rho, const double *x, double *y,
+                                          int nrhs, std::size_t stride, float *xw) {
+  constexpr std::size_t kCell = 16;
+  for (int r = 0; r < nrhs; ++r) { // x rounded to float, per cell [Re 0..3, Im 0..3, Re 4, Im 4, 0 × 6]
+    const double *xr = x + r * stride;
+    float *w = xw + std::size_t(r) * kCell * ncx;
+    for (std::size_t c = 0; c < ncx; ++c, xr += 10, w += kCell) {
+      for (int m = 0; m < 4; ++m) w[m] = float(xr[2 * m]), w[4 + m] = float(xr[2 * m + 1]);
+      w[8] = float(xr[8]), w[9] = float(xr[9]);
+      for (int m = 10; m < 16; ++m) w[m] = 0.0f;
+    }
+  }
+  for (int r = 0; r < nrhs;) {
+    const float *xs = xw + std::size_t(r) * kCell * ncx;
+    const double *xd = x + r * stride;
+    double *ys = y + r * stride;
+    switch (std::min(nrhs - r, 4)) {
+    case 4: mult_rows5_float<4>(nb, ncx, row, col, val, vol, sigma, rho, xs, xd, ys, stride), r += 4; break;
+    case 3: mult_rows5_float<3>(nb, ncx, row, col, val, vol, sigma, rho, xs, xd, ys, stride), r += 3; break;
+    case 2: mult_rows5_float<2>(nb, ncx, row, col, val, vol, sigma, rho, xs, xd, ys, stride), r += 2; break;
+    default: mult_rows5_float<1>(nb, ncx, row, col, val, vol, sigma, rho, xs, xd, ys, stride), r += 1;
+    }
+  }
+}
+
 } // namespace
 
 namespace {
@@ -141,9 +237,32 @@ void shifted_product(const BlockCsr &J, const double *volume, double sigma, cons
   product_any<double>(J, J.val.data(), volume, sigma, x, y, m, stride, rho);
 }
 
-void shifted_product(const BlockCsr &J, const float *values, const double *volume, double sigma, const double *x,
+FloatBlocks float_blocks(const BlockCsr &J) {
+  FloatBlocks f;
+  f.val.assign(J.val.begin(), J.val.end());
+  f.x_cells = J.rows();
+  for (int c : J.col) f.x_cells = std::max(f.x_cells, std::size_t(c) + 1);
+  if (J.nv != 5) return f;
+  for (std::size_t k = 0; k < J.col.size(); ++k) { // column-major a[5n + m] -> a(0..3, n) at 4n, a(4, n) at 20 + n
+    const double *a = J.val.data() + 25 * k;
+    float *o = f.val.data() + 25 * k;
+    for (int n = 0; n < 5; ++n) {
+      for (int m = 0; m < 4; ++m) o[4 * n + m] = float(a[5 * n + m]);
+      o[20 + n] = float(a[5 * n + 4]);
+    }
+  }
+  return f;
+}
+
+void shifted_product(const BlockCsr &J, const FloatBlocks &f, const double *volume, double sigma, const double *x,
                      double *y, int m, std::size_t stride, double rho) {
-  product_any<float>(J, values, volume, sigma, x, y, m, stride, rho);
+  if (J.nv != 5) {
+    product_any<float>(J, f.val.data(), volume, sigma, x, y, m, stride, rho);
+    return;
+  }
+  if (f.work.size() < 16 * f.x_cells * std::size_t(m)) f.work.resize(16 * f.x_cells * std::size_t(m));
+  mult_blocks5_float(J.rows(), f.x_cells, J.row.data(), J.col.data(), f.val.data(), volume, sigma, rho, x, y, m, stride,
+                     f.work.data());
 }
 
 } // namespace sdeu

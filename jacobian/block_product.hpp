@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstddef>
+#include <vector>
 
 #include "jacobian/jacobian_csr.hpp"
 
@@ -23,11 +24,27 @@ namespace sdeu {
 void shifted_product(const BlockCsr &J, const double *volume, double sigma, const double *x, double *y, int m,
                      std::size_t stride, double rho = 0.0);
 
-// The same with J's values rounded to float (`values`: J.val as float, the
-// same layout) and the sums in double: half the bytes streamed per product,
-// an operator within float rounding (6e-8 relative per entry) of J
-// (ShiftedOperator's single-precision operator, -lfd_operator_precision).
-void shifted_product(const BlockCsr &J, const float *values, const double *volume, double sigma, const double *x,
+// J's values rounded to float, in the layout the float product reads: J.val's
+// for blocks other than 5×5; a 5×5 block as rows 0–3 of each column, then
+// row 4 (the layout of the block ILU's factors, precond/block_ilu.cpp).
+struct FloatBlocks {
+  std::vector<float> val;
+  std::size_t x_cells = 0;         // cells of x a product reads: J's rows, and ghost columns past them
+  mutable std::vector<float> work; // x rounded to float (5×5 blocks), kept from product to product
+  bool empty() const { return val.empty(); }
+};
+FloatBlocks float_blocks(const BlockCsr &J);
+
+// The same product with J's values rounded to float (`f`: float_blocks(J))
+// for the Krylov iterations (ShiftedOperator's single-precision operator,
+// -lfd_operator_precision single): half the bytes streamed per product. The
+// 4×4 blocks sum in double, to the exact product of the rounded matrix; the
+// 5×5 blocks in float as well, eight-wide (x rounded to float; the diagonal
+// shift (ρ + iσ)V x in double): within (terms of the row + 2) · 2⁻²⁴ ·
+// Σ|J||x| of the exact product, the standard bound of a float dot product,
+// the order of J's own rounding. The true residual and the fallback operator
+// use J in double.
+void shifted_product(const BlockCsr &J, const FloatBlocks &f, const double *volume, double sigma, const double *x,
                      double *y, int m, std::size_t stride, double rho = 0.0);
 
 } // namespace sdeu

@@ -80,9 +80,7 @@ PetscErrorCode ShiftedOperator::create_stacked(int m, Mat *A) const {
 }
 
 void ShiftedOperator::set_single_precision(bool on) {
-  val32_.clear();
-  if (on) val32_.assign(J_.val.begin(), J_.val.end());
-  val32_.shrink_to_fit();
+  val32_ = on ? float_blocks(J_) : FloatBlocks();
 }
 
 PetscErrorCode ShiftedOperator::apply(double sigma, Vec x, Vec y, double rho, bool exact) const {
@@ -103,7 +101,7 @@ PetscErrorCode ShiftedOperator::apply(double sigma, Vec x, Vec y, double rho, bo
   // double for the true residual (exact)
   const bool single = !exact && !val32_.empty();
   const auto product = [&](double sig, const double *xin, double *yout, int mm, std::size_t str, double rh) {
-    if (single) shifted_product(J_, val32_.data(), volume_.data(), sig, xin, yout, mm, str, rh);
+    if (single) shifted_product(J_, val32_, volume_.data(), sig, xin, yout, mm, str, rh);
     else shifted_product(J_, volume_.data(), sig, xin, yout, mm, str, rh);
   };
   if (!halo_) product(sigma, xd, yd, m, stride, rho);

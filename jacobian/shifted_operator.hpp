@@ -17,6 +17,7 @@
 #include <memory>
 #include <vector>
 
+#include "jacobian/block_product.hpp"
 #include "jacobian/jacobian_csr.hpp"
 #include "parallel/halo.hpp"
 #include "jacobian/vortex_coupling.hpp"
@@ -72,7 +73,7 @@ public:
 
 private:
   BlockCsr J_;
-  std::vector<float> val32_; // J_.val as float (the single-precision operator), or empty
+  FloatBlocks val32_; // J as float (the single-precision operator), or empty
   RankOneTerm rank_one_;
   std::vector<double> volume_;
   double omega_ = 0.0, rho_ = 0.0;

@@ -397,22 +397,32 @@ TEST(BlockProduct, MatchesThePlainSum) {
 // 2^-24 relative per entry, so at most that times Σ|J||x| per row), but not
 // equal to it (the rounding is really there).
 TEST(BlockProduct, FloatValuesAreTheRoundedMatrixsProduct) {
+  const double u = 1.0 / (1 << 24); // float's unit roundoff
   for (int nv : {3, 4, 5})
     for (int m : {1, 2, 5}) {
       const BlockCsr J = grid_matrix(5, 4, nv, 50 + nv);
       BlockCsr Jf = J; // J rounded to float, held in double
-      std::vector<float> f(J.val.begin(), J.val.end());
-      for (std::size_t e = 0; e < f.size(); ++e) Jf.val[e] = double(f[e]);
+      const FloatBlocks f = float_blocks(J);
+      for (std::size_t k = 0; k < J.col.size(); ++k) // float_blocks' layout back to J's
+        for (int c = 0; c < nv; ++c)
+          for (int a = 0; a < nv; ++a) {
+            const std::size_t e = std::size_t(k) * nv * nv;
+            const float v = nv == 5 ? f.val[e + (a < 4 ? 4 * c + a : 20 + c)] : f.val[e + c * nv + a];
+            Jf.val[e + c * nv + a] = double(v);
+            ASSERT_EQ(double(v), double(float(J.val[e + c * nv + a]))) << "float_blocks: entry (" << a << ", " << c << ")";
+          }
       std::vector<double> V(J.rows());
       for (std::size_t r = 0; r < V.size(); ++r) V[r] = 0.3 + 0.05 * double(r % 7);
       const std::size_t n = J.rows() * nv;
       std::vector<cplx> x(m * n), y(m * n), yf(m * n), yd(m * n);
       for (std::size_t i = 0; i < x.size(); ++i) x[i] = cplx(std::sin(1.3 * i), std::cos(0.4 * i));
       const double *xd = reinterpret_cast<const double *>(x.data());
-      shifted_product(J, f.data(), V.data(), 0.9, xd, reinterpret_cast<double *>(y.data()), m, 2 * n, 0.2);
+      shifted_product(J, f, V.data(), 0.9, xd, reinterpret_cast<double *>(y.data()), m, 2 * n, 0.2);
       shifted_product(Jf, V.data(), 0.9, xd, reinterpret_cast<double *>(yf.data()), m, 2 * n, 0.2);
       shifted_product(J, V.data(), 0.9, xd, reinterpret_cast<double *>(yd.data()), m, 2 * n, 0.2);
-      double to_rounded = 0.0, to_exact = 0.0, bound = 0.0, scale = 0.0;
+      // 4×4 and other blocks sum in double: the rounded matrix's product to 1e-14. 5×5 blocks sum in
+      // float: within the float dot product's bound, (terms + 2) u Σ|J||x| (x rounded too), of both.
+      double to_rounded = 0.0, to_exact = 0.0, scale = 0.0, rounded_ratio = 0.0, exact_ratio = 0.0;
       for (int v = 0; v < m; ++v)
         for (std::size_t r = 0; r < J.rows(); ++r)
           for (int a = 0; a < nv; ++a) {
@@ -420,13 +430,20 @@ TEST(BlockProduct, FloatValuesAreTheRoundedMatrixsProduct) {
             double row_abs = 0.0; // Σ_c |J_ac| |x_c| of the row
             for (int k = J.row[r]; k < J.row[r + 1]; ++k)
               for (int c = 0; c < nv; ++c) row_abs += std::abs(J.entry(k, a, c)) * std::abs(x[v * n + nv * J.col[k] + c]);
+            const double terms = double(nv) * (J.row[r + 1] - J.row[r]);
             to_rounded = std::max(to_rounded, std::abs(y[i] - yf[i]));
             to_exact = std::max(to_exact, std::abs(y[i] - yd[i]) / row_abs);
-            bound = std::max(bound, row_abs);
+            rounded_ratio = std::max(rounded_ratio, std::abs(y[i] - yf[i]) / ((terms + 2) * u * row_abs));
+            exact_ratio = std::max(exact_ratio, std::abs(y[i] - yd[i]) / ((terms + 3) * u * row_abs));
             scale = std::max(scale, std::abs(yd[i]));
           }
-      EXPECT_LT(to_rounded, 1e-14 * scale) << "nv " << nv << ", " << m << " vectors";
-      EXPECT_LT(to_exact, 1.0 / (1 << 24)) << "nv " << nv << ", " << m << " vectors";
+      if (nv == 5) {
+        EXPECT_LT(rounded_ratio, 1.0) << m << " vectors: float sums beyond the float dot product's bound";
+        EXPECT_LT(exact_ratio, 1.0) << m << " vectors";
+      } else {
+        EXPECT_LT(to_rounded, 1e-14 * scale) << "nv " << nv << ", " << m << " vectors";
+        EXPECT_LT(to_exact, u) << "nv " << nv << ", " << m << " vectors";
+      }
       EXPECT_GT(to_exact, 1e-12) << "nv " << nv << ": float storage left J unrounded";
     }
 }
