@@ -20,7 +20,7 @@ during the run (it is shared: the load average is printed at each start); its ti
 of the two. The ratio is given of wall clocks and of CPU seconds (user + system: less disturbed
 by the other jobs of a shared machine than wall time). Both legs write their default outputs.
 Prints and writes lann_ratio.md / .json, with the time domain's first harmonics of the last
-period against lfd's (bench/td_harmonics.py).
+period against lfd's (bench/td_harmonics.py); lann_ratio.md keeps the runs it held below the new one.
 """
 import argparse, json, os, platform, shutil, subprocess, sys, time
 
@@ -108,7 +108,13 @@ def main():
                "of a sweep." % (n, sw["load"], sw["wall"], sw["cpu"], sw["rss_kb"] / 2**20, sw["wall"] / n, sw["cpu"] / n,
                                 td["wall"] * n / sw["wall"], td["cpu"] * n / sw["cpu"])]
     os.makedirs(a.out, exist_ok=True)
-    open(os.path.join(a.out, "lann_ratio.md"), "w").write("\n".join(md) + "\n")
+    # the new run on top; the runs already in the file are kept below it, the
+    # previous newest one under an "Earlier run" heading (git keeps the rest)
+    path = os.path.join(a.out, "lann_ratio.md")
+    old = open(path).read().split("\n") if os.path.exists(path) else []
+    if old and old[0].startswith("# "):
+        old = ["## Earlier run (" + old[0][2:].split("(")[-1].rstrip(")") + ", the run before this one)"] + old[1:]
+    open(path, "w").write("\n".join(md) + "\n" + ("\n" + "\n".join(old).rstrip("\n") + "\n" if old else ""))
     json.dump(dict(machine=machine, lfd=[l1, l2], unsteady=td, sweep=sw, lfd_result=lf, unsteady_result=un,
                    ratio_wall=td["wall"] / lfd_wall, ratio_cpu=td["cpu"] / lfd_cpu),
               open(os.path.join(a.out, "lann_ratio.json"), "w"), indent=1)
