@@ -447,7 +447,34 @@ template <int NV, bool Sub, class S> SDEU_INLINE void planar_times(int nvr, cons
   }
 }
 
-// Row by row (IKJ), the work row W planar in double like the stored blocks:
+// The same for the 5×5 work row in float (reduced-precision factors: the
+// factorization's arithmetic in float, as the solves': its rounding, 6e-8,
+// is far below the bfloat16 or float storage's): column n of C as one
+// eight-wide vector [Re; Im] of rows 0–3, Σ_k c_k Re b(k, n) + J Σ_k c_k
+// Im b(k, n) (the 4×4 solve kernel's product, times4), row 4 scalar.
+template <int NV, bool Sub, class S> SDEU_INLINE void planar_times(int nvr, const float *A, const S *B, float *C) {
+  static_assert(NV == 5, "float work rows for 5×5 blocks");
+  v8f ac[5];
+  float r4[5], i4[5];
+#pragma GCC unroll 5
+  for (int k = 0; k < 5; ++k) ac[k] = load8(A + 8 * k), r4[k] = A[40 + k], i4[k] = A[45 + k];
+#pragma GCC unroll 5
+  for (int n = 0; n < 5; ++n) {
+    v8f tr = {}, ti = {};
+    float sr = 0.0f, si = 0.0f;
+#pragma GCC unroll 5
+    for (int k = 0; k < 5; ++k) {
+      const float br = float(double(B[stored<5, S>(slot<5>(5, n, 0, k))])), bi = float(double(B[stored<5, S>(slot<5>(5, n, 1, k))]));
+      tr += ac[k] * br, ti += ac[k] * bi;
+      sr += r4[k] * br - i4[k] * bi, si += r4[k] * bi + i4[k] * br;
+    }
+    const v8f c = tr + rotate_j(ti);
+    if constexpr (Sub) store8(C + 8 * n, load8(C + 8 * n) - c), C[40 + n] -= sr, C[45 + n] -= si;
+    else store8(C + 8 * n, c), C[40 + n] = sr, C[45 + n] = si;
+  }
+}
+
+// Row by row (IKJ), the work row W planar like the stored blocks (in double, or float for 5×5 reduced-precision factors):
 // W_ik ← W_ik U_kk⁻¹ for the columns k < i of the row, W_ij −= W_ik U_kj
 // for the columns j > k that the pattern of row i has (the others are the
 // dropped fill: with `relax` = ω, ω times their sum goes to the diagonal
@@ -465,12 +492,12 @@ template <int NV, bool Sub, class S> SDEU_INLINE void planar_times(int nvr, cons
 // leaves a multiversioned function (with GCC 12, one thrown through a target_clones function ended the program).
 // `blocks` finished planar blocks of the work row rounded into storage (the
 // paired bfloat16 layout: each value to its stored place)
-template <int NV, class S> SDEU_INLINE void round_blocks(int pb, const double *w, std::size_t blocks, S *out) {
+template <int NV, class S, class R> SDEU_INLINE void round_blocks(int pb, const R *w, std::size_t blocks, S *out) {
   if constexpr (paired_layout<NV, S>())
     for (std::size_t b = 0; b < blocks; ++b, w += pb, out += pb)
-      for (int e = 0; e < pb; ++e) out[kPaired.at[e]] = S(w[e]);
+      for (int e = 0; e < pb; ++e) out[kPaired.at[e]] = S(double(w[e]));
   else
-    for (std::size_t e = 0; e < std::size_t(pb) * blocks; ++e) out[e] = S(w[e]);
+    for (std::size_t e = 0; e < std::size_t(pb) * blocks; ++e) out[e] = S(double(w[e]));
 }
 
 template <int NV, class S>
@@ -480,9 +507,11 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
                  double sigma, double real_shift, double relax, double drop, const char *fill,
                  std::vector<int> &srow, std::vector<int> &scol, std::vector<int> &sdiag, const std::ptrdiff_t *loff,
                  const std::ptrdiff_t *duoff, S *F) {
-  const int nv = NV ? NV : nvr, nb2 = nv * nv, pb = 2 * nb2; // doubles per planar block
+  const int nv = NV ? NV : nvr, nb2 = nv * nv, pb = 2 * nb2; // values per planar block
+  // the work row's arithmetic: float for 5×5 blocks stored in float or bfloat16, otherwise double
+  using R = std::conditional_t<NV == 5 && !std::is_same_v<S, double>, float, double>;
   std::vector<int> pos(n, -1);
-  std::vector<double> W, L(pb), dropped(pb);
+  std::vector<R> W, L(pb), dropped(pb);
   std::vector<char> keep;
   std::vector<cd> D(nb2);
   srow.assign(1, 0);
@@ -498,11 +527,11 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
     // its own entry, or the one a lumping map sends it to
     for (int k = Jp.row[perm[i]]; k < Jp.row[perm[i] + 1]; ++k) {
       const double *a = Jp.block(k);
-      double *w = W.data() + std::size_t(pb) * (at[lump ? lump[k] : k] - p0);
+      R *w = W.data() + std::size_t(pb) * (at[lump ? lump[k] : k] - p0);
       for (int c = 0; c < nv; ++c)
-        for (int m = 0; m < nv; ++m) w[slot<NV>(nv, c, 0, m)] += a[c * nv + m];
+        for (int m = 0; m < nv; ++m) w[slot<NV>(nv, c, 0, m)] += R(a[c * nv + m]);
     }
-    double *Wd = W.data() + std::size_t(pb) * (diag[i] - p0);
+    R *Wd = W.data() + std::size_t(pb) * (diag[i] - p0);
     if (relax != 0.0) std::fill(dropped.begin(), dropped.end(), 0.0);
     for (int m = 0; m < nv; ++m) {
       Wd[slot<NV>(nv, m, 0, m)] += real_shift * volume[perm[i]];
@@ -516,7 +545,7 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
     }
     const auto small = [&](int p) {
       if (drop2 == 0.0 || !fill[p]) return false;
-      const double *w = W.data() + std::size_t(pb) * (p - p0);
+      const R *w = W.data() + std::size_t(pb) * (p - p0);
       double s2 = 0.0;
       for (int e = 0; e < pb; ++e) s2 += w[e] * w[e];
       return s2 < drop2;
@@ -527,7 +556,7 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
         continue;
       }
       const int k = col[p];
-      double *Wp = W.data() + std::size_t(pb) * (p - p0);
+      R *Wp = W.data() + std::size_t(pb) * (p - p0);
       const std::ptrdiff_t du = duoff ? duoff[k] : 0; // where row k's diagonal and U blocks are stored
       planar_times<NV, false>(nv, Wp, F + std::size_t(pb) * std::size_t(sdiag[k] + du), L.data()); // L_ik = W_ik U_kk⁻¹
       std::copy(L.begin(), L.end(), Wp);
