@@ -32,8 +32,9 @@ using simd::v8i;
 // right-hand side: nv real parts, then nv imaginary parts), so a block column
 // times a scalar is one short SIMD vector operation with no shuffles: the
 // solves are the hottest loop of a frequency sweep. The factorization works
-// on planar double rows in the same layout and rounds each finished row into
-// storage.
+// on planar rows in the same layout (double; float for 5×5 blocks stored in
+// float or bfloat16) and rounds each finished row into storage (bfloat16
+// 5×5 blocks: paired, see paired_index).
 // This file is compiled with -fcx-limited-range: complex products are the
 // plain formula, without the C99 Annex G inf/nan recovery (a library call per
 // product), which the finite factors never need.

@@ -5,8 +5,9 @@
 // or Jp + (ρ + iσ) V at a complex Laplace variable (the flutter eigenproblem,
 // solvers/lfd_laplace.hpp),
 //
-// with NV×NV blocks, factored in double and stored in single precision
-// (or bfloat16, or double).
+// with NV×NV blocks, stored in single precision (or bfloat16, or double);
+// factored in double, except 5×5 blocks stored in single or bfloat16,
+// factored in float.
 //
 // Why our own: in a Krylov iteration the triangular solves with the ILU
 // factors are the largest cost. A preconditioner only has to be close to
@@ -38,7 +39,8 @@
 
 namespace sdeu {
 
-// How the factors are stored (they are computed in double either way):
+// How the factors are stored (computed in double, or in float for 5×5
+// blocks stored in single or bfloat16: rounding far below the storage's):
 // double (solves in double arithmetic: the same preconditioner as PETSc's
 // ILU); single (float); or half, bfloat16 (float's exponent range, 8
 // significant bits: 4e-3 relative, a preconditioner's perturbation well
