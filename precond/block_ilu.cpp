@@ -621,9 +621,10 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
 // (bench/results/lann_kernels.md). With the two streams, the prefetch on
 // against off (the same bench, two alternating pairs): float factors 8.1 /
 // 8.5 against 12.2 / 13.0 ns per block, bfloat16 7.1 / 7.1 against 7.1 /
-// 7.0 (1 right-hand side) and 6.3 / 6.4 against 5.7 / 5.8 (2): it pays for
-// float factors only; whether to keep it for bfloat16 is not yet measured
-// on the LANN wing.
+// 7.0 (1 right-hand side) and 6.3 / 6.4 against 5.7 / 5.8 (2): then it paid
+// for float factors only. With the paired bfloat16 blocks (row5_paired) it
+// pays again: 5.65 / 5.98 / 5.65 against 6.68 / 6.68 / 7.13 ns a block (1
+// right-hand side, three alternating pairs).
 constexpr std::size_t kAhead = 4;
 
 // the solves' arithmetic: double for double factors, float otherwise
