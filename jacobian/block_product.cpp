@@ -129,25 +129,20 @@ SDEU_MULTIVERSION void mult_blocks_simd(std::size_t nb, const int *row, const in
 // row 4 lane-wise, [a(4, 0..3); a(4, 0..3)] · X summed over halves once per
 // row, plus a(4, 4) x4. Seven multiply-adds a block instead of twenty, and no
 // widening of J's values to double.
-typedef float v8f __attribute__((vector_size(32)));
-typedef int v8i __attribute__((vector_size(32)));
-typedef float v4f __attribute__((vector_size(16)));
+using simd::v8f;
+using simd::v8i;
+// floats per cell and vector in the work copy of x
+constexpr std::size_t kCell = 16;
 SDEU_INLINE v8f both_halves(const float *p) { // p[0..3] into both halves
-  v4f h;
+  simd::v4f h;
   std::memcpy(&h, p, sizeof h);
   return __builtin_shufflevector(h, h, 0, 1, 2, 3, 0, 1, 2, 3);
-}
-SDEU_INLINE v8f load8f(const float *p) {
-  v8f v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
 }
 
 template <int NR>
 SDEU_INLINE void mult_rows5_float(std::size_t nb, std::size_t ncx, const int *row, const int *col, const float *val, const double *vol,
                                   double sigma, double rho, const float *xw, const double *x, double *y,
                                   std::size_t stride) {
-  constexpr std::size_t kCell = 16;
   const std::size_t wstride = kCell * ncx; // floats per vector in xw
   for (std::size_t b = 0; b < nb; ++b) {
     if (b + kAhead < nb)
@@ -163,7 +158,7 @@ SDEU_INLINE void mult_rows5_float(std::size_t nb, std::size_t ncx, const int *ro
 #pragma GCC unroll 4
       for (int r = 0; r < NR; ++r) {
         const float *xc = xw + r * wstride + kCell * std::size_t(col[k]);
-        const v8f X = load8f(xc), X4 = load8f(xc + 8); // [Re 0..3, Im 0..3], [Re 4, Im 4, 0...]
+        const v8f X = simd::load8(xc), X4 = simd::load8(xc + 8); // [Re 0..3, Im 0..3], [Re 4, Im 4, 0...]
         t0[r] += c0 * __builtin_shuffle(X, v8i{0, 0, 0, 0, 4, 4, 4, 4});
         t1[r] += c1 * __builtin_shuffle(X, v8i{1, 1, 1, 1, 5, 5, 5, 5});
         t0[r] += c2 * __builtin_shuffle(X, v8i{2, 2, 2, 2, 6, 6, 6, 6});
@@ -193,7 +188,6 @@ SDEU_INLINE void mult_rows5_float(std::size_t nb, std::size_t ncx, const int *ro
 SDEU_MULTIVERSION void mult_blocks5_float(std::size_t nb, std::size_t ncx, const int *row, const int *col, const float *val,
                                           const double *vol, double sigma, double rho, const double *x, double *y,
                                           int nrhs, std::size_t stride, float *xw) {
-  constexpr std::size_t kCell = 16;
   for (int r = 0; r < nrhs; ++r) { // x rounded to float, per cell [Re 0..3, Im 0..3, Re 4, Im 4, 0 × 6]
     const double *xr = x + r * stride;
     float *w = xw + std::size_t(r) * kCell * ncx;

@@ -26,7 +26,8 @@ void shifted_product(const BlockCsr &J, const double *volume, double sigma, cons
 
 // J's values rounded to float, in the layout the float product reads: J.val's
 // for blocks other than 5×5; a 5×5 block as rows 0–3 of each column, then
-// row 4 (the layout of the block ILU's factors, precond/block_ilu.cpp).
+// row 4 (the split of the block ILU's 5×5 factors, precond/block_ilu.cpp,
+// for real blocks).
 struct FloatBlocks {
   std::vector<float> val;
   std::size_t x_cells = 0;         // cells of x a product reads: J's rows, and ghost columns past them

@@ -191,22 +191,22 @@ SDEU_INLINE float lane_sum(v8f v) {
 // several scalar stores cannot be forwarded and waits for them to reach the
 // cache, on the critical path from row to row). Per block and right-hand
 // side: ten multiply-adds on rows 0–3, four on row 4.
-// Down: the blocks in descending order. Each row couples to its neighbour
-// cell i ∓ 1, just solved, so the block of that neighbour goes last, where
-// only its own products wait for it (ascending columns in L, descending in
-// U). Measured (bench_core_blocks, 3D 7-point ILU(2)): faster with bfloat16
-// factors (row5_paired uses it), slower with float ones.
+// The blocks in ascending order. Down (row5_paired and the double row5
+// below): in descending order. Each row couples to its neighbour cell i ∓ 1,
+// just solved, so the block of that neighbour goes last, where only its own
+// products wait for it (ascending columns in L, descending in U). Measured
+// (bench_core_blocks, 3D 7-point ILU(2)): faster with bfloat16 factors,
+// slower with float ones, which keep the ascending order.
 // Without prefetch a quarter of the samples sat on each block's first load;
 // with the row-ahead prefetch (solve_rows, kAhead) the bfloat16 solve took
 // 9.5 instead of 14.4 ns a block (bench_core_blocks 160 32 40, rows stored
 // whole), while more accumulator chains per row changed nothing then.
-template <bool Assign, class S, bool Down = false>
+template <bool Assign, class S>
 SDEU_INLINE void row5(const S *F, const int *col, int p0, int p1, const float *y, std::size_t cell, float *yi,
                       int nrhs, std::size_t stride) {
   for (int r = 0; r < nrhs; ++r) {
     v8f t = {}, u = {}, P = {}, Q = {};
-    for (int s = 0; s < p1 - p0; ++s) {
-      const int p = Down ? p1 - 1 - s : p0 + s;
+    for (int p = p0; p < p1; ++p) {
       const S *a = F + 50 * std::size_t(p);
       const float *x = Assign ? yi + stride * r : y + cell * col[p] + stride * r;
 #pragma GCC unroll 5

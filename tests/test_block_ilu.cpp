@@ -393,9 +393,11 @@ TEST(BlockProduct, MatchesThePlainSum) {
 
 // The single-precision operator (-lfd_operator_precision single): the product
 // with J's values as float is the exact product of the float-rounded matrix
-// (sums in double: to 1e-14), and within float rounding of J's own (below
-// 2^-24 relative per entry, so at most that times Σ|J||x| per row), but not
-// equal to it (the rounding is really there).
+// (other than 5×5 blocks, sums in double: to 1e-14; 5×5 blocks, sums in
+// float: within the float dot product's bound), and within float rounding of
+// J's own (below 2^-24 relative per entry, so at most that times Σ|J||x| per
+// row; 5×5: plus the sums' bound), but not equal to it (the rounding is
+// really there).
 TEST(BlockProduct, FloatValuesAreTheRoundedMatrixsProduct) {
   const double u = 1.0 / (1 << 24); // float's unit roundoff
   for (int nv : {3, 4, 5})
