@@ -61,32 +61,35 @@ std::vector<MotionSource> motion_sources(const Connectivity &conn, const Scheme<
   using ADg = Eigen::AutoDiffScalar<Eigen::Matrix<double, NG, 1>>;
   using Dual2 = Eigen::AutoDiffScalar<Eigen::Matrix<double, 2, 1>>;
   const std::size_t nf = conn.faces.size();
-  // ∂F_f/∂(S_f, g_f), NV × NG per face, column-major
-  std::vector<double> dF(nf * NV * NG);
   Geometry<double> own;
   if (!mean) own = compute_geometry<double>(conn, X.data()), mean = &own;
-  {
+  // Γ held (its own motion sensitivity is added by the caller through the
+  // rank-one coupling, vortex_coupling.hpp)
+  const double gamma = circulation<D, double>(conn, s, *mean, q.data());
+  // ∂F_f/∂(S_f, g_f) of face fi into J (NV × NG, column-major)
+  const auto face_sensitivity = [&](std::size_t fi, double *J) {
     const Geometry<double> &g = *mean;
-    // Γ held (its own motion sensitivity is added by the caller through the
-    // rank-one coupling, vortex_coupling.hpp)
-    const double gamma = circulation<D, double>(conn, s, g, q.data());
+    const Face &f = conn.faces[fi];
     State<double, D> st[4];
-    for (std::size_t fi = 0; fi < nf; ++fi) {
-      const Face &f = conn.faces[fi];
-      for (int k = 0; k < 4; ++k)
-        if (f.cell[k] != kNoCell) st[k] = load_state<D>(q.data(), f.cell[k]);
-      Point<ADg> S{{ADg(g.area[fi][0]), ADg(g.area[fi][1]), ADg(g.area[fi][2])}};
-      for (int d = 0; d < D; ++d) S[d] = ADg(g.area[fi][d], NG, d);
-      const ADg gf(g.grid_flux[fi], NG, D);
-      const State<ADg, D> F = face_flux<D, ADg, double>(s, f.boundary, f.cell[0] != kNoCell ? &st[0] : nullptr, st[1],
-                                                f.cell[2] != kNoCell ? &st[2] : nullptr,
-                                                f.cell[3] != kNoCell ? &st[3] : nullptr, S, gf, s.limiter_eps[fi],
-                                                promote_state<D, ADg>(far_stream<D, double>(s, fi, gamma)));
-      for (int m = 0; m < NV; ++m)
-        for (int c = 0; c < NG; ++c)
-          dF[(fi * NG + c) * NV + m] = F[m].derivatives().size() ? F[m].derivatives()[c] : 0.0;
-    }
-  }
+    for (int k = 0; k < 4; ++k)
+      if (f.cell[k] != kNoCell) st[k] = load_state<D>(q.data(), f.cell[k]);
+    Point<ADg> S{{ADg(g.area[fi][0]), ADg(g.area[fi][1]), ADg(g.area[fi][2])}};
+    for (int d = 0; d < D; ++d) S[d] = ADg(g.area[fi][d], NG, d);
+    const ADg gf(g.grid_flux[fi], NG, D);
+    const State<ADg, D> F = face_flux<D, ADg, double>(s, f.boundary, f.cell[0] != kNoCell ? &st[0] : nullptr, st[1],
+                                              f.cell[2] != kNoCell ? &st[2] : nullptr,
+                                              f.cell[3] != kNoCell ? &st[3] : nullptr, S, gf, s.limiter_eps[fi],
+                                              promote_state<D, ADg>(far_stream<D, double>(s, fi, gamma)));
+    for (int m = 0; m < NV; ++m)
+      for (int c = 0; c < NG; ++c) J[c * NV + m] = F[m].derivatives().size() ? F[m].derivatives()[c] : 0.0;
+  };
+  // More than one mode: the face sensitivities once for all of them (NV ×
+  // NG doubles a face, 100 MB on the LANN grid); one mode: each face's
+  // computed where the mode's loop needs it, and nothing stored
+  const bool stored = dX.size() > 1;
+  std::vector<double> dF(stored ? nf * NV * NG : 0);
+  if (stored)
+    for (std::size_t fi = 0; fi < nf; ++fi) face_sensitivity(fi, dF.data() + fi * NV * NG);
   // the far-field vortex: Γ moves with the wall metrics, and R with Γ
   // (vortex_coupling.hpp): ∂R/∂x·x̃ gains u·(∂Γ/∂(S,g) of the wall faces · (S̃, g̃))
   RankOneTerm vortex;
@@ -102,7 +105,8 @@ std::vector<MotionSource> motion_sources(const Connectivity &conn, const Scheme<
       Xd[i] = Dual2(X[i], Eigen::Vector2d(dx[i], 0.0));
       Xdot[i] = Dual2(0.0, Eigen::Vector2d(0.0, dx[i]));
     }
-    const Geometry<Dual2> g = compute_geometry<Dual2>(conn, Xd.data(), Xdot.data());
+    // the perturbation metrics face by face and cell by cell, as
+    // compute_geometry<Dual2> would make them, without storing its arrays
     MotionSource m;
     m.dR_dx.assign(q.size(), 0.0);
     m.dR_dxdot.assign(q.size(), 0.0);
@@ -111,12 +115,16 @@ std::vector<MotionSource> motion_sources(const Connectivity &conn, const Scheme<
     double dgamma[2] = {0.0, 0.0}; // ∂Γ/∂x·x̃, ∂Γ/∂ẋ·x̃
     for (std::size_t fi = 0; fi < nf; ++fi) {
       const Face &f = conn.faces[fi];
+      const Point<Dual2> Sd = face_area_vector(conn, f, Xd.data());
+      const Dual2 gd = face_grid_flux(conn, f, Sd, Xd.data(), Xdot.data());
       double pert[2][NG]; // (S̃, g̃) of slot 0 (x̃) and slot 1 (ẋ = x̃)
       for (int k = 0; k < 2; ++k) {
-        for (int d = 0; d < D; ++d) pert[k][d] = slot(g.area[fi][d], k);
-        pert[k][D] = slot(g.grid_flux[fi], k);
+        for (int d = 0; d < D; ++d) pert[k][d] = slot(Sd[d], k);
+        pert[k][D] = slot(gd, k);
       }
-      const double *J = dF.data() + fi * NV * NG;
+      double Jf[NV * NG];
+      const double *J = stored ? dF.data() + fi * NV * NG : Jf;
+      if (!stored) face_sensitivity(fi, Jf);
       if (!vortex.empty() && f.boundary == int(BoundaryKind::Wall))
         for (int k = 0; k < 2; ++k)
           for (int c = 0; c < NG; ++c) // wall_circulation: (F_up u_x − F_x u_up)/(ρ∞U∞²)
@@ -133,8 +141,10 @@ std::vector<MotionSource> motion_sources(const Connectivity &conn, const Scheme<
       for (double &dg : dgamma) dg = s.vortex.sum_over_ranks(dg);
     for (std::size_t i = 0; i < vortex.u.size(); ++i)
       m.dR_dx[i] += vortex.u[i] * dgamma[0], m.dR_dxdot[i] += vortex.u[i] * dgamma[1];
-    for (std::size_t c = 0; c < conn.cells; ++c)
-      for (int k = 0; k < NV; ++k) m.dV_q[NV * c + k] = slot(g.volume[c], 0) * q[NV * c + k];
+    for (std::size_t c = 0; c < conn.cells; ++c) {
+      const double dV = slot(cell_volume(conn, c, Xd.data()), 0);
+      for (int k = 0; k < NV; ++k) m.dV_q[NV * c + k] = dV * q[NV * c + k];
+    }
     out.push_back(std::move(m));
   }
   return out;

@@ -389,6 +389,7 @@ PetscErrorCode FrequencySweepSolver::set_shift(double rho, double omega, int fre
     pc_mat_omega_ = omega, pc_mat_rho_ = rho;
   }
   new_frequency_ = true;
+  last_frequency_ = frequencies_left == 1;
   omega_ = omega, rho_ = rho;
   if (opt_.policy != ReusePolicy::Sweep) stale_ = true;
   // look-ahead: renew a degrading PC before the frequencies still to come
@@ -412,6 +413,13 @@ PetscInt FrequencySweepSolver::reuse_limit() const {
 }
 
 PetscErrorCode FrequencySweepSolver::solve(Vec b, Vec x, SolveStats *s) {
+  PetscFunctionBeginUser;
+  PetscCall(solve_one(b, x, s, true));
+  PetscFunctionReturn(0);
+}
+
+// keep: x goes into the guesses' basis (not after the sweep's last solve)
+PetscErrorCode FrequencySweepSolver::solve_one(Vec b, Vec x, SolveStats *s, bool keep) {
   PetscReal nb;
   PetscFunctionBeginUser;
   *s = SolveStats{};
@@ -429,14 +437,15 @@ PetscErrorCode FrequencySweepSolver::solve(Vec b, Vec x, SolveStats *s) {
     PetscFunctionReturn(0);
   };
   PetscCall(iterate(ksp_, op_.shifted(), pc_matrix(), b, x, guess_.size() > 0, true_residual, s));
-  PetscCall(guess_.add(x));
+  if (keep) PetscCall(guess_.add(x));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode FrequencySweepSolver::solve_modes(int m, const Vec *b, Vec *x, SolveStats *s) {
   PetscFunctionBeginUser;
   if (m == 1 || !use_bilu_ || !opt_.stack_modes) {
-    for (int r = 0; r < m; ++r) PetscCall(solve(b[r], x[r], &s[r]));
+    // the next mode of this frequency starts from the ones before it
+    for (int r = 0; r < m; ++r) PetscCall(solve_one(b[r], x[r], &s[r], !(last_frequency_ && r == m - 1)));
     PetscFunctionReturn(0);
   }
   PetscCall(solve_stacked(m, b, x, s));
@@ -518,7 +527,7 @@ PetscErrorCode FrequencySweepSolver::solve_stacked(int m, const Vec *b, Vec *x, 
     s[r].true_residual = res, s[r].guess_residual = guess;
     s[r].preconditioner_built = all.preconditioner_built && r == 0; // one PC for the stacked modes
     s[r].seconds_pc /= m, s[r].seconds_ksp /= m;
-    PetscCall(guess_.add(x[r]));
+    if (!last_frequency_) PetscCall(guess_.add(x[r]));
   }
   PetscFunctionReturn(0);
 }

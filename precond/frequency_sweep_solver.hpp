@@ -196,6 +196,11 @@ private:
   // iterations at the current frequency, at the one the PC was built at, and
   // the excess of the last frequency over that (the look-ahead above)
   int freq_its_ = 0, built_freq_its_ = -1, last_excess_ = 0;
+  // the sweep's last frequency (set_shift with frequencies_left 1): no later
+  // solve starts from its solutions, so they are not kept for the guesses
+  // (each would cost a product with J and three vectors)
+  bool last_frequency_ = false;
+  PetscErrorCode solve_one(Vec b, Vec x, SolveStats *stats, bool keep);
   bool freq_built_ = false, freq_rebuilt_ = false; // PC built at the start of / during this frequency
   double seconds_per_it_ = 0.0, seconds_setup_ = 0.0;
   PetscInt reuse_limit() const;

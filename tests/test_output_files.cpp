@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -67,17 +68,41 @@ Grid two_block_grid(int dim, int ni0 = 3, int ni1 = 2, int nj = 4, int nk = 2) {
   return g;
 }
 
-// Body of the <DataArray ... Name="name" ...> element in xml, split in tokens.
-std::vector<std::string> data_array_tokens(const std::string &xml, const std::string &name) {
-  const auto at = xml.find("Name=\"" + name + "\"");
+// The XML part of a .vts file: everything before the appended data's '_'
+std::string xml_part(const std::string &file) {
+  const auto at = file.find("<AppendedData encoding=\"raw\">");
+  EXPECT_NE(at, std::string::npos);
+  return at == std::string::npos ? file : file.substr(0, file.find('_', at));
+}
+
+// The values of the DataArray whose opening tag starts at `tag` (format
+// "appended", raw encoding: at the '_' marker + offset, a UInt64 byte count,
+// then the Float64 values), read back byte for byte
+std::vector<double> appended_values(const std::string &file, std::size_t tag) {
+  const auto tag_end = file.find('>', tag);
+  const std::string open = file.substr(tag, tag_end - tag);
+  EXPECT_NE(open.find("format=\"appended\""), std::string::npos) << open;
+  const auto off = open.find("offset=\"");
+  EXPECT_NE(off, std::string::npos) << open;
+  if (off == std::string::npos) return {};
+  const std::size_t offset = std::stoull(open.substr(off + 8));
+  const auto marker = file.find('_', file.find("<AppendedData encoding=\"raw\">"));
+  std::uint64_t bytes = 0;
+  EXPECT_LE(marker + 1 + offset + sizeof bytes, file.size());
+  std::memcpy(&bytes, file.data() + marker + 1 + offset, sizeof bytes);
+  EXPECT_EQ(bytes % sizeof(double), 0u);
+  EXPECT_LE(marker + 1 + offset + sizeof bytes + bytes, file.size());
+  std::vector<double> v(bytes / sizeof(double));
+  std::memcpy(v.data(), file.data() + marker + 1 + offset + sizeof bytes, bytes);
+  return v;
+}
+
+// The values of <DataArray ... Name="name" ...>
+std::vector<double> data_array(const std::string &file, const std::string &name) {
+  const auto at = xml_part(file).find("Name=\"" + name + "\"");
   EXPECT_NE(at, std::string::npos) << name;
   if (at == std::string::npos) return {};
-  const auto open_end = xml.find('>', at);
-  const auto close = xml.find("</DataArray>", open_end);
-  std::istringstream s(xml.substr(open_end + 1, close - open_end - 1));
-  std::vector<std::string> tokens;
-  for (std::string t; s >> t;) tokens.push_back(t);
-  return tokens;
+  return appended_values(file, file.rfind("<DataArray", at));
 }
 
 std::vector<CellField> fields_for(const Grid &g) {
@@ -111,25 +136,34 @@ TEST(Vtk, TwoBlock2DFilesHaveTheRightCounts) {
   EXPECT_NE(vtm.find("file=\"flow_b1.vts\""), std::string::npos);
   for (int n = 0; n < 2; ++n) {
     const Block &b = g.blocks[n];
-    const std::string xml = read_text(dir + "/flow_b" + std::to_string(n) + ".vts");
-    ASSERT_FALSE(xml.empty());
+    const std::string file = read_text(dir + "/flow_b" + std::to_string(n) + ".vts");
+    ASSERT_FALSE(file.empty());
+    // the XML around the binary data, for the element checks
+    const std::string xml = xml_part(file) + file.substr(file.rfind("</AppendedData>"));
     EXPECT_NE(xml.find("<StructuredGrid WholeExtent=\"0 " + std::to_string(b.ni) + " 0 " + std::to_string(b.nj) +
                        " 0 0\">"),
               std::string::npos);
-    EXPECT_EQ(data_array_tokens(xml, "density").size(), b.cell_count());
-    EXPECT_EQ(data_array_tokens(xml, "velocity").size(), 3 * b.cell_count());
-    // Points: the one DataArray without a Name.
+    // the values exactly, bit for bit (binary), in the block's cell order
+    const std::size_t first = n == 0 ? 0 : g.blocks[0].cell_count();
+    const auto rho = data_array(file, "density"), vel = data_array(file, "velocity");
+    ASSERT_EQ(rho.size(), b.cell_count());
+    ASSERT_EQ(vel.size(), 3 * b.cell_count());
+    const auto f = fields_for(g);
+    for (std::size_t c = 0; c < b.cell_count(); ++c) {
+      EXPECT_TRUE(same_bits(rho[c], f[0].values[first + c])) << c;
+      for (int d = 0; d < 3; ++d) EXPECT_TRUE(same_bits(vel[3 * c + d], f[1].values[3 * (first + c) + d])) << c;
+    }
+    // Points: the one DataArray without a Name; z = 0 in 2D
     const auto pts = xml.find("<Points>");
     ASSERT_NE(pts, std::string::npos);
-    const auto open_end = xml.find('>', xml.find("<DataArray", pts));
-    std::istringstream s(xml.substr(open_end + 1, xml.find("</DataArray>", open_end) - open_end - 1));
-    std::size_t count = 0;
-    double v, zmax = 0;
-    while (s >> v) zmax = (++count % 3 == 0) ? std::max(zmax, std::fabs(v)) : zmax;
-    EXPECT_EQ(count, 3 * b.node_count());
-    EXPECT_EQ(zmax, 0.0);
+    const auto xyz = appended_values(file, xml.find("<DataArray", pts));
+    ASSERT_EQ(xyz.size(), 3 * b.node_count());
+    for (std::size_t p = 0; p < b.node_count(); ++p) {
+      EXPECT_TRUE(same_bits(xyz[3 * p], b.x[p]) && same_bits(xyz[3 * p + 1], b.y[p])) << p;
+      EXPECT_EQ(xyz[3 * p + 2], 0.0) << p;
+    }
     // Balanced elements: a crude well-formedness check.
-    for (const char *tag : {"VTKFile", "StructuredGrid", "Piece", "CellData", "Points"}) {
+    for (const char *tag : {"VTKFile", "StructuredGrid", "Piece", "CellData", "Points", "AppendedData"}) {
       const std::string t = tag;
       std::size_t opens = 0, closes = 0;
       for (auto p = xml.find("<" + t); p != std::string::npos; p = xml.find("<" + t, p + 1))
@@ -139,9 +173,6 @@ TEST(Vtk, TwoBlock2DFilesHaveTheRightCounts) {
       EXPECT_EQ(closes, 1u) << tag;
     }
   }
-  // The second block's first density value is the global cell ni0*nj.
-  const auto tokens = data_array_tokens(read_text(dir + "/flow_b1.vts"), "density");
-  EXPECT_DOUBLE_EQ(std::stod(tokens.at(0)), 1.0 + 0.01 * g.blocks[0].cell_count());
   std::filesystem::remove_all(dir);
 }
 
@@ -149,9 +180,14 @@ TEST(Vtk, ThreeDExtent) {
   const Grid g = two_block_grid(3);
   const std::string dir = temp_path("vtk3d");
   write_vtk(g, fields_for(g), dir, "f3");
-  const std::string xml = read_text(dir + "/f3_b1.vts");
-  EXPECT_NE(xml.find("WholeExtent=\"0 2 0 4 0 2\""), std::string::npos);
-  EXPECT_EQ(data_array_tokens(xml, "density").size(), g.blocks[1].cell_count());
+  const std::string file = read_text(dir + "/f3_b1.vts");
+  EXPECT_NE(xml_part(file).find("WholeExtent=\"0 2 0 4 0 2\""), std::string::npos);
+  EXPECT_EQ(data_array(file, "density").size(), g.blocks[1].cell_count());
+  const auto pts = xml_part(file).find("<Points>");
+  ASSERT_NE(pts, std::string::npos);
+  const auto xyz = appended_values(file, file.find("<DataArray", pts));
+  ASSERT_EQ(xyz.size(), 3 * g.blocks[1].node_count());
+  for (std::size_t p = 0; p < g.blocks[1].node_count(); ++p) EXPECT_TRUE(same_bits(xyz[3 * p + 2], g.blocks[1].z[p]));
   std::filesystem::remove_all(dir);
 }
 

@@ -1,12 +1,12 @@
 // VTK XML StructuredGrid / vtkMultiBlockDataSet writer; see vtk.hpp for the
-// format reference. Numbers go through std::to_chars ("%.10g" equivalent) so
-// the output does not depend on the C locale.
+// format reference.
 #include "io/vtk.hpp"
 
 #include "io/json.hpp"
 
-#include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -14,12 +14,6 @@
 namespace sdeu {
 
 namespace {
-
-void append_number(std::string &out, double v) {
-  char buf[40];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 10);
-  out.append(buf, r.ptr);
-}
 
 // XML attribute value escaping (field and block names are user text).
 std::string xml_escape(const std::string &s) {
@@ -71,47 +65,63 @@ void check_inputs(const Grid &grid, const std::vector<CellField> &fields, const 
   }
 }
 
+// The appended block of a VTK XML file (encoding "raw"): each array as its
+// byte count (UInt64, the header_type) and its little-endian Float64 values;
+// `offset` of an array is where its count starts, after the '_' marker.
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "write_vtk writes the machine's bytes as LittleEndian");
+struct AppendedData {
+  std::string bytes;
+  template <class Get> std::size_t add(std::size_t count, Get get) {
+    const std::size_t offset = bytes.size();
+    const std::uint64_t n = count * sizeof(double);
+    bytes.append(reinterpret_cast<const char *>(&n), sizeof n);
+    const std::size_t at = bytes.size();
+    bytes.resize(at + n);
+    char *out = bytes.data() + at;
+    for (std::size_t m = 0; m < count; ++m) {
+      const double v = get(m);
+      std::memcpy(out + m * sizeof v, &v, sizeof v);
+    }
+    return offset;
+  }
+};
+
 std::string block_file_text(const Grid &grid, std::size_t n, std::size_t first_cell,
                             const std::vector<CellField> &fields) {
   const Block &b = grid.blocks[n];
   const std::size_t cells = b.cell_count(), nodes = b.node_count();
   const std::string ext = extent_string(b);
+  AppendedData data;
   std::string out;
-  out.reserve(64 * (nodes + cells * (1 + fields.size())));
   out += "<?xml version=\"1.0\"?>\n"
          "<VTKFile type=\"StructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
   out += "  <StructuredGrid WholeExtent=\"" + ext + "\">\n";
   out += "    <Piece Extent=\"" + ext + "\">\n";
   out += "      <CellData>\n";
   for (const CellField &f : fields) {
-    out += "        <DataArray type=\"Float64\" Name=\"" + xml_escape(f.name) + "\" NumberOfComponents=\"" +
-           std::to_string(f.components) + "\" format=\"ascii\">\n";
     const double *v = f.values.data() + first_cell * f.components;
-    const std::size_t per_line = f.components == 1 ? 6 : 3;
-    const std::size_t count = cells * f.components;
-    for (std::size_t m = 0; m < count; ++m) {
-      out += (m % per_line == 0) ? "          " : " ";
-      append_number(out, v[m]);
-      if (m % per_line == per_line - 1 || m + 1 == count) out += '\n';
-    }
-    out += "        </DataArray>\n";
+    const std::size_t offset = data.add(cells * f.components, [&](std::size_t m) { return v[m]; });
+    out += "        <DataArray type=\"Float64\" Name=\"" + xml_escape(f.name) + "\" NumberOfComponents=\"" +
+           std::to_string(f.components) + "\" format=\"appended\" offset=\"" + std::to_string(offset) + "\"/>\n";
   }
   out += "      </CellData>\n";
+  const std::size_t offset = data.add(3 * nodes, [&](std::size_t m) {
+    const std::size_t p = m / 3;
+    switch (m % 3) {
+    case 0: return b.x[p];
+    case 1: return b.y[p];
+    default: return grid.dim == 3 ? b.z[p] : 0.0;
+    }
+  });
   out += "      <Points>\n"
-         "        <DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (std::size_t p = 0; p < nodes; ++p) {
-    out += "          ";
-    append_number(out, b.x[p]);
-    out += ' ';
-    append_number(out, b.y[p]);
-    out += ' ';
-    append_number(out, grid.dim == 3 ? b.z[p] : 0.0);
-    out += '\n';
-  }
-  out += "        </DataArray>\n"
+         "        <DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"appended\" offset=\"" +
+         std::to_string(offset) + "\"/>\n"
          "      </Points>\n"
          "    </Piece>\n"
          "  </StructuredGrid>\n"
+         "  <AppendedData encoding=\"raw\">\n   _";
+  out += data.bytes;
+  out += "\n  </AppendedData>\n"
          "</VTKFile>\n";
   return out;
 }
