@@ -506,9 +506,13 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
                  const std::vector<int> &diag, const std::vector<int> &perm,
                  const BlockCsr &Jp, const int *lump, const int *at, const std::vector<double> &volume,
                  double sigma, double real_shift, double relax, double drop, const char *fill,
-                 std::vector<int> &srow, std::vector<int> &scol, std::vector<int> &sdiag, const std::ptrdiff_t *loff,
-                 const std::ptrdiff_t *duoff, S *F) {
+                 std::vector<int> &srow, std::vector<int> &scol, std::vector<int> &sdiag, std::ptrdiff_t *loff,
+                 std::ptrdiff_t *duoff, std::ptrdiff_t total_l, S *F) {
   const int nv = NV ? NV : nvr, nb2 = nv * nv, pb = 2 * nb2; // values per planar block
+  // two streams (loff, duoff given): the kept L blocks of every row one after
+  // another from F, the kept D U blocks from block total_l (the analysed
+  // pattern's L count) on; loff[i], duoff[i] set here as each row is stored
+  std::ptrdiff_t nl_kept = 0, ndu_kept = 0;
   // the work row's arithmetic: float for 5×5 blocks stored in float or bfloat16, otherwise double
   using R = std::conditional_t<NV == 5 && !std::is_same_v<S, double>, float, double>;
   std::vector<int> pos(n, -1);
@@ -578,13 +582,16 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
     for (int m = 0; m < nv; ++m)
       for (int c = 0; c < nv; ++c)
         Wd[slot<NV>(nv, c, 0, m)] = D[m * nv + c].real(), Wd[slot<NV>(nv, c, 1, m)] = D[m * nv + c].imag();
+    const int s0 = int(scol.size()); // where row i's kept blocks start in scol
     if (drop2 == 0.0) { // nothing dropped: the row as it is, one contiguous rounding (or two: L, and D U)
-      sdiag[i] = int(scol.size()) + (diag[i] - p0);
+      sdiag[i] = s0 + (diag[i] - p0);
       if (loff) {
         const std::size_t nl = std::size_t(diag[i] - p0); // L blocks
-        S *outl = F + std::size_t(pb) * std::size_t(p0 + loff[i]), *outu = F + std::size_t(pb) * std::size_t(diag[i] + duoff[i]);
+        loff[i] = nl_kept - s0, duoff[i] = total_l + ndu_kept - sdiag[i];
+        S *outl = F + std::size_t(pb) * std::size_t(nl_kept), *outu = F + std::size_t(pb) * std::size_t(total_l + ndu_kept);
         round_blocks<NV>(pb, W.data(), nl, outl);
         round_blocks<NV>(pb, W.data() + std::size_t(pb) * nl, std::size_t(len) - nl, outu);
+        nl_kept += std::ptrdiff_t(nl), ndu_kept += std::ptrdiff_t(len) - std::ptrdiff_t(nl);
       } else
         round_blocks<NV>(pb, W.data(), std::size_t(len), F + std::size_t(pb) * scol.size());
       scol.insert(scol.end(), col.begin() + p0, col.begin() + p1);
@@ -592,11 +599,20 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
       srow.push_back(int(scol.size()));
       continue;
     }
+    if (loff) { // the kept L blocks counted first: row i's offsets in the two streams
+      int kl = 0;
+      for (int p = p0; p < diag[i]; ++p) kl += keep[p - p0];
+      sdiag[i] = s0 + kl; // the diagonal block is never fill, always kept
+      loff[i] = nl_kept - s0, duoff[i] = total_l + ndu_kept - sdiag[i];
+    }
     for (int p = p0; p < p1; ++p) { // the kept blocks rounded into storage, in the layout of W
       pos[col[p]] = -1;
       if (!keep[p - p0]) continue;
       if (p == diag[i]) sdiag[i] = int(scol.size());
-      round_blocks<NV>(pb, W.data() + std::size_t(pb) * (p - p0), 1, F + std::size_t(pb) * scol.size());
+      S *out = !loff ? F + std::size_t(pb) * scol.size()
+               : p < diag[i] ? F + std::size_t(pb) * std::size_t(nl_kept++)
+                             : F + std::size_t(pb) * std::size_t(total_l + ndu_kept++);
+      round_blocks<NV>(pb, W.data() + std::size_t(pb) * (p - p0), 1, out);
       scol.push_back(col[p]);
     }
     srow.push_back(int(scol.size()));
@@ -787,23 +803,17 @@ void BlockIlu::analyse(const BlockCsr &Jp, int levels, const std::vector<int> &p
     }
     row_.push_back(int(col_.size()));
   }
-  // Storage without dropping (factor()): the L blocks of all rows first, row
-  // after row, then the diagonal and U blocks of all rows. Each sweep of the
-  // solves then reads one contiguous stream (going down the L part, up the
-  // D U part) instead of every other half-row of one, and the hardware
-  // prefetcher follows it. Block p of row i is stored at p + loff_[i] (L)
-  // or p + duoff_[i] (D, U).
-  loff_.resize(n_), duoff_.resize(n_);
-  {
-    std::ptrdiff_t nl = 0, ndu = 0, total_l = 0;
-    for (std::size_t i = 0; i < n_; ++i) total_l += diag_[i] - row_[i];
-    for (std::size_t i = 0; i < n_; ++i) {
-      loff_[i] = nl - row_[i];
-      duoff_[i] = total_l + ndu - diag_[i];
-      nl += diag_[i] - row_[i];
-      ndu += row_[i + 1] - diag_[i];
-    }
-  }
+  // Storage of 5×5 factors (factor()): the kept L blocks of all rows first,
+  // row after row, then from block total_l_ (the pattern's L count) the
+  // kept diagonal and U blocks of all rows. Each sweep of the solves then
+  // reads one contiguous stream (going down the L part, up the D U part)
+  // instead of every other half-row of one, and the hardware prefetcher
+  // follows it; with dropping as well, the dropped blocks leaving no gaps
+  // in either stream (only the tail of each part, never touched). Kept block
+  // p of row i is stored at p + loff_[i] (L) or p + duoff_[i] (D, U).
+  loff_.assign(n_, 0), duoff_.assign(n_, 0);
+  total_l_ = 0;
+  for (std::size_t i = 0; i < n_; ++i) total_l_ += diag_[i] - row_[i];
   const std::size_t values = 2 * std::size_t(nv_) * nv_ * col_.size(); // planar: re and im
   // allocated, not written: factor() writes the kept blocks, and the pages
   // of dropped ones are never touched (a fresh page costs its zeroing by the
@@ -849,18 +859,18 @@ void BlockIlu::factor_any(const BlockCsr &Jp, const std::vector<int> *lump, cons
   if (Jp.rows() != n_ || Jp.nv != nv_ || volume.size() != n_)
     throw std::runtime_error("block ILU: factor() on a matrix other than the analysed one");
   const int *lp = lump ? lump->data() : nullptr;
-  // without dropping the pattern is the analysed one, and each sweep's blocks get a stream of their own:
+  // each sweep's kept blocks get a stream of their own (with dropping too):
   // for 5×5 blocks (3D) only; the 2D 4×4 solve, whose factors mostly stay in cache, measured 4 % slower
   // with it (bench_core_blocks, 4.00 -> 4.17 ns a block)
-  split_ = drop_ == 0.0 && nv_ == 5;
-  const std::ptrdiff_t *lo = split_ ? loff_.data() : nullptr, *du = split_ ? duoff_.data() : nullptr;
+  split_ = nv_ == 5;
+  std::ptrdiff_t *lo = split_ ? loff_.data() : nullptr, *du = split_ ? duoff_.data() : nullptr;
   auto run = [&](auto *F) {
     using S = std::remove_pointer_t<decltype(F)>;
     const char *fl = fill_.data();
     switch (nv_) {
-    case 4: return factor_rows<4, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, drop_, fl, srow_, scol_, sdiag_, lo, du, F);
-    case 5: return factor_rows<5, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, drop_, fl, srow_, scol_, sdiag_, lo, du, F);
-    default: return factor_rows<0, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, drop_, fl, srow_, scol_, sdiag_, lo, du, F);
+    case 4: return factor_rows<4, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, drop_, fl, srow_, scol_, sdiag_, lo, du, total_l_, F);
+    case 5: return factor_rows<5, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, drop_, fl, srow_, scol_, sdiag_, lo, du, total_l_, F);
+    default: return factor_rows<0, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, drop_, fl, srow_, scol_, sdiag_, lo, du, total_l_, F);
     }
   };
   const int bad = storage_ == IluStorage::Single ? run(f32_.data())

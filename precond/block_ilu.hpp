@@ -117,9 +117,11 @@ public:
   // used in later updates), and the solves skip it: ILU(2)'s fill beyond the
   // compact stencil is mostly small, so the factors shrink at nearly the
   // iteration count of the full ILU(k) (LANN, τ 0.02: 22.2 -> 15.3 blocks a
-  // row, 48 -> 50 iterations). Measured, it saves memory, not time: the
-  // solves wait on the row-to-row dependence more than on the factors'
-  // bytes (README, block dropping). Applies to the next factor().
+  // row, 48 -> 49 iterations). With the kept 5×5 blocks in the two streams
+  // of the full pattern's storage (analyse()) the solves' time follows the
+  // kept bytes (LANN PCApply 3.2 -> 2.45 s; README, block dropping); stored
+  // row by row, as before, it had saved memory, not time. Applies to the
+  // next factor().
   void set_drop_tolerance(double tau) { drop_ = tau; }
   double drop_tolerance() const { return drop_; }
 
@@ -143,9 +145,11 @@ private:
   std::vector<int> at_;                 // per block of the analysed Jp: its position in the factors
   std::vector<char> fill_;              // per factor block: a fill block (level > 0)
   std::vector<int> srow_, scol_, sdiag_; // the stored (kept) blocks' pattern, made by factor()
-  // where the blocks are stored without dropping (analyse(): L of all rows,
-  // then D U of all rows), and whether the last factor() used that layout
+  // where the kept 5×5 blocks are stored (factor(): L of all rows, then D U
+  // of all rows from block total_l_), and whether the last factor() used
+  // that layout
   std::vector<std::ptrdiff_t> loff_, duoff_;
+  std::ptrdiff_t total_l_ = 0;
   bool split_ = false;
   void factor_any(const BlockCsr &A, const std::vector<int> *lump, const std::vector<double> &volume, double sigma,
                   double real_shift);
