@@ -7,7 +7,8 @@ usage: python3 bench/lann_ratio.py [--build build] [--out bench/results] [--scra
 From one steady state (`sdeu steady cases/lann_m082.opts`, run first when SCRATCH holds none)
 and one grid (`sdeu grid`, untimed, first: it refreshes SCRATCH/grid.cache, which names the
 build that wrote it, so that every timed leg reads the same cached grid and none generates it),
-as three whole processes one after the other, each under /usr/bin/time:
+as whole processes one after the other, each under /usr/bin/time:
+  lfd       the one frequency below, cold (printed, not counted: see below)
   lfd       sdeu lfd cases/lann_m082.opts -lfd_k_red 0.204 -lfd_modes pitch     (one frequency)
   unsteady  sdeu unsteady cases/lann_m082.opts -unsteady_amplitude 0.1 (--steps x --periods: the
             48 x 3 that put the 0.1 deg harmonics within 0.5 % of lfd, bench/results/lann_bench.md)
@@ -17,7 +18,12 @@ as three whole processes one after the other, each under /usr/bin/time:
             where the Jacobian, the motion sources and the process are shared
 The lfd leg runs before and after the time domain so that both see the load of the machine
 during the run (it is shared: the load average is printed at each start); its time is the mean
-of the two. The ratio is given of wall clocks and of CPU seconds (user + system: less disturbed
+of the two. Before them runs one more lfd, the same command, whose time is printed but not
+counted ("cold"): on this VM the first process after the machine was idle runs 2-3 s longer in
+user and system time alike (identical code, a minute later: not; the VM's balloon device reports
+free memory to the host, VIRTIO_BALLOON_F_REPORTING, so the first touch of it faults on the host
+too), an effect of the machine that the 390 s of the time domain pay once as 1 %; the ratio with
+the cold leg in the mean is printed as well. The ratio is given of wall clocks and of CPU seconds (user + system: less disturbed
 by the other jobs of a shared machine than wall time). Both legs write their default outputs.
 Prints and writes lann_ratio.md / .json, with the time domain's first harmonics of the last
 period against lfd's (bench/td_harmonics.py); lann_ratio.md keeps the runs it held below the new one.
@@ -60,9 +66,11 @@ def main():
     if not os.path.exists(os.path.join(d, "steady.state")):
         timed([sdeu, "steady", case, "-output_dir", d, "-steady_write_vtk", "0"], os.path.join(d, "steady.log"))
     subprocess.run([sdeu, "grid", case, "-output_dir", d], stdout=subprocess.DEVNULL, check=True)
+    t_start = time.time()
     lfd_cmd = [sdeu, "lfd", case, "-output_dir", d, "-lfd_k_red", "0.204", "-lfd_modes", "pitch"]
     td_cmd = [sdeu, "unsteady", case, "-output_dir", d, "-unsteady_amplitude", a.amplitude, "-unsteady_k_red", "0.204",
               "-unsteady_steps_per_period", str(a.steps), "-unsteady_periods", str(a.periods)]
+    l0 = timed(lfd_cmd, os.path.join(d, "lfd0.log"))
     l1 = timed(lfd_cmd, os.path.join(d, "lfd1.log"))
     lf1 = json.load(open(os.path.join(d, "lfd.json")))["results"][0]
     td = timed(td_cmd, os.path.join(d, "unsteady.log"))
@@ -80,15 +88,22 @@ def main():
     end_load = os.getloadavg()[0]
     un, per = td_harmonics.harmonics(d)
     lfd_wall, lfd_cpu = (l1["wall"] + l2["wall"]) / 2, (l1["cpu"] + l2["cpu"]) / 2
+    cold_cpu = (l0["cpu"] + l1["cpu"] + l2["cpu"]) / 3
+    commit = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
+    dirty = subprocess.run(["git", "-C", ROOT, "status", "--porcelain", "--untracked-files=no"], capture_output=True,
+                           text=True).stdout.strip()
     lcl, lcm = complex(*lf["CL"]), complex(*lf["CM"])
     cl, cm = per[-1]
     rel = lambda u, l: 100 * abs(u - l) / abs(l)
-    md = ["# LANN wing, paper grid: time domain against one lfd frequency (%s)" % time.strftime("%Y-%m-%d"), "",
-          "Machine: %s. Command: `python3 bench/lann_ratio.py` (both legs from the same steady state, "
-          "one after the other: lfd, time domain, lfd). 1-minute load average at the start of each leg and "
-          "at the end: %.1f, %.1f, %.1f, %.1f (2 cores, shared)." % (machine, l1["load"], td["load"], l2["load"], end_load),
+    md = ["# LANN wing, paper grid: time domain against one lfd frequency (%s, main at %s%s)"
+          % (time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime(t_start)), commit or "?", " with changes" if dirty else ""), "",
+          "Machine: %s. Command: `python3 bench/lann_ratio.py` (all legs from the same steady state, "
+          "one after the other: lfd (cold, not counted), lfd, time domain, lfd). 1-minute load average at the start "
+          "of each leg and at the end: %.1f, %.1f, %.1f, %.1f, %.1f (2 cores, shared)."
+          % (machine, l0["load"], l1["load"], td["load"], l2["load"], end_load),
           "", "| leg | command | wall s | CPU s (user + sys) | peak memory |", "|---|---|---|---|---|"]
-    for name, r, cmd in (("lfd (1st)", l1, lfd_cmd), ("time domain", td, td_cmd), ("lfd (2nd)", l2, lfd_cmd)):
+    for name, r, cmd in (("lfd (cold, not counted)", l0, lfd_cmd), ("lfd (1st)", l1, lfd_cmd), ("time domain", td, td_cmd),
+                         ("lfd (2nd)", l2, lfd_cmd)):
         md.append("| %s | `sdeu %s` | %.1f | %.1f | %.2f GiB |" % (name, " ".join(cmd[1:2] + ["cases/lann_m082.opts"] + cmd[5:]),
                                                                     r["wall"], r["cpu"], r["rss_kb"] / 2**20))
     md += ["", "Time domain: %d steps x %d periods at %s deg, %d inner Newton iterations, %d Krylov iterations, "
@@ -96,7 +111,8 @@ def main():
            % (a.steps, a.periods, a.amplitude, un["newton_iterations"], un["linear_iterations"], un["pc_setups"],
               lf1["linear_iterations"], lf["linear_iterations"], lf["true_residual"]),
            "", "**Ratio time domain / one lfd frequency: %.0fx in wall clock, %.0fx in CPU time** (lfd: the mean of "
-           "its two runs, %.1f s wall, %.1f s CPU)." % (td["wall"] / lfd_wall, td["cpu"] / lfd_cpu, lfd_wall, lfd_cpu),
+           "its two runs, %.1f s wall, %.1f s CPU); %.0fx in CPU time with the cold run in the mean (%.1f s)."
+           % (td["wall"] / lfd_wall, td["cpu"] / lfd_cpu, lfd_wall, lfd_cpu, td["cpu"] / cold_cpu, cold_cpu),
            "", "| k 0.204, per rad | lfd | time domain (period %d) | difference |" % len(per), "|---|---|---|---|",
            "| C_L | %.4f%+.4fi | %.4f%+.4fi | %.2f %% |" % (lcl.real, lcl.imag, cl.real, cl.imag, rel(cl, lcl)),
            "| C_M | %.4f%+.4fi | %.4f%+.4fi | %.2f %% |" % (lcm.real, lcm.imag, cm.real, cm.imag, rel(cm, lcm))]
@@ -115,8 +131,8 @@ def main():
     if old and old[0].startswith("# "):
         old = ["## Earlier run (" + old[0][2:].split("(")[-1].rstrip(")") + ", the run before this one)"] + old[1:]
     open(path, "w").write("\n".join(md) + "\n" + ("\n" + "\n".join(old).rstrip("\n") + "\n" if old else ""))
-    json.dump(dict(machine=machine, lfd=[l1, l2], unsteady=td, sweep=sw, lfd_result=lf, unsteady_result=un,
-                   ratio_wall=td["wall"] / lfd_wall, ratio_cpu=td["cpu"] / lfd_cpu),
+    json.dump(dict(machine=machine, commit=commit, lfd_cold=l0, lfd=[l1, l2], unsteady=td, sweep=sw, lfd_result=lf, unsteady_result=un,
+                   ratio_wall=td["wall"] / lfd_wall, ratio_cpu=td["cpu"] / lfd_cpu, ratio_cpu_with_cold=td["cpu"] / cold_cpu),
               open(os.path.join(a.out, "lann_ratio.json"), "w"), indent=1)
     print("\n".join(md))
 
