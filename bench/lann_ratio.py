@@ -20,10 +20,10 @@ The lfd leg runs before and after the time domain so that both see the load of t
 during the run (it is shared: the load average is printed at each start); its time is the mean
 of the two. Before them runs one more lfd, the same command, whose time is printed but not
 counted ("cold"): on this VM the first process after the machine was idle runs 2-3 s longer in
-user and system time alike (identical code, a minute later: not; the VM's balloon device reports
-free memory to the host, VIRTIO_BALLOON_F_REPORTING, so the first touch of it faults on the host
-too), an effect of the machine that the 390 s of the time domain pay once as 1 %; the ratio with
-the cold leg in the mean is printed as well. The ratio is given of wall clocks and of CPU seconds (user + system: less disturbed
+user and system time alike (identical code, a minute later: not; most likely the VM's balloon
+device, which offers VIRTIO_BALLOON_F_REPORTING: memory left free for a while goes back to the
+host, and its next first touch faults there too), an effect of the machine that the 390 s of the
+time domain pay once, as 1 %; the ratio with the cold leg in the mean is printed as well. The ratio is given of wall clocks and of CPU seconds (user + system: less disturbed
 by the other jobs of a shared machine than wall time). Both legs write their default outputs.
 Prints and writes lann_ratio.md / .json, with the time domain's first harmonics of the last
 period against lfd's (bench/td_harmonics.py); lann_ratio.md keeps the runs it held below the new one.

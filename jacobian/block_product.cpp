@@ -233,10 +233,13 @@ void shifted_product(const BlockCsr &J, const double *volume, double sigma, cons
 
 FloatBlocks float_blocks(const BlockCsr &J) {
   FloatBlocks f;
-  f.val.assign(J.val.begin(), J.val.end());
   f.x_cells = J.rows();
   for (int c : J.col) f.x_cells = std::max(f.x_cells, std::size_t(c) + 1);
-  if (J.nv != 5) return f;
+  if (J.nv != 5) {
+    f.val.assign(J.val.begin(), J.val.end());
+    return f;
+  }
+  f.val.resize(J.val.size()); // every value written below: one pass over J, not two
   for (std::size_t k = 0; k < J.col.size(); ++k) { // column-major a[5n + m] -> a(0..3, n) at 4n, a(4, n) at 20 + n
     const double *a = J.val.data() + 25 * k;
     float *o = f.val.data() + 25 * k;
