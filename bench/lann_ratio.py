@@ -23,8 +23,9 @@ counted ("cold"): on this VM the first process after the machine was idle runs 2
 user and system time alike (identical code, a minute later: not; most likely the VM's balloon
 device, which offers VIRTIO_BALLOON_F_REPORTING: memory left free for a while goes back to the
 host, and its next first touch faults there too), an effect of the machine that the 390 s of the
-time domain pay once, as 1 %; the ratio with the cold leg in the mean is printed as well. The ratio is given of wall clocks and of CPU seconds (user + system: less disturbed
-by the other jobs of a shared machine than wall time). Both legs write their default outputs.
+time domain pay once, as 1 %; the ratio with the cold leg in the mean is printed as well. The
+ratio is given of wall clocks and of CPU seconds (user + system: less disturbed by the other jobs
+of a shared machine than wall time). Both legs write their default outputs.
 Prints and writes lann_ratio.md / .json, with the time domain's first harmonics of the last
 period against lfd's (bench/td_harmonics.py); lann_ratio.md keeps the runs it held below the new one.
 """
@@ -67,6 +68,10 @@ def main():
         timed([sdeu, "steady", case, "-output_dir", d, "-steady_write_vtk", "0"], os.path.join(d, "steady.log"))
     subprocess.run([sdeu, "grid", case, "-output_dir", d], stdout=subprocess.DEVNULL, check=True)
     t_start = time.time()
+    # the checkout the run starts from (its heading names it)
+    commit = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
+    dirty = subprocess.run(["git", "-C", ROOT, "status", "--porcelain", "--untracked-files=no"], capture_output=True,
+                           text=True).stdout.strip()
     lfd_cmd = [sdeu, "lfd", case, "-output_dir", d, "-lfd_k_red", "0.204", "-lfd_modes", "pitch"]
     td_cmd = [sdeu, "unsteady", case, "-output_dir", d, "-unsteady_amplitude", a.amplitude, "-unsteady_k_red", "0.204",
               "-unsteady_steps_per_period", str(a.steps), "-unsteady_periods", str(a.periods)]
@@ -89,9 +94,6 @@ def main():
     un, per = td_harmonics.harmonics(d)
     lfd_wall, lfd_cpu = (l1["wall"] + l2["wall"]) / 2, (l1["cpu"] + l2["cpu"]) / 2
     cold_cpu = (l0["cpu"] + l1["cpu"] + l2["cpu"]) / 3
-    commit = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
-    dirty = subprocess.run(["git", "-C", ROOT, "status", "--porcelain", "--untracked-files=no"], capture_output=True,
-                           text=True).stdout.strip()
     lcl, lcm = complex(*lf["CL"]), complex(*lf["CM"])
     cl, cm = per[-1]
     rel = lambda u, l: 100 * abs(u - l) / abs(l)

@@ -257,7 +257,7 @@ void shifted_product(const BlockCsr &J, const FloatBlocks &f, const double *volu
     product_any<float>(J, f.val.data(), volume, sigma, x, y, m, stride, rho);
     return;
   }
-  if (f.work.size() < 16 * f.x_cells * std::size_t(m)) f.work.resize(16 * f.x_cells * std::size_t(m));
+  if (f.work.size() < kCell * f.x_cells * std::size_t(m)) f.work.resize(kCell * f.x_cells * std::size_t(m));
   mult_blocks5_float(J.rows(), f.x_cells, J.row.data(), J.col.data(), f.val.data(), volume, sigma, rho, x, y, m, stride,
                      f.work.data());
 }

@@ -5,8 +5,12 @@
 // vtkMultiBlockDataSet (https://docs.vtk.org/en/latest/design_documents/
 // VTKFileFormats.html). Node and cell ordering of a structured piece is i
 // fastest, then j, then k -- the order of sdeu::Block -- so node coordinates
-// and per-cell values are written as stored. ASCII with 10 significant digits:
-// the files are for looking at, not for restarting (see state_file.hpp).
+// and per-cell values are written as stored, as binary Float64 in the file's
+// appended section (encoding "raw": each array's UInt64 byte count, then its
+// little-endian values): exact, and on the LANN grid half the size of the
+// ASCII of before (43 -> 21.6 MB) and write_vtk 2.05 % -> 0.13 % of one lfd
+// frequency's `perf record` samples. The machine must be little-endian
+// (checked at compile time in vtk.cpp).
 #pragma once
 
 #include "mesh/grid.hpp"
