@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <stdexcept>
 
 namespace sdeu {
 
@@ -29,7 +30,7 @@ void mult_blocks(int nv, std::size_t nb, const int *row, const int *col, const T
       for (int q = 0; q < nv; ++q) yr[q] = yi[q] = 0.0;
       for (int k = row[b]; k < row[b + 1]; ++k) {
         const T *a = val + std::size_t(k) * nv * nv;
-        const double *xc = xr_ + 2 * std::size_t(col[k]) * nv;
+        const double *xc = xr_ + 2 * std::ptrdiff_t(col[k]) * nv;
         for (int q = 0; q < nv; ++q)
           for (int n = 0; n < nv; ++n) {
             yr[q] += double(a[n * nv + q]) * xc[2 * n];
@@ -77,7 +78,7 @@ SDEU_INLINE void mult_rows(std::size_t nb, const int *row, const int *col, const
       for (int n = 0; n < NV; ++n) an[n] = load4(a + NV * n);
 #pragma GCC unroll 4
       for (int r = 0; r < NR; ++r) {
-        const double *xc = x + r * stride + 2 * NV * std::size_t(col[k]);
+        const double *xc = x + r * stride + 2 * NV * std::ptrdiff_t(col[k]);
 #pragma GCC unroll 5
         for (int n = 0; n < NV; ++n) {
           yr[r] += an[n] * xc[2 * n];
@@ -231,24 +232,87 @@ void shifted_product(const BlockCsr &J, const double *volume, double sigma, cons
   product_any<double>(J, J.val.data(), volume, sigma, x, y, m, stride, rho);
 }
 
-FloatBlocks float_blocks(const BlockCsr &J) {
+FloatBlocks float_blocks(const BlockCsr &J, bool residue) {
   FloatBlocks f;
   f.x_cells = J.rows();
   for (int c : J.col) f.x_cells = std::max(f.x_cells, std::size_t(c) + 1);
-  if (J.nv != 5) {
-    f.val.assign(J.val.begin(), J.val.end());
-    return f;
-  }
-  f.val.resize(J.val.size()); // every value written below: one pass over J, not two
-  for (std::size_t k = 0; k < J.col.size(); ++k) { // column-major a[5n + m] -> a(0..3, n) at 4n, a(4, n) at 20 + n
-    const double *a = J.val.data() + 25 * k;
-    float *o = f.val.data() + 25 * k;
-    for (int n = 0; n < 5; ++n) {
-      for (int m = 0; m < 4; ++m) o[4 * n + m] = float(a[5 * n + m]);
-      o[20 + n] = float(a[5 * n + 4]);
+  const int nv = J.nv, nb2 = nv * nv;
+  f.val.resize(J.val.size()); // every value written below: one pass over J
+  if (residue) f.lo.resize(J.val.size());
+  for (std::size_t k = 0; k < J.col.size(); ++k) { // column-major a[nv n + m] -> float_slot(nv, m, n)
+    const double *a = J.val.data() + nb2 * k;
+    float *o = f.val.data() + nb2 * k;
+    for (int n = 0; n < nv; ++n)
+      for (int m = 0; m < nv; ++m) o[float_slot(nv, m, n)] = float(a[nv * n + m]);
+    if (residue) {
+      Bf16 *l = f.lo.data() + nb2 * k;
+      for (int n = 0; n < nv; ++n)
+        for (int m = 0; m < nv; ++m) {
+          const int e = float_slot(nv, m, n);
+          l[e] = Bf16(a[nv * n + m] - double(o[e]));
+        }
     }
   }
   return f;
+}
+
+void restore_double(const FloatBlocks &f, BlockCsr &J) {
+  const int nv = J.nv, nb2 = nv * nv;
+  if (f.lo.size() != f.val.size() || f.val.size() != J.col.size() * std::size_t(nb2))
+    throw std::runtime_error("restore_double: float values without their residue, or of another pattern");
+  J.val.resize(f.val.size());
+  for (std::size_t k = 0; k < J.col.size(); ++k) {
+    const float *h = f.val.data() + nb2 * k;
+    const Bf16 *l = f.lo.data() + nb2 * k;
+    double *a = J.val.data() + nb2 * k;
+    for (int n = 0; n < nv; ++n)
+      for (int m = 0; m < nv; ++m) {
+        const int e = float_slot(nv, m, n);
+        a[nv * n + m] = double(h[e]) + double(l[e]);
+      }
+  }
+}
+
+void split_product(const BlockCsr &J, const FloatBlocks &f, const double *volume, double sigma, const double *x,
+                   double *y, int m, std::size_t stride, double rho) {
+  const int nv = J.nv, nb2 = nv * nv;
+  if (f.lo.size() != f.val.size() || f.val.size() != J.col.size() * std::size_t(nb2))
+    throw std::runtime_error("split_product: float values without their residue, or of another pattern");
+  // rows in chunks of about 64 KB of double blocks: widened, then the double kernel
+  constexpr std::size_t kChunkBlocks = 320;
+  std::vector<double> a;
+  std::vector<int> row, col;
+  const std::size_t nb = J.rows();
+  for (std::size_t b0 = 0; b0 < nb;) {
+    const int k0 = J.row[b0];
+    std::size_t b1 = b0 + 1;
+    while (b1 < nb && std::size_t(J.row[b1 + 1] - k0) <= kChunkBlocks) ++b1;
+    const std::size_t blocks = std::size_t(J.row[b1] - k0);
+    a.resize(blocks * nb2);
+    for (std::size_t j = 0; j < blocks; ++j) {
+      const float *h = f.val.data() + (k0 + j) * nb2;
+      const Bf16 *l = f.lo.data() + (k0 + j) * nb2;
+      double *o = a.data() + j * nb2;
+      for (int n = 0; n < nv; ++n)
+        for (int q = 0; q < nv; ++q) {
+          const int e = float_slot(nv, q, n);
+          o[nv * n + q] = double(h[e]) + double(l[e]);
+        }
+    }
+    // the chunk as a matrix of its own whose row 0 is row b0: its columns
+    // (and x, y, V) shifted by b0, so the kernel's diagonal x_b is x_(b0 + b)
+    row.resize(b1 - b0 + 1), col.resize(blocks);
+    for (std::size_t r = b0; r <= b1; ++r) row[r - b0] = J.row[r] - k0;
+    for (std::size_t j = 0; j < blocks; ++j) col[j] = J.col[k0 + j] - int(b0);
+    const double *xs = x + 2 * b0 * nv;
+    double *ys = y + 2 * b0 * nv;
+    switch (nv) {
+    case 4: mult_blocks_simd<4, double>(b1 - b0, row.data(), col.data(), a.data(), volume + b0, sigma, rho, xs, ys, m, stride); break;
+    case 5: mult_blocks_simd<5, double>(b1 - b0, row.data(), col.data(), a.data(), volume + b0, sigma, rho, xs, ys, m, stride); break;
+    default: mult_blocks<double>(nv, b1 - b0, row.data(), col.data(), a.data(), volume + b0, sigma, rho, xs, ys, m, stride);
+    }
+    b0 = b1;
+  }
 }
 
 void shifted_product(const BlockCsr &J, const FloatBlocks &f, const double *volume, double sigma, const double *x,

@@ -79,8 +79,18 @@ PetscErrorCode ShiftedOperator::create_stacked(int m, Mat *A) const {
   PetscFunctionReturn(0);
 }
 
-void ShiftedOperator::set_single_precision(bool on) {
-  val32_ = on ? float_blocks(J_) : FloatBlocks();
+void ShiftedOperator::set_single_precision(bool on, bool keep_double) {
+  if (!on) {
+    if (!holds_double() && !val32_.empty()) restore_double(val32_, J_);
+    val32_ = FloatBlocks();
+    return;
+  }
+  if (!holds_double()) { // already float, J in double let go: nothing to make it from
+    if (keep_double) restore_double(val32_, J_);
+    return;
+  }
+  val32_ = float_blocks(J_, !keep_double);
+  if (!keep_double) std::vector<double>().swap(J_.val); // its memory goes to the factors allocated next
 }
 
 PetscErrorCode ShiftedOperator::apply(double sigma, Vec x, Vec y, double rho, bool exact) const {
@@ -98,11 +108,12 @@ PetscErrorCode ShiftedOperator::apply(double sigma, Vec x, Vec y, double rho, bo
   const int m = int(len / (PetscInt(nb) * J_.nv)); // stacked vectors
   const std::size_t stride = 2 * nb * J_.nv;      // doubles per vector
   // J in float for the Krylov products (-lfd_operator_precision single), in
-  // double for the true residual (exact)
+  // double for the true residual (exact), or as hi + lo once J in double was let go
   const bool single = !exact && !val32_.empty();
   const auto product = [&](double sig, const double *xin, double *yout, int mm, std::size_t str, double rh) {
     if (single) shifted_product(J_, val32_, volume_.data(), sig, xin, yout, mm, str, rh);
-    else shifted_product(J_, volume_.data(), sig, xin, yout, mm, str, rh);
+    else if (holds_double()) shifted_product(J_, volume_.data(), sig, xin, yout, mm, str, rh);
+    else split_product(J_, val32_, volume_.data(), sig, xin, yout, mm, str, rh);
   };
   if (!halo_) product(sigma, xd, yd, m, stride, rho);
   else if (m == 1) { // x's owned part, its ghosts from their owners, then the owned rows
@@ -151,7 +162,7 @@ PetscErrorCode ShiftedOperator::apply(double sigma, Vec x, Vec y, double rho, bo
   PetscCall(VecRestoreArrayWrite(y, &yy));
   // 4 real flops per real block entry (re and im); PETSc counts complex
   // operations and multiplies by 4 in the complex build
-  PetscCall(PetscLogFlops(m * (double(J_.val.size()) + double(volume_.size() * J_.nv))));
+  PetscCall(PetscLogFlops(m * (double(J_.col.size()) * J_.nv * J_.nv + double(volume_.size() * J_.nv))));
   PetscFunctionReturn(0);
 }
 

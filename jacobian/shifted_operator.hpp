@@ -66,10 +66,16 @@ public:
   // twice per iteration, bound by memory bandwidth, and float halves its
   // bytes. The operator then differs from J by float rounding (6e-8
   // relative per entry), far below the solve tolerance (1e-5); `exact`
-  // products (the true residual of every solution) keep J in double, which
-  // stays stored as well.
-  void set_single_precision(bool on);
+  // products (the true residual of every solution) use J in double, which
+  // stays stored as well, or with `keep_double` false is let go: J is then
+  // kept as float and its rounding's residue in bfloat16 (float_blocks with
+  // residue, 6 bytes an entry instead of 12), `exact` products use hi + lo,
+  // J to 2⁻³² relative per entry, and matrix() has the pattern only (its
+  // values: single_values()). Turned off, J in double is restored from them.
+  void set_single_precision(bool on, bool keep_double = true);
   bool single_precision() const { return !val32_.empty(); }
+  bool holds_double() const { return !J_.val.empty(); }
+  const FloatBlocks &single_values() const { return val32_; }
 
 private:
   BlockCsr J_;

@@ -1,5 +1,7 @@
 #include "precond/block_ilu.hpp"
 
+#include "jacobian/block_product.hpp"
+
 #include "simd/simd.hpp"
 
 #include <algorithm>
@@ -504,8 +506,8 @@ template <int NV, class S, class R> SDEU_INLINE void round_blocks(int pb, const 
 template <int NV, class S>
 SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int> &row, const std::vector<int> &col,
                  const std::vector<int> &diag, const std::vector<int> &perm,
-                 const BlockCsr &Jp, const int *lump, const int *at, const std::vector<double> &volume,
-                 double sigma, double real_shift, double relax, double drop, const char *fill,
+                 const BlockCsr &Jp, const float *hi, const Bf16 *lo, const int *lump, const int *at,
+                 const std::vector<double> &volume, double sigma, double real_shift, double relax, double drop, const char *fill,
                  std::vector<int> &srow, std::vector<int> &scol, std::vector<int> &sdiag, std::ptrdiff_t *loff,
                  std::ptrdiff_t *duoff, std::ptrdiff_t total_l, S *F) {
   const int nv = NV ? NV : nvr, nb2 = nv * nv, pb = 2 * nb2; // values per planar block
@@ -530,9 +532,21 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
     for (int p = p0; p < p1; ++p) pos[col[p]] = p - p0;
     // the blocks of the row (column-major real), each added to its position:
     // its own entry, or the one a lumping map sends it to
+    // (J as float, hi, and its residue, lo: float_blocks' layout)
     for (int k = Jp.row[perm[i]]; k < Jp.row[perm[i] + 1]; ++k) {
-      const double *a = Jp.block(k);
       R *w = W.data() + std::size_t(pb) * (at[lump ? lump[k] : k] - p0);
+      if (hi) {
+        const float *h = hi + std::size_t(k) * nb2;
+        const Bf16 *l = lo ? lo + std::size_t(k) * nb2 : nullptr;
+        for (int c = 0; c < nv; ++c)
+          for (int m = 0; m < nv; ++m) {
+            const int e = float_slot(nv, m, c);
+            if constexpr (std::is_same_v<R, float>) w[slot<NV>(nv, c, 0, m)] += h[e]; // = float(J's double)
+            else w[slot<NV>(nv, c, 0, m)] += double(h[e]) + (l ? double(l[e]) : 0.0);
+          }
+        continue;
+      }
+      const double *a = Jp.block(k);
       for (int c = 0; c < nv; ++c)
         for (int m = 0; m < nv; ++m) w[slot<NV>(nv, c, 0, m)] += R(a[c * nv + m]);
     }
@@ -834,30 +848,41 @@ void BlockIlu::analyse(const BlockCsr &Jp, int levels, const std::vector<int> &p
 }
 
 void BlockIlu::factor(const BlockCsr &Jp, const std::vector<double> &volume, double sigma, double real_shift) {
-  if (Jp.col.size() != at_.size() || Jp.val.size() != Jp.col.size() * std::size_t(Jp.nv) * Jp.nv)
-    throw std::runtime_error("block ILU: factor() on a matrix other than the analysed one, or one without values");
-  factor_any(Jp, nullptr, volume, sigma, real_shift);
+  if (Jp.val.size() != Jp.col.size() * std::size_t(Jp.nv) * Jp.nv)
+    throw std::runtime_error("block ILU: factor() on a matrix without values");
+  factor_any(Jp, nullptr, nullptr, nullptr, volume, sigma, real_shift);
 }
 
 void BlockIlu::factor(const BlockCsr &A, const std::vector<int> &lump, const std::vector<double> &volume,
                       double sigma, double real_shift) {
-  if (lump.size() != A.col.size() || A.rows() != n_ || A.val.size() != A.col.size() * std::size_t(A.nv) * A.nv)
-    throw std::runtime_error("block ILU: a lumping map of the wrong size, or a matrix without values");
-  for (std::size_t r = 0; r < A.rows(); ++r) // each block into an entry of its own row
-    for (int k = A.row[r]; k < A.row[r + 1]; ++k) {
-      const int t = lump[k];
-      const int p = t < 0 || std::size_t(t) >= at_.size() ? -1 : at_[t];
-      if (p < row_[iperm_[r]] || p >= row_[iperm_[r] + 1])
-        throw std::runtime_error("block ILU: a lumping map into entries outside the analysed pattern's row " +
-                                 std::to_string(r));
-    }
-  factor_any(A, &lump, volume, sigma, real_shift);
+  if (A.val.size() != A.col.size() * std::size_t(A.nv) * A.nv)
+    throw std::runtime_error("block ILU: factor() on a matrix without values");
+  factor_any(A, nullptr, nullptr, &lump, volume, sigma, real_shift);
 }
 
-void BlockIlu::factor_any(const BlockCsr &Jp, const std::vector<int> *lump, const std::vector<double> &volume,
-                          double sigma, double real_shift) {
+void BlockIlu::factor(const BlockCsr &A, const float *hi, const Bf16 *lo, const std::vector<int> *lump,
+                      const std::vector<double> &volume, double sigma, double real_shift) {
+  if (!hi) throw std::runtime_error("block ILU: factor() from float values without them");
+  factor_any(A, hi, lo, lump, volume, sigma, real_shift);
+}
+
+void BlockIlu::factor_any(const BlockCsr &Jp, const float *hi, const Bf16 *rlo, const std::vector<int> *lump,
+                          const std::vector<double> &volume, double sigma, double real_shift) {
   if (Jp.rows() != n_ || Jp.nv != nv_ || volume.size() != n_)
     throw std::runtime_error("block ILU: factor() on a matrix other than the analysed one");
+  if (!lump && Jp.col.size() != at_.size())
+    throw std::runtime_error("block ILU: factor() on a matrix other than the analysed one");
+  if (lump) {
+    if (lump->size() != Jp.col.size()) throw std::runtime_error("block ILU: a lumping map of the wrong size");
+    for (std::size_t r = 0; r < Jp.rows(); ++r) // each block into an entry of its own row
+      for (int k = Jp.row[r]; k < Jp.row[r + 1]; ++k) {
+        const int t = (*lump)[k];
+        const int p = t < 0 || std::size_t(t) >= at_.size() ? -1 : at_[t];
+        if (p < row_[iperm_[r]] || p >= row_[iperm_[r] + 1])
+          throw std::runtime_error("block ILU: a lumping map into entries outside the analysed pattern's row " +
+                                   std::to_string(r));
+      }
+  }
   const int *lp = lump ? lump->data() : nullptr;
   // each sweep's kept blocks get a stream of their own (with dropping too):
   // for 5×5 blocks (3D) only; the 2D 4×4 solve, whose factors mostly stay in cache, measured 4 % slower
@@ -868,9 +893,9 @@ void BlockIlu::factor_any(const BlockCsr &Jp, const std::vector<int> *lump, cons
     using S = std::remove_pointer_t<decltype(F)>;
     const char *fl = fill_.data();
     switch (nv_) {
-    case 4: return factor_rows<4, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, drop_, fl, srow_, scol_, sdiag_, lo, du, total_l_, F);
-    case 5: return factor_rows<5, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, drop_, fl, srow_, scol_, sdiag_, lo, du, total_l_, F);
-    default: return factor_rows<0, S>(nv_, n_, row_, col_, diag_, perm_, Jp, lp, at_.data(), volume, sigma, real_shift, relax_, drop_, fl, srow_, scol_, sdiag_, lo, du, total_l_, F);
+    case 4: return factor_rows<4, S>(nv_, n_, row_, col_, diag_, perm_, Jp, hi, rlo, lp, at_.data(), volume, sigma, real_shift, relax_, drop_, fl, srow_, scol_, sdiag_, lo, du, total_l_, F);
+    case 5: return factor_rows<5, S>(nv_, n_, row_, col_, diag_, perm_, Jp, hi, rlo, lp, at_.data(), volume, sigma, real_shift, relax_, drop_, fl, srow_, scol_, sdiag_, lo, du, total_l_, F);
+    default: return factor_rows<0, S>(nv_, n_, row_, col_, diag_, perm_, Jp, hi, rlo, lp, at_.data(), volume, sigma, real_shift, relax_, drop_, fl, srow_, scol_, sdiag_, lo, du, total_l_, F);
     }
   };
   const int bad = storage_ == IluStorage::Single ? run(f32_.data())

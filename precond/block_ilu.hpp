@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "jacobian/jacobian_csr.hpp"
+#include "simd/storage.hpp"
 
 namespace sdeu {
 
@@ -52,36 +53,6 @@ inline const char *ilu_storage_name(IluStorage s) {
   return s == IluStorage::Single ? "single" : s == IluStorage::Half ? "half" : "double";
 }
 
-// bfloat16: the upper half of a float, rounded to nearest even
-struct Bf16 {
-  std::uint16_t bits; // left uninitialized by default (a factor buffer is allocated, then written)
-  Bf16() = default;
-  explicit Bf16(double d) {
-    const float f = float(d);
-    std::uint32_t u;
-    std::memcpy(&u, &f, 4);
-    u += 0x7FFFu + ((u >> 16) & 1u);
-    bits = std::uint16_t(u >> 16);
-  }
-  explicit operator double() const {
-    const std::uint32_t u = std::uint32_t(bits) << 16;
-    float f;
-    std::memcpy(&f, &u, 4);
-    return double(f);
-  }
-};
-
-// An allocator whose resize() leaves trivial elements uninitialized: a
-// buffer of hundreds of MB is then not written twice, and pages never
-// written are never faulted in.
-template <class T> struct DefaultInit : std::allocator<T> {
-  template <class U> struct rebind { using other = DefaultInit<U>; };
-  DefaultInit() = default;
-  template <class U> DefaultInit(const DefaultInit<U> &) noexcept {}
-  template <class U> void construct(U *p) noexcept(std::is_nothrow_default_constructible_v<U>) { ::new (static_cast<void *>(p)) U; }
-  template <class U, class... A> void construct(U *p, A &&...a) { ::new (static_cast<void *>(p)) U(std::forward<A>(a)...); }
-};
-
 class BlockIlu {
 public:
   // Symbolic phase: fill pattern of ILU(levels) of the pattern of Jp in the
@@ -97,6 +68,16 @@ public:
   // Jacobian lumped onto the compact stencil: jacobian_csr.hpp compact_map).
   void factor(const BlockCsr &A, const std::vector<int> &lump, const std::vector<double> &volume, double sigma,
               double real_shift = 0.0);
+  // Either of them with A's values as float, hi, and the bfloat16 residue
+  // of its rounding, lo (or null), in the layout of float_blocks
+  // (jacobian/block_product.hpp), A's own val not read: the operator's J once
+  // it let J in double go (ShiftedOperator::set_single_precision). `lump`
+  // null: A on the analysed pattern. A 5×5 row summed in float (factors
+  // stored in float or bfloat16) reads hi, J's float rounding, which is what
+  // it read of J in double, so the factors are the same; rows summed in
+  // double read hi + lo (J to 2⁻³²).
+  void factor(const BlockCsr &A, const float *hi, const Bf16 *lo, const std::vector<int> *lump,
+              const std::vector<double> &volume, double sigma, double real_shift = 0.0);
 
   // x = (L U)⁻¹ b, both in the original ordering; x may not alias b.
   void solve(const std::complex<double> *b, std::complex<double> *x) const;
@@ -151,8 +132,8 @@ private:
   std::vector<std::ptrdiff_t> loff_, duoff_;
   std::ptrdiff_t total_l_ = 0;
   bool split_ = false;
-  void factor_any(const BlockCsr &A, const std::vector<int> *lump, const std::vector<double> &volume, double sigma,
-                  double real_shift);
+  void factor_any(const BlockCsr &A, const float *hi, const Bf16 *lo, const std::vector<int> *lump,
+                  const std::vector<double> &volume, double sigma, double real_shift);
   // factor blocks, planar (re, im), in single, bfloat16 or double; sized for
   // the analysed pattern, not initialized (analyse())
   std::vector<float, DefaultInit<float>> f32_;

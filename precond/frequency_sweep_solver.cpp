@@ -182,7 +182,13 @@ PetscErrorCode FrequencySweepSolver::use_block_ilu(KSP ksp) {
 PetscErrorCode FrequencySweepSolver::factor_block_ilu() {
   PetscFunctionBeginUser;
   try {
-    if (lump_.empty()) bilu_.factor(pc_csr(), volume_, omega_, rho_);
+    // the values: P1's, or J's (lumped or not), in double or as float once J in double was let go
+    const bool from_j = !lump_.empty() || !own_pc_matrix_;
+    if (from_j && !op_.holds_double()) {
+      const FloatBlocks &f = op_.single_values();
+      bilu_.factor(op_.matrix(), f.val.data(), f.lo.empty() ? nullptr : f.lo.data(), lump_.empty() ? nullptr : &lump_,
+                   volume_, omega_, rho_);
+    } else if (lump_.empty()) bilu_.factor(pc_csr(), volume_, omega_, rho_);
     else bilu_.factor(op_.matrix(), lump_, volume_, omega_, rho_);
   } catch (const std::exception &e) {
     SETERRQ(comm_, PETSC_ERR_MAT_LU_ZRPVT, "%s (at omega = %g, real shift %g)", e.what(), omega_, rho_);
@@ -232,7 +238,6 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
   const int nv = J.nv;
   halo_ = halo;
   PetscCall(op_.setup(comm, std::move(J), volume, std::move(rank_one), std::move(halo)));
-  op_.set_single_precision(o.single_operator);
   own_pc_matrix_ = P1.rows() > 0;
   P1_ = std::move(P1);
   lump_ = std::move(lump);
@@ -265,6 +270,11 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
     lump_.clear();
     own_pc_matrix_ = true;
   }
+  // J in float for the Krylov products; with sdeu's block ILU, which reads
+  // J's float values too, J in double is let go (its hi + lo residue serves
+  // the true residual): 6 bytes an entry instead of 12, and the factors
+  // allocated next take its memory (LANN: 519 MB not touched again)
+  op_.set_single_precision(o.single_operator, !use_bilu_);
 
   PetscCall(create_lfd_ksp(comm, o.rtol, &ksp_));
   PetscCall(KSPGetPC(ksp_, &pc));
@@ -430,7 +440,7 @@ PetscErrorCode FrequencySweepSolver::solve_one(Vec b, Vec x, SolveStats *s, bool
   auto true_residual = [&](double *res) -> PetscErrorCode {
     PetscReal nr;
     PetscFunctionBeginUser;
-    PetscCall(op_.apply(op_.frequency(), x, r_, op_.real_shift(), true)); // J in double
+    PetscCall(op_.apply(op_.frequency(), x, r_, op_.real_shift(), true)); // J in double (or hi + lo)
     PetscCall(VecAYPX(r_, -1.0, b));
     PetscCall(VecNorm(r_, NORM_2, &nr));
     *res = nb > 0 ? nr / nb : nr;
@@ -510,7 +520,7 @@ PetscErrorCode FrequencySweepSolver::solve_stacked(int m, const Vec *b, Vec *x, 
       PetscCall(VecGetArrayWrite(x[r], &xx));
       for (PetscInt i = 0; i < n; ++i) xx[i] = scale * XX[r * n + i];
       PetscCall(VecRestoreArrayWrite(x[r], &xx));
-      PetscCall(op_.apply(op_.frequency(), x[r], r_, op_.real_shift(), true)); // J in double
+      PetscCall(op_.apply(op_.frequency(), x[r], r_, op_.real_shift(), true)); // J in double (or hi + lo)
       PetscCall(VecAYPX(r_, -1.0, b[r]));
       PetscCall(VecNorm(r_, NORM_2, &nr));
       s[r].true_residual = nb[r] > 0 ? nr / nb[r] : nr;
@@ -595,8 +605,9 @@ PetscErrorCode FrequencySweepSolver::iterate(KSP ksp, Mat A, Mat P, Vec b, Vec x
     }
     if (ok) break;
     // the single-precision operator converged, but its rounding keeps the
-    // true residual (J in double) above a tight tolerance (-lfd_rtol 1e-9,
-    // say): J in double from here on, continuing from the current iterate
+    // true residual (J in double, or hi + lo) above a tight tolerance
+    // (-lfd_rtol 1e-9, say): J in double from here on (restored from hi + lo
+    // if it was let go), continuing from the current iterate
     if (op_.single_precision() && reason > 0 && !PetscIsNanReal(s->true_residual)) {
       op_.set_single_precision(false);
       nonzero = true;

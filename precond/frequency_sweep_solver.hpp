@@ -101,7 +101,9 @@ struct SweepSolverOptions {
   bool stack_modes = false;
   // the Krylov operator's J stored as float (-lfd_operator_precision single,
   // ShiftedOperator::set_single_precision); the true residual of every
-  // solution is still taken with J in double
+  // solution is still taken with J in double, or with sdeu's block ILU,
+  // which lets J in double go, with J as float plus its bfloat16 residue
+  // (2⁻³² relative per entry)
   bool single_operator = false;
 };
 

@@ -450,6 +450,103 @@ TEST(BlockProduct, FloatValuesAreTheRoundedMatrixsProduct) {
     }
 }
 
+// J as float plus the bfloat16 residue of its rounding (what the operator
+// keeps once J in double is let go): hi + lo is J to 2⁻³² relative per entry
+// (and not to float's 2⁻²⁴ alone: the residue is really there);
+// restore_double gives those values back; split_product is the product of
+// hi + lo in double, the double product's to 2⁻³² Σ|J||x| per row.
+TEST(BlockProduct, FloatPlusResidueIsJToTwoToTheMinus32) {
+  const double u32 = std::ldexp(1.0, -32);
+  for (int nv : {3, 4, 5})
+    for (int m : {1, 3}) {
+      BlockCsr J = grid_matrix(6, 5, nv, 70 + nv);
+      for (std::size_t e = 0; e < J.val.size(); ++e) J.val[e] *= std::exp(0.37 * double(e % 11) - 2.0); // magnitudes spread
+      const FloatBlocks f = float_blocks(J, true);
+      ASSERT_EQ(f.lo.size(), f.val.size());
+      BlockCsr R = J;
+      R.val.assign(J.val.size(), -1.0);
+      restore_double(f, R);
+      double worst = 0.0, worst_hi = 0.0;
+      for (std::size_t k = 0; k < J.col.size(); ++k)
+        for (int c = 0; c < nv; ++c)
+          for (int a = 0; a < nv; ++a) {
+            const std::size_t e = k * nv * nv + std::size_t(c) * nv + a, s = k * nv * nv + float_slot(nv, a, c);
+            const double v = J.val[e];
+            worst = std::max(worst, std::abs(double(f.val[s]) + double(f.lo[s]) - v) / std::abs(v));
+            worst_hi = std::max(worst_hi, std::abs(double(f.val[s]) - v) / std::abs(v));
+            ASSERT_EQ(R.val[e], double(f.val[s]) + double(f.lo[s])) << "restore_double, entry " << e;
+          }
+      EXPECT_LT(worst, u32) << "nv " << nv;
+      EXPECT_GT(worst_hi, 64 * u32) << "nv " << nv << ": the float rounding is the larger error";
+      std::vector<double> V(J.rows());
+      for (std::size_t r = 0; r < V.size(); ++r) V[r] = 0.3 + 0.05 * double(r % 7);
+      const std::size_t n = J.rows() * nv;
+      std::vector<cplx> x(m * n), ys(m * n), yd(m * n);
+      for (std::size_t i = 0; i < x.size(); ++i) x[i] = cplx(std::sin(1.1 * i), std::cos(0.7 * i));
+      const double *xd = reinterpret_cast<const double *>(x.data());
+      BlockCsr P = J; // the pattern alone: split_product must not read J's values
+      P.val.clear();
+      split_product(P, f, V.data(), 0.9, xd, reinterpret_cast<double *>(ys.data()), m, 2 * n, 0.2);
+      shifted_product(J, V.data(), 0.9, xd, reinterpret_cast<double *>(yd.data()), m, 2 * n, 0.2);
+      double ratio = 0.0;
+      for (int v = 0; v < m; ++v)
+        for (std::size_t r = 0; r < J.rows(); ++r)
+          for (int a = 0; a < nv; ++a) {
+            double row_abs = 0.0;
+            for (int k = J.row[r]; k < J.row[r + 1]; ++k)
+              for (int c = 0; c < nv; ++c) row_abs += std::abs(J.entry(k, a, c)) * std::abs(x[v * n + nv * J.col[k] + c]);
+            const std::size_t i = v * n + nv * r + a;
+            ratio = std::max(ratio, std::abs(ys[i] - yd[i]) / ((u32 + 1e-14) * row_abs)); // + both sums' rounding
+          }
+      EXPECT_LT(ratio, 1.0) << "nv " << nv << ", " << m << " vectors";
+    }
+  BlockCsr J = grid_matrix(3, 3, 5, 1);
+  FloatBlocks f = float_blocks(J); // no residue
+  EXPECT_THROW(restore_double(f, J), std::runtime_error);
+}
+
+// The factors from J's float values (with their residue, J's own values
+// not read) are those from J in double: bit for bit when the rows sum in
+// float (5×5 blocks stored in float or bfloat16, whose rows read J rounded
+// to float either way), within the residue's 2⁻³² otherwise; lumped or not.
+TEST(BlockIlu, FactorsFromFloatValuesAreThoseOfJ) {
+  for (int nv : {4, 5})
+    for (IluStorage storage : {IluStorage::Double, IluStorage::Single, IluStorage::Half})
+      for (bool lumped : {false, true}) {
+        const BlockCsr A = grid_matrix(7, 5, nv, 90 + nv);
+        std::vector<int> lump(A.col.size());
+        for (std::size_t r = 0; r < A.rows(); ++r)
+          for (int k = A.row[r]; k < A.row[r + 1]; ++k) lump[k] = A.col[k] == int(r) + 1 ? A.find(int(r), int(r)) : k;
+        const BlockCsr P = lumped ? lump_blocks(A, lump, A) : A;
+        const std::vector<double> V(A.rows(), 0.6);
+        const FloatBlocks f = float_blocks(A, true);
+        BlockCsr pattern = A;
+        pattern.val.clear();
+        BlockIlu from_j, from_f;
+        from_j.analyse(P, 2, {}, storage);
+        from_f.analyse(P, 2, {}, storage);
+        if (lumped) from_j.factor(A, lump, V, 1.1, 0.05);
+        else from_j.factor(A, V, 1.1, 0.05);
+        from_f.factor(pattern, f.val.data(), f.lo.data(), lumped ? &lump : nullptr, V, 1.1, 0.05);
+        const std::size_t n = A.rows() * nv;
+        std::vector<cplx> b(n), x1(n), x2(n);
+        for (std::size_t i = 0; i < n; ++i) b[i] = cplx(std::cos(0.3 * i), std::sin(0.8 * i));
+        from_j.solve(b.data(), x1.data());
+        from_f.solve(b.data(), x2.data());
+        double d = 0, s = 0;
+        for (std::size_t i = 0; i < n; ++i) d = std::max(d, std::abs(x1[i] - x2[i])), s = std::max(s, std::abs(x1[i]));
+        // rows summed in double: the residue's 2⁻³² moves the factors before
+        // their rounding to the storage, which it can flip by a unit of it
+        const double unit = storage == IluStorage::Double ? 1e-8 / 16 : storage == IluStorage::Single ? std::ldexp(1.0, -24) : std::ldexp(1.0, -8);
+        if (nv == 5 && storage != IluStorage::Double) EXPECT_EQ(d, 0.0) << ilu_storage_name(storage);
+        else EXPECT_LT(d, 16 * unit * s) << "nv " << nv << " " << ilu_storage_name(storage) << (lumped ? " lumped" : "");
+      }
+  const BlockCsr A = grid_matrix(3, 3, 5, 2);
+  BlockIlu ilu;
+  ilu.analyse(A, 0, {});
+  EXPECT_THROW(ilu.factor(A, nullptr, nullptr, nullptr, std::vector<double>(A.rows(), 1.0), 1.0), std::runtime_error);
+}
+
 // Block dropping of small fill (-lfd_ilu_drop): a tolerance below every
 // fill block keeps ILU(k) exactly; one above all of them leaves the ILU(0)
 // pattern and factors (an ILU(k) with all its fill dropped as it arises is

@@ -2,9 +2,12 @@
 # -lfd_operator_precision single (the Krylov operator's Jacobian stored as
 # float, jacobian/shifted_operator.hpp) on the NACA 0012 at Mach 0.5, k 0.1,
 # pitch and plunge: the loads equal those of the double operator to the solve
-# tolerance, the true residual (taken with J in double) meets it, and a
-# tolerance below float's rounding (-lfd_rtol 1e-10) is still met: the solve
-# goes on with J in double.
+# tolerance, the true residual (taken with J in double; the single operator
+# with sdeu's block ILU keeps J as float plus its bfloat16 residue instead,
+# 2^-32 relative) meets it, and a tolerance below float's rounding
+# (-lfd_rtol 1e-10) is still met: the solve goes on with J in double
+# (restored from float plus residue), its loads within 1e-8 of the double
+# operator's.
 set -euo pipefail
 source "$(dirname "$0")/lib.bash"
 CASE="$SRC/cases/naca0012_m05.opts"
@@ -30,7 +33,7 @@ for a, b in zip(d["results"], s["results"]):
         err = abs(za - zb) / abs(za)
         ok = ok and err < tol
         print("  rtol %g %s %s: double %.8f%+.8fi, single %.8f%+.8fi, rel. diff %.1e" % (rtol, a["mode"], key, za.real, za.imag, zb.real, zb.imag, err))
-    print("  true residual (J in double): double operator %.2e, single %.2e" % (a["true_residual"], b["true_residual"]))
+    print("  true residual: double operator %.2e, single %.2e" % (a["true_residual"], b["true_residual"]))
     ok = ok and b["true_residual"] <= rtol and a["true_residual"] <= rtol
 sys.exit(0 if ok else 1)
 PY
