@@ -232,26 +232,47 @@ void shifted_product(const BlockCsr &J, const double *volume, double sigma, cons
   product_any<double>(J, J.val.data(), volume, sigma, x, y, m, stride, rho);
 }
 
+namespace {
+// J's blocks rounded to float (and their residue) in float_blocks' layout;
+// NV > 0 a block size known at compile time (the slots folded), else nv
+template <int NV>
+void round_to_float(int nvr, const double *a, std::size_t blocks, float *hi, Bf16 *lo) {
+  const int nv = NV ? NV : nvr, nb2 = nv * nv;
+  for (std::size_t k = 0; k < blocks; ++k, a += nb2, hi += nb2) {
+    for (int n = 0; n < nv; ++n)
+      for (int m = 0; m < nv; ++m) {
+        const int e = float_slot(nv, m, n);
+        const float h = float(a[nv * n + m]);
+        hi[e] = h;
+        if (lo) lo[e] = Bf16(a[nv * n + m] - double(h));
+      }
+    if (lo) lo += nb2;
+  }
+}
+// hi + lo back to J's column-major double blocks
+template <int NV>
+void widen_to_double(int nvr, const float *hi, const Bf16 *lo, std::size_t blocks, double *a) {
+  const int nv = NV ? NV : nvr, nb2 = nv * nv;
+  for (std::size_t k = 0; k < blocks; ++k, a += nb2, hi += nb2, lo += nb2)
+    for (int n = 0; n < nv; ++n)
+      for (int m = 0; m < nv; ++m) {
+        const int e = float_slot(nv, m, n);
+        a[nv * n + m] = double(hi[e]) + double(lo[e]);
+      }
+}
+} // namespace
+
 FloatBlocks float_blocks(const BlockCsr &J, bool residue) {
   FloatBlocks f;
   f.x_cells = J.rows();
   for (int c : J.col) f.x_cells = std::max(f.x_cells, std::size_t(c) + 1);
-  const int nv = J.nv, nb2 = nv * nv;
   f.val.resize(J.val.size()); // every value written below: one pass over J
   if (residue) f.lo.resize(J.val.size());
-  for (std::size_t k = 0; k < J.col.size(); ++k) { // column-major a[nv n + m] -> float_slot(nv, m, n)
-    const double *a = J.val.data() + nb2 * k;
-    float *o = f.val.data() + nb2 * k;
-    for (int n = 0; n < nv; ++n)
-      for (int m = 0; m < nv; ++m) o[float_slot(nv, m, n)] = float(a[nv * n + m]);
-    if (residue) {
-      Bf16 *l = f.lo.data() + nb2 * k;
-      for (int n = 0; n < nv; ++n)
-        for (int m = 0; m < nv; ++m) {
-          const int e = float_slot(nv, m, n);
-          l[e] = Bf16(a[nv * n + m] - double(o[e]));
-        }
-    }
+  Bf16 *lo = residue ? f.lo.data() : nullptr;
+  switch (J.nv) { // column-major a[nv n + m] -> float_slot(nv, m, n)
+  case 4: round_to_float<4>(4, J.val.data(), J.col.size(), f.val.data(), lo); break;
+  case 5: round_to_float<5>(5, J.val.data(), J.col.size(), f.val.data(), lo); break;
+  default: round_to_float<0>(J.nv, J.val.data(), J.col.size(), f.val.data(), lo);
   }
   return f;
 }
@@ -261,15 +282,10 @@ void restore_double(const FloatBlocks &f, BlockCsr &J) {
   if (f.lo.size() != f.val.size() || f.val.size() != J.col.size() * std::size_t(nb2))
     throw std::runtime_error("restore_double: float values without their residue, or of another pattern");
   J.val.resize(f.val.size());
-  for (std::size_t k = 0; k < J.col.size(); ++k) {
-    const float *h = f.val.data() + nb2 * k;
-    const Bf16 *l = f.lo.data() + nb2 * k;
-    double *a = J.val.data() + nb2 * k;
-    for (int n = 0; n < nv; ++n)
-      for (int m = 0; m < nv; ++m) {
-        const int e = float_slot(nv, m, n);
-        a[nv * n + m] = double(h[e]) + double(l[e]);
-      }
+  switch (nv) {
+  case 4: widen_to_double<4>(4, f.val.data(), f.lo.data(), J.col.size(), J.val.data()); break;
+  case 5: widen_to_double<5>(5, f.val.data(), f.lo.data(), J.col.size(), J.val.data()); break;
+  default: widen_to_double<0>(nv, f.val.data(), f.lo.data(), J.col.size(), J.val.data());
   }
 }
 
@@ -289,15 +305,12 @@ void split_product(const BlockCsr &J, const FloatBlocks &f, const double *volume
     while (b1 < nb && std::size_t(J.row[b1 + 1] - k0) <= kChunkBlocks) ++b1;
     const std::size_t blocks = std::size_t(J.row[b1] - k0);
     a.resize(blocks * nb2);
-    for (std::size_t j = 0; j < blocks; ++j) {
-      const float *h = f.val.data() + (k0 + j) * nb2;
-      const Bf16 *l = f.lo.data() + (k0 + j) * nb2;
-      double *o = a.data() + j * nb2;
-      for (int n = 0; n < nv; ++n)
-        for (int q = 0; q < nv; ++q) {
-          const int e = float_slot(nv, q, n);
-          o[nv * n + q] = double(h[e]) + double(l[e]);
-        }
+    const float *h = f.val.data() + std::size_t(k0) * nb2;
+    const Bf16 *l = f.lo.data() + std::size_t(k0) * nb2;
+    switch (nv) {
+    case 4: widen_to_double<4>(4, h, l, blocks, a.data()); break;
+    case 5: widen_to_double<5>(5, h, l, blocks, a.data()); break;
+    default: widen_to_double<0>(nv, h, l, blocks, a.data());
     }
     // the chunk as a matrix of its own whose row 0 is row b0: its columns
     // (and x, y, V) shifted by b0, so the kernel's diagonal x_b is x_(b0 + b)

@@ -10,6 +10,10 @@
 #     differ by the solver tolerance times the conditioning (measured below
 #     ~1e-9), while a wrong coupling across a cut shows at 1e-3 and more;
 #   - the stacked modes (-lfd_stack_modes) on 2 ranks, and the c_p files;
+#   - the single-precision operator on 2 ranks (-lfd_operator_precision
+#     single: with the block ILU J in double is not kept, J as float plus its
+#     bfloat16 residue gives each rank's true residual through its ghosts,
+#     and rtol 1e-10 below float's rounding restores J in double from them);
 #   - sdeu run -run_mpiexec "mpirun -np 2": steady and lfd on 2 ranks, the
 #     report on one process, end with summary.txt, the loads within 1e-4 of
 #     one rank (default rtol 1e-5); `mpirun sdeu run` is refused, naming it
@@ -25,7 +29,7 @@ CASE=(-grid_airfoil naca0012 -grid_ni_airfoil 32 -grid_ni_wake 8 -grid_nj 12 -ma
 LFD=(-lfd_k_red 0.2,0.5 -lfd_modes pitch,plunge -lfd_rtol 1e-10 -lfd_write_vtk 0 -lfd_write_cgns 0)
 ASM=(-lfd_pc_type asm -lfd_pc_asm_overlap 1 -lfd_sub_pc_type ilu -lfd_sub_pc_factor_levels 1)
 expect_ok "steady, np 1" "$SDEU" steady "${CASE[@]}" -output_dir np1
-for d in np2 np3 asm2 asm3 stack2; do mkdir -p $d && cp np1/steady.state $d/; done
+for d in np2 np3 asm2 asm3 stack2 single2; do mkdir -p $d && cp np1/steady.state $d/; done
 expect_ok "lfd np 1" "$SDEU" lfd "${CASE[@]}" "${LFD[@]}" -output_dir np1
 expect_ok "lfd np 2, block Jacobi" "${MPI[@]}" -np 2 "$SDEU" lfd "${CASE[@]}" "${LFD[@]}" -output_dir np2
 expect_ok "lfd np 3, block Jacobi" "${MPI[@]}" -np 3 "$SDEU" lfd "${CASE[@]}" "${LFD[@]}" -output_dir np3
@@ -33,6 +37,8 @@ expect_ok "lfd np 2, ASM" "${MPI[@]}" -np 2 "$SDEU" lfd "${CASE[@]}" "${LFD[@]}"
 expect_ok "lfd np 3, ASM" "${MPI[@]}" -np 3 "$SDEU" lfd "${CASE[@]}" "${LFD[@]}" "${ASM[@]}" -output_dir asm3
 expect_ok "lfd np 2, stacked modes" "${MPI[@]}" -np 2 "$SDEU" lfd "${CASE[@]}" "${LFD[@]}" -lfd_stack_modes 1 \
   -output_dir stack2
+expect_ok "lfd np 2, single-precision operator" "${MPI[@]}" -np 2 "$SDEU" lfd "${CASE[@]}" "${LFD[@]}" \
+  -lfd_operator_precision single -output_dir single2
 expect_ok "lfd np 2 without a steady state (the steady solve spawned on 2 processes)" \
   "${MPI[@]}" -np 2 "$SDEU" lfd "${CASE[@]}" "${LFD[@]}" -output_dir spawn2
 expect_ok "run, stages on 2 ranks" "$SDEU" run "${CASE[@]}" -lfd_k_red 0.2,0.5 -lfd_modes pitch,plunge -output_dir run2 \
@@ -60,7 +66,7 @@ one, L1 = loads("np1")
 G1, C1 = gaf("np1"), cp("np1")
 print("  np1: %s; C_L pitch k 0.2 %s, %d iterations"
       % (one["solver"], one["results"][0]["CL"], sum(r["linear_iterations"] for r in one["results"])))
-for d, tol in (("np2", 1e-7), ("np3", 1e-7), ("asm2", 1e-7), ("asm3", 1e-7), ("stack2", 1e-7), ("spawn2", 1e-7), ("run2", 1e-4)):
+for d, tol in (("np2", 1e-7), ("np3", 1e-7), ("asm2", 1e-7), ("asm3", 1e-7), ("stack2", 1e-7), ("single2", 1e-7), ("spawn2", 1e-7), ("run2", 1e-4)):
     j, L = loads(d)
     e = (dev(L1, L), dev(G1, gaf(d)), dev(C1, cp(d)))
     its = sum(r["linear_iterations"] for r in j["results"])
