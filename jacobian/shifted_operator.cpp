@@ -3,6 +3,7 @@
 #include "jacobian/block_product.hpp"
 
 #include <algorithm>
+#include <string>
 
 namespace sdeu {
 
@@ -110,10 +111,15 @@ PetscErrorCode ShiftedOperator::apply(double sigma, Vec x, Vec y, double rho, bo
   // J in float for the Krylov products (-lfd_operator_precision single), in
   // double for the true residual (exact), or as hi + lo once J in double was let go
   const bool single = !exact && !val32_.empty();
+  std::string failed; // an exception does not cross PETSc's C frames: reported as an error
   const auto product = [&](double sig, const double *xin, double *yout, int mm, std::size_t str, double rh) {
-    if (single) shifted_product(J_, val32_, volume_.data(), sig, xin, yout, mm, str, rh);
-    else if (holds_double()) shifted_product(J_, volume_.data(), sig, xin, yout, mm, str, rh);
-    else split_product(J_, val32_, volume_.data(), sig, xin, yout, mm, str, rh);
+    try {
+      if (single) shifted_product(J_, val32_, volume_.data(), sig, xin, yout, mm, str, rh);
+      else if (holds_double()) shifted_product(J_, volume_.data(), sig, xin, yout, mm, str, rh);
+      else split_product(J_, val32_, volume_.data(), sig, xin, yout, mm, str, rh);
+    } catch (const std::exception &e) {
+      failed = e.what();
+    }
   };
   if (!halo_) product(sigma, xd, yd, m, stride, rho);
   else if (m == 1) { // x's owned part, its ghosts from their owners, then the owned rows
@@ -145,6 +151,7 @@ PetscErrorCode ShiftedOperator::apply(double sigma, Vec x, Vec y, double rho, bo
     for (std::size_t r = 0; r < mm; ++r)
       std::copy(ys_.begin() + long(r * nl * nv), ys_.begin() + long((r * nl + nb) * nv), yy + r * nb * nv);
   }
+  PetscCheck(failed.empty(), PetscObjectComm((PetscObject)x), PETSC_ERR_PLIB, "%s", failed.c_str());
   if (!rank_one_.empty()) { // y += u (wᵀx), x complex, u and w real
     std::vector<double> dot(2 * std::size_t(m), 0.0); // wᵀx per vector (re, im)
     const std::size_t n = rank_one_.w.size();

@@ -7,9 +7,11 @@
 // operator keeps the NV×NV blocks as doubles (jacobian_csr.hpp) and applies
 //   y = J x + iω V x,    x, y complex,
 // in one pass (each real block multiplies the real and the imaginary part of
-// its column block), so a matrix product reads half the memory. The
-// assembled complex matrix is still what a factorization (ILU, LU) needs; it
-// is the preconditioning matrix, not the operator.
+// its column block), so a matrix product reads half the memory (or, with
+// the single-precision operator, as float: a quarter; J in double then kept,
+// or let go for float plus residue: set_single_precision). The assembled
+// complex matrix is still what a factorization (ILU, LU) needs; it is the
+// preconditioning matrix, not the operator.
 #pragma once
 
 #include <petscmat.h>
@@ -31,7 +33,7 @@ public:
   ShiftedOperator &operator=(const ShiftedOperator &) = delete;
   ~ShiftedOperator();
 
-  // J: ∂R/∂q (kept); volume: V per cell. The rows are the cells of this
+  // J: ∂R/∂q (kept, in double until set_single_precision lets it go); volume: V per cell. The rows are the cells of this
   // process. One process: columns index the same cells. `halo`, on more
   // than one rank (parallel/halo.hpp): J holds the rank's owned rows
   // (leading_rows), its columns index the local cells, owned then ghosts;
@@ -71,7 +73,8 @@ public:
   // kept as float and its rounding's residue in bfloat16 (float_blocks with
   // residue, 6 bytes an entry instead of 12), `exact` products use hi + lo,
   // J to 2⁻³² relative per entry, and matrix() has the pattern only (its
-  // values: single_values()). Turned off, J in double is restored from them.
+  // values: single_values()). Turned off, J in double is restored from them
+  // (hi + lo, J to 2⁻³²; for that moment 8 + 6 bytes an entry).
   void set_single_precision(bool on, bool keep_double = true);
   bool single_precision() const { return !val32_.empty(); }
   bool holds_double() const { return !J_.val.empty(); }

@@ -69,7 +69,7 @@ public:
   void factor(const BlockCsr &A, const std::vector<int> &lump, const std::vector<double> &volume, double sigma,
               double real_shift = 0.0);
   // Either of them with A's values as float, hi, and the bfloat16 residue
-  // of its rounding, lo (or null), in the layout of float_blocks
+  // of its rounding, lo (or null), A.col.size()·nv² of each, in the layout of float_blocks
   // (jacobian/block_product.hpp), A's own val not read: the operator's J once
   // it let J in double go (ShiftedOperator::set_single_precision). `lump`
   // null: A on the analysed pattern. A 5×5 row summed in float (factors

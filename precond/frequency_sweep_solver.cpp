@@ -610,6 +610,7 @@ PetscErrorCode FrequencySweepSolver::iterate(KSP ksp, Mat A, Mat P, Vec b, Vec x
     // if it was let go), continuing from the current iterate
     if (op_.single_precision() && reason > 0 && !PetscIsNanReal(s->true_residual)) {
       op_.set_single_precision(false);
+      s->operator_fallback = true;
       nonzero = true;
       --attempt; // once: the operator is double now
       continue;

@@ -114,6 +114,7 @@ struct SolveStats {
   bool preconditioner_built = false;
   bool reuse_abandoned = false; // a PC from another frequency tried and given up in this solve
   bool ilu_fallback = false;    // the block ILU refactored in double after its single/bfloat16 factors failed
+  bool operator_fallback = false; // the single-precision operator gave way to J in double (true residual above the tolerance)
   double seconds_pc = 0.0, seconds_ksp = 0.0;
 };
 

@@ -505,6 +505,57 @@ TEST(BlockProduct, FloatPlusResidueIsJToTwoToTheMinus32) {
   EXPECT_THROW(restore_double(f, J), std::runtime_error);
 }
 
+// split_product in chunks of rows (here many: 30 × 20 cells, ~2900 blocks
+// against chunks of 320) on the rows of a rank's part: columns past the rows
+// (ghost cells, as on an MPI rank), m stacked vectors `stride` apart with x
+// and y over the local cells; bit for bit the double product of hi + lo
+// (restore_double's J): the same kernel on the same rows.
+TEST(BlockProduct, SplitProductInChunksWithGhostColumns) {
+  for (int nv : {4, 5}) {
+    BlockCsr J = grid_matrix(30, 20, nv, 7);
+    const std::size_t rows = J.rows(), ghosts = 40, local = rows + ghosts;
+    BlockCsr G; // every 7th row couples to a ghost cell, appended (columns ascending)
+    G.nv = nv;
+    G.row.push_back(0);
+    for (std::size_t r = 0; r < rows; ++r) {
+      for (int k = J.row[r]; k < J.row[r + 1]; ++k) {
+        G.col.push_back(J.col[k]);
+        G.val.insert(G.val.end(), J.block(k), J.block(k) + nv * nv);
+      }
+      if (r % 7 == 3) {
+        G.col.push_back(int(rows + r % ghosts));
+        for (int e = 0; e < nv * nv; ++e) G.val.push_back(0.1 * std::cos(double(e + r)));
+      }
+      G.row.push_back(int(G.col.size()));
+    }
+    const FloatBlocks f = float_blocks(G, true);
+    BlockCsr R = G; // J as hi + lo in double: split_product's operator exactly
+    restore_double(f, R);
+    std::vector<double> V(rows);
+    for (std::size_t r = 0; r < rows; ++r) V[r] = 0.5 + 0.01 * double(r % 13);
+    const int m = 3;
+    const std::size_t n = local * nv, stride = 2 * n;
+    std::vector<cplx> x(m * n), ys(m * n, cplx(7.0, 7.0)), yd(m * n, cplx(7.0, 7.0));
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] = cplx(std::sin(0.9 * i), std::cos(0.2 * i));
+    const double *xd = reinterpret_cast<const double *>(x.data());
+    BlockCsr P = G;
+    P.val.clear();
+    split_product(P, f, V.data(), 1.3, xd, reinterpret_cast<double *>(ys.data()), m, stride, 0.1);
+    shifted_product(R, V.data(), 1.3, xd, reinterpret_cast<double *>(yd.data()), m, stride, 0.1);
+    double d = 0.0, scale = 0.0;
+    for (int v = 0; v < m; ++v)
+      for (std::size_t i = 0; i < local * nv; ++i) {
+        const std::size_t e = v * n + i;
+        if (i >= rows * nv) { // the ghost rows of y are not written
+          ASSERT_EQ(ys[e], cplx(7.0, 7.0)) << "nv " << nv << ": y written past the rows";
+          continue;
+        }
+        d = std::max(d, std::abs(ys[e] - yd[e])), scale = std::max(scale, std::abs(yd[e]));
+      }
+    EXPECT_EQ(d, 0.0) << "nv " << nv << " (of " << scale << "): the same kernel on the same rows and values";
+  }
+}
+
 // The factors from J's float values (with their residue, J's own values
 // not read) are those from J in double: bit for bit when the rows sum in
 // float (5×5 blocks stored in float or bfloat16, whose rows read J rounded

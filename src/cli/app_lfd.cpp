@@ -146,6 +146,7 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOp
     r["preconditioner_built"] = e.preconditioner_built;
     r["preconditioner_reuse_abandoned"] = e.reuse_abandoned;
     r["ilu_fallback_to_double"] = e.ilu_fallback;
+    r["operator_fallback_to_double"] = e.operator_fallback;
     r["wall_seconds"] = e.wall_seconds;
     list.push(r);
   }

@@ -350,6 +350,7 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
       e.preconditioner_built = st[j].preconditioner_built;
       e.reuse_abandoned = st[j].reuse_abandoned;
       e.ilu_fallback = st[j].ilu_fallback;
+      e.operator_fallback = st[j].operator_fallback;
       e.wall_seconds = solve_share + (MPI_Wtime() - tj);
       if (!o.quiet)
         PetscCall(PetscPrintf(comm, "  %8.4f %-10s (%10.5f, %10.5f) (%10.5f, %10.5f) %6d %8.1e %9.2e %7.3f %6.0fs%s\n", k,

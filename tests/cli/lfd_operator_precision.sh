@@ -35,6 +35,10 @@ for a, b in zip(d["results"], s["results"]):
         print("  rtol %g %s %s: double %.8f%+.8fi, single %.8f%+.8fi, rel. diff %.1e" % (rtol, a["mode"], key, za.real, za.imag, zb.real, zb.imag, err))
     print("  true residual: double operator %.2e, single %.2e" % (a["true_residual"], b["true_residual"]))
     ok = ok and b["true_residual"] <= rtol and a["true_residual"] <= rtol
+# the float operator's own true residual (float + residue) met 1e-5 without J in double; 1e-10 needed it
+fell = [r["operator_fallback_to_double"] for r in s["results"]]
+print("  J in double restored: %s" % fell)
+ok = ok and (any(fell) if rtol < 1e-8 else not any(fell))
 sys.exit(0 if ok else 1)
 PY
 for pair in "1e-5 1e-4" "1e-10 1e-8"; do

@@ -13,7 +13,8 @@
 #   - the single-precision operator on 2 ranks (-lfd_operator_precision
 #     single: with the block ILU J in double is not kept, J as float plus its
 #     bfloat16 residue gives each rank's true residual through its ghosts,
-#     and rtol 1e-10 below float's rounding restores J in double from them);
+#     and rtol 1e-10 below float's rounding restores J in double from them;
+#     at rtol 1e-5 the float operator meets it without, within 1e-4);
 #   - sdeu run -run_mpiexec "mpirun -np 2": steady and lfd on 2 ranks, the
 #     report on one process, end with summary.txt, the loads within 1e-4 of
 #     one rank (default rtol 1e-5); `mpirun sdeu run` is refused, naming it
@@ -29,7 +30,7 @@ CASE=(-grid_airfoil naca0012 -grid_ni_airfoil 32 -grid_ni_wake 8 -grid_nj 12 -ma
 LFD=(-lfd_k_red 0.2,0.5 -lfd_modes pitch,plunge -lfd_rtol 1e-10 -lfd_write_vtk 0 -lfd_write_cgns 0)
 ASM=(-lfd_pc_type asm -lfd_pc_asm_overlap 1 -lfd_sub_pc_type ilu -lfd_sub_pc_factor_levels 1)
 expect_ok "steady, np 1" "$SDEU" steady "${CASE[@]}" -output_dir np1
-for d in np2 np3 asm2 asm3 stack2 single2; do mkdir -p $d && cp np1/steady.state $d/; done
+for d in np2 np3 asm2 asm3 stack2 single2 float2; do mkdir -p $d && cp np1/steady.state $d/; done
 expect_ok "lfd np 1" "$SDEU" lfd "${CASE[@]}" "${LFD[@]}" -output_dir np1
 expect_ok "lfd np 2, block Jacobi" "${MPI[@]}" -np 2 "$SDEU" lfd "${CASE[@]}" "${LFD[@]}" -output_dir np2
 expect_ok "lfd np 3, block Jacobi" "${MPI[@]}" -np 3 "$SDEU" lfd "${CASE[@]}" "${LFD[@]}" -output_dir np3
@@ -39,6 +40,8 @@ expect_ok "lfd np 2, stacked modes" "${MPI[@]}" -np 2 "$SDEU" lfd "${CASE[@]}" "
   -output_dir stack2
 expect_ok "lfd np 2, single-precision operator" "${MPI[@]}" -np 2 "$SDEU" lfd "${CASE[@]}" "${LFD[@]}" \
   -lfd_operator_precision single -output_dir single2
+expect_ok "lfd np 2, single-precision operator, rtol 1e-5" "${MPI[@]}" -np 2 "$SDEU" lfd "${CASE[@]}" "${LFD[@]}" \
+  -lfd_operator_precision single -lfd_rtol 1e-5 -output_dir float2
 expect_ok "lfd np 2 without a steady state (the steady solve spawned on 2 processes)" \
   "${MPI[@]}" -np 2 "$SDEU" lfd "${CASE[@]}" "${LFD[@]}" -output_dir spawn2
 expect_ok "run, stages on 2 ranks" "$SDEU" run "${CASE[@]}" -lfd_k_red 0.2,0.5 -lfd_modes pitch,plunge -output_dir run2 \
@@ -66,13 +69,16 @@ one, L1 = loads("np1")
 G1, C1 = gaf("np1"), cp("np1")
 print("  np1: %s; C_L pitch k 0.2 %s, %d iterations"
       % (one["solver"], one["results"][0]["CL"], sum(r["linear_iterations"] for r in one["results"])))
-for d, tol in (("np2", 1e-7), ("np3", 1e-7), ("asm2", 1e-7), ("asm3", 1e-7), ("stack2", 1e-7), ("single2", 1e-7), ("spawn2", 1e-7), ("run2", 1e-4)):
+for d, tol in (("np2", 1e-7), ("np3", 1e-7), ("asm2", 1e-7), ("asm3", 1e-7), ("stack2", 1e-7), ("single2", 1e-7), ("float2", 1e-4), ("spawn2", 1e-7), ("run2", 1e-4)):
     j, L = loads(d)
     e = (dev(L1, L), dev(G1, gaf(d)), dev(C1, cp(d)))
     its = sum(r["linear_iterations"] for r in j["results"])
     print("  %-6s %d ranks: C_L, C_M %.1e, GAF %.1e, c_p %.1e of one rank (tolerance %.0e), %d iterations, %s"
           % (d, j["ranks"], e[0], e[1], e[2], tol, its, j["solver"]))
     ok = ok and max(e) <= tol and j["ranks"] == int(d[-1])
+fell = [r["operator_fallback_to_double"] for r in loads("float2")[0]["results"]]
+print("  float2: J in double restored %s (none expected at rtol 1e-5)" % fell)
+ok = ok and not any(fell)
 sys.exit(0 if ok else 1)
 PY
 if python3 check.py; then echo "ok   lfd loads, GAF and c_p on 2 and 3 ranks within 1e-7 of one rank"
