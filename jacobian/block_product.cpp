@@ -260,6 +260,13 @@ void widen_to_double(int nvr, const float *hi, const Bf16 *lo, std::size_t block
         a[nv * n + m] = double(hi[e]) + double(lo[e]);
       }
 }
+void widen_any(int nv, const float *hi, const Bf16 *lo, std::size_t blocks, double *a) {
+  switch (nv) {
+  case 4: widen_to_double<4>(4, hi, lo, blocks, a); break;
+  case 5: widen_to_double<5>(5, hi, lo, blocks, a); break;
+  default: widen_to_double<0>(nv, hi, lo, blocks, a);
+  }
+}
 } // namespace
 
 FloatBlocks float_blocks(const BlockCsr &J, bool residue) {
@@ -282,11 +289,7 @@ void restore_double(const FloatBlocks &f, BlockCsr &J) {
   if (f.lo.size() != f.val.size() || f.val.size() != J.col.size() * std::size_t(nb2))
     throw std::runtime_error("restore_double: float values without their residue, or of another pattern");
   J.val.resize(f.val.size());
-  switch (nv) {
-  case 4: widen_to_double<4>(4, f.val.data(), f.lo.data(), J.col.size(), J.val.data()); break;
-  case 5: widen_to_double<5>(5, f.val.data(), f.lo.data(), J.col.size(), J.val.data()); break;
-  default: widen_to_double<0>(nv, f.val.data(), f.lo.data(), J.col.size(), J.val.data());
-  }
+  widen_any(nv, f.val.data(), f.lo.data(), J.col.size(), J.val.data());
 }
 
 void split_product(const BlockCsr &J, const FloatBlocks &f, const double *volume, double sigma, const double *x,
@@ -305,13 +308,7 @@ void split_product(const BlockCsr &J, const FloatBlocks &f, const double *volume
     while (b1 < nb && std::size_t(J.row[b1 + 1] - k0) <= kChunkBlocks) ++b1;
     const std::size_t blocks = std::size_t(J.row[b1] - k0);
     a.resize(blocks * nb2);
-    const float *h = f.val.data() + std::size_t(k0) * nb2;
-    const Bf16 *l = f.lo.data() + std::size_t(k0) * nb2;
-    switch (nv) {
-    case 4: widen_to_double<4>(4, h, l, blocks, a.data()); break;
-    case 5: widen_to_double<5>(5, h, l, blocks, a.data()); break;
-    default: widen_to_double<0>(nv, h, l, blocks, a.data());
-    }
+    widen_any(nv, f.val.data() + std::size_t(k0) * nb2, f.lo.data() + std::size_t(k0) * nb2, blocks, a.data());
     // the chunk as a matrix of its own whose row 0 is row b0: its columns
     // (and x, y, V) shifted by b0, so the kernel's diagonal x_b is x_(b0 + b)
     row.resize(b1 - b0 + 1), col.resize(blocks);

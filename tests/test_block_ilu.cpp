@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <random>
+#include <utility>
 
 #include <Eigen/Dense>
 
@@ -62,6 +63,18 @@ double residual_of_solve(const BlockIlu &ilu, const BlockCsr &J, const std::vect
       den += std::norm(b[nv * r + m]);
     }
   return std::sqrt(num / den);
+}
+
+// max |x1 − x2| and max |x1| of the solves of two factorizations for one
+// right-hand side b_i = (cos(u i), sin(v i)) of n values
+std::pair<double, double> solve_difference(const BlockIlu &a, const BlockIlu &b2, std::size_t n, double u, double v) {
+  std::vector<cplx> b(n), x1(n), x2(n);
+  for (std::size_t i = 0; i < n; ++i) b[i] = cplx(std::cos(u * i), std::sin(v * i));
+  a.solve(b.data(), x1.data());
+  b2.solve(b.data(), x2.data());
+  double d = 0, s = 0;
+  for (std::size_t i = 0; i < n; ++i) d = std::max(d, std::abs(x1[i] - x2[i])), s = std::max(s, std::abs(x1[i]));
+  return {d, s};
 }
 
 } // namespace
@@ -179,13 +192,7 @@ TEST(BlockIlu, LumpedFactorIsTheFactorOfTheLumpedMatrix) {
     lumped.analyse(P, 1, rcm, storage);
     direct.factor(P, V, 1.5);
     lumped.factor(A, lump, V, 1.5);
-    const std::size_t n = A.rows() * 4;
-    std::vector<cplx> b(n), x1(n), x2(n);
-    for (std::size_t i = 0; i < n; ++i) b[i] = cplx(std::cos(0.2 * i), std::sin(0.9 * i));
-    direct.solve(b.data(), x1.data());
-    lumped.solve(b.data(), x2.data());
-    double d = 0, s = 0;
-    for (std::size_t i = 0; i < n; ++i) d = std::max(d, std::abs(x1[i] - x2[i])), s = std::max(s, std::abs(x1[i]));
+    const auto [d, s] = solve_difference(direct, lumped, A.rows() * 4, 0.2, 0.9);
     EXPECT_LT(d, 1e-14 * s) << ilu_storage_name(storage);
     EXPECT_GT(residual_of_solve(lumped, A, V, 1.5), 1e-6); // A itself is not what was factored
   }
@@ -579,13 +586,7 @@ TEST(BlockIlu, FactorsFromFloatValuesAreThoseOfJ) {
         if (lumped) from_j.factor(A, lump, V, 1.1, 0.05);
         else from_j.factor(A, V, 1.1, 0.05);
         from_f.factor(pattern, f.val.data(), f.lo.data(), lumped ? &lump : nullptr, V, 1.1, 0.05);
-        const std::size_t n = A.rows() * nv;
-        std::vector<cplx> b(n), x1(n), x2(n);
-        for (std::size_t i = 0; i < n; ++i) b[i] = cplx(std::cos(0.3 * i), std::sin(0.8 * i));
-        from_j.solve(b.data(), x1.data());
-        from_f.solve(b.data(), x2.data());
-        double d = 0, s = 0;
-        for (std::size_t i = 0; i < n; ++i) d = std::max(d, std::abs(x1[i] - x2[i])), s = std::max(s, std::abs(x1[i]));
+        const auto [d, s] = solve_difference(from_j, from_f, A.rows() * nv, 0.3, 0.8);
         // rows summed in double: the residue's 2⁻³² moves the factors before
         // their rounding to the storage, which it can flip by a unit of it
         const double unit = storage == IluStorage::Double ? 1e-8 / 16 : storage == IluStorage::Single ? std::ldexp(1.0, -24) : std::ldexp(1.0, -8);
