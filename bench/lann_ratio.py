@@ -47,7 +47,7 @@ def timed(cmd, log):
     if p.returncode != 0:
         sys.exit("failed: %s\n%s" % (" ".join(cmd), p.stderr[-2000:]))
     u, s, m = next(l.split()[1:] for l in p.stderr.splitlines() if l.startswith("TIME "))
-    return dict(wall=wall, cpu=float(u) + float(s), rss_kb=int(m), load=load)
+    return dict(wall=wall, cpu=float(u) + float(s), user=float(u), sys=float(s), rss_kb=int(m), load=load)
 
 
 def main():
@@ -106,15 +106,20 @@ def main():
           "", "| leg | command | wall s | CPU s (user + sys) | peak memory |", "|---|---|---|---|---|"]
     for name, r, cmd in (("lfd (cold, not counted)", l0, lfd_cmd), ("lfd (1st)", l1, lfd_cmd), ("time domain", td, td_cmd),
                          ("lfd (2nd)", l2, lfd_cmd)):
-        md.append("| %s | `sdeu %s` | %.1f | %.1f | %.2f GiB |" % (name, " ".join(cmd[1:2] + ["cases/lann_m082.opts"] + cmd[5:]),
-                                                                    r["wall"], r["cpu"], r["rss_kb"] / 2**20))
+        md.append("| %s | `sdeu %s` | %.1f | %.1f (%.1f + %.2f) | %.2f GiB |"
+                  % (name, " ".join(cmd[1:2] + ["cases/lann_m082.opts"] + cmd[5:]), r["wall"], r["cpu"], r["user"], r["sys"],
+                     r["rss_kb"] / 2**20))
     md += ["", "Time domain: %d steps x %d periods at %s deg, %d inner Newton iterations, %d Krylov iterations, "
            "%d ILU factorizations. lfd: %d Krylov iterations (then %d), true residual %.1e."
            % (a.steps, a.periods, a.amplitude, un["newton_iterations"], un["linear_iterations"], un["pc_setups"],
               lf1["linear_iterations"], lf["linear_iterations"], lf["true_residual"]),
            "", "**Ratio time domain / one lfd frequency: %.0fx in wall clock, %.0fx in CPU time** (lfd: the mean of "
            "its two runs, %.1f s wall, %.1f s CPU); %.0fx in CPU time with the cold run in the mean (%.1f s)."
-           % (td["wall"] / lfd_wall, td["cpu"] / lfd_cpu, lfd_wall, lfd_cpu, td["cpu"] / cold_cpu, cold_cpu),
+           % (td["wall"] / lfd_wall, td["cpu"] / lfd_cpu, lfd_wall, lfd_cpu, td["cpu"] / cold_cpu, cold_cpu) +
+           " System time, mostly the first touch of memory (lfd's peak of %.2f GiB in %.1f s of CPU, the time "
+           "domain's %.2f GiB in %.0f s), was %.2f s and %.2f s of the two lfd runs; in user time alone the ratio is %.0fx."
+           % (l1["rss_kb"] / 2**20, l1["cpu"], td["rss_kb"] / 2**20, td["cpu"], l1["sys"], l2["sys"],
+              td["user"] / ((l1["user"] + l2["user"]) / 2)),
            "", "| k 0.204, per rad | lfd | time domain (period %d) | difference |" % len(per), "|---|---|---|---|",
            "| C_L | %.4f%+.4fi | %.4f%+.4fi | %.2f %% |" % (lcl.real, lcl.imag, cl.real, cl.imag, rel(cl, lcl)),
            "| C_M | %.4f%+.4fi | %.4f%+.4fi | %.2f %% |" % (lcm.real, lcm.imag, cm.real, cm.imag, rel(cm, lcm))]
