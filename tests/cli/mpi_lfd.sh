@@ -12,9 +12,10 @@
 #   - the stacked modes (-lfd_stack_modes) on 2 ranks, and the c_p files;
 #   - the single-precision operator on 2 ranks (-lfd_operator_precision
 #     single: with the block ILU J in double is not kept, J as float plus its
-#     bfloat16 residue gives each rank's true residual through its ghosts,
-#     and rtol 1e-10 below float's rounding restores J in double from them;
-#     at rtol 1e-5 the float operator meets it without, within 1e-4);
+#     bfloat16 residue gives each rank's true residual through its ghosts):
+#     at rtol 1e-10, below float's rounding, the loads within 1e-7 of one
+#     rank (that J in double is then restored is asserted in 2D, by
+#     lfd_operator_precision.sh); at rtol 1e-5 within 1e-4, with no restore;
 #   - sdeu run -run_mpiexec "mpirun -np 2": steady and lfd on 2 ranks, the
 #     report on one process, end with summary.txt, the loads within 1e-4 of
 #     one rank (default rtol 1e-5); `mpirun sdeu run` is refused, naming it
