@@ -70,6 +70,14 @@ void measure(const char *label, const BlockCsr &J) {
                 "(%4.2f ns/block)   2 rhs %6.3f us/row (%4.2f ns/block/rhs)\n",
                 ilu_storage_name(st), nb / rows, 1e6 * tf / rows, 1e9 * tf / nb, 1e6 * t1 / rows, 1e9 * t1 / nb,
                 1e6 * t2 / rows, 1e9 * t2 / nb / 2);
+    if (st != IluStorage::Half || J.nv != 5) continue;
+    // the real factors of J + V (sigma 0: BlockIlu::real_factors, -lfd_ilu_real_below)
+    const double rf = bench::best_of_three([&] { ilu.factor(J, V, 0.0, 1.0); });
+    const double r1 = bench::best_of_three([&] { ilu.solve(bp, xp, 1); });
+    const double r2 = bench::best_of_three([&] { ilu.solve(bp, xp, 2); });
+    std::printf("  ILU(2) half real factors, %.1f blocks/row: factor %7.3f us/row (%5.1f ns/block)   solve 1 rhs %6.3f us/row "
+                "(%4.2f ns/block)   2 rhs %6.3f us/row (%4.2f ns/block/rhs)\n",
+                nb / rows, 1e6 * rf / rows, 1e9 * rf / nb, 1e6 * r1 / rows, 1e9 * r1 / nb, 1e6 * r2 / rows, 1e9 * r2 / nb / 2);
   }
   std::vector<double> y(4 * n);
   const FloatBlocks Jf = float_blocks(J); // -lfd_operator_precision single

@@ -2,7 +2,7 @@
 """One LANN lfd frequency, two builds alternating (A B A B ...), for speed work on a shared machine.
 
 usage: python3 bench/lann_lfd_ab.py --a DIR --b DIR [--rounds 3] [--scratch /tmp/sdeu_lann_ab]
-                                    [--steady FILE] [-- extra sdeu options for B]
+                                    [--steady FILE] [--k-red K] [--a-options "OPTS"] [-- extra sdeu options for B]
 
 Runs `sdeu lfd cases/lann_m082.opts -lfd_k_red 0.204 -lfd_modes pitch -log_view` with the sdeu of
 build A and of build B one after the other, `--rounds` times, each under /usr/bin/time, from one
@@ -10,17 +10,19 @@ steady state (--steady, else SCRATCH/steady.state, made by `sdeu steady` of buil
 an output directory of its own; both use this checkout's case file. Prints per run: the 1-minute
 load average at its start, wall, user, system and CPU (user + system) seconds, peak memory, the
 PCApply and MatMult seconds of -log_view, the Krylov iterations and C_L, C_M; then the mean CPU
-seconds of each build.
+seconds of each build. --a-options gives A options of its own (A and B may then be one build:
+--a build --b build --a-options "-lfd_ilu_real_below 0" sets one option against the case file's);
+--k-red another frequency (default 0.204).
 """
 import argparse, json, os, re, shutil, subprocess, sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def run(build, d, extra):
+def run(build, d, extra, k_red):
     case = os.path.join(ROOT, "cases", "lann_m082.opts")
     load = os.getloadavg()[0]
-    cmd = ["/usr/bin/time", "-f", "TIME %e %U %S %M", os.path.join(build, "sdeu"), "lfd", case, "-lfd_k_red", "0.204",
+    cmd = ["/usr/bin/time", "-f", "TIME %e %U %S %M", os.path.join(build, "sdeu"), "lfd", case, "-lfd_k_red", k_red,
            "-lfd_modes", "pitch", "-output_dir", d, "-log_view", ":" + os.path.join(d, "log_view.txt")] + extra
     p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     if p.returncode != 0:
@@ -41,6 +43,8 @@ def main():
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--scratch", default="/tmp/sdeu_lann_ab")
     ap.add_argument("--steady", help="a steady.state of the LANN case (default: SCRATCH/steady.state)")
+    ap.add_argument("--k-red", default="0.204", help="the frequency (default 0.204)")
+    ap.add_argument("--a-options", default="", help="sdeu options for A alone (blank-separated)")
     a, extra = ap.parse_known_args()
     extra = [x for x in extra if x != "--"]
     os.makedirs(a.scratch, exist_ok=True)
@@ -50,12 +54,12 @@ def main():
                         a.scratch, "-steady_write_vtk", "0"], check=True, stdout=subprocess.DEVNULL)
     cpu = {"A": [], "B": []}
     for k in range(a.rounds):
-        for label, build, ex in (("A", a.a, []), ("B", a.b, extra)):
+        for label, build, ex in (("A", a.a, a.a_options.split()), ("B", a.b, extra)):
             d = os.path.join(a.scratch, label)
             os.makedirs(d, exist_ok=True)
             if os.path.abspath(steady) != os.path.abspath(os.path.join(d, "steady.state")):
                 shutil.copy(steady, os.path.join(d, "steady.state"))
-            r = run(build, d, ex)
+            r = run(build, d, ex, a.k_red)
             cpu[label].append(r["cpu"])
             print("%s load %4.1f  wall %6.2f  user %6.2f  sys %5.2f  CPU %6.2f  peak %.2f GiB  PCApply %5.2f  MatMult %5.2f"
                   "  its %d  C_L %.6f%+.6fi  C_M %.6f%+.6fi" % (label, r["load"], r["wall"], r["user"], r["sys"], r["cpu"],

@@ -329,6 +329,83 @@ SDEU_INLINE void row5_paired(const Bf16 *F, const int *col, int p0, int p1, cons
   }
 }
 
+// Real 5×5 bfloat16 blocks (the factors of J + ρV, σ = 0: BlockIlu::
+// real_factors), 25 values each, written by factor_rows_real5:
+//   values  0–15  pairs (c01[j], c23[j]), j = 0..7: c01 = [a(0..3, 0); a(0..3, 1)],
+//                 c23 = [a(0..3, 2); a(0..3, 3)] (widen_pairs gives both)
+//   values 16–19  a(0..3, 4)
+//   values 20–23  a(4, 0..3)
+//   value  24     a(4, 4)
+// applied to the real and the imaginary part of the paired work vector
+// ([Re x(0..3), Im x(0..3), Re x4, Im x4, 0 × 6], row5_paired) at once:
+// c01 times [Re x0 × 4; Re x1 × 4] puts column 0's and column 1's share of
+// Re (A x)(0..3) in the two halves (summed once per cell), and the same with
+// the imaginary parts; a(0..3, 4) twice times [Re x4 × 4; Im x4 × 4] is
+// column 4's share of both; [a(4, 0..3); a(4, 0..3)] times [Re x(0..3);
+// Im x(0..3)] is row 4's, summed across each half once per cell. Per block
+// six eight-wide multiply-adds and two scalar ones (the complex blocks:
+// twelve and four) on half the bytes.
+SDEU_INLINE v8f load4_twice(const Bf16 *p) { // four bfloat16 widened to floats, in both halves
+  typedef unsigned short v4us __attribute__((vector_size(8)));
+  typedef unsigned int v4ui __attribute__((vector_size(16)));
+  v4us h;
+  std::memcpy(&h, p, sizeof h);
+  const v4ui w = __builtin_convertvector(h, v4ui) << 16;
+  simd::v4f f;
+  std::memcpy(&f, &w, sizeof f);
+  return __builtin_shufflevector(f, f, 0, 1, 2, 3, 0, 1, 2, 3);
+}
+SDEU_INLINE float bf16_float(Bf16 b) {
+  const std::uint32_t u = std::uint32_t(b.bits) << 16;
+  float f;
+  std::memcpy(&f, &u, sizeof f);
+  return f;
+}
+constexpr std::size_t kRealBlock5 = 25;
+
+template <bool Assign, bool Down = false>
+SDEU_INLINE void row5_real(const Bf16 *F, const int *col, int p0, int p1, const float *y, std::size_t cell,
+                           float *yi, int nrhs, std::size_t stride) {
+  for (int r = 0; r < nrhs; ++r) {
+    v8f t0 = {}, t1 = {}, u0 = {}, u1 = {}, w = {}, P = {};
+    float p4 = 0.0f, q4 = 0.0f; // a(4, 4) x4
+    for (int s = 0; s < p1 - p0; ++s) {
+      const int p = Down ? p1 - 1 - s : p0 + s;
+      const Bf16 *a = F + kRealBlock5 * std::size_t(p);
+      const float *x = Assign ? yi + stride * r : y + cell * col[p] + stride * r;
+      v8f c01, c23;
+      widen_pairs(a, c01, c23);
+      const v8f c4 = load4_twice(a + 16), r4 = load4_twice(a + 20);
+      const float a44 = bf16_float(a[24]), xr4 = x[8], xi4 = x[9];
+      const v8f Z = load8(x); // [Re x(0..3), Im x(0..3)]
+      // [x_n × 4; x_{n+1} × 4] from the pair (x_n, x_{n+1}) broadcast: an in-lane permutation
+      const auto pair = [&](int o) {
+        double d;
+        std::memcpy(&d, x + o, sizeof d);
+        const v4d b = {d, d, d, d};
+        v8f f;
+        std::memcpy(&f, &b, sizeof f);
+        return __builtin_shuffle(f, v8i{0, 0, 0, 0, 5, 5, 5, 5});
+      };
+      t0 += c01 * pair(0);
+      t1 += c23 * pair(2);
+      u0 += c01 * pair(4);
+      u1 += c23 * pair(6);
+      w += c4 * v8f{xr4, xr4, xr4, xr4, xi4, xi4, xi4, xi4};
+      P += r4 * Z;
+      p4 += a44 * xr4, q4 += a44 * xi4;
+    }
+    const v8f t = t0 + t1, u = u0 + u1;
+    // [Re (A x)(0..3); Im (A x)(0..3)]: the halves of t and of u summed, plus w
+    const v8f v = __builtin_shuffle(t, u, v8i{0, 1, 2, 3, 8, 9, 10, 11}) +
+                  __builtin_shuffle(t, u, v8i{4, 5, 6, 7, 12, 13, 14, 15}) + w;
+    const float re4 = (P[0] + P[2]) + (P[1] + P[3]) + p4, im4 = (P[4] + P[6]) + (P[5] + P[7]) + q4;
+    float *z = yi + stride * r;
+    if constexpr (Assign) store8(z, v), z[8] = re4, z[9] = im4;
+    else store8(z, load8(z) - v), z[8] -= re4, z[9] -= im4;
+  }
+}
+
 // the same in double (double factors): rows 0–3 four-wide, row 4 scalar
 template <bool Assign, bool Down = false>
 SDEU_INLINE void row5(const double *F, const int *col, int p0, int p1, const double *y, std::size_t cell, double *yi,
@@ -503,6 +580,14 @@ template <int NV, class S, class R> SDEU_INLINE void round_blocks(int pb, const 
     for (std::size_t e = 0; e < std::size_t(pb) * blocks; ++e) out[e] = S(double(w[e]));
 }
 
+// Σ w_e² over a work-row block of `values` entries (products in the work row's
+// arithmetic, summed in double): the drop test's squared Frobenius norm
+template <class R> SDEU_INLINE double squared_norm(const R *w, int values) {
+  double s2 = 0.0;
+  for (int e = 0; e < values; ++e) s2 += w[e] * w[e];
+  return s2;
+}
+
 template <int NV, class S>
 SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int> &row, const std::vector<int> &col,
                  const std::vector<int> &diag, const std::vector<int> &perm,
@@ -558,16 +643,9 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
     }
     // the drop threshold, squared: (τ ‖P_ii‖_F)²
     double drop2 = 0.0;
-    if (drop > 0.0) {
-      for (int e = 0; e < pb; ++e) drop2 += Wd[e] * Wd[e];
-      drop2 *= drop * drop;
-    }
+    if (drop > 0.0) drop2 = squared_norm(Wd, pb) * drop * drop;
     const auto small = [&](int p) {
-      if (drop2 == 0.0 || !fill[p]) return false;
-      const R *w = W.data() + std::size_t(pb) * (p - p0);
-      double s2 = 0.0;
-      for (int e = 0; e < pb; ++e) s2 += w[e] * w[e];
-      return s2 < drop2;
+      return drop2 != 0.0 && fill[p] && squared_norm(W.data() + std::size_t(pb) * (p - p0), pb) < drop2;
     };
     for (int p = p0; p < diag[i]; ++p) { // L part, ascending columns k < i
       if (small(p)) {
@@ -634,6 +712,162 @@ SDEU_MULTIVERSION int factor_rows(int nvr, std::size_t n, const std::vector<int>
   return -1;
 }
 
+// --- the real factorization (σ = 0) of 5×5 blocks into real bfloat16 storage ---
+// The work row in float, each block as float_slot's layout (a(0..3, n) at
+// 4n, a(4, n) at 20 + n: J's float values as they are); the stored blocks
+// in row5_real's layout (real_at). The same steps, drops and bookkeeping as
+// factor_rows (the two streams, the kept blocks compacted), with real
+// arithmetic: a quarter of the multiply-adds of the complex one, whose
+// imaginary parts would all be zero.
+constexpr int real_at(int m, int n) {
+  return m < 4 && n < 4 ? (n < 2 ? 2 * (4 * n + m) : 2 * (4 * (n - 2) + m) + 1)
+         : m < 4        ? 16 + m
+         : n < 4        ? 20 + n
+                        : 24;
+}
+struct RealTable {
+  int at[25]; // stored place of work-layout position e (float_slot order)
+  constexpr RealTable() : at() {
+    for (int n = 0; n < 5; ++n)
+      for (int m = 0; m < 5; ++m) at[m < 4 ? 4 * n + m : 20 + n] = real_at(m, n);
+  }
+};
+constexpr RealTable kRealAt;
+
+// C = A B (Sub false) or C −= A B (Sub true): A, C work-row blocks, B a stored real block
+template <bool Sub> SDEU_INLINE void real_times(const float *A, const Bf16 *B, float *C) {
+  simd::v4f a[5];
+  float a4[5];
+  for (int k = 0; k < 5; ++k) std::memcpy(&a[k], A + 4 * k, sizeof a[k]), a4[k] = A[20 + k];
+#pragma GCC unroll 5
+  for (int n = 0; n < 5; ++n) {
+    simd::v4f c = {};
+    float c4 = 0.0f;
+#pragma GCC unroll 5
+    for (int k = 0; k < 5; ++k) {
+      const float b = bf16_float(B[kRealAt.at[k < 4 ? 4 * n + k : 20 + n]]);
+      c += a[k] * b, c4 += a4[k] * b;
+    }
+    simd::v4f o;
+    std::memcpy(&o, C + 4 * n, sizeof o);
+    if constexpr (Sub) o -= c, C[20 + n] -= c4;
+    else o = c, C[20 + n] = c4;
+    std::memcpy(C + 4 * n, &o, sizeof o);
+  }
+}
+
+// in place inverse of a real 5×5 block (float_slot layout) by Gauss–Jordan
+// with partial pivoting in double; false when singular (invert_block's test)
+SDEU_INLINE bool invert_real5(float *w) {
+  double M[25], I[25] = {};
+  for (int m = 0; m < 5; ++m)
+    for (int n = 0; n < 5; ++n) M[5 * m + n] = w[m < 4 ? 4 * n + m : 20 + n];
+  for (int i = 0; i < 5; ++i) I[6 * i] = 1.0;
+  double scale = 0.0;
+  for (double v : M) scale = std::max(scale, std::abs(v));
+  if (!(scale > 0.0) || !std::isfinite(scale)) return false;
+  for (int c = 0; c < 5; ++c) {
+    int p = c;
+    for (int r = c + 1; r < 5; ++r)
+      if (std::abs(M[5 * r + c]) > std::abs(M[5 * p + c])) p = r;
+    if (!(std::abs(M[5 * p + c]) > 1e-14 * scale)) return false;
+    if (p != c)
+      for (int k = 0; k < 5; ++k) std::swap(M[5 * p + k], M[5 * c + k]), std::swap(I[5 * p + k], I[5 * c + k]);
+    const double inv = 1.0 / M[5 * c + c];
+    for (int k = 0; k < 5; ++k) M[5 * c + k] *= inv, I[5 * c + k] *= inv;
+    for (int r = 0; r < 5; ++r) {
+      if (r == c) continue;
+      const double f = M[5 * r + c];
+      if (f == 0.0) continue;
+      for (int k = 0; k < 5; ++k) M[5 * r + k] -= f * M[5 * c + k], I[5 * r + k] -= f * I[5 * c + k];
+    }
+  }
+  for (int m = 0; m < 5; ++m)
+    for (int n = 0; n < 5; ++n) w[m < 4 ? 4 * n + m : 20 + n] = float(I[5 * m + n]);
+  return true;
+}
+
+SDEU_MULTIVERSION int factor_rows_real5(std::size_t n, const std::vector<int> &row, const std::vector<int> &col,
+                                        const std::vector<int> &diag, const std::vector<int> &perm, const BlockCsr &Jp,
+                                        const float *hi, const int *lump, const int *at, const std::vector<double> &volume,
+                                        double real_shift, double relax, double drop, const char *fill,
+                                        std::vector<int> &srow, std::vector<int> &scol, std::vector<int> &sdiag,
+                                        std::ptrdiff_t *loff, std::ptrdiff_t *duoff, std::ptrdiff_t total_l, Bf16 *F) {
+  constexpr int pb = 25; // values of a real block
+  std::ptrdiff_t nl_kept = 0, ndu_kept = 0;
+  std::vector<int> pos(n, -1);
+  std::vector<float> W, L(pb), dropped(pb);
+  std::vector<char> keep;
+  srow.assign(1, 0);
+  scol.clear();
+  scol.reserve(col.size());
+  sdiag.assign(n, -1);
+  const auto round_into = [](const float *w, Bf16 *out) {
+    for (int e = 0; e < pb; ++e) out[kRealAt.at[e]] = Bf16(double(w[e]));
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const int p0 = row[i], p1 = row[i + 1], len = p1 - p0;
+    W.assign(std::size_t(pb) * len, 0.0f);
+    keep.assign(len, 1);
+    for (int p = p0; p < p1; ++p) pos[col[p]] = p - p0;
+    for (int k = Jp.row[perm[i]]; k < Jp.row[perm[i] + 1]; ++k) { // the row's blocks, each to its position
+      float *w = W.data() + std::size_t(pb) * (at[lump ? lump[k] : k] - p0);
+      if (hi) {
+        const float *h = hi + std::size_t(k) * pb;
+        for (int e = 0; e < pb; ++e) w[e] += h[e];
+        continue;
+      }
+      const double *a = Jp.block(k);
+      for (int c = 0; c < 5; ++c)
+        for (int m = 0; m < 5; ++m) w[float_slot(5, m, c)] += float(a[c * 5 + m]);
+    }
+    float *Wd = W.data() + std::size_t(pb) * (diag[i] - p0);
+    if (relax != 0.0) std::fill(dropped.begin(), dropped.end(), 0.0f);
+    for (int m = 0; m < 5; ++m) Wd[float_slot(5, m, m)] += float(real_shift * volume[perm[i]]);
+    double drop2 = 0.0;
+    if (drop > 0.0) drop2 = squared_norm(Wd, pb) * drop * drop;
+    const auto small = [&](int p) {
+      return drop2 != 0.0 && fill[p] && squared_norm(W.data() + std::size_t(pb) * (p - p0), pb) < drop2;
+    };
+    for (int p = p0; p < diag[i]; ++p) { // L part, ascending columns k < i
+      if (small(p)) {
+        keep[p - p0] = 0;
+        continue;
+      }
+      const int k = col[p];
+      float *Wp = W.data() + std::size_t(pb) * (p - p0);
+      real_times<false>(Wp, F + std::size_t(pb) * std::size_t(sdiag[k] + duoff[k]), L.data()); // L_ik = W_ik U_kk⁻¹
+      std::copy(L.begin(), L.end(), Wp);
+      for (int q = sdiag[k] + 1; q < srow[k + 1]; ++q) { // the kept U blocks of row k
+        const int j = pos[scol[q]];
+        const Bf16 *U = F + std::size_t(pb) * std::size_t(q + duoff[k]);
+        if (j >= 0) real_times<true>(L.data(), U, W.data() + std::size_t(pb) * j);
+        else if (relax != 0.0) real_times<true>(L.data(), U, dropped.data());
+      }
+    }
+    if (relax != 0.0)
+      for (int e = 0; e < pb; ++e) Wd[e] += float(relax) * dropped[e];
+    if (drop2 > 0.0)
+      for (int p = diag[i] + 1; p < p1; ++p) keep[p - p0] = !small(p);
+    if (!invert_real5(Wd)) return perm[i];
+    const int s0 = int(scol.size());
+    int kl = 0;
+    for (int p = p0; p < diag[i]; ++p) kl += keep[p - p0];
+    sdiag[i] = s0 + kl; // the diagonal block is never fill, always kept
+    loff[i] = nl_kept - s0, duoff[i] = total_l + ndu_kept - sdiag[i];
+    for (int p = p0; p < p1; ++p) { // the kept blocks rounded into storage
+      pos[col[p]] = -1;
+      if (!keep[p - p0]) continue;
+      Bf16 *out = p < diag[i] ? F + std::size_t(pb) * std::size_t(nl_kept++)
+                              : F + std::size_t(pb) * std::size_t(total_l + ndu_kept++);
+      round_into(W.data() + std::size_t(pb) * (p - p0), out);
+      scol.push_back(col[p]);
+    }
+    srow.push_back(int(scol.size()));
+  }
+  return -1;
+}
+
 // The 5×5 reduced-precision solves prefetch the factor blocks of the row
 // kAhead rows ahead (and, going down, that row's right-hand side, gathered
 // through the ordering's permutation): each sweep reads only its half of a
@@ -662,7 +896,7 @@ template <class S> using SolveReal = std::conditional_t<std::is_same_v<S, double
 
 // (LU)⁻¹ for nrhs right-hand sides at once: y is the planar work vector,
 // [cell][rhs][re nv, im nv]
-template <int NV, class S, class W = SolveReal<S>>
+template <int NV, class S, class W = SolveReal<S>, bool Real = false>
 SDEU_MULTIVERSION void solve_rows(int nvr, std::size_t n, const std::vector<int> &row, const std::vector<int> &col,
                                   const std::vector<int> &diag, const std::vector<int> &perm, const S *F,
                                   const std::ptrdiff_t *loff, const std::ptrdiff_t *duoff, const cd *const *b,
@@ -676,13 +910,18 @@ SDEU_MULTIVERSION void solve_rows(int nvr, std::size_t n, const std::vector<int>
   const auto re_at = [&](int m) { return paired ? (m < 4 ? m : 8) : m; };
   const auto im_at = [&](int m) { return paired ? (m < 4 ? 4 + m : 9) : io + m; };
   const std::size_t stride = padded ? kPad5 : 2 * std::size_t(nv), cell = stride * nrhs;
+  // values per stored 5×5 block: real ones (row5_real) or complex
+  static_assert(!Real || paired, "real factors: 5×5 bfloat16 blocks");
+  constexpr std::size_t B5 = Real ? kRealBlock5 : 50;
   for (std::size_t i = 0; i < n; ++i) { // L y = P b (unit lower)
     W *yi = y + cell * i;
     if constexpr (NV == 5 && !std::is_same_v<S, double>)
       if (i + kAhead < n) {
         const std::size_t a = i + kAhead;
         const std::ptrdiff_t sh = loff ? loff[a] : 0;
-        simd::prefetch_lines(F + 50 * std::size_t(row[a] + sh), F + 50 * std::size_t(diag[a] + sh));
+        // (the real factors' stream, half as dense, without: on the LANN
+        // wing their PCApply took 17.2 ms with the prefetch, 15.5 ms without)
+        if constexpr (!Real) simd::prefetch_lines(F + B5 * std::size_t(row[a] + sh), F + B5 * std::size_t(diag[a] + sh));
         for (int r = 0; r < nrhs; ++r) simd::prefetch_lines(b[r] + 5 * std::size_t(perm[a]), b[r] + 5 * std::size_t(perm[a]) + 5);
       }
     for (int r = 0; r < nrhs; ++r) {
@@ -692,7 +931,9 @@ SDEU_MULTIVERSION void solve_rows(int nvr, std::size_t n, const std::vector<int>
       for (int m = 0; m < nv; ++m) z[re_at(m)] = W(bi[m].real()), z[im_at(m)] = W(bi[m].imag());
     }
     const std::ptrdiff_t sl = loff ? loff[i] : 0; // row i's L blocks are stored at p + sl
-    if constexpr (paired)
+    if constexpr (Real)
+      row5_real<false>(F + B5 * std::size_t(row[i] + sl), col.data() + row[i], 0, diag[i] - row[i], y, cell, yi, nrhs, stride);
+    else if constexpr (paired)
       row5_paired<false>(F + 50 * std::size_t(row[i] + sl), col.data() + row[i], 0, diag[i] - row[i], y, cell, yi, nrhs, stride);
     else if constexpr (NV == 5)
       row5<false>(F + 50 * std::size_t(row[i] + sl), col.data() + row[i], 0, diag[i] - row[i], y, cell, yi, nrhs, stride);
@@ -708,12 +949,17 @@ SDEU_MULTIVERSION void solve_rows(int nvr, std::size_t n, const std::vector<int>
       if (i >= kAhead) {
         const std::size_t a = i - kAhead;
         const std::ptrdiff_t sh = duoff ? duoff[a] : 0;
-        simd::prefetch_lines(F + 50 * std::size_t(diag[a] + sh), F + 50 * std::size_t(row[a + 1] + sh));
+        if constexpr (!Real) simd::prefetch_lines(F + B5 * std::size_t(diag[a] + sh), F + B5 * std::size_t(row[a + 1] + sh));
       }
     const std::ptrdiff_t su = duoff ? duoff[i] : 0; // row i's diagonal and U blocks are stored at p + su
     if constexpr (NV == 5) {
-      const S *Fd = F + 50 * std::size_t(diag[i] + su);
+      const S *Fd = F + B5 * std::size_t(diag[i] + su);
       const int *cd0 = col.data() + diag[i], nu = row[i + 1] - diag[i];
+      if constexpr (Real) {
+        row5_real<false, true>(Fd, cd0, 1, nu, y, cell, yi, nrhs, stride);
+        row5_real<true>(Fd, cd0, 0, 1, y, cell, yi, nrhs, stride);
+        continue;
+      }
       if constexpr (paired) {
         row5_paired<false, true>(Fd, cd0, 1, nu, y, cell, yi, nrhs, stride);
         row5_paired<true>(Fd, cd0, 0, 1, y, cell, yi, nrhs, stride);
@@ -898,14 +1144,22 @@ void BlockIlu::factor_any(const BlockCsr &Jp, const float *hi, const Bf16 *rlo, 
     default: return factor_rows<0, S>(nv_, n_, row_, col_, diag_, perm_, Jp, hi, rlo, lp, at_.data(), volume, sigma, real_shift, relax_, drop_, fl, srow_, scol_, sdiag_, lo, du, total_l_, F);
     }
   };
-  const int bad = storage_ == IluStorage::Single ? run(f32_.data())
-                  : storage_ == IluStorage::Half ? run(f16_.data())
-                                                 : run(f64_.data());
+  // σ = 0 with 5×5 bfloat16 factors: every value of the factorization is
+  // real (J, the lumping, ρV, the relaxation), factored in real arithmetic
+  // and stored as real blocks (factor_rows_real5, solved by row5_real)
+  const bool real = sigma == 0.0 && nv_ == 5 && storage_ == IluStorage::Half && split_;
+  real_ = false;
+  const int bad = real ? factor_rows_real5(n_, row_, col_, diag_, perm_, Jp, hi, lp, at_.data(), volume, real_shift, relax_,
+                                           drop_, fill_.data(), srow_, scol_, sdiag_, lo, du, total_l_, f16_.data())
+                  : storage_ == IluStorage::Single ? run(f32_.data())
+                  : storage_ == IluStorage::Half   ? run(f16_.data())
+                                                   : run(f64_.data());
   if (bad >= 0) {
     srow_.clear(), scol_.clear(), sdiag_.clear(); // no factors to solve with
     throw std::runtime_error("block ILU: singular pivot block at row " + std::to_string(bad) +
                              " (a zero or non-finite diagonal of the preconditioning matrix)");
   }
+  real_ = real;
 }
 
 void BlockIlu::solve(const std::complex<double> *b, std::complex<double> *x) const { solve(&b, &x, 1); }
@@ -925,6 +1179,11 @@ void BlockIlu::solve(const std::complex<double> *const *b, std::complex<double> 
     if (scol_.empty()) throw std::runtime_error("block ILU: solve() before a successful factor()");
     const std::vector<int> &R = srow_, &C = scol_, &Dg = sdiag_; // the kept blocks
     const std::ptrdiff_t *lo = split_ ? loff_.data() : nullptr, *du = split_ ? duoff_.data() : nullptr;
+    if constexpr (std::is_same_v<S, Bf16>)
+      if (real_) { // factor_rows_real5 blocks
+        solve_rows<5, S, W, true>(nv_, n_, R, C, Dg, perm_, F, lo, du, b, nrhs, work.data(), x);
+        return;
+      }
     switch (nv_) {
     case 4: solve_rows<4, S>(nv_, n_, R, C, Dg, perm_, F, lo, du, b, nrhs, work.data(), x); break;
     case 5: solve_rows<5, S>(nv_, n_, R, C, Dg, perm_, F, lo, du, b, nrhs, work.data(), x); break;
@@ -939,7 +1198,7 @@ void BlockIlu::solve(const std::complex<double> *const *b, std::complex<double> 
 }
 
 std::size_t BlockIlu::bytes() const { // of what the solves read: the kept blocks and their pattern
-  const std::size_t values = 2 * std::size_t(nv_) * nv_ * blocks();
+  const std::size_t values = (real_ ? 1 : 2) * std::size_t(nv_) * nv_ * blocks();
   const std::size_t S = storage_ == IluStorage::Double ? sizeof(double) : storage_ == IluStorage::Single ? sizeof(float) : sizeof(Bf16);
   return values * S + (blocks() + n_ + 1 + n_) * sizeof(int);
 }

@@ -78,6 +78,13 @@ public:
   // double read hi + lo (J to 2⁻³²).
   void factor(const BlockCsr &A, const float *hi, const Bf16 *lo, const std::vector<int> *lump,
               const std::vector<double> &volume, double sigma, double real_shift = 0.0);
+  // With σ = 0 the factors are real (those of Jp + ρV): 5×5 bfloat16 ones
+  // are then kept as real blocks, 25 values instead of 50, and the solves
+  // apply them to the real and imaginary parts of b at once, streaming half
+  // the bytes with half the arithmetic (real_factors()). The frequency
+  // sweep's real-shifted preconditioner (-lfd_pc_shift real) factors
+  // J + ωV so at ω > 0 (frequency_sweep_solver.hpp).
+  bool real_factors() const { return real_; }
 
   // x = (L U)⁻¹ b, both in the original ordering; x may not alias b.
   void solve(const std::complex<double> *b, std::complex<double> *x) const;
@@ -132,6 +139,7 @@ private:
   std::vector<std::ptrdiff_t> loff_, duoff_;
   std::ptrdiff_t total_l_ = 0;
   bool split_ = false;
+  bool real_ = false; // the last factor() had σ = 0 and its 5×5 bfloat16 blocks are stored real (25 values a block)
   void factor_any(const BlockCsr &A, const float *hi, const Bf16 *lo, const std::vector<int> *lump,
                   const std::vector<double> &volume, double sigma, double real_shift);
   // factor blocks, planar (re, im), in single, bfloat16 or double; sized for

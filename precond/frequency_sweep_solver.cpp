@@ -164,6 +164,10 @@ PetscErrorCode FrequencySweepSolver::convergence_step(PetscInt it, PetscReal rno
   PetscFunctionReturn(0);
 }
 
+bool FrequencySweepSolver::real_shifted() const {
+  return rho_ == 0.0 && omega_ > 0.0 && omega_ <= opt_.real_below_omega && opt_.bilu_storage == IluStorage::Half;
+}
+
 double FrequencySweepSolver::pc_distance() const { return std::hypot(omega_ - pc_omega_, rho_ - pc_rho_); }
 
 // sdeu's block ILU as the KSP's preconditioner (a PCSHELL on this solver)
@@ -184,12 +188,15 @@ PetscErrorCode FrequencySweepSolver::factor_block_ilu() {
   try {
     // the values: P1's, or J's (lumped or not), in double or as float once J in double was let go
     const bool from_j = !lump_.empty() || !own_pc_matrix_;
+    // P(ω) = J + iωV, or its real-shifted stand-in J + ωV (real factors)
+    const bool real = real_shifted();
+    const double sigma = real ? 0.0 : omega_, shift = real ? omega_ : rho_;
     if (from_j && !op_.holds_double()) {
       const FloatBlocks &f = op_.single_values();
       bilu_.factor(op_.matrix(), f.val.data(), f.lo.empty() ? nullptr : f.lo.data(), lump_.empty() ? nullptr : &lump_,
-                   volume_, omega_, rho_);
-    } else if (lump_.empty()) bilu_.factor(pc_csr(), volume_, omega_, rho_);
-    else bilu_.factor(op_.matrix(), lump_, volume_, omega_, rho_);
+                   volume_, sigma, shift);
+    } else if (lump_.empty()) bilu_.factor(pc_csr(), volume_, sigma, shift);
+    else bilu_.factor(op_.matrix(), lump_, volume_, sigma, shift);
   } catch (const std::exception &e) {
     SETERRQ(comm_, PETSC_ERR_MAT_LU_ZRPVT, "%s (at omega = %g, real shift %g)", e.what(), omega_, rho_);
   }
@@ -293,6 +300,11 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
     PetscCall(PetscFunctionListFind(MatOrderingList, ordering, &known));
     PetscCheck(known, comm, PETSC_ERR_ARG_UNKNOWN_TYPE,
                "-lfd_pc_factor_mat_ordering_type %s: not a cell ordering (natural, rcm, nd, 1wd, qmd, rowlength, amd, ...)", ordering);
+    PetscCheck(o.real_below_omega <= 0.0 || (o.bilu_storage == IluStorage::Half && nv == 5), comm,
+               PETSC_ERR_ARG_INCOMP,
+               "-lfd_ilu_real_below: real-shifted factors need 5x5 blocks (3D) and -lfd_ilu_precision half, whose "
+               "real factors have storage and solves of their own (here %dx%d blocks, %s factors)",
+               nv, nv, ilu_storage_name(o.bilu_storage));
     std::vector<int> perm;
     PetscCall(block_ordering(pc_csr(), ordering, &perm));
     try {
@@ -306,11 +318,14 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
     char relax_text[32], drop_text[64];
     std::snprintf(relax_text, sizeof relax_text, "%g", o.bilu_relax);
     std::snprintf(drop_text, sizeof drop_text, ", fill blocks below %g of the diagonal dropped", o.bilu_drop);
+    char real_text[32];
+    std::snprintf(real_text, sizeof real_text, "%.4g", o.real_below_k);
     pc_name = "sdeu block ILU(" + std::to_string(levels) + "), " +
               (o.bilu_storage == IluStorage::Half ? "bfloat16" : ilu_storage_name(o.bilu_storage)) +
               "-precision factors, " + ordering + " ordering" +
               (o.bilu_relax > 0.0 ? std::string(", relaxed MILU ") + relax_text : std::string()) +
-              (o.bilu_drop > 0.0 ? drop_text : "");
+              (o.bilu_drop > 0.0 ? drop_text : "") +
+              (o.real_below_omega > 0.0 ? std::string(", real factors of J + omega V at k_red <= ") + real_text : std::string());
     if (halo_) {
       PetscMPIInt size;
       PetscCallMPI(MPI_Comm_size(comm, &size));
@@ -597,6 +612,7 @@ PetscErrorCode FrequencySweepSolver::iterate(KSP ksp, Mat A, Mat P, Vec b, Vec x
     PetscCall(KSPGetIterationNumber(ksp, &its));
     PetscCall(KSPGetConvergedReason(ksp, &reason));
     s->iterations += int(its);
+    if (use_bilu_) s->real_preconditioner = bilu_.real_factors();
     PetscCall(true_residual(&s->true_residual));
     const bool ok = reason > 0 && s->true_residual <= 10.0 * opt_.rtol;
     if (ok && !reused && attempt == 0 && its > 0) {
@@ -613,6 +629,21 @@ PetscErrorCode FrequencySweepSolver::iterate(KSP ksp, Mat A, Mat P, Vec b, Vec x
       s->operator_fallback = true;
       nonzero = true;
       --attempt; // once: the operator is double now
+      continue;
+    }
+    // real-shifted factors (-lfd_ilu_real_below) that failed: the complex
+    // factors of J + iωV at this frequency and above it, from a zero start
+    if (!reused && use_bilu_ && real_shifted()) {
+      PetscCall(PetscPrintf(comm_, "sdeu lfd: the real-shifted block ILU did not converge (%s after %d iterations, "
+                                   "true residual %.3e); factored again with the shift i omega V\n",
+                            KSPConvergedReasons[reason], int(its), s->true_residual));
+      opt_.real_below_omega = std::min(opt_.real_below_omega, 0.5 * omega_);
+      const double t0f = MPI_Wtime();
+      PetscCall(factor_block_ilu());
+      s->seconds_pc += MPI_Wtime() - t0f;
+      s->real_fallback = true;
+      nonzero = false;
+      --attempt;
       continue;
     }
     // a fresh block ILU with single or bfloat16 factors that failed (the fast

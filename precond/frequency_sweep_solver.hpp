@@ -105,6 +105,20 @@ struct SweepSolverOptions {
   // which lets J in double go, with J as float plus its bfloat16 residue
   // (2⁻³² relative per entry)
   bool single_operator = false;
+  // The block ILU's real-shifted factors (-lfd_ilu_real_below K, in ω here:
+  // ω_K; lfd_solver converts): at a frequency 0 < ω ≤ real_below_omega,
+  // with 5×5 bfloat16 factors, P = ILU(J + ωV), real, instead of
+  // ILU(J + iωV). J + ωV keeps the shift's size and its place on the
+  // diagonal; it is the closer to J + iωV the smaller ωV is against J, and
+  // its factors are real: stored as 25 values a block instead of 50, and
+  // solved on the real and imaginary parts at once with half the arithmetic
+  // (BlockIlu::real_factors), so each preconditioner application and the
+  // factorization stream half the bytes. LANN paper grid, iterations
+  // complex / real: k 0.102 52 / 57, 0.204 49 / 57, 0.4 43 / 63, 0.6 44 / 67,
+  // 1 36 / 72 (bench/results/lann_kernels.md). −1: never; at ω = 0 the
+  // factors are real anyway and always stored so.
+  double real_below_omega = -1.0;
+  double real_below_k = 0.0; // the option's value, k_red (for the description)
 };
 
 struct SolveStats {
@@ -115,6 +129,8 @@ struct SolveStats {
   bool reuse_abandoned = false; // a PC from another frequency tried and given up in this solve
   bool ilu_fallback = false;    // the block ILU refactored in double after its single/bfloat16 factors failed
   bool operator_fallback = false; // the single-precision operator gave way to J in double (true residual above the tolerance)
+  bool real_preconditioner = false; // the block ILU's factors were real (ω = 0, or real-shifted: real_below_omega)
+  bool real_fallback = false;       // real-shifted factors that failed, replaced by those of J + iωV
   double seconds_pc = 0.0, seconds_ksp = 0.0;
 };
 
@@ -211,6 +227,7 @@ private:
   // reused PC was given up (infinite: never)
   double reuse_fail_distance_ = HUGE_VAL;
   double pc_distance() const;
+  bool real_shifted() const; // the block ILU factors J + ωV at this frequency (SweepSolverOptions::real_below_omega)
   // the early give-up of a reused PC: the last fresh solve's residuals
   // relative to its initial one, and the state of the reused solve running
   std::vector<double> fresh_history_, history_;

@@ -651,3 +651,65 @@ TEST(BlockIlu, DroppingSmallFill) {
       EXPECT_EQ(same(some, fresh), 0.0);
     }
 }
+
+// Real factors (σ = 0, the factors of J + ρV): 5×5 bfloat16 blocks are
+// factored in real arithmetic (factor_rows_real5), stored real, 25 values
+// each, and solved by their own kernel (row5_real) on the real and
+// imaginary parts at once. The complex factorization of the same matrix
+// (σ = 1e-300, which the float work row rounds to an imaginary part of
+// zero), stored and solved complex, gives the same solution to float
+// round-off (1.3-1.8e-7; a factor value rounded the other way to bfloat16
+// would move it by ~1e-3), with ILU(0) to ILU(2), dropping, a shuffled
+// order and one and three right-hand sides, and the real factors take half
+// the bytes; a refactorization at σ > 0 on the same storage is complex again
+// and equals a fresh one. A wrong place of one value in the real layout
+// moves the solution by percents.
+TEST(BlockIlu, RealFactorsMatchTheComplexKernels) {
+  const BlockCsr J = grid_matrix(9, 7, 5, 11);
+  std::vector<double> V(J.rows());
+  for (std::size_t r = 0; r < V.size(); ++r) V[r] = 0.4 + 0.2 * std::cos(double(r));
+  std::vector<int> shuffled(J.rows());
+  for (std::size_t i = 0; i < shuffled.size(); ++i) shuffled[i] = int((i * 8) % shuffled.size()); // 8 ⟂ 63
+  const std::size_t n = J.rows() * 5;
+  for (int levels : {0, 1, 2})
+    for (double drop : {0.0, 0.04})
+      for (const auto &perm : {std::vector<int>{}, shuffled}) {
+        SCOPED_TRACE("ILU(" + std::to_string(levels) + ") drop " + std::to_string(drop) +
+                     (perm.empty() ? " natural" : " shuffled"));
+        BlockIlu real, cplxf;
+        for (BlockIlu *p : {&real, &cplxf}) p->analyse(J, levels, perm, IluStorage::Half), p->set_drop_tolerance(drop);
+        real.factor(J, V, 0.0, 1.3);
+        cplxf.factor(J, V, 1e-300, 1.3);
+        double worst = 0.0;
+        ASSERT_TRUE(real.real_factors());
+        ASSERT_FALSE(cplxf.real_factors());
+        EXPECT_EQ(real.blocks(), cplxf.blocks());
+        EXPECT_EQ(2 * (real.bytes() - (real.blocks() + 2 * real.rows() + 1) * sizeof(int)),
+                  cplxf.bytes() - (cplxf.blocks() + 2 * cplxf.rows() + 1) * sizeof(int));
+        std::vector<std::vector<cplx>> b(3, std::vector<cplx>(n)), x(3, std::vector<cplx>(n)), y(3, std::vector<cplx>(n));
+        for (int r = 0; r < 3; ++r)
+          for (std::size_t i = 0; i < n; ++i) b[r][i] = cplx(std::sin(0.7 * i + r), std::cos(0.3 * i * (r + 1)));
+        const cplx *bp[3] = {b[0].data(), b[1].data(), b[2].data()};
+        cplx *xp[3] = {x[0].data(), x[1].data(), x[2].data()}, *yp[3] = {y[0].data(), y[1].data(), y[2].data()};
+        for (int m : {1, 3}) {
+          real.solve(bp, xp, m);
+          cplxf.solve(bp, yp, m);
+          for (int r = 0; r < m; ++r) {
+            worst = std::max(worst, max_rel_diff(x[r], y[r]));
+            EXPECT_LT(max_rel_diff(x[r], y[r]), 1e-5) << m << " right-hand sides, #" << r;
+            EXPECT_GT(max_rel_diff(x[r], b[r]), 1e-2); // a solve, not a copy
+          }
+        }
+        std::printf("  ILU(%d) drop %.2f %s: real against complex factors %.2e\n", levels, drop,
+                    perm.empty() ? "natural " : "shuffled", worst);
+        real.factor(J, V, 0.9, 0.0); // complex again on the same storage
+        EXPECT_FALSE(real.real_factors());
+        BlockIlu fresh;
+        fresh.analyse(J, levels, perm, IluStorage::Half);
+        fresh.set_drop_tolerance(drop);
+        fresh.factor(J, V, 0.9, 0.0);
+        fresh.solve(bp, xp, 1);
+        real.solve(bp, yp, 1);
+        EXPECT_EQ(max_rel_diff(x[0], y[0]), 0.0);
+      }
+}

@@ -40,6 +40,7 @@ PetscErrorCode read_lfd_options(LfdOptions *o, bool quiet) {
   PetscCall(opt::get_choice("-lfd_ilu_precision", {"single", "double", "half"}, &precision));
   PetscCall(opt::get_real("-lfd_ilu_relax", &o->solver.bilu_relax, 0.0, 1.0));
   PetscCall(opt::get_real("-lfd_ilu_drop", &o->solver.bilu_drop, 0.0, 1.0));
+  PetscCall(opt::get_real("-lfd_ilu_real_below", &o->solver.real_below_k, 0.0, 50.0));
   PetscCall(opt::get_bool("-lfd_stack_modes", &o->solver.stack_modes));
   std::string op_precision = o->solver.single_operator ? "single" : "double";
   PetscCall(opt::get_choice("-lfd_operator_precision", {"double", "single"}, &op_precision));
@@ -146,6 +147,8 @@ PetscErrorCode run(AppContext &ctx, Grid grid, const FlowSpec &flow, const LfdOp
     r["preconditioner_built"] = e.preconditioner_built;
     r["preconditioner_reuse_abandoned"] = e.reuse_abandoned;
     r["ilu_fallback_to_double"] = e.ilu_fallback;
+    r["real_preconditioner"] = e.real_preconditioner;
+    r["real_preconditioner_fallback"] = e.real_fallback;
     r["operator_fallback_to_double"] = e.operator_fallback;
     r["wall_seconds"] = e.wall_seconds;
     list.push(r);

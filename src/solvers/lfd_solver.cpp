@@ -188,7 +188,10 @@ PetscErrorCode setup_lfd_system(MPI_Comm comm, const FlowProblem<D> &p, const st
   summary->seconds_assembly = MPI_Wtime() - t0;
   PetscCall(PetscLogEventEnd(ev.assembly, 0, 0, 0, 0));
   PetscCall(PetscLogEventBegin(ev.setup, 0, 0, 0, 0));
-  PetscCall(sys->solver.setup(comm, std::move(J), std::move(J1), diag, volume, o.solver, o.pseudo_time,
+  // the real-shifted factors' bound in ω (given in k_red)
+  SweepSolverOptions so = o.solver;
+  so.real_below_omega = so.real_below_k > 0.0 ? p.ref.omega(so.real_below_k, p.flow.mach) : -1.0;
+  PetscCall(sys->solver.setup(comm, std::move(J), std::move(J1), diag, volume, so, o.pseudo_time,
                               std::move(lump), std::move(vortex), sys->halo));
   PetscCall(PetscLogEventEnd(ev.setup, 0, 0, 0, 0));
   summary->solver = pc_label + sys->solver.description();
@@ -350,6 +353,8 @@ PetscErrorCode solve_lfd(MPI_Comm comm, const FlowProblem<D> &p, const std::vect
       e.preconditioner_built = st[j].preconditioner_built;
       e.reuse_abandoned = st[j].reuse_abandoned;
       e.ilu_fallback = st[j].ilu_fallback;
+      e.real_preconditioner = st[j].real_preconditioner;
+      e.real_fallback = st[j].real_fallback;
       e.operator_fallback = st[j].operator_fallback;
       e.wall_seconds = solve_share + (MPI_Wtime() - tj);
       if (!o.quiet)

@@ -51,6 +51,8 @@ struct LfdEntry {
   bool preconditioner_built = false;
   bool reuse_abandoned = false; // a PC from another frequency was tried and given up (-lfd_reuse sweep)
   bool ilu_fallback = false;    // the block ILU refactored in double after its reduced-precision factors failed
+  bool real_preconditioner = false; // solved with the block ILU's real factors (k = 0, or -lfd_ilu_real_below)
+  bool real_fallback = false;       // real-shifted factors that failed, replaced by the complex ones
   bool operator_fallback = false; // the single-precision operator's rounding kept the true residual up: J in double from then on
 };
 
