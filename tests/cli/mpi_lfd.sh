@@ -13,9 +13,9 @@
 #   - the single-precision operator on 2 ranks (-lfd_operator_precision
 #     single: with the block ILU J in double is not kept, J as float plus its
 #     bfloat16 residue gives each rank's true residual through its ghosts):
-#     at rtol 1e-10, below float's rounding, the loads within 1e-7 of one
-#     rank (that J in double is then restored is asserted in 2D, by
-#     lfd_operator_precision.sh); at rtol 1e-5 within 1e-4, with no restore;
+#     at rtol 1e-10, below float's rounding, J in double restored on every
+#     rank (from float plus residue) and the loads within 1e-7 of one rank;
+#     at rtol 1e-5 within 1e-4, with no restore;
 #   - sdeu run -run_mpiexec "mpirun -np 2": steady and lfd on 2 ranks, the
 #     report on one process, end with summary.txt, the loads within 1e-4 of
 #     one rank (default rtol 1e-5); `mpirun sdeu run` is refused, naming it
@@ -80,6 +80,9 @@ for d, tol in (("np2", 1e-7), ("np3", 1e-7), ("asm2", 1e-7), ("asm3", 1e-7), ("s
 fell = [r["operator_fallback_to_double"] for r in loads("float2")[0]["results"]]
 print("  float2: J in double restored %s (none expected at rtol 1e-5)" % fell)
 ok = ok and not any(fell)
+fell = [r["operator_fallback_to_double"] for r in loads("single2")[0]["results"]]
+print("  single2: J in double restored %s (expected at rtol 1e-10, below float's rounding)" % fell)
+ok = ok and any(fell)
 sys.exit(0 if ok else 1)
 PY
 if python3 check.py; then echo "ok   lfd loads, GAF and c_p on 2 and 3 ranks within 1e-7 of one rank"
