@@ -344,7 +344,11 @@ SDEU_INLINE void row5_paired(const Bf16 *F, const int *col, int p0, int p1, cons
 // column 4's share of both; [a(4, 0..3); a(4, 0..3)] times [Re x(0..3);
 // Im x(0..3)] is row 4's, summed across each half once per cell. Per block
 // six eight-wide multiply-adds and two scalar ones (the complex blocks:
-// twelve and four) on half the bytes.
+// twelve and four) on half the bytes: bench_core_blocks 160 32 40, ILU(2),
+// 4.0 against 6.0 ns a block. Each solved cell kept expanded instead (every
+// operand one load, no shuffle) was slower on the LANN wing (its work
+// vector three times the size), as were two sets of accumulators (register
+// spills; bench/results/lann_kernels.md, "Real factors").
 SDEU_INLINE v8f load4_twice(const Bf16 *p) { // four bfloat16 widened to floats, in both halves
   typedef unsigned short v4us __attribute__((vector_size(8)));
   typedef unsigned int v4ui __attribute__((vector_size(16)));
