@@ -924,7 +924,9 @@ SDEU_MULTIVERSION void solve_rows(int nvr, std::size_t n, const std::vector<int>
         const std::size_t a = i + kAhead;
         const std::ptrdiff_t sh = loff ? loff[a] : 0;
         // (the real factors' stream, half as dense, without: on the LANN
-        // wing their PCApply took 17.2 ms with the prefetch, 15.5 ms without)
+        // wing an application took 17.7-17.8 ms with the prefetch, 15.5-16.1
+        // ms without; without the right-hand side's as well 17.5-18.0 ms;
+        // bench/patches/real_prefetch_hook.diff)
         if constexpr (!Real) simd::prefetch_lines(F + B5 * std::size_t(row[a] + sh), F + B5 * std::size_t(diag[a] + sh));
         for (int r = 0; r < nrhs; ++r) simd::prefetch_lines(b[r] + 5 * std::size_t(perm[a]), b[r] + 5 * std::size_t(perm[a]) + 5);
       }
