@@ -995,6 +995,7 @@ SDEU_MULTIVERSION void solve_rows(int nvr, std::size_t n, const std::vector<int>
 
 void BlockIlu::analyse(const BlockCsr &Jp, int levels, const std::vector<int> &perm, IluStorage storage) {
   if (levels < 0) throw std::runtime_error("block ILU: negative fill level " + std::to_string(levels));
+  real_ = false; // no factors yet
   if (Jp.nv < 1 || Jp.nv > 8) throw std::runtime_error("block ILU: block size " + std::to_string(Jp.nv) + " not in 1..8");
   nv_ = Jp.nv;
   n_ = Jp.rows();

@@ -82,8 +82,8 @@ public:
   // are then kept as real blocks, 25 values instead of 50, and the solves
   // apply them to the real and imaginary parts of b at once, streaming half
   // the bytes with half the arithmetic (real_factors()). The frequency
-  // sweep's real-shifted preconditioner (-lfd_pc_shift real) factors
-  // J + ωV so at ω > 0 (frequency_sweep_solver.hpp).
+  // sweep's real-shifted preconditioner (-lfd_ilu_real_below) factors
+  // J + ωV so at 0 < ω ≤ its bound, ρ = 0 (frequency_sweep_solver.hpp).
   bool real_factors() const { return real_; }
 
   // x = (L U)⁻¹ b, both in the original ordering; x may not alias b.

@@ -198,7 +198,8 @@ PetscErrorCode FrequencySweepSolver::factor_block_ilu() {
     } else if (lump_.empty()) bilu_.factor(pc_csr(), volume_, sigma, shift);
     else bilu_.factor(op_.matrix(), lump_, volume_, sigma, shift);
   } catch (const std::exception &e) {
-    SETERRQ(comm_, PETSC_ERR_MAT_LU_ZRPVT, "%s (at omega = %g, real shift %g)", e.what(), omega_, rho_);
+    SETERRQ(comm_, PETSC_ERR_MAT_LU_ZRPVT, "%s (factors of J + (%g + %g i) V, at omega = %g)", e.what(),
+            real_shifted() ? omega_ : rho_, real_shifted() ? 0.0 : omega_, omega_);
   }
   PetscCall(PetscInfo(nullptr, "block ILU at omega %g: %zu of %zu blocks kept (%.2f a row), %.1f MB\n", omega_,
                       bilu_.blocks(), bilu_.pattern_blocks(), double(bilu_.blocks()) / double(bilu_.rows()),
@@ -261,6 +262,11 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
   // complex preconditioning matrix
   PetscCall(PetscOptionsHasName(nullptr, "lfd_", "-pc_type", &user_pc));
   use_bilu_ = !pseudo_time && !user_pc;
+  if (!use_bilu_ && opt_.real_below_omega > 0.0) {
+    PetscCall(PetscPrintf(comm, "sdeu: note: -lfd_ilu_real_below %g applies to sdeu's block ILU, not to the "
+                                "preconditioner chosen; ignored\n", o.real_below_k));
+    opt_.real_below_omega = -1.0;
+  }
   if (!use_bilu_) {
     if (!lump_.empty()) { // a PETSc preconditioner needs the values
       P1_ = lump_blocks(op_.matrix(), lump_, std::move(P1_));
@@ -300,11 +306,14 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
     PetscCall(PetscFunctionListFind(MatOrderingList, ordering, &known));
     PetscCheck(known, comm, PETSC_ERR_ARG_UNKNOWN_TYPE,
                "-lfd_pc_factor_mat_ordering_type %s: not a cell ordering (natural, rcm, nd, 1wd, qmd, rowlength, amd, ...)", ordering);
-    PetscCheck(o.real_below_omega <= 0.0 || (o.bilu_storage == IluStorage::Half && nv == 5), comm,
-               PETSC_ERR_ARG_INCOMP,
-               "-lfd_ilu_real_below: real-shifted factors need 5x5 blocks (3D) and -lfd_ilu_precision half, whose "
-               "real factors have storage and solves of their own (here %dx%d blocks, %s factors)",
-               nv, nv, ilu_storage_name(o.bilu_storage));
+    if (opt_.real_below_omega > 0.0 && !(o.bilu_storage == IluStorage::Half && nv == 5)) {
+      // like a case file's other ILU options under a PC that does not read them: a note
+      PetscCall(PetscPrintf(comm, "sdeu: note: -lfd_ilu_real_below %g: real-shifted factors need 5x5 blocks (3D) and "
+                                  "-lfd_ilu_precision half, whose real factors have storage and solves of their own "
+                                  "(here %dx%d blocks, %s factors); ignored\n",
+                            o.real_below_k, nv, nv, ilu_storage_name(o.bilu_storage)));
+      opt_.real_below_omega = -1.0;
+    }
     std::vector<int> perm;
     PetscCall(block_ordering(pc_csr(), ordering, &perm));
     try {
@@ -325,7 +334,7 @@ PetscErrorCode FrequencySweepSolver::setup(MPI_Comm comm, BlockCsr J, BlockCsr P
               "-precision factors, " + ordering + " ordering" +
               (o.bilu_relax > 0.0 ? std::string(", relaxed MILU ") + relax_text : std::string()) +
               (o.bilu_drop > 0.0 ? drop_text : "") +
-              (o.real_below_omega > 0.0 ? std::string(", real factors of J + omega V at k_red <= ") + real_text : std::string());
+              (opt_.real_below_omega > 0.0 ? std::string(", real factors of J + omega V at k_red <= ") + real_text : std::string());
     if (halo_) {
       PetscMPIInt size;
       PetscCallMPI(MPI_Comm_size(comm, &size));
@@ -632,12 +641,13 @@ PetscErrorCode FrequencySweepSolver::iterate(KSP ksp, Mat A, Mat P, Vec b, Vec x
       continue;
     }
     // real-shifted factors (-lfd_ilu_real_below) that failed: the complex
-    // factors of J + iωV at this frequency and above it, from a zero start
+    // factors of J + iωV at this frequency and above it (the frequencies
+    // below keep the real ones), from a zero start
     if (!reused && use_bilu_ && real_shifted()) {
       PetscCall(PetscPrintf(comm_, "sdeu lfd: the real-shifted block ILU did not converge (%s after %d iterations, "
                                    "true residual %.3e); factored again with the shift i omega V\n",
                             KSPConvergedReasons[reason], int(its), s->true_residual));
-      opt_.real_below_omega = std::min(opt_.real_below_omega, 0.5 * omega_);
+      opt_.real_below_omega = std::nextafter(omega_, 0.0); // this frequency and those above it
       const double t0f = MPI_Wtime();
       PetscCall(factor_block_ilu());
       s->seconds_pc += MPI_Wtime() - t0f;

@@ -114,9 +114,11 @@ struct SweepSolverOptions {
   // solved on the real and imaginary parts at once with half the arithmetic
   // (BlockIlu::real_factors), so each preconditioner application and the
   // factorization stream half the bytes. LANN paper grid, iterations
-  // complex / real: k 0.102 52 / 57, 0.204 49 / 57, 0.4 43 / 63, 0.6 44 / 67,
+  // complex / real: k 0.102 52 / 55, 0.204 49 / 57, 0.4 43 / 61, 0.6 44 / 67,
   // 1 36 / 72 (bench/results/lann_kernels.md). −1: never; at ω = 0 the
-  // factors are real anyway and always stored so.
+  // 5×5 bfloat16 factors are real anyway and always stored so. Without
+  // sdeu's block ILU, or with other blocks or factors, it does not apply:
+  // a note says so and it is ignored (as a case file's other ILU options).
   double real_below_omega = -1.0;
   double real_below_k = 0.0; // the option's value, k_red (for the description)
 };
