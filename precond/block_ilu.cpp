@@ -359,12 +359,7 @@ SDEU_INLINE v8f load4_twice(const Bf16 *p) { // four bfloat16 widened to floats,
   std::memcpy(&f, &w, sizeof f);
   return __builtin_shufflevector(f, f, 0, 1, 2, 3, 0, 1, 2, 3);
 }
-SDEU_INLINE float bf16_float(Bf16 b) {
-  const std::uint32_t u = std::uint32_t(b.bits) << 16;
-  float f;
-  std::memcpy(&f, &u, sizeof f);
-  return f;
-}
+SDEU_INLINE float bf16_float(Bf16 b) { return upper_float(std::uint32_t(b.bits) << 16); }
 constexpr std::size_t kRealBlock5 = 25;
 
 template <bool Assign, bool Down = false>

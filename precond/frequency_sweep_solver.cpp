@@ -207,6 +207,16 @@ PetscErrorCode FrequencySweepSolver::factor_block_ilu() {
   PetscFunctionReturn(0);
 }
 
+// factored here by a fallback (PCSetUp would skip a set-up whose operators
+// did not change), the time counted as the solve's preconditioner set-up
+PetscErrorCode FrequencySweepSolver::refactor_block_ilu(SolveStats *s) {
+  PetscFunctionBeginUser;
+  const double t0 = MPI_Wtime();
+  PetscCall(factor_block_ilu());
+  s->seconds_pc += MPI_Wtime() - t0;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode FrequencySweepSolver::apply_block_ilu(Vec x, Vec y) const {
   const PetscScalar *xx;
   PetscScalar *yy;
@@ -648,9 +658,7 @@ PetscErrorCode FrequencySweepSolver::iterate(KSP ksp, Mat A, Mat P, Vec b, Vec x
                                    "true residual %.3e); factored again with the shift i omega V\n",
                             KSPConvergedReasons[reason], int(its), s->true_residual));
       opt_.real_below_omega = std::nextafter(omega_, 0.0); // this frequency and those above it
-      const double t0f = MPI_Wtime();
-      PetscCall(factor_block_ilu());
-      s->seconds_pc += MPI_Wtime() - t0f;
+      PetscCall(refactor_block_ilu(s));
       s->real_fallback = true;
       nonzero = false;
       --attempt;
@@ -671,10 +679,7 @@ PetscErrorCode FrequencySweepSolver::iterate(KSP ksp, Mat A, Mat P, Vec b, Vec x
         SETERRQ(comm_, PETSC_ERR_ARG_WRONG, "%s", e.what());
       }
       opt_.bilu_storage = IluStorage::Double;
-      // factored here: PCSetUp would skip a set-up whose operators did not change
-      const double t0f = MPI_Wtime();
-      PetscCall(factor_block_ilu());
-      s->seconds_pc += MPI_Wtime() - t0f;
+      PetscCall(refactor_block_ilu(s));
       s->ilu_fallback = true;
       nonzero = false;
       --attempt;

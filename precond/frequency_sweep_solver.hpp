@@ -187,6 +187,7 @@ public:
 
   // the PCSHELL callbacks of the block ILU
   PetscErrorCode factor_block_ilu();
+  PetscErrorCode refactor_block_ilu(SolveStats *s); // a fallback's factorization here, its time in s
   PetscErrorCode apply_block_ilu(Vec x, Vec y) const;
 
 private:
